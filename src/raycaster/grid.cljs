@@ -1,0 +1,146 @@
+(ns raycaster.grid
+  "The grid map: parsing the plain-text format, and looking up tiles.
+
+  Format: one row per line. `.` or `0` is an empty cell, `@` an empty cell
+  where the player starts, any other printable ASCII character a wall whose
+  character picks its colour. Conventions used across the project: x grows to
+  the right (columns), y grows down (rows), cell (i, j) covers
+  [i, i+1) x [j, j+1) in map units.
+
+  A grid is a map `{:width W :height H :tiles t :start [x y] :name s}` where
+  `t` is a row-major `Uint16Array` of char codes, 0 for an empty cell."
+  (:require [clojure.string :as str]))
+
+(def max-size
+  "Largest width or height a map may have, in cells."
+  4096)
+
+(def empty-code 0)
+
+(defn- parse-error
+  "Throws a one-line error naming the map source, line and column (1-based)."
+  [source line column msg]
+  (throw (ex-info (str source ":" line ":" column ": " msg)
+                  {:type :map-parse :source source :line line :column column})))
+
+(defn- char-problem
+  "Returns nil for an acceptable map character, else a description."
+  [c]
+  (let [code (.charCodeAt c 0)]
+    (cond
+      (= c " ") "a space is not a tile (use . for an empty cell)"
+      (< code 32) (str "control character U+" (.padStart (.toString code 16) 4 "0")
+                       " is not a tile")
+      (> code 126) (str "character U+" (.padStart (.toUpperCase (.toString code 16)) 4 "0")
+                        " is not a tile (use printable ASCII)")
+      :else nil)))
+
+(defn- split-lines
+  "Splits on \\n, strips one \\r before it, and drops one final empty line."
+  [text]
+  (let [lines (mapv #(str/replace % #"\r$" "") (str/split text #"\n" -1))]
+    (if (and (> (count lines) 1) (= "" (peek lines))) (pop lines) lines)))
+
+(defn parse
+  "Parses map text into a grid (see the namespace docstring). `source` names
+  the text in error messages (a file name, say). Throws `ex-info` with a
+  message `source:line:column: problem` on: an empty map, a ragged row, a
+  character that is not a tile, more than one `@`, a map larger than
+  `max-size`, or a map without an empty cell."
+  ([text] (parse text "map"))
+  ([text source]
+   (when-not (string? text)
+     (throw (ex-info (str source ": map text must be a string") {:type :map-parse})))
+   (let [lines (split-lines text)
+         height (count lines)
+         width (count (first lines))]
+     (when (or (zero? width) (and (= 1 height) (str/blank? (first lines))))
+       (parse-error source 1 1 "the map is empty"))
+     (when (> height max-size)
+       (parse-error source (inc max-size) 1 (str "the map has more than " max-size " rows")))
+     (when (> width max-size)
+       (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
+     (let [tiles (js/Uint16Array. (* width height))]
+       ;; Fills `tiles` in place while validating; returns the start cell or nil.
+       (loop [y 0, start nil, empties 0]
+         (if (< y height)
+           (let [line (nth lines y)
+                 n (count line)]
+             (when (zero? n)
+               (parse-error source (inc y) 1 (str "empty row; every row must have "
+                                                  width " columns like line 1")))
+             (let [[start empties]
+                   (loop [x 0, start start, empties empties]
+                     (if (< x (min n width))
+                       (let [c (.charAt line x)]
+                         (when-let [p (char-problem c)]
+                           (parse-error source (inc y) (inc x) p))
+                         (case c
+                           ("." "0") (recur (inc x) start (inc empties))
+                           "@" (do (when start
+                                     (parse-error source (inc y) (inc x)
+                                                  (str "second start @ (the first is at line "
+                                                       (inc (second start)) ", column "
+                                                       (inc (first start)) ")")))
+                                   (recur (inc x) [x y] (inc empties)))
+                           (do (aset tiles (+ (* y width) x) (.charCodeAt c 0))
+                               (recur (inc x) start empties))))
+                       [start empties]))]
+               (when (not= n width)
+                 (parse-error source (inc y) (inc (min n width))
+                              (str "ragged row: " n " columns, expected " width
+                                   " like line 1")))
+               (recur (inc y) start empties)))
+           (do (when (zero? empties)
+                 (parse-error source 1 1 "the map has no empty cell"))
+               {:width width :height height :tiles tiles :start start :name source})))))))
+
+(defn in-bounds?
+  "True when cell (x, y), integers, lies on the map."
+  [grid x y]
+  (and (>= x 0) (>= y 0) (< x (:width grid)) (< y (:height grid))))
+
+(defn tile
+  "The tile code (a char code, 0 when empty) of cell (x, y), integers; nil off
+  the map."
+  [grid x y]
+  (when (in-bounds? grid x y)
+    (aget (:tiles grid) (+ (* y (:width grid)) x))))
+
+(defn solid?
+  "True when cell (x, y) is a wall. Cells off the map are not solid: rays
+  leave the map instead of hitting them."
+  [grid x y]
+  (let [t (tile grid x y)]
+    (and (some? t) (not= t empty-code))))
+
+(defn tile-char
+  "The map character of a tile code, e.g. \"1\"; nil for an empty cell."
+  [code]
+  (when (and code (pos? code)) (js/String.fromCharCode code)))
+
+(defn empty-cells
+  "All empty cells as [x y] vectors, row by row."
+  [grid]
+  (for [y (range (:height grid)) x (range (:width grid))
+        :when (not (solid? grid x y))]
+    [x y]))
+
+(defn start-position
+  "The player's start in map units: the centre of the `@` cell, else of the
+  first empty cell in reading order."
+  [grid]
+  (let [[x y] (or (:start grid) (first (empty-cells grid)))]
+    [(+ x 0.5) (+ y 0.5)]))
+
+(defn position-problem
+  "nil when (x, y), in map units, is a valid place to stand; else a short
+  description of what is wrong with it."
+  [grid x y]
+  (cond
+    (not (and (js/isFinite x) (js/isFinite y))) "position is not a finite number"
+    (not (and (>= x 0) (>= y 0) (<= x (:width grid)) (<= y (:height grid))))
+    (str "position " x "," y " is off the map (" (:width grid) "x" (:height grid) ")")
+    (solid? grid (js/Math.floor x) (js/Math.floor y))
+    (str "position " x "," y " is inside a wall")
+    :else nil))

@@ -1,0 +1,119 @@
+(ns raycaster.state
+  "The application state and the pure updaters that change it. Controls,
+  keys and time come in as data; every updater clamps what it is given."
+  (:require [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
+            [raycaster.maps :as maps]
+            [raycaster.player :as player]))
+
+(def limits
+  "Ranges of the numeric settings: FOV in degrees, rays per frame, march step
+  in map units."
+  {:fov [20 170] :rays [16 4096] :step [0.001 1]})
+
+(defn clamp [lo hi x] (max lo (min hi x)))
+
+(defn- fresh-player [g]
+  {:pos (grid/start-position g) :angle 0})
+
+(defn initial-state
+  "The state the page starts with: the first built-in map (or `map-name`),
+  the player at its start, a 66 degree fan of 256 DDA rays."
+  ([] (initial-state (ffirst maps/builtin)))
+  ([map-name]
+   (let [g (grid/parse (maps/text map-name) map-name)]
+     {:grid g :map-name map-name :player (fresh-player g)
+      :fov 66 :rays 256 :max-rays 4096
+      :method :dda :step 0.05 :projection :fan :fog? true
+      :error nil})))
+
+(defn set-fov
+  "State with the FOV set to `fov` degrees, clamped to the limits."
+  [state fov]
+  (let [[lo hi] (:fov limits)]
+    (if (js/isFinite fov) (assoc state :fov (clamp lo hi fov)) state)))
+
+(defn set-rays
+  "State with the ray count set to `n`, rounded and clamped to 16 .. the
+  number of screen columns (`:max-rays`)."
+  [state n]
+  (let [[lo hi] (:rays limits)]
+    (if (js/isFinite n)
+      (assoc state :rays (clamp lo (min hi (:max-rays state)) (js/Math.round n)))
+      state)))
+
+(defn set-max-rays
+  "State for a view `columns` pixels wide: rays never need to exceed the
+  column count, so the ray count is clamped to it."
+  [state columns]
+  (set-rays (assoc state :max-rays (max 16 (js/Math.floor columns))) (:rays state)))
+
+(defn set-step
+  "State with the march step set to `s` map units, clamped to the limits."
+  [state s]
+  (let [[lo hi] (:step limits)]
+    (if (js/isFinite s) (assoc state :step (clamp lo hi s)) state)))
+
+(defn set-method
+  "State with the casting method `m` (a keyword of `raycaster.cast/methods`);
+  unknown values leave the state as it is."
+  [state m]
+  (if (some #{m} cast/methods) (assoc state :method m) state))
+
+(defn set-projection
+  "State with projection `p` (a keyword of `raycaster.camera/projections`)."
+  [state p]
+  (if (some #{p} camera/projections) (assoc state :projection p) state))
+
+(defn load-map
+  "State with the map parsed from `text` (called `name` in messages) and the
+  player at its start, the error cleared. A map that does not parse leaves
+  the current map and sets `:error` to the parse message."
+  [state name text]
+  (try
+    (let [g (grid/parse text name)]
+      (assoc state :grid g :map-name name :player (fresh-player g) :error nil))
+    (catch :default e
+      (assoc state :error (ex-message e)))))
+
+(defn clear-error [state] (assoc state :error nil))
+
+(def speeds
+  "Movement rates: map units per second, degrees per second, FOV degrees per
+  second, rays per second."
+  {:move 3 :turn 110 :fov 40 :rays 240})
+
+(def max-dt
+  "The longest time step, in seconds, that `tick` takes at once, so a stalled
+  tab does not teleport the player."
+  0.1)
+
+(defn- axis [keys plus minus]
+  (- (if (keys plus) 1 0) (if (keys minus) 1 0)))
+
+(defn tick
+  "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
+  :forward :back :left :right :strafe-left :strafe-right :fov-up :fov-down
+  :rays-up :rays-down."
+  [state {:keys [dt keys]}]
+  (let [dt (clamp 0 max-dt (if (js/isFinite dt) dt 0))
+        keys (or keys #{})
+        p (player/walk (:grid state) (:player state)
+                       {:forward (axis keys :forward :back)
+                        :strafe (axis keys :strafe-right :strafe-left)
+                        :turn (axis keys :right :left)
+                        :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})
+        dfov (* (axis keys :fov-up :fov-down) (:fov speeds) dt)
+        drays (* (axis keys :rays-up :rays-down) (:rays speeds) dt)]
+    (cond-> (assoc state :player p)
+      (not= 0 dfov) (set-fov (+ (:fov state) dfov))
+      (not= 0 drays) (-> (assoc :rays-acc (+ (:rays-acc state 0) drays))
+                         (as-> s (let [whole (js/Math.trunc (:rays-acc s))]
+                                   (-> (set-rays s (+ (:rays s) whole))
+                                       (assoc :rays-acc (- (:rays-acc s) whole)))))))))
+
+(defn camera
+  "The camera of `state`: `{:pos :angle :fov}`."
+  [state]
+  {:pos (get-in state [:player :pos]) :angle (get-in state [:player :angle]) :fov (:fov state)})

@@ -1,0 +1,108 @@
+(ns raycaster.ui
+  "The controls, declared as data and rendered as native DOM inputs. Each
+  control names the pure updater of `raycaster.state` its input goes
+  through; nothing here changes state directly."
+  (:require [clojure.string :as str]
+            [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.maps :as maps]
+            [raycaster.state :as state]))
+
+(def march-steps
+  "The march steps offered in the page, map units."
+  [1 0.5 0.25 0.1 0.05 0.01 0.001])
+
+(def controls
+  "The page's controls. `:value` reads the shown value from the state,
+  `:update` is the pure updater the input's value goes through."
+  [{:id "fov" :label "FOV" :kind :range :min 20 :max (constantly 170) :step 1
+    :value :fov :show #(str (js/Math.round %) "°")
+    :update #(state/set-fov %1 (js/parseFloat %2))}
+   {:id "rays" :label "Rays" :kind :range :min 16 :max :max-rays :step 1
+    :value :rays :show str
+    :update #(state/set-rays %1 (js/parseFloat %2))}
+   {:id "method" :label "Method" :kind :select :options (map name cast/methods)
+    :value (comp name :method)
+    :update #(state/set-method %1 (keyword %2))}
+   {:id "step" :label "March step" :kind :select :options (map str march-steps)
+    :value (comp str :step)
+    :update #(state/set-step %1 (js/parseFloat %2))}
+   {:id "projection" :label "Projection" :kind :select :options (map name camera/projections)
+    :value (comp name :projection)
+    :update #(state/set-projection %1 (keyword %2))}
+   {:id "fog" :label "Fog" :kind :checkbox :value :fog?
+    :update #(assoc %1 :fog? (boolean %2))}
+   {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
+    :value :map-name
+    :update #(state/load-map %1 %2 (maps/text %2))}])
+
+(defn- el [tag attrs & children]
+  (let [e (js/document.createElement tag)]
+    (doseq [[k v] attrs] (.setAttribute e (name k) v))
+    (doseq [c children] (.append e c))
+    e))
+
+(defn- input-for [{:keys [id kind options step min]}]
+  (case kind
+    :range (el "input" {:type "range" :id id :min (str min) :step (str step)})
+    :select (apply el "select" {:id id} (for [o options] (el "option" {:value o} o)))
+    :checkbox (el "input" {:type "checkbox" :id id})))
+
+(defn- input-value [^js input kind]
+  (if (= kind :checkbox) (.-checked input) (.-value input)))
+
+(defn mount!
+  "Builds the controls inside DOM element `root` and calls `(dispatch! f)`
+  with a function of the state whenever one changes; a map file chosen with
+  the file input is read and dispatched as a `load-map`."
+  [^js root dispatch!]
+  (doseq [{:keys [id label kind update] :as c} controls]
+    (let [input (input-for c)
+          shown (el "output" {:id (str id "-value") :for id})
+          event (if (= kind :range) "input" "change")]
+      (.addEventListener input event
+                         (fn [_] (let [v (input-value input kind)]
+                                   (dispatch! #(update % v)))))
+      (.append root (el "label" {:class "control"} (el "span" {} label) input shown))))
+  (let [file (el "input" {:type "file" :id "map-file" :accept ".txt,text/plain"})]
+    (.addEventListener file "change"
+                       (fn [_]
+                         (when-let [^js f (aget (.-files file) 0)]
+                           (-> (.text f)
+                               (.then (fn [text] (dispatch! #(state/load-map % (.-name f) text))))
+                               (.catch (fn [e] (dispatch! #(assoc % :error (str (.-name f) ": " e)))))))))
+    (.append root (el "label" {:class "control"} (el "span" {} "Map file") file))))
+
+(defn sync!
+  "Makes every control in the document show `state`: positions, ranges and
+  the printed values. Touches only what differs, so it is cheap per frame."
+  [state]
+  (doseq [{:keys [id kind value show max]} controls]
+    (let [^js input (js/document.getElementById id)
+          v (value state)]
+      (when input
+        (when max
+          (let [m (str (max state))]
+            (when (not= (.-max input) m) (set! (.-max input) m))))
+        (case kind
+          :checkbox (when (not= (.-checked input) (boolean v))
+                      (set! (.-checked input) (boolean v)))
+          ;; a range snaps to its step, so compare the snapped number
+          :range (when (not= (js/parseFloat (.-value input)) (js/Math.round v))
+                   (set! (.-value input) (str v)))
+          (when (not= (.-value input) (str v))
+            (set! (.-value input) (str v))))
+        (when-let [^js out (js/document.getElementById (str id "-value"))]
+          (let [s (if show (show v) "")]
+            (when (not= (.-textContent out) s) (set! (.-textContent out) s))))))))
+
+(defn hud-text
+  "The HUD line for `state` and frame statistics `stats` (`:fps`, `:ms`)."
+  [state {:keys [fps ms]}]
+  (str/join "  "
+            (remove nil?
+             [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
+             (str "FOV " (js/Math.round (:fov state)) "°") (str (:rays state) " rays")
+             (name (:method state))
+             (when (= :march (:method state)) (str "step " (:step state)))
+             (name (:projection state))])))

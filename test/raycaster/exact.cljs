@@ -1,0 +1,414 @@
+(ns raycaster.exact
+  "Exact reference ray caster for a 2D tile grid, free of floating-point rounding.
+
+  Every finite double is a dyadic rational, so the inputs are converted exactly to
+  BigInt rationals and the whole grid walk (Amanatides & Woo style) is done with
+  exact integer comparisons. Doubles only appear in the outputs (:length, :point),
+  and each of those is correctly rounded from the exact value.
+
+  Conventions: x grows right (columns), y grows down (rows); cell (i, j) covers
+  [i, i+1) x [j, j+1); cells outside [0,W) x [0,H) do not exist.
+
+  Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint16Array) of
+  length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code).
+
+  Depends on no other project namespace.")
+
+;; ---------------------------------------------------------------------------
+;; BigInt primitives. js* keeps these plain JS operators on BigInt values; cljs
+;; functions such as zero?, pos?, quot, mod or compare would coerce to Number.
+
+(def ^:private B0 (js/BigInt 0))
+(def ^:private B1 (js/BigInt 1))
+(def ^:private B2P32 (js/BigInt 4294967296))
+(def ^:private B2P52 (js/BigInt 4503599627370496))
+
+(defn- big [n] (js/BigInt n))
+(defn- b+ [a b] (js* "(~{} + ~{})" a b))
+(defn- b- [a b] (js* "(~{} - ~{})" a b))
+(defn- b* [a b] (js* "(~{} * ~{})" a b))
+(defn- bquot [a b] (js* "(~{} / ~{})" a b))
+(defn- brem [a b] (js* "(~{} % ~{})" a b))
+(defn- bneg [a] (js* "(- ~{})" a))
+(defn- ^boolean b< [a b] (js* "(~{} < ~{})" a b))
+(defn- ^boolean b<= [a b] (js* "(~{} <= ~{})" a b))
+(defn- ^boolean b= [a b] (js* "(~{} === ~{})" a b))
+(defn- ^boolean bzero? [a] (js* "(~{} === ~{})" a B0))
+(defn- ^boolean bneg? [a] (js* "(~{} < ~{})" a B0))
+(defn- ^boolean bodd? [a] (js* "((~{} & ~{}) !== ~{})" a B1 B0))
+(defn- bshl
+  "a * 2^n for a Number n >= 0."
+  [a n] (js* "(~{} << ~{})" a (big n)))
+(defn- bshr
+  "floor(a / 2^n) for a >= 0 and a Number n >= 0."
+  [a n] (js* "(~{} >> ~{})" a (big n)))
+(defn- babs [a] (if (bneg? a) (bneg a) a))
+(defn- bmax [a b] (if (b< a b) b a))
+(defn- bnum
+  "BigInt -> Number (exact for |a| <= 2^53)."
+  [a] (js/Number a))
+
+(defn- bitlen
+  "Number of bits of a BigInt a >= 0 (0 for 0)."
+  [a]
+  (if (bzero? a)
+    0
+    (let [^string s (.toString ^js a 16)]
+      (+ (* 4 (dec (.-length s)))
+         (- 32 (js/Math.clz32 (js/parseInt (.charAt s 0) 16)))))))
+
+(defn- bfloor-div
+  "floor(a / b) for BigInts, b > 0."
+  [a b]
+  (let [q (bquot a b)]
+    (if (and (bneg? a) (not (bzero? (brem a b)))) (b- q B1) q)))
+
+(defn- isqrt
+  "floor(sqrt(n)) for a BigInt n >= 0 (Newton iteration from above)."
+  [n]
+  (if (bzero? n)
+    B0
+    (loop [x (bshl B1 (quot (inc (bitlen n)) 2))]
+      (let [y (bshr (b+ x (bquot n x)) 1)]
+        (if (b< y x) (recur y) x)))))
+
+;; ---------------------------------------------------------------------------
+;; Double <-> rational
+
+(def ^:private ^js scratch (js/DataView. (js/ArrayBuffer. 8)))
+
+(defn- pow2
+  "2^k as an exact double, for integer k in [-1074, 1023]."
+  [k]
+  (if (>= k -1022)
+    (do (.setUint32 scratch 0 (* (+ k 1023) 1048576))
+        (.setUint32 scratch 4 0))
+    (let [bit (+ k 1074)]                       ; subnormal: a single mantissa bit
+      (if (>= bit 32)
+        (do (.setUint32 scratch 0 (js/Math.pow 2 (- bit 32)))
+            (.setUint32 scratch 4 0))
+        (do (.setUint32 scratch 0 0)
+            (.setUint32 scratch 4 (js/Math.pow 2 bit))))))
+  (.getFloat64 scratch 0))
+
+(defn- ctz32
+  "Trailing zero bits of a non-zero 32-bit unsigned Number."
+  [v]
+  (- 31 (js/Math.clz32 (bit-and v (- v)))))
+
+(defn double->rational
+  "Exact value of a finite double x as [num den]: two BigInts with den = 2^k > 0
+  (k >= 0, as small as possible, so the fraction is in lowest terms) and
+  x = num/den. -0.0 gives [0 1]. Handles subnormals (5e-324 -> [1 2^1074]) and
+  large values (den 1). Throws ex-info for NaN, infinities and non-numbers."
+  [x]
+  (when-not (and (number? x) (js/isFinite x))
+    (throw (ex-info (str "double->rational: not a finite number: " x) {:value x})))
+  (.setFloat64 scratch 0 x)
+  (let [hi (.getUint32 scratch 0)
+        lo (.getUint32 scratch 4)
+        neg? (not (zero? (unsigned-bit-shift-right hi 31)))
+        bexp (bit-and (unsigned-bit-shift-right hi 20) 0x7ff)
+        mhi (bit-and hi 0xfffff)
+        mhi* (if (zero? bexp) mhi (bit-or mhi 0x100000)) ; implicit leading 1
+        ;; x = m * 2^e with m the 53-bit significand
+        e (if (zero? bexp) -1074 (- bexp 1075))]
+    (if (and (zero? mhi*) (zero? lo))
+      [B0 B1]
+      (let [m (b+ (b* (big mhi*) B2P32) (big lo))
+            m (if neg? (bneg m) m)]
+        (if (>= e 0)
+          [(bshl m e) B1]
+          (let [tz (if (zero? lo) (+ 32 (ctz32 mhi*)) (ctz32 lo))
+                sh (min tz (- e))
+                m (if (pos? sh) (js* "(~{} / ~{})" m (bshl B1 sh)) m)]
+            [m (bshl B1 (- (- e) sh))]))))))
+
+(defn- round-scaled
+  "Correctly rounded (nearest, ties to even) double of (q + f) * 2^-s, where q is a
+  BigInt >= 0, s a Number, and f in [0,1) is a fraction known only by inexact?
+  (true iff f > 0). When inexact?, q must carry at least 55 significant bits."
+  [q inexact? s]
+  (if (bzero? q)
+    (if inexact?
+      (throw (ex-info "round-scaled: not enough precision (internal)" {:s s}))
+      0)
+    (let [l (bitlen q)
+          e (- l 1 s)                 ; value in [2^e, 2^(e+1))
+          ulp-exp (max (- e 52) -1074)
+          sh (+ ulp-exp s)]           ; low bits of q below the target ulp
+      (if (> e 1023)
+        js/Infinity
+        (let [base (if (pos? sh)
+                     (let [base (bshr q sh)
+                           r (b- q (bshl base sh))
+                           half (bshl B1 (dec sh))
+                           up? (or (b< half r)
+                                   (and (b= r half) (or inexact? (bodd? base))))]
+                       (if up? (b+ base B1) base))
+                     (if inexact?
+                       (throw (ex-info "round-scaled: not enough precision (internal)"
+                                       {:s s}))
+                       (bshl q (- sh))))]
+          ;; base <= 2^53 and base * 2^ulp-exp is representable (or overflows to
+          ;; Infinity when rounding carries past the largest double)
+          (* (bnum base) (pow2 ulp-exp)))))))
+
+(defn rational->double
+  "The double nearest to num/den (BigInts or integer Numbers, den non-zero),
+  CORRECTLY ROUNDED: round to nearest, ties to even, including the subnormal range;
+  overflows to +/-Infinity, an exact zero gives 0. Accepts any den, not only powers
+  of two."
+  [num den]
+  (let [num (big num) den (big den)]
+    (when (bzero? den)
+      (throw (ex-info "rational->double: zero denominator" {:num num})))
+    (let [neg? (not= (bneg? num) (bneg? den))
+          a (babs num) b (babs den)]
+      (if (bzero? a)
+        0
+        (let [;; a/b > 2^(la-1-lb), so with this s the quotient has >= 56 bits
+              s (- 56 (- (bitlen a) (bitlen b)))
+              [q r] (if (>= s 0)
+                      (let [n (bshl a s)] [(bquot n b) (brem n b)])
+                      (let [bb (bshl b (- s))] [(bquot a bb) (brem a bb)]))
+              v (round-scaled q (not (bzero? r)) s)]
+          (if neg? (- v) v))))))
+
+(defn- sqrt-rational->double
+  "Correctly rounded double of sqrt(p/q), p >= 0, q > 0 BigInts."
+  [p q]
+  (if (bzero? p)
+    0
+    ;; choose s with sqrt(p * 4^s / q) >= 2^55
+    (let [s (js/Math.ceil (/ (- 111 (- (bitlen p) (bitlen q))) 2))
+          [x r] (if (>= s 0)
+                  (let [n (bshl p (* 2 s))] [(bquot n q) (brem n q)])
+                  (let [qq (bshl q (* -2 s))] [(bquot p qq) (brem p qq)]))
+          root (isqrt x)
+          inexact? (or (not (bzero? r)) (not (b= (b* root root) x)))]
+      (round-scaled root inexact? s))))
+
+;; ---------------------------------------------------------------------------
+;; Grid
+
+(defn solid?
+  "True iff (x, y) (integer Numbers) is inside the grid and its tile is non-zero."
+  [{:keys [width height tiles]} x y]
+  (and (<= 0 x) (< x width) (<= 0 y) (< y height)
+       (not (zero? (aget ^js tiles (+ (* y width) x))))))
+
+(defn- tile-at [{:keys [width tiles]} x y]
+  (aget ^js tiles (+ (* y width) x)))
+
+;; ---------------------------------------------------------------------------
+;; The caster
+
+(def ^:private max-tie-cells 8)
+
+(defn- check-input! [what v]
+  (when-not (and (number? v) (js/isFinite v))
+    (throw (ex-info (str "cast-exact: " what " must be a finite number, got " v)
+                    {:arg what :value v}))))
+
+(defn- axis
+  "Exact per-axis data for origin o and direction component d (doubles), all
+  over one power-of-two denominator den: o = on/den, d = dn/den."
+  [o d]
+  (let [[on od] (double->rational o)
+        [dn dd] (double->rational d)
+        den (bmax od dd)]
+    {:on (b* on (bquot den od))
+     :dn (b* dn (bquot den dd))
+     :den den}))
+
+(defn- start-cell
+  "Exact cell index (BigInt) occupied at t = 0+ along one axis."
+  [{:keys [on dn den]}]
+  (if (bneg? dn)
+    ;; moving towards -inf: the cell containing o - eps is ceil(o) - 1
+    (b- (bneg (bfloor-div (bneg on) den)) B1)
+    (bfloor-div on den)))
+
+(defn- first-crossing
+  "Numerator of t at the first grid line crossed on this axis, over |dn|
+  (t = num/|dn|, num > 0). Meaningless when dn = 0."
+  [{:keys [on dn den]} c]
+  (if (bneg? dn)
+    (b- on (b* c den))                    ; line x = c, o > c
+    (b- (b* (b+ c B1) den) on)))          ; line x = c+1, o < c+1
+
+(defn- integer-coord? [{:keys [on den]}]
+  (bzero? (brem on den)))
+
+(defn cast-exact
+  "Cast one ray exactly through grid {:width W :height H :tiles t} (see ns doc).
+
+  Ray: origin o = [ox oy], direction d = [dx dy] (finite doubles, d non-zero, any
+  length, not normalised); p(t) = o + t*d, t >= 0. The cell occupied at t+ is the
+  cell containing p(t + eps) for arbitrarily small eps > 0: a point on a cell edge
+  belongs to the cell the ray moves into, and with dx = 0 (or -0.0) the column is
+  floor(ox) (likewise rows). The HIT is the smallest t >= 0 at which the occupied
+  cell is a wall; t = 0 when the ray starts inside a wall or on its edge facing
+  into it. If the occupied cell leaves [0,W) x [0,H) first, it is a MISS (an origin
+  outside the grid is a miss at t = 0). When the next x- and y-crossings coincide
+  exactly (the ray passes through a lattice corner) the ray moves diagonally into
+  (cx+sx, cy+sy) without entering either side cell.
+
+  opts: {:max-distance D}, D a double >= 0 in Euclidean length units (##Inf = no
+  limit). A hit or map exit whose length t*|d| exceeds D is replaced by a miss at
+  length D; a hit at exactly D is a hit.
+
+  Returns a map:
+    :hit?        true/false
+    :reason      :hit, :left-map or :max-distance
+    :t-num :t-den  BigInts, t = t-num/t-den exactly (t-den > 0, not reduced): the
+                 hit parameter, or for :left-map the parameter where the ray leaves
+                 the map. For :max-distance, t = D/|d| is irrational in general and
+                 these are the exact rational of the double D/hypot(dx,dy)
+                 (APPROXIMATE, the only inexact case).
+    :length      double, t*|d| in length units, correctly rounded from the exact
+                 value (exact integer square root; so 2.5 comes out as 2.5). For
+                 :max-distance it is D itself.
+    :point       [px py] doubles, p(t) with each coordinate correctly rounded from
+                 the exact rational (approximate for :max-distance, computed in
+                 floats as o + (D/hypot(dx,dy))*d).
+    :cell        [cx cy] hit cell (Numbers), nil for a miss
+    :tile        tile code of the hit cell, nil for a miss
+    :side        :x if the hit came from crossing a vertical line x = k, :y for a
+                 horizontal line y = k, :corner for a diagonal entry through a
+                 lattice corner, nil for a t = 0 hit and for every miss
+    :steps       number of cell-to-cell moves taken (a corner move counts once)
+    :corner-tie? true iff the ray passed exactly through a lattice corner at or
+                 before the hit / exit (also when the origin itself is a lattice
+                 point and dx, dy are both non-zero)
+    :tie-cells   [[x y] ...] the side cells skipped at those corners, in order,
+                 at most 8 (they may lie outside the grid)
+    :grazing?    true iff the ray runs exactly along a grid line (dx = 0 with ox
+                 integer, or dy = 0 with oy integer)
+    :start-on-edge?  true iff ox or oy is an integer
+
+  Throws ex-info (one-line message) for a zero direction, NaN/infinite inputs or a
+  negative/NaN :max-distance."
+  ([grid o d] (cast-exact grid o d nil))
+  ([grid o d opts]
+   (let [ox (nth o 0) oy (nth o 1) dx (nth d 0) dy (nth d 1)
+         max-d (get opts :max-distance)]
+     (check-input! "ox" ox) (check-input! "oy" oy)
+     (check-input! "dx" dx) (check-input! "dy" dy)
+     (when (and (zero? dx) (zero? dy))
+       (throw (ex-info "cast-exact: direction must be non-zero" {:direction [dx dy]})))
+     (when (and (some? max-d)
+                (not (and (number? max-d) (>= max-d 0))))
+       (throw (ex-info (str "cast-exact: :max-distance must be a number >= 0, got " max-d)
+                       {:max-distance max-d})))
+     (let [{:keys [width height]} grid
+           ax (axis ox dx) ay (axis oy dy)
+           vx (:dn ax) vy (:dn ay)
+           dxn (:den ax) dyn (:den ay)
+           avx (babs vx) avy (babs vy)
+           sx (cond (bneg? vx) -1 (bzero? vx) 0 :else 1)
+           sy (cond (bneg? vy) -1 (bzero? vy) 0 :else 1)
+           cx0 (start-cell ax) cy0 (start-cell ay)
+           in-x? (fn [c] (and (<= 0 c) (< c width)))
+           in-y? (fn [c] (and (<= 0 c) (< c height)))
+           inside0? (and (b<= B0 cx0) (b< cx0 (big width))
+                         (b<= B0 cy0) (b< cy0 (big height)))
+           x-int? (integer-coord? ax) y-int? (integer-coord? ay)
+           start-corner? (and x-int? y-int? (not= 0 sx) (not= 0 sy))
+           ties0 (if (and start-corner? inside0?)
+                   (let [cx (bnum cx0) cy (bnum cy0)]
+                     [[(- cx sx) cy] [cx (- cy sy)]])
+                   [])
+           ;; Walk. An event is [hit? tn td cell side steps corner? ties].
+           event
+           (cond
+             (not inside0?) [false B0 B1 nil nil 0 false []]
+
+             (solid? grid (bnum cx0) (bnum cy0))
+             [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]
+
+             :else
+             (let [limit (+ width height 4)
+                   both? (and (not= 0 sx) (not= 0 sy))
+                   ;; t_x = nx/|vx|, t_y = ny/|vy|; compared as ax = nx*|vy| vs
+                   ;; ay = ny*|vx| (common denominator |vx||vy|), so each step
+                   ;; only adds the per-line increments.
+                   nx0 (first-crossing ax cx0) ny0 (first-crossing ay cy0)
+                   inc-ax (b* dxn avy) inc-ay (b* dyn avx)]
+               (loop [cx (bnum cx0) cy (bnum cy0)
+                      nx nx0 ny ny0
+                      cax (b* nx0 avy) cay (b* ny0 avx)
+                      steps 0 corner? start-corner? ties ties0]
+                 (when (> steps limit)
+                   (throw (ex-info "cast-exact: walk did not terminate (internal)"
+                                   {:origin [ox oy] :direction [dx dy]})))
+                 (let [which (cond (zero? sy) :x
+                                   (zero? sx) :y
+                                   (b< cax cay) :x
+                                   (b< cay cax) :y
+                                   :else :corner)
+                       steps (inc steps)]
+                   (case which
+                     :x (let [ncx (+ cx sx)]
+                          (cond (not (in-x? ncx)) [false nx avx nil nil steps corner? ties]
+                                (solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
+                                :else (recur ncx cy (b+ nx dxn) ny
+                                             (if both? (b+ cax inc-ax) cax) cay
+                                             steps corner? ties)))
+                     :y (let [ncy (+ cy sy)]
+                          (cond (not (in-y? ncy)) [false ny avy nil nil steps corner? ties]
+                                (solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
+                                :else (recur cx ncy nx (b+ ny dyn)
+                                             cax (if both? (b+ cay inc-ay) cay)
+                                             steps corner? ties)))
+                     :corner
+                     (let [ncx (+ cx sx) ncy (+ cy sy)
+                           ties (if (< (count ties) max-tie-cells)
+                                  (conj ties [ncx cy] [cx ncy])
+                                  ties)]
+                       (cond (not (and (in-x? ncx) (in-y? ncy)))
+                             [false nx avx nil nil steps true ties]
+                             (solid? grid ncx ncy)
+                             [true nx avx [ncx ncy] :corner steps true ties]
+                             :else (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
+                                          (b+ cax inc-ax) (b+ cay inc-ay)
+                                          steps true ties))))))))
+           [hit? tn td cell side steps corner? ties] event
+           ;; |d|^2 = (vx/dxn)^2 + (vy/dyn)^2 = n2 / g^2 over g = max(dxn, dyn)
+           g (bmax dxn dyn)
+           vxg (b* vx (bquot g dxn)) vyg (b* vy (bquot g dyn))
+           n2 (b+ (b* vxg vxg) (b* vyg vyg))
+           ;; length^2 = tn^2 n2 / (td g)^2
+           len-p (b* (b* tn tn) n2)
+           len-q (let [q (b* td g)] (b* q q))
+           beyond? (and (some? max-d) (js/isFinite max-d)
+                        (let [[mn md] (double->rational max-d)]
+                          ;; length > D  <=>  len-p * md^2 > mn^2 * len-q
+                          (b< (b* (b* mn mn) len-q) (b* len-p (b* md md)))))
+           common {:steps steps
+                   :corner-tie? (boolean corner?)
+                   :tie-cells ties
+                   :grazing? (or (and (zero? sx) x-int?) (and (zero? sy) y-int?))
+                   :start-on-edge? (or x-int? y-int?)}]
+       (if beyond?
+         (let [tmax (/ max-d (js/Math.hypot dx dy))
+               [mn md] (double->rational tmax)]
+           (merge common
+                  {:hit? false :reason :max-distance
+                   :t-num mn :t-den md
+                   :length max-d
+                   :point [(+ ox (* tmax dx)) (+ oy (* tmax dy))]
+                   :cell nil :tile nil :side nil}))
+         (let [;; p(t) = on/den + (tn/td)(vn/den) = (on td + tn vn) / (den td)
+               coord (fn [{:keys [on dn den]}]
+                       (rational->double (b+ (b* on td) (b* tn dn)) (b* den td)))]
+           (merge common
+                  {:hit? hit?
+                   :reason (if hit? :hit :left-map)
+                   :t-num tn :t-den td
+                   :length (sqrt-rational->double len-p len-q)
+                   :point [(coord ax) (coord ay)]
+                   :cell cell
+                   :tile (when hit? (tile-at grid (nth cell 0) (nth cell 1)))
+                   :side (when hit? side)})))))))
