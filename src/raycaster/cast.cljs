@@ -227,16 +227,22 @@
                     {:option :max-distance})))
   (assoc opts :method method :step step :max-distance max-distance))
 
+(defn- show-pair
+  "A pair of numbers as `[x, y]` for messages (NaN, Infinity, -0 spelled out)."
+  [[x y]]
+  (let [f #(if (and (number? %) (zero? %) (neg? (/ 1 %))) "-0" (str %))]
+    (str "[" (f x) ", " (f y) "]")))
+
 (defn unit
   "The unit vector `[x y]` along `[dx dy]`; throws a one-line error when the
   direction is zero, NaN or infinite."
   [[dx dy :as d]]
   (when-not (and (number? dx) (number? dy) (js/isFinite dx) (js/isFinite dy))
-    (throw (ex-info (str "direction " (pr-str d) " is not a pair of finite numbers")
+    (throw (ex-info (str "direction " (show-pair d) " is not a pair of finite numbers")
                     {:option :direction})))
   (let [l (js/Math.hypot dx dy)]
     (when (zero? l)
-      (throw (ex-info (str "direction " (pr-str d) " is zero") {:option :direction})))
+      (throw (ex-info (str "direction " (show-pair d) " is zero") {:option :direction})))
     [(/ dx l) (/ dy l)]))
 
 (def side-name
@@ -273,7 +279,7 @@
   ([grid origin direction] (cast-ray grid origin direction {}))
   ([grid [ox oy :as origin] direction opts]
    (when-not (and (number? ox) (number? oy) (js/isFinite ox) (js/isFinite oy))
-     (throw (ex-info (str "origin " (pr-str origin) " is not a pair of finite numbers")
+     (throw (ex-info (str "origin " (show-pair origin) " is not a pair of finite numbers")
                      {:option :origin})))
    (let [{:keys [method step max-distance]} (check-options opts)
          [ux uy] (unit direction)

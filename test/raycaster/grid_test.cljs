@@ -1,0 +1,76 @@
+(ns raycaster.grid-test
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.grid :as grid]
+            [raycaster.maps :as maps]))
+
+(defn- parse-message [text]
+  (try (grid/parse text "m.txt") nil
+       (catch :default e (ex-message e))))
+
+(deftest parses-tiles-start-and-size
+  (let [g (grid/parse "#####\n#@.1#\n#####\n" "t.txt")]
+    (is (= 5 (:width g)))
+    (is (= 3 (:height g)))
+    (is (= [1 1] (:start g)))
+    (is (= [1.5 1.5] (grid/start-position g)))
+    (is (grid/solid? g 0 0))
+    (is (not (grid/solid? g 1 1)) "the start cell is empty")
+    (is (not (grid/solid? g 2 1)))
+    (is (= "1" (grid/tile-char (grid/tile g 3 1))))
+    (is (nil? (grid/tile g 5 0)) "off the map")
+    (is (not (grid/solid? g -1 0)) "off the map is not solid")))
+
+(deftest zero-and-dot-are-empty-and-crlf-is-accepted
+  (let [g (grid/parse "101\r\n1.1\r\n111" "t")]
+    (is (not (grid/solid? g 1 0)))
+    (is (not (grid/solid? g 1 1)))
+    (is (= [1.5 0.5] (grid/start-position g)) "first empty cell when there is no @")))
+
+(deftest errors-name-line-and-column
+  (testing "ragged row"
+    (is (= "m.txt:2:3: ragged row: 2 columns, expected 3 like line 1"
+           (parse-message "###\n#.\n###"))))
+  (testing "longer row points at the first extra column"
+    (is (= "m.txt:2:4: ragged row: 4 columns, expected 3 like line 1"
+           (parse-message "###\n#..#\n###"))))
+  (testing "control character"
+    (is (= "m.txt:2:2: control character U+0009 is not a tile"
+           (parse-message "###\n#\t#\n###"))))
+  (testing "space"
+    (is (= "m.txt:1:2: a space is not a tile (use . for an empty cell)"
+           (parse-message "# #\n#.#"))))
+  (testing "non-ASCII"
+    (is (re-find #"^m.txt:1:1: character U\+00E9 is not a tile" (parse-message "é.#"))))
+  (testing "empty map"
+    (is (= "m.txt:1:1: the map is empty" (parse-message "")))
+    (is (= "m.txt:1:1: the map is empty" (parse-message "\n"))))
+  (testing "empty row in the middle"
+    (is (= "m.txt:2:1: empty row; every row must have 3 columns like line 1"
+           (parse-message "#.#\n\n#.#"))))
+  (testing "no empty cell"
+    (is (= "m.txt:1:1: the map has no empty cell" (parse-message "##\n##"))))
+  (testing "two starts"
+    (is (= "m.txt:2:3: second start @ (the first is at line 1, column 2)"
+           (parse-message "#@#\n#.@\n###")))))
+
+(deftest position-problems
+  (let [g (grid/parse "###\n#.#\n###" "t")]
+    (is (nil? (grid/position-problem g 1.5 1.5)))
+    (is (nil? (grid/position-problem g 1 1)) "a cell corner next to walls is a place to stand")
+    (is (= "position 0.5,0.5 is inside a wall" (grid/position-problem g 0.5 0.5)))
+    (is (re-find #"off the map" (grid/position-problem g 4 1)))
+    (is (re-find #"not a finite" (grid/position-problem g js/NaN 1)))))
+
+(deftest built-in-maps-parse
+  (is (<= 3 (count maps/builtin)))
+  (doseq [[name text] maps/builtin]
+    (let [g (grid/parse text name)]
+      (is (pos? (:width g)) name)
+      (is (nil? (apply grid/position-problem g (grid/start-position g))) name)))
+  (testing "one built-in map is open: no wall anywhere on its border"
+    (is (some (fn [[name text]]
+                (let [g (grid/parse text name) w (:width g) h (:height g)]
+                  (not-any? (fn [[x y]] (grid/solid? g x y))
+                            (concat (for [x (range w)] [x 0]) (for [x (range w)] [x (dec h)])
+                                    (for [y (range h)] [0 y]) (for [y (range h)] [(dec w) y])))))
+              maps/builtin))))
