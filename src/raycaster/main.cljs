@@ -3,6 +3,7 @@
   input and the canvas. All effects live here; everything they feed is pure."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.meter :as meter]
             [raycaster.render :as render]
             [raycaster.state :as state]
             [raycaster.ui :as ui]))
@@ -11,8 +12,9 @@
 
 ;; Effects-side scratch: held keys, reused buffers, frame timing.
 (defonce held (atom #{}))
-(defonce scratch (atom {:rays nil :fb nil :image nil :last-ts nil
-                        :frames 0 :stats {:fps 0 :ms 0} :stats-ts 0 :ms-acc 0}))
+(defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
+                        :frames 0 :stats-ts 0 :acc {}
+                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
@@ -39,15 +41,33 @@
     [w h]))
 
 (defn- buffers-for
-  "Reused ray buffer and framebuffer, reallocated only when sizes change."
-  [^js ctx n w h]
+  "Reused ray buffers (the method's, DDA's for the meter, the wrong-column
+  flags) and framebuffer, reallocated only when sizes change."
+  [n w h]
   (let [{:keys [^cast/RayBuffer rays ^render/Framebuffer fb] :as s} @scratch
-        rays (if (and rays (= n (.-n rays))) rays (cast/ray-buffer n))
+        fresh-rays? (not (and rays (= n (.-n rays))))
         fresh-fb? (not (and fb (= w (.-width fb)) (= h (.-height fb))))
-        fb (if fresh-fb? (render/framebuffer w h) fb)
-        image (if fresh-fb? (js/ImageData. (.-bytes fb) w h) (:image s))]
-    (swap! scratch assoc :rays rays :fb fb :image image)
-    [rays fb image]))
+        s' (cond-> s
+             fresh-rays? (assoc :rays (cast/ray-buffer n) :ref (cast/ray-buffer n)
+                                :wrong (js/Uint8Array. n))
+             fresh-fb? (as-> s (let [fb (render/framebuffer w h)]
+                                 (assoc s :fb fb :image (js/ImageData. (.-bytes fb) w h)))))]
+    (when (or fresh-rays? fresh-fb?) (reset! scratch s'))
+    s'))
+
+(defn- accumulate!
+  "Adds this frame's timings to the running sums; every 500 ms turns them
+  into the averages the HUD shows."
+  [ts sample]
+  (let [{:keys [frames stats-ts acc]} @scratch
+        acc (merge-with + acc sample)
+        n (inc frames)]
+    (if (>= (- ts stats-ts) 500)
+      (swap! scratch assoc :frames 0 :stats-ts ts :acc {}
+             :stats (-> (update-vals acc #(/ % n))
+                        (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
+                               :error-px (:error-px sample))))
+      (swap! scratch assoc :frames n :acc acc))))
 
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @scratch
@@ -55,19 +75,22 @@
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
         s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
-        [rays fb image] (buffers-for ctx (:rays s) w h)
+        {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
+        cam (state/camera s)
         opts {:method (:method s) :step (:step s) :max-distance js/Infinity}]
-    (camera/cast-view! rays (:grid s) (state/camera s) (:projection s) opts)
-    (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
-    (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
-    (.putImageData ctx image 0 0)
-    (let [ms (- (js/performance.now) t0)
-          {:keys [frames stats-ts ms-acc]} @scratch]
-      (swap! scratch assoc :last-ts ts :frames (inc frames) :ms-acc (+ ms-acc ms))
-      (when (>= (- ts stats-ts) 500)
-        (let [n (inc frames)]
-          (swap! scratch assoc :stats {:fps (/ (* 1000 n) (max 1 (- ts stats-ts))) :ms (/ (+ ms-acc ms) n)}
-                 :stats-ts ts :frames 0 :ms-acc 0))))
+    (camera/cast-view! rays (:grid s) cam (:projection s) opts)
+    (let [t1 (js/performance.now)
+          _ (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda))
+          error-px (meter/measure! rays ref wrong h)
+          t2 (js/performance.now)]
+      (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
+      (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
+      (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
+      (.putImageData ctx image 0 0)
+      (let [t3 (js/performance.now)]
+        (swap! scratch assoc :last-ts ts)
+        (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 t0) :draw-ms (- t3 t2)
+                         :error-px error-px})))
     (ui/sync! s)
     (show-error! (:error s))
     (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))

@@ -123,6 +123,28 @@
            (recur (inc x)))))
      fb)))
 
+(defn tint-columns!
+  "Tints red the screen columns of every ray `i` with `(aget flags i)` = 1,
+  for the accuracy overlay; `n` is the ray count. Returns `fb`."
+  [^Framebuffer fb flags n]
+  (let [w (.-width fb) h (.-height fb) px (.-pixels fb)]
+    (loop [x 0]
+      (when (< x w)
+        (when (= 1 (aget flags (js/Math.floor (/ (* x n) w))))
+          (loop [y 0]
+            (when (< y h)
+              (let [i (+ (* y w) x) p (aget px i)]
+                ;; halfway to pure red: red channel (r + 255) / 2, green and blue halved
+                (aset px i (unsigned-bit-shift-right
+                            (bit-or (bit-shift-left 255 24)
+                                    (bit-shift-left (bit-shift-right (bit-and p 0xff0000) 17) 16)
+                                    (bit-shift-left (bit-shift-right (bit-and p 0xff00) 9) 8)
+                                    (+ 128 (bit-shift-right (bit-and p 0xff) 1)))
+                            0)))
+              (recur (inc y)))))
+        (recur (inc x))))
+    fb))
+
 (defn- fill-rect!
   [^Framebuffer fb x0 y0 x1 y1 colour]
   (let [w (.-width fb) px (.-pixels fb)

@@ -25,7 +25,7 @@
    (let [g (grid/parse (maps/text map-name) map-name)]
      {:grid g :map-name map-name :player (fresh-player g)
       :fov 66 :rays 256 :max-rays 4096
-      :method :dda :step 0.05 :projection :fan :fog? true
+      :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
       :error nil})))
 
 (defn set-fov

@@ -32,6 +32,8 @@
     :update #(state/set-projection %1 (keyword %2))}
    {:id "fog" :label "Fog" :kind :checkbox :value :fog?
     :update #(assoc %1 :fog? (boolean %2))}
+   {:id "overlay" :label "Tint wrong columns" :kind :checkbox :value :overlay?
+    :update #(assoc %1 :overlay? (boolean %2))}
    {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
     :value :map-name
     :update #(state/load-map %1 %2 (maps/text %2))}])
@@ -97,12 +99,18 @@
             (when (not= (.-textContent out) s) (set! (.-textContent out) s))))))))
 
 (defn hud-text
-  "The HUD line for `state` and frame statistics `stats` (`:fps`, `:ms`)."
-  [state {:keys [fps ms]}]
-  (str/join "  "
-            (remove nil?
-             [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
-             (str "FOV " (js/Math.round (:fov state)) "°") (str (:rays state) " rays")
-             (name (:method state))
-             (when (= :march (:method state)) (str "step " (:step state)))
-             (name (:projection state))])))
+  "The HUD for `state` and frame statistics `stats`: `:fps`, and in
+  milliseconds per frame `:ms` (all), `:cast-ms` (the method's cast),
+  `:draw-ms` (drawing and blit); `:error-px` the meter's worst column-height
+  error against DDA, pixels. Two lines."
+  [state {:keys [fps ms cast-ms draw-ms error-px]}]
+  (str (str/join "  " (remove nil?
+                              [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
+                               (str "FOV " (js/Math.round (:fov state)) "°")
+                               (str (:rays state) " rays")
+                               (name (:method state))
+                               (when (= :march (:method state)) (str "step " (:step state)))
+                               (name (:projection state))]))
+       "\n"
+       "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
+       "error vs dda " (.toFixed error-px 1) " px"))

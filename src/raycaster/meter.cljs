@@ -1,0 +1,39 @@
+(ns raycaster.meter
+  "The live accuracy meter: the rays of one method against DDA on the same
+  directions, as column-height error in pixels."
+  (:require [raycaster.cast :as cast]))
+
+(defn column-height
+  "The drawn height, in pixels, of a wall at `distance` map units in a view
+  `view-height` pixels tall (the seed's projection), capped at 1000 view
+  heights so a zero distance stays finite."
+  [view-height distance]
+  (/ view-height (max distance 0.001)))
+
+(defn measure!
+  "Compares every ray of RayBuffer `rays` with the same ray of `reference`
+  (cast with DDA on the same directions), writing 1 into `wrong` (a
+  Uint8Array, one slot per ray) where the column would be drawn differently:
+  a different hit or miss, a different wall cell, or a column height that
+  differs by a pixel or more. Returns the worst column-height difference in
+  pixels over the rays both hit, for a view `view-height` pixels tall."
+  [^cast/RayBuffer rays ^cast/RayBuffer reference wrong view-height]
+  (let [n (.-n rays)
+        t (.-tile rays) rt (.-tile reference)
+        cx (.-cell-x rays) rcx (.-cell-x reference)
+        cy (.-cell-y rays) rcy (.-cell-y reference)
+        d (.-dist rays) rd (.-dist reference)]
+    (loop [i 0, worst 0]
+      (if (< i n)
+        (let [hit (>= (aget t i) 0)
+              rhit (>= (aget rt i) 0)
+              err (if (and hit rhit)
+                    (js/Math.abs (- (column-height view-height (aget d i))
+                                    (column-height view-height (aget rd i))))
+                    0)
+              bad (or (not= hit rhit) (>= err 1)
+                      (and hit (or (not= (aget cx i) (aget rcx i)) (not= (aget cy i) (aget rcy i)))))]
+          ;; deliberate mutation: the flags buffer is reused every frame
+          (aset wrong i (if bad 1 0))
+          (recur (inc i) (js/Math.max worst err)))
+        worst))))
