@@ -17,6 +17,8 @@
 ;; ---------------------------------------------------------------------------
 ;; BigInt primitives. js* keeps these plain JS operators on BigInt values; cljs
 ;; functions such as zero?, pos?, quot, mod or compare would coerce to Number.
+;; Constants come from BigInt() calls, never 0n literals: Closure's optimiser
+;; types `a % b` as a number and folds e.g. `(a % b) === 0n` to false.
 
 (def ^:private B0 (js/BigInt 0))
 (def ^:private B1 (js/BigInt 1))
@@ -278,7 +280,8 @@
     :side        :x if the hit came from crossing a vertical line x = k, :y for a
                  horizontal line y = k, :corner for a diagonal entry through a
                  lattice corner, nil for a t = 0 hit and for every miss
-    :steps       number of cell-to-cell moves taken (a corner move counts once)
+    :steps       grid lines crossed up to and including the hit / exit crossing
+                 (a corner pass counts once; 0 for a t = 0 result)
     :corner-tie? true iff the ray passed exactly through a lattice corner at or
                  before the hit / exit (also when the origin itself is a lattice
                  point and dx, dy are both non-zero)
@@ -316,14 +319,14 @@
                          (b<= B0 cy0) (b< cy0 (big height)))
            x-int? (integer-coord? ax) y-int? (integer-coord? ay)
            start-corner? (and x-int? y-int? (not= 0 sx) (not= 0 sy))
-           ties0 (if (and start-corner? inside0?)
+           ties0 (if start-corner?
                    (let [cx (bnum cx0) cy (bnum cy0)]
                      [[(- cx sx) cy] [cx (- cy sy)]])
                    [])
            ;; Walk. An event is [hit? tn td cell side steps corner? ties].
            event
            (cond
-             (not inside0?) [false B0 B1 nil nil 0 false []]
+             (not inside0?) [false B0 B1 nil nil 0 start-corner? ties0]
 
              (solid? grid (bnum cx0) (bnum cy0))
              [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]

@@ -178,7 +178,10 @@
         (is (= [2.625 0] (:point r)))))
     (testing "origin outside the grid: miss at t = 0"
       (let [r (exact/cast-exact g [-0.5 1.5] [1 0])]
-        (is (= [false 0 0] ((juxt :hit? :length :steps) r)))))))
+        (is (= [false 0 0] ((juxt :hit? :length :steps) r)))))
+    (testing "origin on the map corner (0,0) heading down-left: outside at once, a corner tie"
+      (let [r (exact/cast-exact g [0 0] [-1 1])]
+        (is (= [false 0 true [[0 0] [-1 -1]]] ((juxt :hit? :length :corner-tie? :tie-cells) r)))))))
 
 (deftest long-corridor
   (let [g (grid (vec (repeat 1200 ".")))
