@@ -83,14 +83,16 @@
           (> l2 max2)
           (limit-miss! b i ox oy dx dy max-dist steps)
 
+          ;; a miss may lie absurdly far away (see the near-edge stability
+          ;; family), where the squared length overflows: hypot does not
           (not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h)))
-          (miss! b i (js/Math.sqrt l2) px py steps)
+          (miss! b i (js/Math.hypot ex ey) px py steps)
 
           (not= 0 (aget tiles (+ (* cy w) cx)))
           (hit! b i (js/Math.sqrt l2) px py cx cy (aget tiles (+ (* cy w) cx)) side steps)
 
           (>= steps budget)
-          (miss! b i (js/Math.sqrt l2) px py steps)
+          (miss! b i (js/Math.hypot ex ey) px py steps)
 
           :else
           (let [sw (cell/sub-extent cx px dx)

@@ -160,6 +160,13 @@
   [bx0, bx1) x [by0, by1)."
   [^Framebuffer fb x0 y0 x1 y1 colour bx0 by0 bx1 by1]
   (let [w (.-width fb) px (.-pixels fb)
+        ;; a line from inside the box is outside it after box-width +
+        ;; box-height pixels: shorten longer ones (a missed ray's end point can
+        ;; be very far away) so the loop stays bounded by the box
+        far (+ (- bx1 bx0) (- by1 by0))
+        len (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)))
+        k (if (> len far) (/ far len) 1)
+        x1 (+ x0 (* k (- x1 x0))) y1 (+ y0 (* k (- y1 y0)))
         n (js/Math.ceil (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)) 1))
         sx (/ (- x1 x0) n) sy (/ (- y1 y0) n)]
     (loop [k 0]
