@@ -134,12 +134,15 @@
     [(+ x 0.5) (+ y 0.5)]))
 
 (defn position-problem
-  "nil when (x, y), in map units, is a valid place to stand; else a short
+  "nil when (x, y), in map units, is a valid place to stand, i.e. in an empty
+  cell of the map (0 <= x < width, 0 <= y < height); else a short
   description of what is wrong with it."
   [grid x y]
   (cond
     (not (and (js/isFinite x) (js/isFinite y))) "position is not a finite number"
-    (not (and (>= x 0) (>= y 0) (<= x (:width grid)) (<= y (:height grid))))
+    ;; the cell a point is in is floor of its coordinates, so x = width is
+    ;; as far off the map as x = -1 is
+    (not (and (>= x 0) (>= y 0) (< x (:width grid)) (< y (:height grid))))
     (str "position " x "," y " is off the map (" (:width grid) "x" (:height grid) ")")
     (solid? grid (js/Math.floor x) (js/Math.floor y))
     (str "position " x "," y " is inside a wall")

@@ -59,6 +59,8 @@
     (is (nil? (grid/position-problem g 1 1)) "a cell corner next to walls is a place to stand")
     (is (= "position 0.5,0.5 is inside a wall" (grid/position-problem g 0.5 0.5)))
     (is (re-find #"off the map" (grid/position-problem g 4 1)))
+    (is (re-find #"off the map" (grid/position-problem g 3 1.5)) "x = width has no cell")
+    (is (= "position 0,1.5 is inside a wall" (grid/position-problem g 0 1.5)))
     (is (re-find #"not a finite" (grid/position-problem g js/NaN 1)))))
 
 (deftest built-in-maps-parse

@@ -1,0 +1,425 @@
+// End-to-end tests of the command line: `node e2e/cli.test.js`.
+// Runs the built CLI through script/cli.js (building it first only when the
+// bundle is missing or stale) and checks the JSON of `cast`, the NDJSON of
+// `cast --rays-from`, the PNG of `render`, and that every kind of bad input
+// exits 2 with one line on stderr and nothing on stdout. The last line is
+// `TESTS ran=N fail=M`; the exit code is non-zero on any failure.
+'use strict';
+const test = require('node:test');
+const assert = require('node:assert/strict');
+const { spawnSync } = require('node:child_process');
+const fs = require('node:fs');
+const os = require('node:os');
+const path = require('node:path');
+const zlib = require('node:zlib');
+
+const root = path.join(__dirname, '..');
+const cliScript = path.join(root, 'script', 'cli.js');
+const maps = path.join(root, 'resources', 'maps');
+const courtyard = path.join(maps, 'courtyard.txt');
+const openField = path.join(maps, 'open-field.txt');
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-cli-'));
+
+// ---------------------------------------------------------------------------
+// Harness: counts tests for the final line.
+
+let ran = 0;
+let failed = 0;
+function check(name, fn) {
+  test(name, async (t) => {
+    ran += 1;
+    try { await fn(t); } catch (e) { failed += 1; throw e; }
+  });
+}
+process.on('exit', (code) => {
+  fs.rmSync(tmp, { recursive: true, force: true });
+  if (ran === 0 && code !== 0) failed += 1; // died before any test ran
+  process.stdout.write(`TESTS ran=${ran} fail=${failed}\n`);
+  if (failed > 0 && !process.exitCode) process.exitCode = 1;
+});
+
+/** Runs `node script/cli.js ...args`; returns {status, stdout, stderr} (stdout a Buffer when `binary`). */
+function cli(args, { input, binary } = {}) {
+  const r = spawnSync(process.execPath, [cliScript, ...args],
+                      { cwd: root, input: input ?? '', encoding: binary ? 'buffer' : 'utf8',
+                        timeout: 120000, maxBuffer: 1 << 28 });
+  if (r.error) throw r.error;
+  return { status: r.status, signal: r.signal, stdout: r.stdout,
+           stderr: binary ? r.stderr.toString('utf8') : r.stderr };
+}
+
+/** Runs a command that must succeed silently on stderr; returns its stdout. */
+function ok(args, opts) {
+  const r = cli(args, opts);
+  assert.equal(r.status, 0, `exit ${r.status} for ${args.join(' ')}: ${r.stderr}`);
+  assert.equal(r.stderr, '', `no stderr for ${args.join(' ')}`);
+  return r.stdout;
+}
+
+/** `cast` with `args`, parsed. */
+function castJson(args) {
+  const out = ok(['cast', ...args]);
+  assert.doesNotMatch(out, /NaN|Infinity/);
+  assert.ok(out.endsWith('}\n'), 'one JSON object, one line');
+  assert.equal(out.trimEnd().split('\n').length, 1);
+  return JSON.parse(out);
+}
+
+const rad = (d) => d * Math.PI / 180;
+const close = (a, b, eps = 1e-9) => Math.abs(a - b) <= eps * Math.max(1, Math.abs(a), Math.abs(b));
+const isInt = (x) => Number.isInteger(x);
+
+/** Checks one ray object's fields (`withColumn`: a `cast` ray, else an NDJSON one). */
+function checkRay(r, withColumn) {
+  const keys = ['dir', 'hit', 'length', 'distance', 'point', 'cell', 'tile', 'side', 'steps'];
+  assert.deepEqual(Object.keys(r), withColumn ? ['column', ...keys] : keys);
+  assert.equal(r.dir.length, 2);
+  assert.ok(close(Math.hypot(r.dir[0], r.dir[1]), 1), 'unit direction');
+  assert.equal(typeof r.hit, 'boolean');
+  assert.ok(Number.isFinite(r.length) && r.length >= 0, `length ${r.length}`);
+  assert.ok(Number.isFinite(r.distance), `distance ${r.distance}`);
+  assert.ok(isInt(r.steps) && r.steps >= 0);
+  if (r.hit) {
+    assert.ok(r.point.every(Number.isFinite));
+    assert.ok(r.cell.every(isInt));
+    assert.equal(typeof r.tile, 'string');
+    assert.equal(r.tile.length, 1);
+    assert.ok(['x', 'y'].includes(r.side), `side ${r.side}`);
+  } else {
+    assert.equal(r.point, null);
+    assert.equal(r.cell, null);
+    assert.equal(r.tile, null);
+    assert.equal(r.side, null);
+  }
+}
+
+/** The rows of a map file. */
+const rows = (file) => fs.readFileSync(file, 'utf8').split('\n').filter((l) => l.length > 0);
+
+// ---------------------------------------------------------------------------
+// Build once (only when stale), then the tests.
+
+check('the bundle is built, and a fresh bundle is not rebuilt', () => {
+  const { ensureBuilt, fresh } = require(cliScript);
+  ensureBuilt();
+  assert.ok(fresh(), 'fresh after ensureBuilt');
+  const r = cli(['cast', '--map', courtyard, '--rays', '1']);
+  assert.equal(r.status, 0, r.stderr);
+  assert.doesNotMatch(r.stderr, /building/);
+});
+
+check('cast prints one JSON object of the documented shape (courtyard)', () => {
+  const j = castJson(['--map', courtyard]);
+  assert.deepEqual(Object.keys(j), ['map', 'camera', 'method', 'projection', 'rays']);
+  assert.deepEqual(j.map, { width: 16, height: 13 });
+  assert.deepEqual(j.camera, { pos: [3.5, 2.5], angle: 0, fov: 66 }, 'defaults: the @ cell, angle 0, fov 66');
+  assert.equal(j.method, 'dda');
+  assert.equal(j.projection, 'fan');
+  assert.equal(j.rays.length, 64, 'default 64 rays');
+  for (const r of j.rays) {
+    checkRay(r, true);
+    assert.equal(r.hit, true, 'the courtyard is walled in: every ray hits');
+    assert.ok(r.distance <= r.length + 1e-12, 'fan distance = length * cos(offset)');
+  }
+  const grid = rows(courtyard);
+  for (const r of j.rays) {
+    assert.equal(r.tile, grid[r.cell[1]][r.cell[0]], 'tile is the map character of the hit cell');
+    const dx = r.point[0] - 3.5, dy = r.point[1] - 2.5;
+    assert.ok(close(Math.hypot(dx, dy), r.length, 1e-9), 'length is the Euclidean length to the point');
+  }
+});
+
+check('columns are ordered left to right, middle ray along the angle', () => {
+  for (const [angle, fov] of [[0, 66], [30, 90], [-135, 40], [200, 10]]) {
+    const j = castJson(['--map', courtyard, '--angle', String(angle), '--fov', String(fov), '--rays', '9']);
+    assert.deepEqual(j.rays.map((r) => r.column), [0, 1, 2, 3, 4, 5, 6, 7, 8]);
+    const mid = j.rays[4].dir;
+    assert.ok(close(mid[0], Math.cos(rad(angle))) && close(mid[1], Math.sin(rad(angle))),
+              `middle dir ${mid} for angle ${angle}`);
+    // offsets from the view direction grow left to right (angle grows towards +y)
+    const off = j.rays.map((r) => {
+      let a = Math.atan2(r.dir[1], r.dir[0]) - rad(angle);
+      while (a > Math.PI) a -= 2 * Math.PI;
+      while (a < -Math.PI) a += 2 * Math.PI;
+      return a;
+    });
+    for (let i = 1; i < off.length; i++) assert.ok(off[i] > off[i - 1], `column ${i} right of ${i - 1}`);
+    assert.ok(close(off[8] - off[0], rad(fov) * 8 / 9, 1e-9), 'fan spans (n-1)/n of the fov');
+  }
+});
+
+check('every method and projection works', () => {
+  const pos = [3.5, 2.5];
+  for (const method of ['subcell', 'dda', 'march']) {
+    for (const projection of ['fan', 'plane', 'fisheye']) {
+      const j = castJson(['--map', courtyard, '--method', method, '--projection', projection,
+                          '--rays', '33', '--angle', '20', '--step', '0.005']);
+      assert.equal(j.method, method);
+      assert.equal(j.projection, projection);
+      assert.equal(j.rays.length, 33);
+      for (const r of j.rays) {
+        checkRay(r, true);
+        if (projection === 'fisheye') assert.equal(r.distance, r.length);
+        if (projection === 'plane' && r.hit) {
+          // the perpendicular distance to the camera plane
+          const along = (r.point[0] - pos[0]) * Math.cos(rad(20)) + (r.point[1] - pos[1]) * Math.sin(rad(20));
+          assert.ok(close(r.distance, along, 1e-9), `${method} plane distance ${r.distance} vs ${along}`);
+        }
+      }
+      assert.ok(j.rays.filter((r) => r.hit).length >= 30, `${method}/${projection}: rays hit the walls`);
+    }
+  }
+  // the methods agree on the cells they hit (the march within its step)
+  const cells = (m) => castJson(['--map', courtyard, '--method', m, '--rays', '16', '--angle', '200'])
+    .rays.map((r) => r.cell.join(','));
+  assert.deepEqual(cells('subcell'), cells('dda'));
+});
+
+check('a ray that leaves an open map misses, with nulls', () => {
+  const j = castJson(['--map', openField, '--angle', '-90', '--rays', '1']);
+  assert.deepEqual(j.camera.pos, [10.5, 4.5]);
+  const [r] = j.rays;
+  checkRay(r, true);
+  assert.equal(r.hit, false);
+  assert.ok(close(r.length, 4.5), `leaves the map after 4.5 cells, got ${r.length}`);
+  // and --max-distance turns a far hit into a miss at that distance
+  const k = castJson(['--map', courtyard, '--rays', '1', '--max-distance', '2']);
+  assert.equal(k.rays[0].hit, false);
+  assert.equal(k.rays[0].length, 2);
+});
+
+check('--map also takes a built-in map name; files come first', () => {
+  const a = castJson(['--map', 'courtyard', '--rays', '5']);
+  const b = castJson(['--map', courtyard, '--rays', '5']);
+  assert.deepEqual(a, b);
+});
+
+// Random rays from empty cells of the courtyard, strictly inside the cells.
+function randomRays(n) {
+  const grid = rows(courtyard);
+  const empty = [];
+  grid.forEach((row, y) => [...row].forEach((c, x) => { if (c === '.' || c === '@') empty.push([x, y]); }));
+  let seed = 12345;
+  const rnd = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+  const rays = [];
+  for (let i = 0; i < n; i++) {
+    const [cx, cy] = empty[Math.floor(rnd() * empty.length)];
+    const a = rnd() * 2 * Math.PI;
+    rays.push([cx + 0.05 + 0.9 * rnd(), cy + 0.05 + 0.9 * rnd(), Math.cos(a) * (0.5 + rnd() * 3), Math.sin(a) * (0.5 + rnd() * 3)]);
+  }
+  return rays;
+}
+
+const rays1000 = randomRays(1000);
+const raysText = '# x y dx dy\n\n' + rays1000.map((r, i) => (i % 100 === 7 ? '  ' : '') + r.join(i % 2 ? '\t' : ' ') + '\n').join('');
+const raysFile = path.join(tmp, 'rays.txt');
+fs.writeFileSync(raysFile, raysText);
+
+function ndjson(out) {
+  assert.doesNotMatch(out, /NaN|Infinity/);
+  assert.ok(out.endsWith('\n'));
+  return out.slice(0, -1).split('\n').map((l) => JSON.parse(l));
+}
+
+check('--rays-from FILE: 1000 rays give 1000 NDJSON lines that agree with cast', () => {
+  for (const method of ['dda', 'subcell', 'march']) {
+    const lines = ndjson(ok(['cast', '--map', courtyard, '--method', method, '--rays-from', raysFile]));
+    assert.equal(lines.length, 1000);
+    lines.forEach((r, i) => {
+      checkRay(r, false);
+      assert.equal(r.distance, r.length);
+      const [, , dx, dy] = rays1000[i];
+      const l = Math.hypot(dx, dy);
+      assert.ok(close(r.dir[0], dx / l) && close(r.dir[1], dy / l), 'dir is the unit input direction');
+    });
+    if (method !== 'march') assert.ok(lines.every((r) => r.hit), 'courtyard rays all hit');
+    // the same ray through the camera: one ray is cast along the view angle
+    for (const i of [0, 1, 99, 500, 999]) {
+      const [x, y, dx, dy] = rays1000[i];
+      const angle = Math.atan2(dy, dx) * 180 / Math.PI;
+      const c = castJson(['--map', courtyard, '--method', method, '--pos', `${x},${y}`,
+                          '--angle', String(angle), '--rays', '1']).rays[0];
+      const r = lines[i];
+      assert.equal(r.hit, c.hit);
+      assert.ok(close(r.length, c.length, 1e-9), `ray ${i}: ${r.length} vs ${c.length}`);
+      assert.deepEqual(r.cell, c.cell);
+      assert.equal(r.tile, c.tile);
+      assert.equal(r.side, c.side);
+      assert.ok(close(r.point[0], c.point[0], 1e-9) && close(r.point[1], c.point[1], 1e-9));
+    }
+  }
+});
+
+check('--rays-from - reads stdin', () => {
+  const a = ok(['cast', '--map', courtyard, '--rays-from', '-'], { input: raysText });
+  const b = ok(['cast', '--map', courtyard, '--rays-from', raysFile]);
+  assert.equal(a, b);
+  assert.equal(ok(['cast', '--map', courtyard, '--rays-from', '-'], { input: '# nothing\n\n' }), '',
+               'no rays, no output');
+  // CRLF input and a miss on the open map
+  const m = ndjson(ok(['cast', '--map', openField, '--rays-from', '-'], { input: '10.5 4.5 0 -1\r\n10.5 4.5 0 -2\r\n' }));
+  assert.equal(m.length, 2);
+  for (const r of m) { checkRay(r, false); assert.equal(r.hit, false); }
+});
+
+// ---------------------------------------------------------------------------
+// PNG decoding, enough to check the renderer's output.
+
+const CRC_TABLE = Array.from({ length: 256 }, (_, n) => {
+  let c = n;
+  for (let k = 0; k < 8; k++) c = c & 1 ? 0xEDB88320 ^ (c >>> 1) : c >>> 1;
+  return c >>> 0;
+});
+function crc32(buf) {
+  let c = 0xFFFFFFFF;
+  for (const b of buf) c = CRC_TABLE[(c ^ b) & 0xFF] ^ (c >>> 8);
+  return (c ^ 0xFFFFFFFF) >>> 0;
+}
+
+/** Decodes an 8-bit RGBA non-interlaced PNG: {width, height, pixel(x, y) -> [r,g,b,a]}. */
+function decodePng(buf) {
+  assert.deepEqual([...buf.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], 'PNG signature');
+  const chunks = [];
+  for (let at = 8; at < buf.length;) {
+    const n = buf.readUInt32BE(at);
+    const type = buf.toString('latin1', at + 4, at + 8);
+    assert.equal(buf.readUInt32BE(at + 8 + n), crc32(buf.subarray(at + 4, at + 8 + n)), `${type} CRC`);
+    chunks.push({ type, data: buf.subarray(at + 8, at + 8 + n) });
+    at += 12 + n;
+  }
+  assert.equal(chunks[0].type, 'IHDR');
+  assert.equal(chunks[chunks.length - 1].type, 'IEND');
+  const ihdr = chunks[0].data;
+  const width = ihdr.readUInt32BE(0), height = ihdr.readUInt32BE(4);
+  assert.deepEqual([...ihdr.subarray(8)], [8, 6, 0, 0, 0], '8-bit RGBA, deflate, filter 0, no interlace');
+  const raw = zlib.inflateSync(Buffer.concat(chunks.filter((c) => c.type === 'IDAT').map((c) => c.data)));
+  const stride = 4 * width;
+  assert.equal(raw.length, height * (stride + 1));
+  const px = Buffer.alloc(height * stride);
+  for (let y = 0; y < height; y++) {
+    const f = raw[y * (stride + 1)];
+    for (let i = 0; i < stride; i++) {
+      const v = raw[y * (stride + 1) + 1 + i];
+      const a = i >= 4 ? px[y * stride + i - 4] : 0;
+      const b = y > 0 ? px[(y - 1) * stride + i] : 0;
+      const c = i >= 4 && y > 0 ? px[(y - 1) * stride + i - 4] : 0;
+      const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
+      const pred = [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f];
+      assert.ok(pred !== undefined, `filter type ${f}`);
+      px[y * stride + i] = (v + pred) & 0xFF;
+    }
+  }
+  return { width, height, pixel: (x, y) => [...px.subarray(4 * (y * width + x), 4 * (y * width + x) + 4)] };
+}
+
+check('render writes a PNG of the requested size with walls in it', () => {
+  const out = path.join(tmp, 'frame.png');
+  ok(['render', '--map', courtyard, '--width', '96', '--height', '60', '--out', out]);
+  const img = decodePng(fs.readFileSync(out));
+  assert.equal(img.width, 96);
+  assert.equal(img.height, 60);
+  for (let y = 0; y < 60; y++) for (let x = 0; x < 96; x++) assert.equal(img.pixel(x, y)[3], 255, 'opaque');
+  // looking along +x from (3.5, 2.5): the '#' wall 3.5 cells away, x-facing,
+  // colour (150 150 156) fogged towards (40 42 52) by 3.5/24
+  const f = 3.5 / 24;
+  const want = [150, 150, 156].map((c, i) => c + ([40, 42, 52][i] - c) * f);
+  const got = img.pixel(48, 30);
+  got.slice(0, 3).forEach((c, i) => assert.ok(Math.abs(c - want[i]) <= 1.5, `wall pixel ${got} vs ${want}`));
+  // ceiling at the top and floor at the bottom are not the wall's colour
+  assert.notDeepEqual(img.pixel(48, 0), got);
+  assert.notDeepEqual(img.pixel(48, 59), got);
+});
+
+check('render: --rays, --minimap, --out -', () => {
+  const png = ok(['render', '--map', 'maze', '--width', '50', '--height', '31', '--rays', '7',
+                  '--projection', 'plane', '--method', 'subcell', '--out', '-'], { binary: true });
+  const img = decodePng(png);
+  assert.equal(img.width, 50);
+  assert.equal(img.height, 31);
+  const a = path.join(tmp, 'a.png'), b = path.join(tmp, 'b.png');
+  ok(['render', '--map', courtyard, '--width', '160', '--height', '100', '--out', a]);
+  ok(['render', '--map', courtyard, '--width', '160', '--height', '100', '--out', b, '--minimap']);
+  const pa = decodePng(fs.readFileSync(a)), pb = decodePng(fs.readFileSync(b));
+  // scale 2 px a cell from (8, 8): cell (0, 0) is the '#' border, cell (1, 1) floor
+  assert.deepEqual(pb.pixel(8, 8), [150, 150, 156, 255], "the minimap's corner wall");
+  assert.deepEqual(pb.pixel(10, 10), [20, 20, 26, 255], "the minimap's floor");
+  assert.notDeepEqual(pa.pixel(10, 10), pb.pixel(10, 10));
+  assert.deepEqual(pa.pixel(150, 50), pb.pixel(150, 50), 'the view outside the minimap is unchanged');
+});
+
+check('--help prints usage and exits 0', () => {
+  for (const cmd of ['cast', 'render']) {
+    const out = ok([cmd, '--help']);
+    assert.match(out, new RegExp(`^usage: ${cmd} `));
+    assert.match(out, /--map/);
+  }
+  assert.match(ok(['--help']), /usage/);
+});
+
+// ---------------------------------------------------------------------------
+// Bad input: exit 2, one line on stderr, nothing on stdout.
+
+const ragged = path.join(tmp, 'ragged.txt');
+fs.writeFileSync(ragged, '####\n#..#\n#...#\n####\n');
+const badRays = path.join(tmp, 'bad-rays.txt');
+fs.writeFileSync(badRays, '3.5 2.5 1 0\n3.5 2.5 0 1\n\n# fine so far\n3.5 2.5 1\n');
+
+const badCases = [
+  [['cast'], /--map: missing/],
+  [['cast', '--map'], /--map: missing value/],
+  [['cast', '--map', path.join(tmp, 'nope.txt')], /--map: cannot read .*nope\.txt/],
+  [['cast', '--map', tmp], /--map: cannot read/],
+  [['cast', '--map', ragged], new RegExp(`^cast: ${ragged.replace(/[.\\/]/g, '\\$&')}:3:5: ragged row`)],
+  [['cast', '--map', courtyard, '--bogus', '1'], /unknown option "--bogus"/],
+  [['cast', '--map', courtyard, 'stray'], /unexpected argument "stray"/],
+  [['cast', '--map', courtyard, '--pos', 'abc'], /^cast: --pos: expected X,Y numbers, got "abc"$/],
+  [['cast', '--map', courtyard, '--pos', '1,2,3'], /--pos: expected X,Y/],
+  [['cast', '--map', courtyard, '--pos', '0.5,0.5'], /--pos: .*inside a wall/],
+  [['cast', '--map', courtyard, '--pos', '30,2'], /--pos: .*off the map/],
+  [['cast', '--map', courtyard, '--pos', '-1,2'], /--pos: .*off the map/],
+  [['cast', '--map', courtyard, '--angle', 'NaN'], /--angle: expected a number, got "NaN"/],
+  [['cast', '--map', courtyard, '--angle', '1e999'], /--angle: expected a number/],
+  [['cast', '--map', courtyard, '--fov', '0'], /--fov/],
+  [['cast', '--map', courtyard, '--fov', '180'], /--fov/],
+  [['cast', '--map', courtyard, '--rays', '0'], /--rays: 0 is too small/],
+  [['cast', '--map', courtyard, '--rays', '-3'], /--rays/],
+  [['cast', '--map', courtyard, '--rays', '2.5'], /--rays: expected a whole number/],
+  [['cast', '--map', courtyard, '--method', 'bogus'], /--method: unknown method "bogus"/],
+  [['cast', '--map', courtyard, '--projection', 'bogus'], /--projection: unknown projection "bogus"/],
+  [['cast', '--map', courtyard, '--step', '0'], /--step/],
+  [['cast', '--map', courtyard, '--max-distance', '-1'], /--max-distance/],
+  [['cast', '--map', courtyard, '--rays', '4', '--rays', '5'], /--rays: given twice/],
+  [['cast', '--map', courtyard, '--rays-from', badRays], new RegExp(`${badRays.replace(/[.\\/]/g, '\\$&')}:5: expected 4 numbers`)],
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 2.5 1 0\n3.5 2.5 0 0\n' }], /<stdin>:2: direction \[0, 0\] is zero/],
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 2.5 1 x\n' }], /<stdin>:1: expected a number, got "x"/],
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: '0.5 0.5 1 0\n' }], /<stdin>:1: .*inside a wall/],
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 NaN 1 0\n' }], /<stdin>:1: expected a number/],
+  [['cast', '--map', courtyard, '--rays-from', path.join(tmp, 'none.txt')], /--rays-from: cannot read/],
+  [['cast', '--map', courtyard, '--rays-from', raysFile, '--pos', '3.5,2.5'], /--rays-from: cannot be combined with --pos/],
+  [['render', '--map', courtyard], /--out: missing/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', '0'], /--width/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', '1.5'], /--width: expected a whole number/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--height', '20000'], /--height: 20000 is too large/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', 'abc'], /--width/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', '64', '--rays', '65'], /--rays: 65 is more than --width 64/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--rays', '0'], /--rays/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'no', 'dir', 'x.png')], /--out: cannot write/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--rays-from', raysFile], /unknown option "--rays-from"/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--pos', '0,0'], /--pos: .*inside a wall/],
+  [['frobnicate'], /unknown command "frobnicate"/],
+];
+
+check('bad input: exit 2, one line on stderr, nothing on stdout', () => {
+  for (const c of badCases) {
+    const opts = typeof c[0][c[0].length - 1] === 'object' ? c[0].pop() : {};
+    const [args, re] = c;
+    const r = cli(args, opts);
+    const what = args.join(' ');
+    assert.equal(r.status, 2, `exit code for ${what}: ${r.status} (${r.stderr})`);
+    assert.equal(r.stdout, '', `no stdout for ${what}`);
+    assert.match(r.stderr, /^[^\n]+\n$/, `one stderr line for ${what}: ${JSON.stringify(r.stderr)}`);
+    assert.match(r.stderr.trimEnd(), re, `message for ${what}`);
+    assert.match(r.stderr, /^(cast|render|raycaster): /, 'names the command');
+  }
+  assert.ok(!fs.existsSync(path.join(tmp, 'x.png')), 'no PNG written on bad input');
+});
