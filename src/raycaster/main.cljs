@@ -4,6 +4,7 @@
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.meter :as meter]
+            [raycaster.player]
             [raycaster.render :as render]
             [raycaster.state :as state]
             [raycaster.ui :as ui]))
@@ -113,6 +114,14 @@
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
               :fov (:fov s) :rays (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)})))
+
+(defn ^:export set-pose
+  "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
+  (the screenshot, the benchmark). Ignored when the position is not free."
+  [x y angle]
+  (swap! app (fn [s] (if (raycaster.player/blocked? (:grid s) x y)
+                       s
+                       (assoc s :player {:pos [x y] :angle angle})))))
 
 (defn ^:export init []
   (let [^js canvas (js/document.getElementById "view")

@@ -84,44 +84,60 @@
                  (* y w) (* (inc y) w))
           (recur (inc y)))))))
 
+(defn draw-background!
+  "Fills the framebuffer with the ceiling (top half) and floor (bottom half)
+  gradients of `style` (see `default-style`). Returns `fb`."
+  [^Framebuffer fb style]
+  (let [{:keys [ceiling floor]} (merge default-style style)
+        h (.-height fb)
+        half (js/Math.floor (/ h 2))]
+    (fill-rows! fb 0 half (second ceiling) (first ceiling) 0 half)
+    (fill-rows! fb half h (first floor) (second floor) half h)
+    fb))
+
+(defn draw-walls!
+  "Draws one wall slice per screen column from the cast RayBuffer `rays`:
+  `height / distance` pixels tall, centred on the horizon, shaded darker on
+  y-facing sides and fogged with distance per `style`. Columns whose ray
+  missed are left as they are. Returns `fb`."
+  [^Framebuffer fb ^cast/RayBuffer rays style]
+  (let [{:keys [fog fog-distance]} (merge default-style style)
+        w (.-width fb) h (.-height fb) px (.-pixels fb)
+        n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
+        [fr fg fb'] fog
+        fog-k (if fog-distance (/ 1 fog-distance) 0)]
+    (loop [x 0]
+      (when (< x w)
+        (let [r (js/Math.floor (/ (* x n) w))
+              t (aget tile r)]
+          (when (and (>= t 0) (< t 128))
+            (let [d (aget dist r)
+                  col-h (/ h d)
+                  top (js/Math.max 0 (js/Math.floor (/ (- h col-h) 2)))
+                  bottom (js/Math.min h (js/Math.ceil (/ (+ h col-h) 2)))
+                  base (aget palette (+ (* 2 t) (if (= 1 (aget side r)) 1 0)))
+                  f (js/Math.min 1 (* d fog-k))
+                  colour (if (> f 0)
+                           (rgb (lerp (bit-and base 255) fr f)
+                                (lerp (bit-and (unsigned-bit-shift-right base 8) 255) fg f)
+                                (lerp (bit-and (unsigned-bit-shift-right base 16) 255) fb' f))
+                           base)]
+              ;; deliberate mutation: one column of the reused framebuffer
+              (loop [i (+ (* top w) x)]
+                (when (< i (* bottom w))
+                  (aset px i colour)
+                  (recur (+ i w))))))
+          (recur (inc x)))))
+    fb))
+
 (defn draw-view!
   "Draws the 3D view of the cast RayBuffer `rays` over the whole framebuffer:
-  ceiling and floor gradients, then one wall slice per screen column, shaded
-  darker on y-facing sides and fogged with distance. `style` overrides keys
-  of `default-style`. Returns `fb`."
+  `draw-background!` then `draw-walls!`. `style` overrides keys of
+  `default-style`. Returns `fb`."
   ([fb rays] (draw-view! fb rays nil))
-  ([^Framebuffer fb ^cast/RayBuffer rays style]
-   (let [{:keys [ceiling floor fog fog-distance]} (merge default-style style)
-         w (.-width fb) h (.-height fb) px (.-pixels fb)
-         half (js/Math.floor (/ h 2))
-         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
-         [fr fg fb'] fog
-         fog-k (if fog-distance (/ 1 fog-distance) 0)]
-     (fill-rows! fb 0 half (second ceiling) (first ceiling) 0 half)
-     (fill-rows! fb half h (first floor) (second floor) half h)
-     (loop [x 0]
-       (when (< x w)
-         (let [r (js/Math.floor (/ (* x n) w))
-               t (aget tile r)]
-           (when (and (>= t 0) (< t 128))
-             (let [d (aget dist r)
-                   col-h (/ h d)
-                   top (js/Math.max 0 (js/Math.floor (/ (- h col-h) 2)))
-                   bottom (js/Math.min h (js/Math.ceil (/ (+ h col-h) 2)))
-                   base (aget palette (+ (* 2 t) (if (= 1 (aget side r)) 1 0)))
-                   f (js/Math.min 1 (* d fog-k))
-                   colour (if (> f 0)
-                            (rgb (lerp (bit-and base 255) fr f)
-                                 (lerp (bit-and (unsigned-bit-shift-right base 8) 255) fg f)
-                                 (lerp (bit-and (unsigned-bit-shift-right base 16) 255) fb' f))
-                            base)]
-               ;; deliberate mutation: one column of the reused framebuffer
-               (loop [y top]
-                 (when (< y bottom)
-                   (aset px (+ (* y w) x) colour)
-                   (recur (inc y))))))
-           (recur (inc x)))))
-     fb)))
+  ([fb rays style]
+   (draw-background! fb style)
+   (draw-walls! fb rays style)))
 
 (defn tint-columns!
   "Tints red the screen columns of every ray `i` with `(aget flags i)` = 1,

@@ -298,7 +298,7 @@
         (is (= x (exact/rational->double n d)) (str x))))
     (let [xs (for [i (range 400)]
                (* (- (js/Math.random) 0.5)
-                  (js/Math.pow 2 (- (rand-int 2100) 1075))))]
+                  (js/Math.pow 2 (- (rand-int 2099) 1075))))]
       (is (every? (fn [x] (let [[n d] (exact/double->rational x)]
                             (= x (exact/rational->double n d))))
                   xs)))))

@@ -1,0 +1,287 @@
+// End-to-end checks of the page in headless Chromium (puppeteer-core).
+// Builds nothing: run `node script/build.js app` first (npm test does).
+// Serves resources/public on a free port, drives the page, prints one line per
+// check and a machine-readable last line:
+//   E2E ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
+// Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output.
+'use strict';
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
+const puppeteer = require('puppeteer-core');
+const { serve } = require('../script/serve');
+
+const root = path.join(__dirname, '..');
+const CHROME = process.env.CHROME_BIN || '/usr/bin/chromium';
+const FLAGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-dev-shm-usage'];
+// main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
+const VIEWPORT = { width: 1280, height: 1000, deviceScaleFactor: 1 };
+const CHECK_TIMEOUT_MS = 30000;
+
+const courtyard = fs.readFileSync(path.join(root, 'resources', 'maps', 'courtyard.txt'), 'utf8')
+  .split('\n').filter((l) => l.length);
+
+function assert(cond, msg) { if (!cond) throw new Error(msg); }
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+/** Resolves after `n` animation frames of the page. */
+const frames = (page, n = 3) => page.evaluate((n) => new Promise((resolve) => {
+  const step = (k) => (k <= 0 ? resolve() : requestAnimationFrame(() => step(k - 1)));
+  step(n);
+}), n);
+
+const state = (page) => page.evaluate(() => raycaster.main.debug_state());
+
+/** Pixel statistics of the canvas: a hash of the whole picture and, in the band
+ *  of +-16 rows around the horizon, the share of pixels that are neither the
+ *  ceiling nor the floor colour there (i.e. walls). */
+const picture = (page) => page.evaluate(() => {
+  const c = document.getElementById('view');
+  const { width: w, height: h } = c;
+  const d = c.getContext('2d').getImageData(0, 0, w, h).data;
+  let hash = 0;
+  for (let i = 0; i < d.length; i += 4 * 7) hash = (hash * 31 + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
+  const half = Math.floor(h / 2);
+  const px = (x, y) => { const i = 4 * (y * w + x); return [d[i], d[i + 1], d[i + 2]]; };
+  const diff = (a, b) => Math.abs(a[0] - b[0]) + Math.abs(a[1] - b[1]) + Math.abs(a[2] - b[2]);
+  // the background colours next to the horizon (render/default-style)
+  const ceiling = [52, 56, 72], floor = [70, 62, 54];
+  let walls = 0, total = 0;
+  for (let y = half - 16; y < half + 16; y++) {
+    for (let x = 0; x < w; x++) {
+      const p = px(x, y);
+      total++;
+      if (diff(p, ceiling) > 24 && diff(p, floor) > 24) walls++;
+    }
+  }
+  return { w, h, hash, wallShare: walls / total };
+});
+
+function inWall(map, [x, y]) {
+  const row = map[Math.floor(y)];
+  if (!row) return true;
+  const c = row[Math.floor(x)];
+  return c === undefined || !('.0@'.includes(c));
+}
+
+async function holdKey(page, code, ms) {
+  await page.focus('#view');
+  await page.keyboard.down(code);
+  await sleep(ms);
+  await page.keyboard.up(code);
+  await frames(page, 2);
+}
+
+async function main() {
+  const server = await serve(path.join(root, 'resources', 'public'), 0);
+  const url = `http://127.0.0.1:${server.address().port}/`;
+  const browser = await puppeteer.launch({ executablePath: CHROME, headless: true, args: FLAGS });
+  const problems = []; // console errors and page errors, for the whole session
+  const results = [];
+  const metrics = {};
+  let page;
+  const check = async (name, fn) => {
+    const t0 = Date.now();
+    let timer;
+    try {
+      await Promise.race([fn(), new Promise((_, rej) => {
+        timer = setTimeout(() => rej(new Error(`timed out after ${CHECK_TIMEOUT_MS} ms`)), CHECK_TIMEOUT_MS);
+      })]);
+      results.push({ name, ok: true });
+      console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
+    } catch (e) {
+      results.push({ name, ok: false });
+      console.log(`  FAIL ${name} (${Date.now() - t0} ms)\n       ${String(e && e.message || e).replace(/\n/g, '\n       ')}`);
+    } finally { clearTimeout(timer); }
+  };
+
+  try {
+    page = await browser.newPage();
+    await page.setViewport(VIEWPORT);
+    page.on('console', (m) => {
+      if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
+      else if (process.env.E2E_VERBOSE) console.log(`  [browser ${m.type()}] ${m.text()}`);
+    });
+    page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+    page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+    page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+
+    await check('page loads without console or page errors; canvas is 1024x512', async () => {
+      await page.goto(url, { waitUntil: 'load' });
+      await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+      await frames(page, 5);
+      const s = await state(page);
+      const size = await page.$eval('#view', (c) => ({ cw: c.clientWidth, ch: c.clientHeight, w: c.width, h: c.height }));
+      assert(problems.length === 0, problems.join('\n'));
+      assert(size.cw === 1024 && size.ch === 512 && size.w === 1024 && size.h === 512,
+        `canvas ${JSON.stringify(size)}, expected 1024x512 CSS and backing pixels`);
+      assert(s.map === 'courtyard' && !s.error, `state ${JSON.stringify(s)}`);
+      assert(await page.$eval('#error', (e) => e.hidden), '#error is shown on load');
+    });
+
+    await check('the canvas shows walls around the horizon', async () => {
+      const p = await picture(page);
+      assert(p.wallShare > 0.5, `only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
+    });
+
+    await check('the FOV slider changes the picture and the shown value', async () => {
+      const before = await picture(page);
+      const oldShown = await page.$eval('#fov-value', (e) => e.textContent);
+      await page.$eval('#fov', (e) => { e.value = '120'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+      await frames(page, 3);
+      const after = await picture(page);
+      const shown = await page.$eval('#fov-value', (e) => e.textContent);
+      const s = await state(page);
+      assert(s.fov === 120, `fov ${s.fov}, expected 120`);
+      assert(shown === '120°' && shown !== oldShown, `#fov-value shows ${JSON.stringify(shown)} (was ${oldShown})`);
+      assert(after.hash !== before.hash, 'the picture did not change');
+      await page.$eval('#fov', (e) => { e.value = '66'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+      await frames(page, 2);
+    });
+
+    await check('holding W for 600 ms moves the player forward', async () => {
+      const s0 = await state(page);
+      await holdKey(page, 'KeyW', 600);
+      const s1 = await state(page);
+      const moved = Math.hypot(s1.pos[0] - s0.pos[0], s1.pos[1] - s0.pos[1]);
+      assert(moved > 0.5 && moved < 3, `moved ${moved.toFixed(3)} map units in 600 ms (speed 3/s)`);
+      assert(s1.pos[0] > s0.pos[0], `expected to move along +x: ${s0.pos} -> ${s1.pos}`);
+    });
+
+    await check('walls block movement (W held for 3 s)', async () => {
+      await holdKey(page, 'KeyW', 3000);
+      const s = await state(page);
+      const [x, y] = s.pos;
+      const h = courtyard.length, w = courtyard[0].length;
+      assert(x > 0 && y > 0 && x < w && y < h, `player left the map: ${s.pos}`);
+      assert(!inWall(courtyard, s.pos), `player inside a wall cell: ${s.pos}`);
+      // the start row "#..@...#..." has a wall at column 7: the footprint (radius 0.2) stops at 6.8
+      assert(x <= 6.8 + 1e-9 && x > 6.5, `expected to stop against the wall at x = 7, at ${s.pos}`);
+    });
+
+    await check('the ray slider max follows the canvas width', async () => {
+      const max = () => page.$eval('#rays', (e) => Number(e.max));
+      assert(await max() === 1024, `#rays max ${await max()}, expected 1024`);
+      await page.setViewport({ ...VIEWPORT, width: 800 });
+      await frames(page, 3);
+      const cw = await page.$eval('#view', (c) => c.width);
+      assert(cw === 800 - 24, `canvas ${cw} px wide at an 800 px viewport`);
+      assert(await max() === cw, `#rays max ${await max()} after resizing to ${cw}`);
+      await page.setViewport(VIEWPORT);
+      await frames(page, 3);
+      assert(await max() === 1024, `#rays max ${await max()} after resizing back`);
+    });
+
+    await check('a bad map file shows file:line:column in #error and keeps the map', async () => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-e2e-'));
+      const file = path.join(dir, 'bad-map.txt');
+      fs.writeFileSync(file, '#####\n#.@.#\n#..#\n#####\n'); // line 3 is ragged
+      try {
+        const before = await state(page);
+        const input = await page.$('#map-file');
+        await input.uploadFile(file);
+        await page.waitForFunction(() => !document.getElementById('error').hidden, { timeout: 5000 });
+        const text = await page.$eval('#error', (e) => e.textContent);
+        assert(/bad-map\.txt:3:5: .*ragged/.test(text), `#error says ${JSON.stringify(text)}`);
+        await frames(page, 2);
+        const after = await state(page);
+        assert(after.map === before.map && after.pos.join() === before.pos.join(),
+          `map changed: ${before.map} ${before.pos} -> ${after.map} ${after.pos}`);
+        assert((await picture(page)).wallShare > 0.3, 'the view is no longer drawn');
+      } finally { fs.rmSync(dir, { recursive: true, force: true }); }
+    });
+
+    await check('selecting a map in #map switches map and clears the error', async () => {
+      const before = await picture(page);
+      await page.select('#map', 'maze');
+      await frames(page, 3);
+      const s = await state(page);
+      assert(s.map === 'maze', `map ${s.map}`);
+      assert(s.pos[0] === 1.5 && s.pos[1] === 1.5, `maze start ${s.pos}, expected [1.5, 1.5]`);
+      assert(!s.error && await page.$eval('#error', (e) => e.hidden), `error still shown: ${s.error}`);
+      assert((await picture(page)).hash !== before.hash, 'the picture did not change');
+      await page.select('#map', 'courtyard');
+      await frames(page, 2);
+    });
+
+    await check('smoothness: 512 rays on 1024x512 keeps animating', async () => {
+      await page.$eval('#rays', (e) => { e.value = '512'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+      await frames(page, 3);
+      const s = await state(page);
+      assert(s.rays === 512, `rays ${s.rays}`);
+      await page.focus('#view');
+      await page.keyboard.down('KeyD'); // keep turning so every frame differs
+      const n = await page.evaluate(() => new Promise((resolve) => {
+        let count = 0; const t0 = performance.now();
+        const f = (t) => { count++; if (t - t0 < 3000) requestAnimationFrame(f); else resolve(count); };
+        requestAnimationFrame(f);
+      }));
+      await page.keyboard.up('KeyD');
+      const hud = await page.$eval('#hud', (e) => e.textContent);
+      const m = /([\d.]+) fps\s+([\d.]+) ms/.exec(hud);
+      metrics.fps = n / 3;
+      metrics.hudMs = m ? Number(m[2]) : NaN;
+      console.log(`       ${n} frames in 3 s = ${metrics.fps.toFixed(1)} fps; HUD "${hud}"`);
+      assert(n >= 20, `only ${n} frames in 3 s`);
+      assert(m, `HUD ${JSON.stringify(hud)} has no fps / ms`);
+    });
+
+    await check('the accuracy meter: DDA reads 0 px, a coarse march does not, the overlay tints its wrong columns', async () => {
+      const hudError = async () => {
+        await sleep(700); // the HUD averages over 500 ms
+        const hud = await page.$eval('#hud', (e) => e.textContent);
+        const m = /error vs dda ([\d.]+) px/.exec(hud);
+        assert(m, `HUD ${JSON.stringify(hud)} has no error figure`);
+        return { hud, px: Number(m[1]) };
+      };
+      // reddish pixels in the view's top row: only the overlay tints the ceiling red
+      const redTop = () => page.evaluate(() => {
+        const c = document.getElementById('view');
+        const d = c.getContext('2d').getImageData(0, 1, c.width, 1).data;
+        let n = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] > 120 && d[i + 1] < 80 && d[i + 2] < 80) n++;
+        return n;
+      });
+      await page.select('#method', 'dda');
+      const dda = await hudError();
+      assert(dda.px === 0, `DDA against itself: ${dda.hud}`);
+      await page.select('#method', 'march');
+      await page.select('#step', '1');
+      const march = await hudError();
+      assert(/march/.test(march.hud) && /step 1\b/.test(march.hud), `HUD does not name the method: ${march.hud}`);
+      assert(march.px > 1, `march step 1 should be off by pixels: ${march.hud}`);
+      const plain = await redTop();
+      await page.click('#overlay');
+      await frames(page, 3);
+      const tinted = await redTop();
+      assert(tinted > plain + 20, `overlay tinted ${tinted} top-row pixels red (without: ${plain})`);
+      await page.select('#projection', 'plane');
+      await frames(page, 2);
+      assert(/plane/.test(await page.$eval('#hud', (e) => e.textContent)), 'HUD does not name the projection');
+      const s = await state(page);
+      assert(s.method === 'march' && s.projection === 'plane', `state ${JSON.stringify(s)}`);
+      await page.click('#overlay');
+      await page.select('#method', 'dda');
+      await page.select('#projection', 'fan');
+      await frames(page, 2);
+    });
+
+    await check('no console errors or page errors during the session', async () => {
+      assert(problems.length === 0, problems.join('\n'));
+    });
+  } finally {
+    await browser.close().catch(() => {});
+    server.close();
+  }
+  const failed = results.filter((r) => !r.ok).length;
+  console.log(`E2E ran=${results.length} passed=${results.length - failed} failed=${failed}` +
+              ` fps=${(metrics.fps ?? NaN).toFixed(1)} hud_ms=${(metrics.hudMs ?? NaN).toFixed(1)}`);
+  return failed === 0 ? 0 : 1;
+}
+
+main().then((code) => { process.exitCode = code; }, (e) => {
+  console.error(`e2e: ${e && e.stack || e}`);
+  console.log('E2E ran=0 passed=0 failed=1');
+  process.exitCode = 1;
+});

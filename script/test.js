@@ -1,0 +1,219 @@
+// `npm test`: checks the test suite list, compiles the Node, Karma, page and
+// CLI builds in one JVM, then runs the Node unit tests, the Karma unit tests
+// (headless Chromium), the end-to-end page checks and the CLI checks. Every stage runs even
+// when an earlier one failed (unless it has nothing to run), then one summary
+// line; exits non-zero on any failure.
+//
+// Quiet by default: a stage's own output is shown only when it fails.
+// TEST_VERBOSE=1 shows everything. TEST_STAGES=node,karma (any of suite,
+// build, node, karma, e2e, cli) runs a subset, e.g. to skip the e2e stage.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const { spawnSync } = require('child_process');
+const { build } = require('./build');
+
+const root = path.join(__dirname, '..');
+const verbose = !!process.env.TEST_VERBOSE;
+const only = process.env.TEST_STAGES ? new Set(process.env.TEST_STAGES.split(',')) : null;
+const STAGE_TIMEOUT_MS = 10 * 60 * 1000;
+const t0 = Date.now();
+
+const secs = (ms) => `${(ms / 1000).toFixed(1)} s`;
+const say = (s) => console.log(`npm test: ${s}`);
+const indent = (s) => s.replace(/\s+$/, '').replace(/^/gm, '    ');
+
+/** Runs a command from the repository root; returns {status, out, ms}. */
+function run(cmd, args, env = {}) {
+  const start = Date.now();
+  const r = spawnSync(cmd, args, {
+    cwd: root, encoding: 'utf8', timeout: STAGE_TIMEOUT_MS, maxBuffer: 256 * 1024 * 1024,
+    env: { ...process.env, ...env },
+  });
+  const out = (r.stdout || '') + (r.stderr || '') +
+    (r.error ? `\n${r.error.code === 'ETIMEDOUT' ? `timed out after ${secs(STAGE_TIMEOUT_MS)}` : r.error.message}\n` : '');
+  return { status: r.error ? 1 : r.status, out, ms: Date.now() - start };
+}
+
+/** key=value pairs of the last line of `out` starting with `tag`, or null. */
+function machineLine(out, tag) {
+  const lines = out.split('\n').filter((l) => l.startsWith(tag + ' '));
+  if (!lines.length) return null;
+  const kv = {};
+  for (const [, k, v] of lines[lines.length - 1].matchAll(/(\w+)=(\S+)/g)) kv[k] = Number.isNaN(Number(v)) ? v : Number(v);
+  return kv;
+}
+
+// ---------------------------------------------------------------------------
+// The suite list: test/raycaster/test_suite.cljs must name every namespace
+// under test/raycaster whose name ends in -test (cljs cannot discover them).
+
+function nsName(text) {
+  const m = /^\s*\(ns\s+([^\s()\[\]]+)/m.exec(text);
+  return m && m[1];
+}
+
+function checkSuite() {
+  const dir = path.join(root, 'test', 'raycaster');
+  const files = [];
+  const walk = (d) => {
+    for (const e of fs.readdirSync(d, { withFileTypes: true })) {
+      const p = path.join(d, e.name);
+      if (e.isDirectory()) walk(p);
+      else if (/\.clj[cs]$/.test(e.name)) files.push(p);
+    }
+  };
+  walk(dir);
+  const testNs = new Map(); // ns -> file
+  for (const f of files) {
+    const ns = nsName(fs.readFileSync(f, 'utf8'));
+    if (ns && /-test$/.test(ns)) testNs.set(ns, path.relative(root, f));
+  }
+  const suiteFile = path.join(dir, 'test_suite.cljs');
+  const text = fs.readFileSync(suiteFile, 'utf8');
+  const nsForm = text.slice(text.indexOf('(ns '), text.indexOf('(def namespaces'));
+  const required = new Set([...nsForm.matchAll(/\[\s*([\w.-]+-test)\b/g)].map((m) => m[1]));
+  const defIdx = text.indexOf('(def namespaces');
+  const listed = new Set(defIdx < 0 ? [] :
+    [...text.slice(defIdx, text.indexOf(']', defIdx)).matchAll(/\b(raycaster\.[\w.-]+-test)\b/g)].map((m) => m[1]));
+  const problems = [];
+  for (const [ns, f] of testNs) {
+    if (!required.has(ns)) problems.push(`${ns} (${f}) is not required by raycaster.test-suite`);
+    if (!listed.has(ns)) problems.push(`${ns} (${f}) is not in raycaster.test-suite/namespaces`);
+  }
+  for (const ns of new Set([...required, ...listed])) {
+    if (!testNs.has(ns)) problems.push(`raycaster.test-suite names ${ns}, but no file under test/raycaster declares it`);
+  }
+  return { count: testNs.size, problems };
+}
+
+// ---------------------------------------------------------------------------
+
+const stages = [];
+const want = (name) => !only || only.has(name);
+const record = (name, ok, summary, extra = {}) => { stages.push({ name, ok, summary, ...extra }); return ok; };
+
+function stage(name, n, total, label) { say(`[${n}/${total}] ${label} ...`); }
+
+function showFailure(out) { if (out.trim()) console.log(indent(out)); }
+
+const TOTAL = 6;
+let built = { 'test-node': false, 'test-karma': false, app: false, cli: false };
+
+if (want('suite')) {
+  stage('suite', 1, TOTAL, 'checking test/raycaster/test_suite.cljs lists every *-test namespace');
+  const { count, problems } = checkSuite();
+  if (problems.length) {
+    console.log(indent('ERROR: the suite list is out of date; add these to test/raycaster/test_suite.cljs\n' +
+                       '(both the :require and `namespaces`):\n' + problems.map((p) => '  ' + p).join('\n')));
+    record('suite', false, `suite list out of date (${problems.length} problem${problems.length > 1 ? 's' : ''})`);
+  } else {
+    say(`      ${count} test namespaces, all listed`);
+    record('suite', true, `${count} namespaces`);
+  }
+}
+
+// the builds the selected stages need
+const names = !want('build') ? [] : ['test-node', 'test-karma', 'app', 'cli'].filter((b) =>
+  want({ 'test-node': 'node', 'test-karma': 'karma', app: 'e2e', cli: 'cli' }[b]));
+if (names.length) {
+  stage('build', 2, TOTAL, `compiling ${names.join(', ')} (one JVM)`);
+  const start = Date.now();
+  // build() echoes the compiler's stderr; keep it unless the build fails
+  const write = process.stderr.write;
+  let captured = '';
+  if (!verbose) process.stderr.write = (s) => { captured += s; return true; };
+  let ok = false;
+  try {
+    build(names);
+    ok = true;
+  } catch (e) {
+    process.stderr.write = write;
+    showFailure(captured);
+    console.log(indent(e.message));
+    // warnings alone still produce fresh output: run the tests on it, but fail
+    if (/printed warnings/.test(e.message)) for (const b of names) built[b] = true;
+    record('build', false, /printed warnings/.test(e.message) ? 'build printed warnings' : 'build failed');
+  }
+  process.stderr.write = write;
+  if (ok) {
+    for (const b of names) built[b] = true;
+    const times = [...captured.matchAll(/build (\S+): done in ([\d.]+) s/g)].map((m) => `${m[1]} ${m[2]} s`);
+    say(`      built in ${secs(Date.now() - start)} (${times.join(', ')})`);
+    record('build', true, `built in ${secs(Date.now() - start)}`);
+  }
+} else if (want('node') || want('karma') || want('e2e')) {
+  say('[2/6] build skipped (TEST_STAGES)');
+  built = { 'test-node': true, 'test-karma': true, app: true, cli: true };
+}
+
+let nodeCounts = null;
+if (want('node')) {
+  stage('node', 3, TOTAL, 'Node unit tests (out/test-node.js)');
+  if (!built['test-node']) record('node', false, 'node not run (build failed)');
+  else {
+    const r = run(process.execPath, ['out/test-node.js']);
+    const kv = machineLine(r.out, 'TESTS');
+    nodeCounts = kv;
+    const ok = r.status === 0 && kv && kv.fail === 0 && kv.error === 0;
+    if (verbose || !ok) showFailure(r.out);
+    const counts = kv ? `${kv.ran} tests/${kv.assertions} assertions` : 'no TESTS line';
+    const bad = kv && (kv.fail || kv.error) ? `, ${kv.fail} failed, ${kv.error} errors` : '';
+    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${counts}${bad}${r.status !== 0 && ok ? '' : ''}`);
+    record('node', ok, `node ${counts}${ok ? ' ok' : bad || ` exit ${r.status}`}`, { ms: r.ms });
+  }
+}
+
+if (want('karma')) {
+  stage('karma', 4, TOTAL, 'Karma unit tests (headless Chromium)');
+  if (!built['test-karma']) record('karma', false, 'karma not run (build failed)');
+  else {
+    const r = run(process.execPath, [path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js']);
+    const kv = machineLine(r.out, 'KARMA');
+    let ok = r.status === 0 && kv && kv.failed === 0 && kv.errors === 0 && kv.ran > 0;
+    let note = '';
+    if (ok && nodeCounts && kv.ran !== nodeCounts.ran) {
+      ok = false;
+      note = `, but Node ran ${nodeCounts.ran}`;
+    }
+    if (verbose || !ok) showFailure(r.out);
+    const counts = kv ? `${kv.ran} tests/${kv.assertions} assertions` : 'no KARMA line';
+    const bad = kv && (kv.failed || kv.errors) ? `, ${kv.failed} failed, ${kv.errors} errors` : '';
+    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${counts}${bad}${note}`);
+    record('karma', ok, `karma ${kv ? kv.ran : '?'}${ok ? ' ok' : bad || note || ` exit ${r.status}`}`, { ms: r.ms });
+  }
+}
+
+if (want('e2e')) {
+  stage('e2e', 5, TOTAL, 'end-to-end page checks (e2e/page.test.js)');
+  if (!built.app) record('e2e', false, 'e2e not run (build failed)');
+  else {
+    const r = run(process.execPath, ['e2e/page.test.js']);
+    const kv = machineLine(r.out, 'E2E');
+    const ok = r.status === 0 && kv && kv.failed === 0 && kv.ran > 0;
+    if (verbose || !ok) showFailure(r.out);
+    const perf = kv ? ` (512 rays at 1024x512: ${kv.fps} fps, HUD ${kv.hud_ms} ms/frame)` : '';
+    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}${perf}`);
+    record('e2e', ok, `e2e ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}`, { ms: r.ms });
+  }
+}
+
+if (want('cli')) {
+  stage('cli', 6, TOTAL, 'command-line checks (e2e/cli.test.js)');
+  if (!built.cli) record('cli', false, 'cli not run (build failed)');
+  else {
+    const r = run(process.execPath, ['e2e/cli.test.js']);
+    const kv = machineLine(r.out, 'TESTS');
+    const ok = r.status === 0 && kv && kv.fail === 0 && kv.ran > 0;
+    if (verbose || !ok) showFailure(r.out);
+    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.ran - kv.fail}/${kv.ran} checks` : 'no TESTS line'}`);
+    record('cli', ok, `cli ${kv ? kv.ran - kv.fail : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.fail : '?'} failed`}`, { ms: r.ms });
+  }
+}
+
+const failed = stages.filter((s) => !s.ok);
+let shown = stages.filter((s) => s.name !== 'build' && s.name !== 'suite' || !s.ok);
+if (!shown.length) shown = stages;
+console.log(`npm test: ${shown.map((s) => s.summary).join(' · ')} — ` +
+            `${failed.length ? `FAIL (${failed.map((s) => s.name).join(', ')})` : 'PASS'} in ${secs(Date.now() - t0)}`);
+process.exitCode = failed.length ? 1 : 0;

@@ -1,0 +1,162 @@
+(ns raycaster.render-test
+  "Frames drawn into a framebuffer, checked pixel by pixel: wall slice height
+  and colour, ceiling and floor, side shading, misses, rays shared by
+  neighbouring columns, and the minimap. Runs under Node and in the browser."
+  (:require [cljs.test :refer-macros [deftest is testing]]
+            [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
+            [raycaster.render :as render]))
+
+(def ^:private room
+  ;; @ at cell (1, 2): the player stands at (1.5, 2.5). Looking along +x the
+  ;; centre ray meets tile 3 at x = 5 (distance 3.5, an x side); looking
+  ;; along +y it meets tile 3 at y = 4 (distance 1.5, a y side).
+  (grid/parse (str "#######\n"
+                   "#.....#\n"
+                   "#@...3#\n"
+                   "#.....#\n"
+                   "#3#####\n")
+              "room"))
+
+(def ^:private open-field
+  (grid/parse (str ".....\n" "..@..\n" ".....\n") "open"))
+
+(def ^:private no-fog {:fog-distance nil})
+
+(defn- frame
+  "Casts `n` rays from `camera` on `g` and draws them into a `w` x `h`
+  framebuffer; returns [framebuffer rays]."
+  ([g camera n w h] (frame g camera n w h {}))
+  ([g camera n w h {:keys [method projection style] :or {method :dda projection :fan style no-fog}}]
+   (let [rays (cast/ray-buffer n)
+         fb (render/framebuffer w h)]
+     (camera/cast-view! rays g camera projection (cast/check-options {:method method}))
+     (render/draw-view! fb rays style)
+     [fb rays])))
+
+(defn- pixel [fb x y]
+  (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
+
+(defn- column [fb x]
+  (mapv #(pixel fb x %) (range (.-height fb))))
+
+(defn- opaque [[r g b]] [r g b 255])
+
+(defn- wall-rows
+  "The rows of column `x` whose pixel is `rgba`."
+  [fb x rgba]
+  (filterv #(= rgba (pixel fb x %)) (range (.-height fb))))
+
+(defn- ceiling? [[r _ b a]] (and (= 255 a) (> b r)))
+(defn- floor? [[r _ b a]] (and (= 255 a) (> r b)))
+
+(defn- code [c] (.charCodeAt c 0))
+
+(defn- wall-colour
+  "The unfogged pixel of tile `t` on side `side` (0 x, 1 y: 70%, truncated)."
+  [t side]
+  (let [[r g b] (render/tile-rgb t)
+        k (if (= 1 side) 0.7 1)]
+    [(js/Math.trunc (* k r)) (js/Math.trunc (* k g)) (js/Math.trunc (* k b)) 255]))
+
+(def ^:private tile-3 (opaque (render/tile-rgb (code "3"))))
+
+(deftest centre-column-wall-slice
+  (doseq [method [:dda :subcell :march]]
+    (testing (str method)
+      (let [h 120, n 33, centre 16                 ; odd n: ray 16 looks straight ahead
+            [fb rays] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} n n h {:method method})
+            d (aget (.-dist rays) centre)
+            rows (wall-rows fb centre tile-3)]
+        (is (< (js/Math.abs (- d 3.5)) 0.02) "the centre ray meets the wall 3.5 units ahead")
+        (is (= (code "3") (aget (.-tile rays) centre)))
+        (is (= 0 (aget (.-side rays) centre)) "an x side")
+        (testing "slice height is H / d, contiguous, centred on the horizon"
+          (is (<= (js/Math.abs (- (count rows) (/ h 3.5))) 2) (str "rows " (count rows)))
+          (is (= (range (first rows) (inc (peek rows))) rows))
+          (is (<= (js/Math.abs (- (+ (first rows) (peek rows) 1) h)) 2)))
+        (testing "ceiling above the slice, floor below it"
+          (is (every? ceiling? (map #(pixel fb centre %) (range 0 (first rows)))))
+          (is (every? floor? (map #(pixel fb centre %) (range (inc (peek rows)) h))))
+          (is (= (opaque (second (:ceiling render/default-style))) (pixel fb centre 0))
+              "the top row has the ceiling's edge colour"))))))
+
+(deftest closer-walls-are-taller
+  (let [h 120
+        [fb rays] (frame room {:pos [2.5 2.5] :angle 0 :fov 66} 33 33 h)
+        rows (wall-rows fb 16 tile-3)]
+    (is (= 2.5 (aget (.-dist rays) 16)))
+    (is (= 48 (count rows)) "120 / 2.5 rows")
+    (is (= [36 83] [(first rows) (peek rows)]))))
+
+(deftest y-sides-are-darker
+  (let [h 120
+        [fbx] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} 33 33 h)
+        [fby raysy] (frame room {:pos [1.5 2.5] :angle 90 :fov 66} 33 33 h)
+        [xr xg xb] (pixel fbx 16 60)
+        [yr yg yb ya :as y-px] (pixel fby 16 60)]
+    (is (= (code "3") (aget (.-tile raysy) 16)))
+    (is (= 1 (aget (.-side raysy) 16)) "the +y view meets a y side")
+    (is (= tile-3 (pixel fbx 16 60)) "x side: the tile colour itself")
+    (is (and (< yr xr) (< yg xg) (< yb xb) (= 255 ya)) (str "y side " y-px " vs x side " [xr xg xb]))
+    (is (every? #(<= (js/Math.abs (- (* 0.7 (first %)) (second %))) 1)
+                [[xr yr] [xg yg] [xb yb]])
+        "y sides are shaded to 70%")
+    (is (= 80 (count (wall-rows fby 16 [yr yg yb 255]))) "120 / 1.5 rows")))
+
+(deftest fog-blends-towards-the-fog-colour
+  (let [[fb] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} 33 33 120 {:style {}})
+        [r g b] (pixel fb 16 60)
+        [fr fg fbl] (:fog render/default-style)
+        [tr tg tb] tile-3]
+    (testing "with the default fog the wall colour lies between the tile and fog colours"
+      (is (not= tile-3 (pixel fb 16 60)))
+      (is (every? (fn [[c t f]] (<= (min t f) c (max t f))) [[r tr fr] [g tg fg] [b tb fbl]])))))
+
+(deftest miss-columns-have-no-wall
+  (let [h 64, w 40
+        [fb rays] (frame open-field {:pos [2.5 1.5] :angle 30 :fov 90} 40 w h)]
+    (is (every? #(= -1 (aget (.-tile rays) %)) (range 40)) "every ray leaves the open map")
+    (doseq [x [0 13 20 39]]
+      (let [col (column fb x)]
+        (is (every? ceiling? (subvec col 0 (/ h 2))) (str "column " x " ceiling"))
+        (is (every? floor? (subvec col (/ h 2))) (str "column " x " floor"))))))
+
+(deftest fewer-rays-than-columns
+  (let [n 8, w 64, h 80
+        [fb rays] (frame room {:pos [1.5 1.5] :angle 20 :fov 90} n w h)
+        groups (partition (/ w n) (map #(column fb %) (range w)))]
+    (testing "column x shows ray floor(x * rays / width)"
+      (is (every? #(apply = %) groups) "the 8 columns of each ray are identical"))
+    (testing "neighbouring rays differ here, so the check above is not vacuous"
+      (is (< 1 (count (distinct (map first groups))))))
+    (testing "each group's wall height follows its own ray's distance"
+      (doseq [r (range n)]
+        (let [d (aget (.-dist rays) r)
+              x (* r (/ w n))
+              walls (count (wall-rows fb x (wall-colour (aget (.-tile rays) r) (aget (.-side rays) r))))]
+          (is (<= 0 (aget (.-tile rays) r)) (str "ray " r " hits a wall"))
+          (is (<= (js/Math.abs (- walls (min h (/ h d)))) 2)
+              (str "ray " r " distance " d ": " walls " wall rows")))))))
+
+(deftest minimap-draws-walls-and-player
+  (let [w 256, h 128, pos [1.5 2.5]
+        [fb rays] (frame room {:pos pos :angle 0 :fov 66} 33 w h)
+        _ (render/draw-minimap! fb room rays pos)
+        {:keys [x y scale] :as layout} (render/minimap-layout w h room)
+        px (js/Math.round (+ x (* 1.5 scale)))
+        py (js/Math.round (+ y (* 2.5 scale)))
+        marker [255 80 80 255]]
+    (is (= 8 scale) (str layout))
+    (testing "the player marker, a small red square at the player's cell"
+      (is (= marker (pixel fb px py)))
+      (is (= marker (pixel fb (- px 2) (- py 2))))
+      (is (not= marker (pixel fb (+ px 3) py)))
+      (is (= 16 (count (for [xx (range w) yy (range (quot h 2)) :when (= marker (pixel fb xx yy))] 1)))))
+    (testing "wall cells in their tile colours, empty cells dark"
+      (is (= (opaque (render/tile-rgb (code "#"))) (pixel fb (+ x 2) (+ y 2))))
+      (is (= tile-3 (pixel fb (+ x (* 5 scale) 3) (+ y (* 2 scale) 3))))
+      (is (= [20 20 26 255] (pixel fb (+ x (* 3 scale) 1) (+ y (* 1 scale) 1)))))
+    (testing "rays are drawn from the player"
+      (is (= [250 230 120 255] (pixel fb (+ px 6) py)) "the centre ray, along +x"))))

@@ -1,0 +1,30 @@
+(ns raycaster.test-suite
+  "The unit test suite: every test namespace under test/raycaster (those
+  whose name ends in -test). ClojureScript cannot discover namespaces at run
+  time, so they are listed here, twice: in the `:require` (so they are
+  compiled) and in `namespaces` (so the runners can check what ran).
+  `npm test` (script/test.js) fails when a test/raycaster/*_test.cljs file
+  is missing from either list."
+  (:require [raycaster.camera-test]
+            [raycaster.cast-property-test]
+            [raycaster.cast-test]
+            [raycaster.cell-test]
+            [raycaster.exact-test]
+            [raycaster.grid-test]
+            [raycaster.png-test]
+            [raycaster.render-test]
+            [raycaster.stability-test]
+            [raycaster.state-test]))
+
+(def namespaces
+  "The test namespaces, as symbols."
+  '[raycaster.camera-test
+    raycaster.cast-property-test
+    raycaster.cast-test
+    raycaster.cell-test
+    raycaster.exact-test
+    raycaster.grid-test
+    raycaster.png-test
+    raycaster.render-test
+    raycaster.stability-test
+    raycaster.state-test])
