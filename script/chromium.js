@@ -22,7 +22,11 @@ async function launch(extraArgs = []) {
            '--disable-component-update', '--disable-sync', '--no-first-run',
            '--disable-quic', ...extraArgs],
   });
-  browser.on('disconnected', () => fs.rmSync(profile, { recursive: true, force: true }));
+  // Chromium may still be writing its profile as it exits: retry, and leave
+  // the temporary folder behind rather than fail the caller
+  browser.on('disconnected', () => {
+    try { fs.rmSync(profile, { recursive: true, force: true, maxRetries: 5, retryDelay: 100 }); } catch { /* ignore */ }
+  });
   return browser;
 }
 

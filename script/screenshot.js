@@ -15,8 +15,8 @@ const { launch } = require('./chromium');
     await page.setViewport({ width: 1048, height: 900, deviceScaleFactor: 1 });
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && raycaster.main.debug_state().map);
-    // a fixed pose: the courtyard seen from its start, turned a little right
-    await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 30));
+    // a fixed pose: the courtyard's south-east room, looking back north-west
+    await page.evaluate(() => raycaster.main.set_pose(13.5, 11.2, 215));
     await page.$eval('#rays', (el) => { el.value = '512'; el.dispatchEvent(new Event('input')); });
     await new Promise((r) => setTimeout(r, 500));
     const canvas = await page.$('#view');
