@@ -59,15 +59,9 @@
   "Casts every ray of RayBuffer `b` from `camera` on `grid` with the casting
   `opts` of `raycaster.cast/cast-ray` (already checked), after aiming it with
   `projection`, and fills in each ray's distance. Returns `b`."
-  [^cast/RayBuffer b grid {[x y] :pos :as camera} projection {:keys [method step max-distance]}]
+  [b grid {[x y] :pos :as camera} projection {:keys [method step max-distance]}]
   (aim! b camera projection)
-  (let [n (.-n b) len (.-len b) dist (.-dist b) corr (.-corr b)]
-    (loop [i 0]
-      (when (< i n)
-        (cast/cast-into! b i grid x y method step max-distance)
-        (aset dist i (* (aget len i) (aget corr i)))
-        (recur (inc i)))))
-  b)
+  (cast/cast-all! b grid x y method step max-distance))
 
 (defn cast-view
   "Casts `n` rays for `camera` on `grid` and returns them as a vector of maps

@@ -197,6 +197,13 @@
 
 (def ^:private method-code {:subcell 0 :dda 1 :march 2})
 
+(defn- cast-one!
+  [b i tiles w h ox oy dx dy code step max-dist]
+  (case code
+    0 (cast-subcell! b i tiles w h ox oy dx dy max-dist)
+    1 (cast-dda! b i tiles w h ox oy dx dy max-dist)
+    2 (cast-march! b i tiles w h ox oy dx dy max-dist step)))
+
 (defn cast-into!
   "Casts ray `i` of RayBuffer `b` (its unit direction already in `dir-x`,
   `dir-y`) from (ox, oy) on `grid`, writing length, hit point, cell, tile
@@ -204,13 +211,26 @@
   `methods`; `step` is the march step in map units; `max-dist` in map units.
   Returns nil. Inputs are trusted: `cast-ray` is the checked entry point."
   [^RayBuffer b i grid ox oy method step max-dist]
+  (cast-one! b i (:tiles grid) (:width grid) (:height grid) ox oy
+             (aget (.-dir-x b) i) (aget (.-dir-y b) i) (method-code method) step max-dist)
+  nil)
+
+(defn cast-all!
+  "Casts every ray of RayBuffer `b` as `cast-into!` does, then sets each
+  ray's distance to its length times its `corr` factor. The grid and the
+  method are looked up once, not per ray. Returns `b`."
+  [^RayBuffer b grid ox oy method step max-dist]
   (let [tiles (:tiles grid) w (:width grid) h (:height grid)
-        dx (aget (.-dir-x b) i) dy (aget (.-dir-y b) i)]
-    (case (method-code method)
-      0 (cast-subcell! b i tiles w h ox oy dx dy max-dist)
-      1 (cast-dda! b i tiles w h ox oy dx dy max-dist)
-      2 (cast-march! b i tiles w h ox oy dx dy max-dist step))
-    nil))
+        code (method-code method)
+        n (.-n b) dir-x (.-dir-x b) dir-y (.-dir-y b)
+        len (.-len b) dist (.-dist b) corr (.-corr b)]
+    (loop [i 0]
+      (when (< i n)
+        (cast-one! b i tiles w h ox oy (aget dir-x i) (aget dir-y i) code step max-dist)
+        ;; deliberate mutation: the buffer is reused frame after frame
+        (aset dist i (* (aget len i) (aget corr i)))
+        (recur (inc i))))
+    b))
 
 (defn check-options
   "Throws a one-line error when `method`, `step` or `max-distance` of a
