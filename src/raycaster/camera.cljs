@@ -35,23 +35,37 @@
 (defn aim!
   "Writes, for every ray of RayBuffer `b`, its unit direction and the factor
   that turns length into distance, for `camera` under `projection`. Mutates
-  `b` in place and returns it."
+  `b` in place and returns it. The directions are those of `column-offset`;
+  the plane's are built from the camera plane itself, without trigonometry
+  per column."
   [^cast/RayBuffer b {:keys [angle fov]} projection]
-  (when-not (contains? #{:fan :plane :fisheye} projection)
-    (throw (ex-info (str "unknown projection " (pr-str projection)
-                         "; expected one of fan, plane, fisheye")
-                    {:option :projection})))
-  (let [n (.-n b)
+  (let [code (case projection
+               :fan 0 :plane 1 :fisheye 2
+               (throw (ex-info (str "unknown projection " (pr-str projection)
+                                    "; expected one of fan, plane, fisheye")
+                               {:option :projection})))
+        n (.-n b)
         a (deg->rad angle)
-        dir-x (.-dir-x b) dir-y (.-dir-y b) corr (.-corr b)
-        fisheye? (= projection :fisheye)]
+        half (deg->rad (/ fov 2))
+        tan-half (js/Math.tan half)
+        fx (js/Math.cos a) fy (js/Math.sin a)
+        dir-x (.-dir-x b) dir-y (.-dir-y b) corr (.-corr b)]
     (loop [c 0]
       (when (< c n)
-        (let [off (column-offset projection fov c n)]
+        (let [u (- (/ (+ (* 2 c) 1) n) 1)]
           ;; deliberate mutation: the buffer is reused frame after frame
-          (aset dir-x c (js/Math.cos (+ a off)))
-          (aset dir-y c (js/Math.sin (+ a off)))
-          (aset corr c (if fisheye? 1 (js/Math.cos off)))
+          (if (== code 1)
+            ;; the point u * tan(fov/2) along the plane's right vector (-fy, fx)
+            ;; (y grows down), normalised; its cosine to the view is the same 1/r
+            (let [k (* u tan-half)
+                  r (/ 1 (js/Math.sqrt (+ 1 (* k k))))]
+              (aset dir-x c (* r (- fx (* k fy))))
+              (aset dir-y c (* r (+ fy (* k fx))))
+              (aset corr c r))
+            (let [off (* u half)]
+              (aset dir-x c (js/Math.cos (+ a off)))
+              (aset dir-y c (js/Math.sin (+ a off)))
+              (aset corr c (if (== code 2) 1 (js/Math.cos off)))))
           (recur (inc c)))))
     b))
 

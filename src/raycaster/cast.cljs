@@ -15,7 +15,8 @@
   faces, and the hit is where it first enters a wall. A ray that leaves the
   map, or goes further than the maximum distance, misses."
   (:refer-clojure :exclude [methods])
-  (:require [raycaster.cell :as cell]))
+  (:require [raycaster.cell :as cell])
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss!]]))
 
 (def methods
   "The casting methods, in the order the UI and the benchmark list them."
@@ -42,25 +43,9 @@
               (js/Int32Array. n) (js/Int32Array. n)
               (js/Int32Array. n) (js/Int8Array. n) (js/Int32Array. n)))
 
-;; Every writer below mutates slot i of the buffer in place: that is the point
-;; of the buffer (no allocation per ray).
-
-(defn- hit!
-  [^RayBuffer b i l hx hy cx cy t s n]
-  (aset (.-len b) i l) (aset (.-hit-x b) i hx) (aset (.-hit-y b) i hy)
-  (aset (.-cell-x b) i cx) (aset (.-cell-y b) i cy) (aset (.-tile b) i t)
-  (aset (.-side b) i s) (aset (.-steps b) i n))
-
-(defn- miss!
-  "A miss at length `l` and point (hx, hy): where the ray left the map or
-  reached the maximum distance."
-  [^RayBuffer b i l hx hy n]
-  (hit! b i l hx hy -1 -1 -1 side-none n))
-
-(defn- limit-miss!
-  "A miss at exactly the maximum distance `m` along unit (dx, dy)."
-  [b i ox oy dx dy m n]
-  (miss! b i m (+ ox (* dx m)) (+ oy (* dy m)) n))
+;; The walks below write their results with the macros hit!, miss! and
+;; limit-miss! (raycaster/cast.clj): in-place writes into slot i of the reused
+;; buffer, the point of the buffer (no allocation per ray).
 
 (defn subcell-budget
   "The most sub-cell steps a ray may take on a `w` x `h` map: a faithful walk
@@ -70,8 +55,9 @@
   (+ 16 (* 4 (+ w h))))
 
 (defn- cast-subcell!
-  [b i tiles w h ox oy dx dy max-dist]
-  (let [budget (subcell-budget w h)
+  [^RayBuffer b i tiles w h ox oy max-dist]
+  (let [dx (aget (.-dir-x b) i) dy (aget (.-dir-y b) i)
+        budget (subcell-budget w h)
         max2 (* max-dist max-dist)]
     (loop [px ox, py oy, side side-none, steps 0]
       (let [cx (cell/parent-coord px dx)
@@ -88,7 +74,7 @@
           (not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h)))
           (miss! b i (js/Math.hypot ex ey) px py steps)
 
-          (not= 0 (aget tiles (+ (* cy w) cx)))
+          (not (zero? (aget tiles (+ (* cy w) cx))))
           (hit! b i (js/Math.sqrt l2) px py cx cy (aget tiles (+ (* cy w) cx)) side steps)
 
           (>= steps budget)
@@ -98,20 +84,21 @@
           (let [sw (cell/sub-extent cx px dx)
                 sh (cell/sub-extent cy py dy)
                 below (cell/below-diagonal? sw sh dy)
-                vertical (and below (not= dx 0))
-                horizontal (and (not below) (not= dy 0))
+                vertical (and below (not (zero? dx)))
+                horizontal (and (not below) (not (zero? dy)))
                 s (cond vertical (/ sw dx) horizontal (/ sh dy) :else 1)]
             (recur (+ px (* dx s)) (+ py (* dy s))
                    (cond vertical side-x horizontal side-y :else side-none)
                    (inc steps))))))))
 
 (defn- cast-dda!
-  [b i tiles w h ox oy dx dy max-dist]
+  [^RayBuffer b i tiles w h ox oy max-dist]
   ;; Amanatides and Woo (1987): t-max-* is the ray parameter (= length, the
   ;; direction being a unit vector) at the next vertical / horizontal grid
   ;; line, t-delta-* the parameter between two such lines. A zero component
   ;; never reaches a line on its axis: its t-max stays infinite, no division.
-  (let [sx (cond (> dx 0) 1 (< dx 0) -1 :else 0)
+  (let [dx (aget (.-dir-x b) i) dy (aget (.-dir-y b) i)
+        sx (cond (> dx 0) 1 (< dx 0) -1 :else 0)
         sy (cond (> dy 0) 1 (< dy 0) -1 :else 0)
         ;; the cell the ray faces: on an edge, moving negative, the one before
         cx0 (if (< dx 0) (- (js/Math.ceil ox) 1) (js/Math.floor ox))
@@ -127,7 +114,7 @@
         budget (+ w h 4)]
     (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
       (miss! b i 0 ox oy 0)
-      (if (not= 0 (aget tiles (+ (* cy0 w) cx0)))
+      (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))
         (hit! b i 0 ox oy cx0 cy0 (aget tiles (+ (* cy0 w) cx0)) side-none 0)
         (loop [cx cx0, cy cy0, tx t-max-x, ty t-max-y, steps 1]
           (let [vertical (< tx ty)
@@ -146,7 +133,7 @@
               (not (and (>= ncx 0) (< ncx w) (>= ncy 0) (< ncy h)))
               (miss! b i t (+ ox (* dx t)) (+ oy (* dy t)) steps)
 
-              (not= 0 (aget tiles (+ (* ncy w) ncx)))
+              (not (zero? (aget tiles (+ (* ncy w) ncx))))
               (if vertical
                 (hit! b i t (if (> sx 0) ncx cx) (+ oy (* dy t)) ncx ncy
                       (aget tiles (+ (* ncy w) ncx)) side-x steps)
@@ -162,12 +149,13 @@
                 (recur ncx ncy tx (+ ty t-delta-y) (inc steps))))))))))
 
 (defn- cast-march!
-  [b i tiles w h ox oy dx dy max-dist step]
+  [^RayBuffer b i tiles w h ox oy max-dist step]
   ;; Samples p_k = o + k*step*d for k = 1, 2, ... and stops at the first one in
   ;; a wall, so the reported point lies up to one step inside it, and a wall
   ;; whose chord along the ray is shorter than the step can be jumped over.
   ;; The sample count is bounded by the map's diagonal as well as max-dist.
-  (let [reach (js/Math.min max-dist (+ 2 (js/Math.sqrt (+ (* w w) (* h h)))))
+  (let [dx (aget (.-dir-x b) i) dy (aget (.-dir-y b) i)
+        reach (js/Math.min max-dist (+ 2 (js/Math.sqrt (+ (* w w) (* h h)))))
         budget (+ 1 (js/Math.ceil (/ reach step)))]
     (loop [k 1, pcx (js/Math.floor ox), pcy (js/Math.floor oy)]
       (let [t (* k step)
@@ -182,10 +170,10 @@
           (or (not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h))) (> k budget))
           (miss! b i t x y k)
 
-          (not= 0 (aget tiles (+ (* cy w) cx)))
+          (not (zero? (aget tiles (+ (* cy w) cx))))
           (hit! b i t x y cx cy (aget tiles (+ (* cy w) cx))
-                (cond (= cy pcy) side-x
-                      (= cx pcx) side-y
+                (cond (== cy pcy) side-x
+                      (== cx pcx) side-y
                       ;; both changed within one step: the later crossing
                       ;; is the one that entered this cell
                       (> (/ (- (if (> dx 0) cx (+ cx 1)) ox) dx)
@@ -197,23 +185,19 @@
 
 (def ^:private method-code {:subcell 0 :dda 1 :march 2})
 
-(defn- cast-one!
-  [b i tiles w h ox oy dx dy code step max-dist]
-  (case code
-    0 (cast-subcell! b i tiles w h ox oy dx dy max-dist)
-    1 (cast-dda! b i tiles w h ox oy dx dy max-dist)
-    2 (cast-march! b i tiles w h ox oy dx dy max-dist step)))
-
 (defn cast-into!
   "Casts ray `i` of RayBuffer `b` (its unit direction already in `dir-x`,
   `dir-y`) from (ox, oy) on `grid`, writing length, hit point, cell, tile
   (-1 for a miss), side and step count into slot `i`. `method` is a keyword of
   `methods`; `step` is the march step in map units; `max-dist` in map units.
   Returns nil. Inputs are trusted: `cast-ray` is the checked entry point."
-  [^RayBuffer b i grid ox oy method step max-dist]
-  (cast-one! b i (:tiles grid) (:width grid) (:height grid) ox oy
-             (aget (.-dir-x b) i) (aget (.-dir-y b) i) (method-code method) step max-dist)
-  nil)
+  [b i grid ox oy method step max-dist]
+  (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
+    (case (method-code method)
+      0 (cast-subcell! b i tiles w h ox oy max-dist)
+      1 (cast-dda! b i tiles w h ox oy max-dist)
+      2 (cast-march! b i tiles w h ox oy max-dist step))
+    nil))
 
 (defn cast-all!
   "Casts every ray of RayBuffer `b` as `cast-into!` does, then sets each
@@ -222,11 +206,13 @@
   [^RayBuffer b grid ox oy method step max-dist]
   (let [tiles (:tiles grid) w (:width grid) h (:height grid)
         code (method-code method)
-        n (.-n b) dir-x (.-dir-x b) dir-y (.-dir-y b)
-        len (.-len b) dist (.-dist b) corr (.-corr b)]
+        n (.-n b) len (.-len b) dist (.-dist b) corr (.-corr b)]
     (loop [i 0]
       (when (< i n)
-        (cast-one! b i tiles w h ox oy (aget dir-x i) (aget dir-y i) code step max-dist)
+        (case code
+          0 (cast-subcell! b i tiles w h ox oy max-dist)
+          1 (cast-dda! b i tiles w h ox oy max-dist)
+          2 (cast-march! b i tiles w h ox oy max-dist step))
         ;; deliberate mutation: the buffer is reused frame after frame
         (aset dist i (* (aget len i) (aget corr i)))
         (recur (inc i))))

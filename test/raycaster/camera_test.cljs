@@ -1,6 +1,7 @@
 (ns raycaster.camera-test
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
             [raycaster.test-util :as u :refer [delta=]]))
 
 (def wide-room
@@ -24,6 +25,19 @@
           steps (fn [xs] (map - (rest xs) xs))]
       (is (every? #(delta= (first (steps fan)) %) (steps fan)))
       (is (not (every? #(delta= (first (steps plane)) %) (steps plane)))))))
+
+(deftest aim-follows-column-offset
+  (doseq [p camera/projections
+          fov [20 66 120 170]
+          angle [0 37.5 -90 200]]
+    (let [n 7
+          b (camera/aim! (cast/ray-buffer n) {:angle angle :fov fov} p)]
+      (doseq [c (range n)
+              :let [off (camera/column-offset p fov c n)
+                    a (+ (camera/deg->rad angle) off)]]
+        (is (delta= (js/Math.cos a) (aget (.-dir-x b) c) 1e-12) (str p " " fov " " angle " " c))
+        (is (delta= (js/Math.sin a) (aget (.-dir-y b) c) 1e-12) (str p " " fov " " angle " " c))
+        (is (delta= (if (= p :fisheye) 1 (js/Math.cos off)) (aget (.-corr b) c) 1e-12))))))
 
 (deftest corrected-distances-to-a-flat-wall-are-equal
   (doseq [p [:fan :plane]

@@ -1,0 +1,275 @@
+// `npm run bench`: builds the benchmark page (build/bench.edn), drives it in
+// headless Chromium and writes bench/results/latest.json, docs/charts/*.svg,
+// docs/bench.md and the README's bench block. The one source of every
+// performance and accuracy figure the project states.
+//
+//   npm run bench                   full run (a few minutes)
+//   npm run bench -- --quick        smoke run: fewer reps, sizes and steps; writes
+//                                   bench/results/quick.json only
+//   npm run bench -- --no-build     reuse bench/page/js/bench.js
+//   npm run bench -- --report-only  regenerate docs and charts from latest.json
+'use strict';
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
+const { execSync } = require('child_process');
+
+const root = path.join(__dirname, '..');
+const args = process.argv.slice(2);
+const QUICK = args.includes('--quick');
+const NO_BUILD = args.includes('--no-build');
+const REPORT_ONLY = args.includes('--report-only');
+
+const T0 = Date.now();
+const elapsed = () => `${((Date.now() - T0) / 1000).toFixed(1)} s`;
+const log = (msg) => console.log(`bench [${elapsed()}] ${msg}`);
+
+const FULL = {
+  steps: [1, 0.5, 0.25, 0.1, 0.05, 0.01, 0.001],
+  widths: [320, 640, 1280, 1920, 3840],
+  fovs: [60, 90, 120, 150],
+  costSamples: 9, costMinMs: 20, warmMs: 150,
+  frameSamples: 9, frameMinMs: 60, frameWarm: 16,
+  compareSamples: 11, compareMinMs: 25,
+  longRays: 600, allocFrames: 64, allocRepeats: 2,
+};
+const QUICKCFG = {
+  steps: [1, 0.1, 0.01],
+  widths: [320, 1920],
+  fovs: [60, 150],
+  costSamples: 3, costMinMs: 8, warmMs: 40,
+  frameSamples: 3, frameMinMs: 20, frameWarm: 4,
+  compareSamples: 3, compareMinMs: 8,
+  longRays: 120, allocFrames: 16, allocRepeats: 1,
+};
+const CFG = QUICK ? QUICKCFG : FULL;
+const PROJECTIONS = ['fan', 'plane', 'fisheye'];
+
+/** The method variants: subcell, dda, then march at each step. */
+function variants() {
+  return [{ method: 'subcell', step: null, label: 'subcell' },
+          { method: 'dda', step: null, label: 'dda' },
+          ...CFG.steps.map((s) => ({ method: 'march', step: s, label: `march ${s}` }))];
+}
+
+/** Hyphenated keys (from clj->js) to snake_case, recursively. */
+function snake(v) {
+  if (Array.isArray(v)) return v.map(snake);
+  if (v && typeof v === 'object') {
+    return Object.fromEntries(Object.entries(v).map(([k, x]) => [k.replace(/-/g, '_'), snake(x)]));
+  }
+  return v;
+}
+
+function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = (s.length - 1) / 2;
+  return (s[Math.floor(m)] + s[Math.ceil(m)]) / 2;
+}
+
+function summary(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  const q = (p) => { const i = p * (s.length - 1), lo = Math.floor(i), hi = Math.ceil(i);
+                     return s[lo] + (i - lo) * (s[hi] - s[lo]); };
+  return { median: q(0.5), q1: q(0.25), q3: q(0.75), min: s[0], max: s[s.length - 1], n: s.length };
+}
+
+function git(cmd) {
+  try { return execSync(`git ${cmd}`, { cwd: root, encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim(); }
+  catch (e) { return null; }
+}
+
+async function measure() {
+  const { build } = require('../script/build');
+  const { serve } = require('../script/serve');
+  const { launch } = require('../script/chromium');
+
+  if (!NO_BUILD) {
+    log('stage 1/8: compiling the bench page (advanced, build/bench.edn) ...');
+    build(['bench']);
+  }
+  const server = await serve(path.join(__dirname, 'page'));
+  const browser = await launch(['--disable-renderer-backgrounding', '--disable-background-timer-throttling',
+                                '--disable-backgrounding-occluded-windows']);
+  const results = { quick: QUICK };
+  try {
+    const page = await browser.newPage();
+    page.setDefaultTimeout(600000);
+    page.on('pageerror', (e) => console.error(`bench page error: ${e.message}`));
+    await page.setViewport({ width: 1280, height: 800, deviceScaleFactor: 1 });
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda);
+    const call = (fn, ...a) => page.evaluate((f, xs) => window.raycaster.bench[f](...xs), fn, a).then(snake);
+
+    const cpus = os.cpus();
+    results.machine = {
+      cpu: cpus.length ? cpus[0].model.trim() : 'unknown', cores: cpus.length,
+      memory_gb: +(os.totalmem() / 2 ** 30).toFixed(1), os: `${os.type()} ${os.release()} ${os.arch()}`,
+      node: process.version, chromium: await browser.version(),
+      load_average_at_start: os.loadavg().map((x) => +x.toFixed(2)),
+    };
+    results.date = new Date().toISOString();
+    results.git = { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') };
+    results.page = await call('info');
+    results.config = CFG;
+    log(`page up: ${results.machine.chromium}, timer resolution ${results.page.timer_resolution_ms} ms, ` +
+        `${results.page.views.length} views x ${results.page.rays_per_view} rays`);
+
+    log(`stage 2/8: cost, ${variants().length} methods x ${PROJECTIONS.length} projections ...`);
+    results.cost = [];
+    for (const v of variants()) {
+      for (const p of PROJECTIONS) {
+        const r = await call('cost', v.method, v.step || 0, p, CFG.costMinMs, CFG.costSamples, CFG.warmMs);
+        results.cost.push({ label: v.label, ...r });
+      }
+      const plane = results.cost.find((c) => c.label === v.label && c.projection === 'plane');
+      log(`  ${v.label}: ${plane.ns_per_ray.median.toFixed(1)} ns/ray (plane)`);
+    }
+
+    log('stage 3/8: accuracy against the exact reference ...');
+    results.accuracy = [];
+    results.exact_ms = {};
+    for (const p of PROJECTIONS) {
+      results.exact_ms[p] = await page.evaluate((x) => raycaster.bench.prepare_exact(x), p);
+      for (const v of variants()) {
+        results.accuracy.push({ label: v.label, ...(await call('accuracy', v.method, v.step || 0, p)) });
+      }
+      log(`  ${p}: exact reference in ${(results.exact_ms[p] / 1000).toFixed(1)} s`);
+    }
+
+    log(`stage 4/8: error against ray length (${CFG.longRays} rays, open 600x600 map) ...`);
+    results.error_vs_length = [];
+    for (const v of variants()) {
+      const rows = await page.evaluate((m, s, n) => raycaster.bench.error_vs_length(m, s, n),
+                                       v.method, v.step || 0, CFG.longRays);
+      results.error_vs_length.push({ label: v.label, method: v.method, step: v.step, rays: rows });
+    }
+
+    log('stage 5/8: projection geometry (wall straightness) ...');
+    results.straightness = [];
+    for (const p of PROJECTIONS) {
+      for (const f of CFG.fovs) results.straightness.push(await call('straightness', p, f));
+    }
+
+    log(`stage 6/8: frame stages at ${CFG.widths.join(', ')} columns x 1080 ...`);
+    results.frames = [];
+    for (const w of CFG.widths) {
+      const r = await call('frame_stages', w, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+      const stages = {};
+      for (const k of ['cast', 'background', 'walls', 'minimap', 'blit', 'total']) {
+        stages[k] = summary(r.samples.map((s) => s[k]));
+      }
+      results.frames.push({ width: w, height: r.height, rays: r.rays,
+                            frames_per_sample: r.samples.map((s) => s.frames), stages });
+      log(`  ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
+    }
+
+    log('stage 7/8: plain JavaScript DDA against the cljs dda ...');
+    results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+    results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
+    log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop), ` +
+        `max length difference ${results.plain_js.check.max_diff}`);
+
+    log('stage 8/8: allocation (sampling heap profiler) ...');
+    results.allocation = await allocation(page);
+    results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
+  } catch (e) {
+    console.error(`bench: ${e.stack || e.message}`);
+    throw e;
+  } finally {
+    await closeBrowser(browser);
+    server.close();
+  }
+  return results;
+}
+
+/**
+ * Closes the browser and removes its profile with retries: script/chromium.js
+ * removes it on 'disconnected' without retrying, which races Chromium's own
+ * last writes (ENOTEMPTY) and would kill the process after a good run.
+ */
+async function closeBrowser(browser) {
+  const proc = browser.process();
+  const arg = proc && proc.spawnargs.find((a) => a.startsWith('--user-data-dir='));
+  browser.removeAllListeners('disconnected');
+  await browser.close();
+  if (arg) fs.rmSync(arg.slice('--user-data-dir='.length), { recursive: true, force: true, maxRetries: 10, retryDelay: 100 });
+}
+
+/** Bytes allocated per frame by each stage, from the sampling heap profiler. */
+async function allocation(page) {
+  const cdp = await page.createCDPSession();
+  const W = 1920;
+  const interval = 16;
+  await page.evaluate((w) => raycaster.bench.alloc_prepare(w), W);
+  await cdp.send('HeapProfiler.enable');
+  const sumSelf = (n) => n.selfSize + (n.children || []).reduce((a, c) => a + sumSelf(c), 0);
+  const once = async (stage, frames) => {
+    await cdp.send('HeapProfiler.collectGarbage');
+    await cdp.send('HeapProfiler.startSampling', { samplingInterval: interval,
+      includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true });
+    const rays = await page.evaluate((s, f) => raycaster.bench.alloc_run(s, f), stage, frames);
+    const { profile } = await cdp.send('HeapProfiler.stopSampling');
+    return { bytes: sumSelf(profile.head), samples: profile.samples.length, rays };
+  };
+  const stages = ['none', 'cast', 'background', 'walls', 'minimap', 'frame', 'js'];
+  const raw = {};
+  for (const s of stages) {
+    raw[s] = [];
+    for (let k = 0; k < CFG.allocRepeats; k++) raw[s].push(await once(s, CFG.allocFrames));
+  }
+  const base = median(raw.none.map((r) => r.bytes));
+  const out = { width: W, height: 1080, frames: CFG.allocFrames, sampling_interval_bytes: interval,
+                baseline_bytes: base, stages: {} };
+  for (const s of stages.slice(1)) {
+    const bytes = Math.max(0, median(raw[s].map((r) => r.bytes)) - base);
+    const rays = raw[s][0].rays;
+    out.stages[s] = { bytes_total: bytes, bytes_per_frame: bytes / CFG.allocFrames,
+                      bytes_per_ray: s === 'background' ? null : bytes / rays,
+                      rays_per_frame: rays / CFG.allocFrames, runs: raw[s].map((r) => r.bytes) };
+  }
+  await cdp.detach();
+  return out;
+}
+
+async function main() {
+  const resultsDir = path.join(__dirname, 'results');
+  const latest = path.join(resultsDir, 'latest.json');
+  let results;
+  if (REPORT_ONLY) {
+    results = JSON.parse(fs.readFileSync(latest, 'utf8'));
+  } else {
+    results = await measure();
+    results.wall_time_s = +((Date.now() - T0) / 1000).toFixed(1);
+    fs.mkdirSync(resultsDir, { recursive: true });
+    const out = QUICK ? path.join(resultsDir, 'quick.json') : latest;
+    fs.writeFileSync(out, JSON.stringify(results, null, 1) + '\n');
+    log(`wrote ${path.relative(root, out)}`);
+  }
+  const report = require('./report');
+  const headline = report.headline(results);
+  if (QUICK) {
+    console.log(report.headlineText(headline));
+    log('quick run: docs/bench.md, the charts, latest.json and README left alone');
+    return;
+  }
+  const charts = require('./charts');
+  const written = await charts.write(results, path.join(root, 'docs', 'charts'));
+  for (const f of written) log(`wrote ${path.relative(root, f)}`);
+  fs.writeFileSync(path.join(root, 'docs', 'bench.md'), report.markdown(results));
+  log('wrote docs/bench.md');
+  const readme = path.join(root, 'README.md');
+  if (fs.existsSync(readme)) {
+    const text = fs.readFileSync(readme, 'utf8');
+    const start = '<!-- bench:start -->', end = '<!-- bench:end -->';
+    const a = text.indexOf(start), b = text.indexOf(end);
+    if (a >= 0 && b > a) {
+      const next = text.slice(0, a + start.length) + '\n' + report.readmeBlock(results) + text.slice(b);
+      if (next !== text) { fs.writeFileSync(readme, next); log('updated the README bench block'); }
+    }
+  }
+  console.log(report.headlineText(headline));
+  log('done');
+}
+
+main().catch((e) => { console.error(`bench: ${e.stack || e.message}`); process.exit(1); });

@@ -1,0 +1,479 @@
+(ns raycaster.bench
+  "The benchmark page: fixed scenes and camera poses, and one exported
+  function per measurement. bench/run.js drives these from headless
+  Chromium and turns their JSON into bench/results, docs/bench.md and the
+  charts. Every timed loop runs the library's real hot paths
+  (`raycaster.camera/cast-view!`, `raycaster.render/draw-*!`) on buffers
+  allocated once, outside the timing."
+  (:require [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.exact :as exact]
+            [raycaster.grid :as grid]
+            [raycaster.maps :as maps]
+            [raycaster.meter :as meter]
+            [raycaster.render :as render]
+            [raycaster.stability :as stab]
+            [clojure.string :as str]))
+
+;; --- fixed scenes ------------------------------------------------------------
+
+(def fov
+  "Field of view of the cost and accuracy scenes and of the frames (the
+  page's default), degrees."
+  66)
+(def rays-per-view "Rays per camera pose in the cost and accuracy runs." 640)
+(def poses-per-scene 4)
+(def view-height "Rows of the screen the accuracy figures assume." 1080)
+(def pose-seed 20240601)
+(def map-seed 32)
+
+(defn- now [] (js/performance.now))
+
+(defn- random-pose
+  "A camera in an empty cell (away from its edges) of `g`, random angle."
+  [r g]
+  (loop [k 0]
+    (let [x (js/Math.floor (* (r) (:width g))) y (js/Math.floor (* (r) (:height g)))]
+      (if (or (grid/solid? g x y) (> k 100000))
+        (recur (inc k))
+        {:pos [(+ x 0.1 (* 0.8 (r))) (+ y 0.1 (* 0.8 (r)))]
+         :angle (* 360 (r)) :fov fov}))))
+
+(defn- make-views []
+  (let [r (stab/rng pose-seed)
+        grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
+                    (grid/parse (stab/random-map (stab/rng map-seed) 32 32 0.2 true) "random-32"))]
+    (vec (for [g grids, _ (range poses-per-scene)]
+           {:grid g :cam (random-pose r g)}))))
+
+(def ^:private views (delay (make-views)))
+
+(defn- method-opts [method step]
+  {:method (keyword method) :step (if (= method "march") step 0.01) :max-distance js/Infinity})
+
+;; --- statistics --------------------------------------------------------------
+
+(defn- quantile [sorted q]
+  (let [n (count sorted) p (* q (dec n)) lo (js/Math.floor p) hi (js/Math.ceil p)]
+    (+ (nth sorted lo) (* (- p lo) (- (nth sorted hi) (nth sorted lo))))))
+
+(defn- stats
+  "Median, quartiles, min and max of a collection of numbers."
+  [xs]
+  (let [s (vec (sort xs))]
+    {:median (quantile s 0.5) :q1 (quantile s 0.25) :q3 (quantile s 0.75)
+     :min (first s) :max (peek s) :n (count s)}))
+
+(defn- calibrate
+  "Warms `f` up for `warm-ms` (at least 3 calls), then returns how many calls
+  make one sample of at least `min-ms`."
+  [f warm-ms min-ms]
+  (let [t0 (now)]
+    (loop [i 0] (f) (when (or (< i 3) (< (- (now) t0) warm-ms)) (recur (inc i)))))
+  (let [t0 (now)]
+    (loop [i 1]
+      (f)
+      (let [dt (- (now) t0)]
+        (if (< dt (max 2 (/ min-ms 4)))
+          (recur (inc i))
+          (max 1 (js/Math.ceil (/ (* 1.1 min-ms) (/ dt i)))))))))
+
+(defn- sample
+  "ms per call of `f`, one sample of `reps` calls."
+  [f reps]
+  (let [t0 (now)]
+    (dotimes [_ reps] (f))
+    (/ (- (now) t0) reps)))
+
+;; --- cost ----------------------------------------------------------------------
+
+(defn- cast-all-views!
+  [buf vs projection opts]
+  (let [n (count vs)]
+    (loop [k 0]
+      (when (< k n)
+        (let [v (nth vs k)]
+          (camera/cast-view! buf (:grid v) (:cam v) projection opts))
+        (recur (inc k))))))
+
+(defn- sum-steps [^cast/RayBuffer buf]
+  (let [s (.-steps buf)] (areduce s i acc 0 (+ acc (aget s i)))))
+
+(defn ^:export cost
+  "Times `cast-view!` of every fixed view with `method` (\"subcell\", \"dda\",
+  \"march\"; `step` for march) under `projection`. Each sample casts all the
+  views `reps` times and lasts at least `min-ms`."
+  [method step projection min-ms samples warm-ms]
+  (let [vs @views
+        opts (method-opts method step)
+        proj (keyword projection)
+        buf (cast/ray-buffer rays-per-view)
+        rays (* rays-per-view (count vs))
+        steps (reduce + (map (fn [v] (camera/cast-view! buf (:grid v) (:cam v) proj opts)
+                                (sum-steps buf))
+                             vs))
+        f #(cast-all-views! buf vs proj opts)
+        reps (calibrate f warm-ms min-ms)
+        ms (vec (repeatedly samples #(sample f reps)))
+        ns-ray (mapv #(/ (* % 1e6) rays) ms)]
+    (clj->js {:method method :step (when (= method "march") step) :projection projection
+              :rays rays :steps steps :reps reps :ms-per-pass ms
+              :ns-per-ray (stats ns-ray)
+              :ns-per-step (stats (mapv #(/ (* % 1e6) steps) ms))
+              :rays-per-s (/ 1e9 (:median (stats ns-ray)))})))
+
+;; --- accuracy ------------------------------------------------------------------
+
+(def ^:private exact-cache (atom {}))
+
+(defn- exact-rays
+  "The exact reference for every ray of every view under `proj`: a vector,
+  per view, of JS arrays [length cell-x cell-y hit?] per ray."
+  [proj]
+  (or (@exact-cache proj)
+      (let [buf (cast/ray-buffer rays-per-view)
+            res (mapv (fn [{:keys [grid cam]}]
+                        (camera/aim! buf cam proj)
+                        (let [o (:pos cam) dx (.-dir-x buf) dy (.-dir-y buf)]
+                          (vec (for [i (range rays-per-view)]
+                                 (let [e (exact/cast-exact grid o [(aget dx i) (aget dy i)])]
+                                   {:length (:length e) :cell (:cell e) :hit? (:hit? e)})))))
+                      @views)]
+        (swap! exact-cache assoc proj res)
+        res)))
+
+(defn ^:export prepare-exact
+  "Computes (and caches) the exact reference for `projection`; returns the ms taken."
+  [projection]
+  (let [t0 (now)] (exact-rays (keyword projection)) (- (now) t0)))
+
+(defn ^:export accuracy
+  "Every fixed view cast with `method` under `projection`, against the exact
+  reference on the same directions: distance error (corrected, map units),
+  share of rays in the wrong cell (different hit/miss or cell), and the
+  worst column-height error in pixels at 1080 rows (rays both hit)."
+  [method step projection]
+  (let [proj (keyword projection)
+        opts (method-opts method step)
+        ex (exact-rays proj)
+        buf (cast/ray-buffer rays-per-view)
+        acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0})]
+    (doseq [[v es] (map vector @views ex)]
+      (camera/cast-view! buf (:grid v) (:cam v) proj opts)
+      (dotimes [i rays-per-view]
+        (let [e (nth es i)
+              corr (aget (.-corr buf) i)
+              d (aget (.-dist buf) i)
+              de (* (:length e) corr)
+              err (js/Math.abs (- d de))
+              hit (>= (aget (.-tile buf) i) 0)
+              wrong (or (not= hit (:hit? e))
+                        (and hit (not= (:cell e) [(aget (.-cell-x buf) i) (aget (.-cell-y buf) i)])))
+              col (if (and hit (:hit? e))
+                    (js/Math.abs (- (meter/column-height view-height d)
+                                    (meter/column-height view-height de)))
+                    0)]
+          (vswap! acc (fn [a] (-> a (update :n inc) (update :sum + err) (update :max max err)
+                                  (update :max-same max (if wrong 0 err))
+                                  (update :wrong + (if wrong 1 0))
+                                  (update :col max col) (update :sum-col + col)
+                                  (update :both + (if (and hit (:hit? e)) 1 0))))))))
+    (let [{:keys [n sum max max-same wrong col sum-col both]} @acc]
+      (clj->js {:method method :step (when (= method "march") step) :projection projection
+                :rays n :max-error max :mean-error (/ sum n) :max-error-right-cell max-same
+                :wrong-cell-share (/ wrong n) :wrong-cell-rays wrong
+                :max-column-px col :mean-column-px (/ sum-col (js/Math.max 1 both))}))))
+
+;; --- error against length --------------------------------------------------------
+
+(def long-map-size 600)
+
+(def ^:private long-map
+  (delay
+    (let [n long-map-size]
+      (grid/parse
+       (str/join
+        "\n" (for [y (range n)]
+               (apply str (for [x (range n)]
+                            (if (or (= x 0) (= y 0) (= x (dec n)) (= y (dec n))) "#" ".")))))
+       "open-600"))))
+
+(defn- long-rays
+  "`n` rays in the empty 600x600 walled map, each aimed at a point of the west
+  wall's inner face from a length drawn log-uniformly in [1, 560]."
+  [n]
+  (let [r (stab/rng 600)
+        hi (dec long-map-size)]
+    (loop [acc [] k 0]
+      (if (or (>= (count acc) n) (> k (* 1000 n)))
+        acc
+        (let [l (js/Math.pow 10 (* (r) (js/Math.log10 560)))
+              a (* (/ js/Math.PI 180) (+ 120 (* 120 (r))))
+              dx (js/Math.cos a) dy (js/Math.sin a)
+              ty (+ 1.5 (* (r) (- hi 3)))
+              ox (- 1 (* l dx)) oy (- ty (* l dy))]
+          (if (and (< 1.01 ox (- hi 0.01)) (< 1.01 oy (- hi 0.01)))
+            (recur (conj acc [ox oy dx dy]) (inc k))
+            (recur acc (inc k))))))))
+
+(def ^:private long-exact (atom nil))
+
+(defn ^:export error-vs-length
+  "Rays of every length in a big open map: per ray [exact length, error,
+  wrong-cell 0/1] for `method`, as a JS array of arrays."
+  [method step n]
+  (let [g @long-map
+        rays (long-rays n)
+        ex (or (and @long-exact (= (count @long-exact) (count rays)) @long-exact)
+               (reset! long-exact (mapv (fn [[ox oy dx dy]] (exact/cast-exact g [ox oy] [dx dy])) rays)))
+        {m :method s :step} (method-opts method step)
+        b (cast/ray-buffer 1)]
+    (clj->js
+     (mapv (fn [[ox oy dx dy] e]
+             (aset (.-dir-x b) 0 dx) (aset (.-dir-y b) 0 dy) (aset (.-corr b) 0 1)
+             (cast/cast-into! b 0 g ox oy m s js/Infinity)
+             (let [hit (>= (aget (.-tile b) 0) 0)]
+               [(:length e) (js/Math.abs (- (aget (.-len b) 0) (:length e)))
+                (if (or (not= hit (:hit? e))
+                        (and hit (not= (:cell e) [(aget (.-cell-x b) 0) (aget (.-cell-y b) 0)])))
+                  1 0)]))
+           rays ex))))
+
+;; --- projection geometry ---------------------------------------------------------
+
+(def straight-angle "Degrees between the view direction and the wall's normal." 25)
+(def straight-depth "Camera's distance from the wall face, map units." 3.25)
+
+(def ^:private wall-map
+  (delay
+    (let [w grid/max-size]
+      (grid/parse
+       (str/join
+        "\n" (concat [(apply str (repeat w "1"))]
+                     (repeat 6 (str "#" (apply str (repeat (- w 2) ".")) "#"))
+                     [(apply str (repeat w "#"))]))
+       "long-wall"))))
+
+(defn- line-deviation
+  "Max perpendicular distance of points (xs[i], ys[i]) from the line through
+  the first and last point (chord) and from their least-squares line."
+  [xs ys]
+  (let [n (count xs)]
+    (if (< n 3)
+      {:chord 0 :fit 0}
+      (let [mx (/ (reduce + xs) n) my (/ (reduce + ys) n)
+            sxx (reduce + (map #(let [d (- % mx)] (* d d)) xs))
+            sxy (reduce + (map #(* (- %1 mx) (- %2 my)) xs ys))
+            k (/ sxy sxx)
+            fit (/ (reduce max (map #(js/Math.abs (- %2 (+ my (* k (- %1 mx))))) xs ys))
+                   (js/Math.sqrt (+ 1 (* k k))))
+            x0 (first xs) y0 (first ys) x1 (peek xs) y1 (peek ys)
+            len (js/Math.hypot (- x1 x0) (- y1 y0))
+            chord (reduce max (map #(/ (js/Math.abs (- (* (- x1 x0) (- y0 %2)) (* (- x0 %1) (- y1 y0))))
+                                       len)
+                                   xs ys))]
+        {:chord chord :fit fit}))))
+
+(defn ^:export straightness
+  "A camera `straight-depth` from a 4094-cell straight wall, turned
+  `straight-angle` degrees from its normal, 1920 columns under `projection`
+  at `fov-deg`: how far the wall's top edge, y = (1080 - 1080/d)/2 per column
+  hitting it, departs from a straight line, in pixels (DDA)."
+  [projection fov-deg]
+  (let [g @wall-map
+        buf (cast/ray-buffer 1920)
+        ;; the wall is row 0, the camera below it looks towards -y (270 degrees)
+        cam {:pos [(/ (:width g) 2) (+ 1 straight-depth)] :angle (+ 270 straight-angle) :fov fov-deg}
+        wall (.charCodeAt "1" 0)]
+    (camera/cast-view! buf g cam (keyword projection) (method-opts "dda" 0))
+    (let [cols (filterv #(= wall (aget (.-tile buf) %)) (range 1920))
+          xs (mapv #(+ % 0.5) cols)
+          ys (mapv #(/ (- view-height (meter/column-height view-height (aget (.-dist buf) %))) 2) cols)
+          dev (line-deviation xs ys)]
+      (clj->js {:projection projection :fov fov-deg :columns (count cols)
+                :chord-px (:chord dev) :fit-px (:fit dev)
+                :top-min (when (seq ys) (reduce min ys)) :top-max (when (seq ys) (reduce max ys))}))))
+
+;; --- frame time --------------------------------------------------------------------
+
+(def frame-height 1080)
+(def ^:private flat {:fog-distance nil})
+(def ^:private frame-opts (method-opts "dda" 0))
+
+(defn- frame-setup [w]
+  (let [fb (render/framebuffer w frame-height)
+        ^js canvas (.createElement js/document "canvas")]
+    (set! (.-width canvas) w)
+    (set! (.-height canvas) frame-height)
+    (.appendChild (.-body js/document) canvas)
+    {:fb fb :rays (cast/ray-buffer w) :canvas canvas
+     :ctx (.getContext canvas "2d")
+     :image (js/ImageData. (.-bytes ^render/Framebuffer fb) w frame-height)}))
+
+(defn- frame-teardown [{:keys [^js canvas]}]
+  (.remove canvas))
+
+(defn ^:export frame-stages
+  "Whole frames at `w` x 1080, one ray per column, DDA, plane projection, no
+  fog, each stage timed: cast (`cast-view!`), floor and ceiling
+  (`draw-background!`), walls (`draw-walls!`), minimap (`draw-minimap!`),
+  blit (`putImageData` then a 1-pixel `getImageData`, which waits for the
+  put to complete). A sample draws every fixed view once (or more frames,
+  to last `min-ms`); returns per sample {frames, cast, background, walls,
+  minimap, blit, total} in ms per frame."
+  [w samples min-ms warm-frames]
+  (let [{:keys [fb rays ^js ctx image] :as s} (frame-setup w)
+        vs @views
+        nv (count vs)
+        acc (js/Float64Array. 6)
+        one! (fn [v]
+               (let [t0 (now)
+                     _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
+                     t1 (now)
+                     _ (render/draw-background! fb flat)
+                     t2 (now)
+                     _ (render/draw-walls! fb rays flat)
+                     t3 (now)
+                     _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+                     t4 (now)
+                     _ (.putImageData ctx image 0 0)
+                     _ (.getImageData ctx 0 0 1 1)
+                     t5 (now)]
+                 (aset acc 0 (+ (aget acc 0) (- t1 t0)))
+                 (aset acc 1 (+ (aget acc 1) (- t2 t1)))
+                 (aset acc 2 (+ (aget acc 2) (- t3 t2)))
+                 (aset acc 3 (+ (aget acc 3) (- t4 t3)))
+                 (aset acc 4 (+ (aget acc 4) (- t5 t4)))
+                 (aset acc 5 (+ (aget acc 5) (- t5 t0)))))]
+    (dotimes [k warm-frames] (one! (nth vs (mod k nv))))
+    (let [res (vec (for [_ (range samples)]
+                     (do (.fill acc 0)
+                         (let [t0 (now)
+                               frames (loop [k 0]
+                                        (one! (nth vs (mod k nv)))
+                                        (if (or (< (inc k) nv) (< (- (now) t0) min-ms))
+                                          (recur (inc k))
+                                          (inc k)))]
+                           (into {:frames frames}
+                                 (map (fn [key i] [key (/ (aget acc i) frames)])
+                                      [:cast :background :walls :minimap :blit :total]
+                                      (range 6)))))))]
+      (frame-teardown s)
+      (clj->js {:width w :height frame-height :rays w :samples res}))))
+
+;; --- plain JavaScript DDA ------------------------------------------------------------
+
+(defn- aimed-views
+  "Every fixed view aimed under the plane projection: [view buffer] pairs."
+  []
+  (mapv (fn [v] [v (camera/aim! (cast/ray-buffer rays-per-view) (:cam v) :plane)]) @views))
+
+(defn- cljs-cast-only!
+  "cast-view! without the aim: `raycaster.cast/cast-all!` on aimed rays."
+  [buf grid x y {:keys [method step max-distance]}]
+  (cast/cast-all! buf grid x y method step max-distance))
+
+(defn ^:export plain-compare
+  "The cljs DDA against bench/page/plain-dda.js on the same directions and
+  tiles (plane projection, every fixed view). Checks that both return the
+  same lengths (to 1e-12) and cells, then times, interleaved: cljs cast loop
+  (`raycaster.cast/cast-all!`, `cast-view!` without aiming), plain JS,
+  and cljs `cast-view!` (aim included)."
+  [min-ms samples warm-ms]
+  (let [avs (aimed-views)
+        out-len (js/Float64Array. rays-per-view)
+        out-cell (js/Int32Array. rays-per-view)
+        view-buf (cast/ray-buffer rays-per-view)
+        rays (* rays-per-view (count avs))
+        check (reduce
+               (fn [acc [v ^cast/RayBuffer b]]
+                 (let [{:keys [grid cam]} v [x y] (:pos cam) w (:width grid)]
+                   (cljs-cast-only! b grid x y frame-opts)
+                   (js/plainDda (:tiles grid) w (:height grid) x y (.-dir-x b) (.-dir-y b)
+                                rays-per-view js/Infinity out-len out-cell)
+                   (reduce (fn [acc i]
+                             (let [cell (if (>= (aget (.-tile b) i) 0)
+                                          (+ (* (aget (.-cell-y b) i) w) (aget (.-cell-x b) i))
+                                          -1)
+                                   d (js/Math.abs (- (aget (.-len b) i) (aget out-len i)))]
+                               (-> acc (update :max-diff max d)
+                                   (update :cell-mismatch + (if (= cell (aget out-cell i)) 0 1)))))
+                           acc (range rays-per-view))))
+               {:max-diff 0 :cell-mismatch 0} avs)
+        f-cljs #(doseq [[v b] avs]
+                  (let [[x y] (:pos (:cam v))] (cljs-cast-only! b (:grid v) x y frame-opts)))
+        f-js #(doseq [[v ^cast/RayBuffer b] avs]
+                (let [g (:grid v) [x y] (:pos (:cam v))]
+                  (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
+                               rays-per-view js/Infinity out-len out-cell)))
+        f-view #(doseq [[v _] avs]
+                  (camera/cast-view! view-buf (:grid v) (:cam v) :plane frame-opts))
+        r-cljs (calibrate f-cljs warm-ms min-ms)
+        r-js (calibrate f-js warm-ms min-ms)
+        r-view (calibrate f-view warm-ms min-ms)
+        ts (vec (for [_ (range samples)]
+                  [(sample f-cljs r-cljs) (sample f-js r-js) (sample f-view r-view)]))
+        nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]
+    (clj->js {:rays rays :check check
+              :cljs-cast-ns-per-ray (nsr 0) :js-ns-per-ray (nsr 1) :cljs-view-ns-per-ray (nsr 2)
+              :ratio-cast (/ (:median (nsr 1)) (:median (nsr 0)))
+              :ratio-view (/ (:median (nsr 1)) (:median (nsr 2)))
+              ;; per-sample ratios, for their spread
+              :ratio-cast-samples (mapv #(/ (nth % 1) (nth % 0)) ts)})))
+
+;; --- allocation ----------------------------------------------------------------------
+
+(def ^:private alloc-state (atom nil))
+
+(defn ^:export alloc-run
+  "Runs `frames` frames of one stage (\"none\" for the empty harness, \"cast\",
+  \"background\", \"walls\", \"minimap\", \"frame\" = all four, \"js\" = the
+  plain JS DDA on 640-ray views) on the prepared buffers; returns the rays cast."
+  [stage frames]
+  (let [{:keys [fb rays avs]} @alloc-state
+        vs @views nv (count vs)
+        out-len (js/Float64Array. rays-per-view)
+        out-cell (js/Int32Array. rays-per-view)]
+    (dotimes [k frames]
+      (let [v (nth vs (mod k nv))]
+        (case stage
+          "none" nil
+          "cast" (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
+          "background" (render/draw-background! fb flat)
+          "walls" (render/draw-walls! fb rays flat)
+          "minimap" (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+          "frame" (do (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
+                      (render/draw-background! fb flat)
+                      (render/draw-walls! fb rays flat)
+                      (render/draw-minimap! fb (:grid v) rays (:pos (:cam v))))
+          "js" (let [[av ^cast/RayBuffer b] (nth avs (mod k nv)) g (:grid av) [x y] (:pos (:cam av))]
+                 (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
+                              rays-per-view js/Infinity out-len out-cell)))))
+    (* frames (case stage "js" rays-per-view (.-n ^cast/RayBuffer rays)))))
+
+(defn ^:export alloc-prepare
+  "Allocates the buffers of a 1920 x 1080 frame and warms every stage up, so
+  that `alloc-run` allocates only what the stages themselves allocate."
+  [w]
+  (let [s (frame-setup w)
+        avs (aimed-views)]
+    (reset! alloc-state (assoc s :w w :avs avs))
+    (dotimes [_ 3] (doseq [k ["none" "cast" "background" "walls" "minimap" "frame" "js"]]
+                     (alloc-run k 20)))
+    w))
+
+;; --- page info ---------------------------------------------------------------------
+
+(defn ^:export info
+  "The fixed scenes and the timer's observed resolution."
+  []
+  (let [res (reduce min (for [_ (range 50)]
+                          (let [t0 (now)] (loop [] (let [t (now)] (if (= t t0) (recur) (- t t0)))))))]
+    (clj->js {:fov fov :rays-per-view rays-per-view :poses-per-scene poses-per-scene
+              :views (mapv (fn [{:keys [grid cam]}]
+                             {:map (:name grid) :width (:width grid) :height (:height grid)
+                              :pos (:pos cam) :angle (:angle cam)})
+                           @views)
+              :timer-resolution-ms res
+              :cross-origin-isolated (boolean (.-crossOriginIsolated js/window))
+              :user-agent (.-userAgent js/navigator)})))
