@@ -29,13 +29,18 @@ function speedAccuracy(r) {
   // one point per method: plane projection cost and accuracy
   const rows = r.cost.filter((c) => c.projection === 'plane').map((c) => {
     const a = r.accuracy.find((x) => x.label === c.label && x.projection === 'plane');
-    return { label: c.label, method: c.method, step: c.step, ns: c.ns_per_ray.median,
-             err: Math.max(ERROR_FLOOR, a.max_error), zero: a.max_error === 0 };
+    // the march's worst rays jumped a wall (an error of cells, whatever the
+    // step): plot the error of the rays that hit the right cell, which shows
+    // the step trade-off, and give the share of wrong-cell rays in the label
+    const wrong = a.wrong_cell_share > 0 ? ` (${(100 * a.wrong_cell_share).toFixed(1)}% wrong cell)` : '';
+    return { label: c.label + wrong, method: c.method, step: c.step, ns: c.ns_per_ray.median,
+             err: Math.max(ERROR_FLOOR, a.max_error_right_cell), zero: a.max_error_right_cell === 0 };
   });
   return {
     ...base,
     title: { text: 'Speed against accuracy (plane projection, fixed scenes)',
-             subtitle: `ns per ray (median) vs max distance error; zero errors drawn at ${ERROR_FLOOR}` },
+             subtitle: [`ns per ray (median) vs max distance error of the rays that hit the right cell;`,
+                        `zero errors drawn at ${ERROR_FLOOR}`] },
     width: 560, height: 360, data: { values: rows },
     layer: [
       { transform: [{ filter: "datum.method === 'march'" }],
@@ -45,7 +50,7 @@ function speedAccuracy(r) {
       { mark: { type: 'point', filled: true, size: 70 },
         encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
                     y: { field: 'err', type: 'quantitative', scale: { type: 'log' },
-                         title: 'max distance error, map units (log)' },
+                         title: 'max distance error (right cell), map units (log)' },
                     color: { field: 'method', type: 'nominal', title: 'method' } } },
       { mark: { type: 'text', align: 'left', dx: 6, dy: -6, fontSize: 10 },
         encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'err', type: 'quantitative' },

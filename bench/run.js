@@ -177,23 +177,10 @@ async function measure() {
     console.error(`bench: ${e.stack || e.message}`);
     throw e;
   } finally {
-    await closeBrowser(browser);
+    await browser.close();
     server.close();
   }
   return results;
-}
-
-/**
- * Closes the browser and removes its profile with retries: script/chromium.js
- * removes it on 'disconnected' without retrying, which races Chromium's own
- * last writes (ENOTEMPTY) and would kill the process after a good run.
- */
-async function closeBrowser(browser) {
-  const proc = browser.process();
-  const arg = proc && proc.spawnargs.find((a) => a.startsWith('--user-data-dir='));
-  browser.removeAllListeners('disconnected');
-  await browser.close();
-  if (arg) fs.rmSync(arg.slice('--user-data-dir='.length), { recursive: true, force: true, maxRetries: 10, retryDelay: 100 });
 }
 
 /** Bytes allocated per frame by each stage, from the sampling heap profiler. */

@@ -8,13 +8,10 @@
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
-const puppeteer = require('puppeteer-core');
 const { serve } = require('../script/serve');
+const { launch } = require('../script/chromium');
 
 const root = path.join(__dirname, '..');
-const CHROME = process.env.CHROME_BIN || '/usr/bin/chromium';
-const FLAGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-dev-shm-usage'];
 // main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
 const VIEWPORT = { width: 1280, height: 1000, deviceScaleFactor: 1 };
 const CHECK_TIMEOUT_MS = 30000;
@@ -76,7 +73,7 @@ async function holdKey(page, code, ms) {
 async function main() {
   const server = await serve(path.join(root, 'resources', 'public'), 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
-  const browser = await puppeteer.launch({ executablePath: CHROME, headless: true, args: FLAGS });
+  const browser = await launch();
   const problems = []; // console errors and page errors, for the whole session
   const results = [];
   const metrics = {};

@@ -20,7 +20,7 @@ async function launch(extraArgs = []) {
     userDataDir: profile,
     args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking',
            '--disable-component-update', '--disable-sync', '--no-first-run',
-           '--disable-quic', ...extraArgs],
+           '--disable-quic', '--disable-dev-shm-usage', ...extraArgs],
   });
   // Chromium may still be writing its profile as it exits: retry, and leave
   // the temporary folder behind rather than fail the caller
