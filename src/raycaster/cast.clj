@@ -5,14 +5,16 @@
 
 (defmacro hit!
   "Writes a hit into slot `i` of RayBuffer `b`: length `l`, point (hx, hy),
-  cell (cx, cy), tile `t`, side `s`, `n` steps."
+  cell (cx, cy), tile `t`, side `s`, `n` steps. `b` and `i` must be locals
+  (symbols), so that nothing is rebound: fresh locals here would give the
+  optimiser new variables to share with the walk's floats."
   [b i l hx hy cx cy t s n]
-  (let [b' (with-meta (gensym "b") {:tag 'raycaster.cast/RayBuffer})
-        i' (gensym "i")]
-    `(let [~b' ~b ~i' ~i]
-       (aset (.-len ~b') ~i' ~l) (aset (.-hit-x ~b') ~i' ~hx) (aset (.-hit-y ~b') ~i' ~hy)
-       (aset (.-cell-x ~b') ~i' ~cx) (aset (.-cell-y ~b') ~i' ~cy) (aset (.-tile ~b') ~i' ~t)
-       (aset (.-side ~b') ~i' ~s) (aset (.-steps ~b') ~i' ~n)
+  (assert (and (symbol? b) (symbol? i)) "hit!: b and i must be symbols")
+  (let [b (with-meta b {:tag 'raycaster.cast/RayBuffer})]
+    `(do
+       (aset (.-len ~b) ~i ~l) (aset (.-hit-x ~b) ~i ~hx) (aset (.-hit-y ~b) ~i ~hy)
+       (aset (.-cell-x ~b) ~i ~cx) (aset (.-cell-y ~b) ~i ~cy) (aset (.-tile ~b) ~i ~t)
+       (aset (.-side ~b) ~i ~s) (aset (.-steps ~b) ~i ~n)
        nil)))
 
 (defmacro miss!
