@@ -92,6 +92,15 @@
 (defn- axis [keys plus minus]
   (- (if (keys plus) 1 0) (if (keys minus) 1 0)))
 
+(defn- change-rays
+  "State with `d` more rays (a fraction, from holding K or L): the whole part
+  goes to the ray count, the rest is kept in `:rays-acc` for later ticks."
+  [state d]
+  (let [acc (+ (:rays-acc state 0) d)
+        whole (js/Math.trunc acc)]
+    (-> (set-rays state (+ (:rays state) whole))
+        (assoc :rays-acc (- acc whole)))))
+
 (defn tick
   "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
   :forward :back :left :right :strafe-left :strafe-right :fov-up :fov-down
@@ -108,10 +117,7 @@
         drays (* (axis keys :rays-up :rays-down) (:rays speeds) dt)]
     (cond-> (assoc state :player p)
       (not= 0 dfov) (set-fov (+ (:fov state) dfov))
-      (not= 0 drays) (-> (assoc :rays-acc (+ (:rays-acc state 0) drays))
-                         (as-> s (let [whole (js/Math.trunc (:rays-acc s))]
-                                   (-> (set-rays s (+ (:rays s) whole))
-                                       (assoc :rays-acc (- (:rays-acc s) whole)))))))))
+      (not= 0 drays) (change-rays drays))))
 
 (defn camera
   "The camera of `state`: `{:pos :angle :fov}`."

@@ -48,7 +48,11 @@
       (is (delta= 2.8 (first (get-in s [:player :pos]))))))
   (testing "I/O and K/L change FOV and rays"
     (is (> (:fov (state/tick s0 {:dt 0.1 :keys #{:fov-up}})) (:fov s0)))
-    (is (< (:rays (state/tick s0 {:dt 0.1 :keys #{:rays-down}})) (:rays s0)))))
+    (is (< (:rays (state/tick s0 {:dt 0.1 :keys #{:rays-down}})) (:rays s0))))
+  (testing "L held over many short frames still adds rays: fractions accumulate"
+    ;; 1/256 s frames keep the sums exact in binary floating point
+    (let [s (nth (iterate #(state/tick % {:dt (/ 1 256) :keys #{:rays-up}}) s0) 128)]
+      (is (= (+ (:rays s0) 120) (:rays s)) "0.5 s at 240 rays per second"))))
 
 (deftest walls-block-and-the-player-slides
   (testing "walking into the east wall stops short of it"
