@@ -8,7 +8,8 @@
     measurable.
 
   Results go into a `RayBuffer`, a structure of typed arrays reused across
-  frames, so the per-ray loops allocate nothing. `cast-ray` wraps one ray in
+  frames, so the per-ray loops create no objects and call no functions
+  (docs/bench.md measures what V8 still boxes). `cast-ray` wraps one ray in
   and out of persistent data for the API surface and tests.
 
   Lengths and points are in map units; a ray's origin cell is the one it
