@@ -78,7 +78,8 @@
         s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
         {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
-        opts {:method (:method s) :step (:step s) :max-distance js/Infinity}]
+        opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
+        tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
     (let [t1 (js/performance.now)
           _ (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda))
@@ -90,7 +91,7 @@
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
-        (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 t0) :draw-ms (- t3 t2)
+        (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px})))
     (ui/sync! s)
     (show-error! (:error s))

@@ -15,10 +15,11 @@
 (def controls
   "The page's controls. `:value` reads the shown value from the state,
   `:update` is the pure updater the input's value goes through."
-  [{:id "fov" :label "FOV" :kind :range :min 20 :max (constantly 170) :step 1
+  [{:id "fov" :label "FOV" :kind :range
+    :min (first (:fov state/limits)) :max (constantly (second (:fov state/limits))) :step 1
     :value :fov :show #(str (js/Math.round %) "°")
     :update #(state/set-fov %1 (js/parseFloat %2))}
-   {:id "rays" :label "Rays" :kind :range :min 16 :max :max-rays :step 1
+   {:id "rays" :label "Rays" :kind :range :min (first (:rays state/limits)) :max :max-rays :step 1
     :value :rays :show str
     :update #(state/set-rays %1 (js/parseFloat %2))}
    {:id "method" :label "Method" :kind :select :options (map name cast/methods)
