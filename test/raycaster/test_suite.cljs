@@ -11,10 +11,12 @@
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.grid-test]
+            [raycaster.meter-test]
             [raycaster.png-test]
             [raycaster.render-test]
             [raycaster.stability-test]
-            [raycaster.state-test]))
+            [raycaster.state-test]
+            [raycaster.ui-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -24,7 +26,9 @@
     raycaster.cell-test
     raycaster.exact-test
     raycaster.grid-test
+    raycaster.meter-test
     raycaster.png-test
     raycaster.render-test
     raycaster.stability-test
-    raycaster.state-test])
+    raycaster.state-test
+    raycaster.ui-test])

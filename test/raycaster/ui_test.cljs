@@ -1,0 +1,44 @@
+(ns raycaster.ui-test
+  "The pure half of the UI: the controls' updaters and the HUD text (the DOM
+  half is covered end to end)."
+  (:require [cljs.test :refer [deftest is testing]]
+            [clojure.string :as str]
+            [raycaster.state :as state]
+            [raycaster.ui :as ui]))
+
+(def s0 (state/initial-state))
+
+(defn- control [id] (first (filter #(= id (:id %)) ui/controls)))
+
+(defn- set-control [s id value] ((:update (control id)) s value))
+
+(deftest controls-go-through-clamping-updaters
+  (is (= 170 (:fov (set-control s0 "fov" "999"))))
+  (is (= 20 (:fov (set-control s0 "fov" "-5"))))
+  (is (= (:fov s0) (:fov (set-control s0 "fov" "wide"))) "text that is not a number changes nothing")
+  (is (= 16 (:rays (set-control s0 "rays" "3"))))
+  (is (= :march (:method (set-control s0 "method" "march"))))
+  (is (= :dda (:method (set-control s0 "method" "warp"))))
+  (is (= 0.25 (:step (set-control s0 "step" "0.25"))))
+  (is (= :fisheye (:projection (set-control s0 "projection" "fisheye"))))
+  (is (false? (:fog? (set-control s0 "fog" false))))
+  (is (= "maze" (:map-name (set-control s0 "map" "maze")))))
+
+(deftest every-option-a-control-offers-is-accepted
+  (doseq [{:keys [id kind options value]} ui/controls
+          :when (= kind :select)
+          o options]
+    (is (= o (str (value (set-control s0 id o)))) (str id " " o))))
+
+(deftest the-slider-ranges-are-the-state-limits
+  (is (= (first (:fov state/limits)) (:min (control "fov"))))
+  (is (= (second (:fov state/limits)) ((:max (control "fov")) s0)))
+  (is (= 300 ((:max (control "rays")) (state/set-max-rays s0 300)))))
+
+(deftest hud-names-method-projection-and-timings
+  (let [stats {:fps 59.6 :ms 3.21 :cast-ms 0.42 :draw-ms 1.5 :error-px 2.25}
+        [line1 line2] (str/split-lines (ui/hud-text (-> s0 (state/set-method :march) (state/set-step 0.1)) stats))]
+    (is (= "60 fps  3.2 ms  FOV 66°  256 rays  march  step 0.1  fan" line1))
+    (is (= "cast 0.42 ms  draw 1.50 ms  error vs dda 2.3 px" line2)))
+  (is (not (str/includes? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0}) "step"))
+      "the march step shows only for the march"))
