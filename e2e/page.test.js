@@ -170,6 +170,19 @@ async function main() {
       assert(await max() === 1024, `#rays max ${await max()} after resizing back`);
     });
 
+    await check('the canvas backing store follows devicePixelRatio', async () => {
+      await page.setViewport({ ...VIEWPORT, deviceScaleFactor: 2 });
+      await frames(page, 3);
+      const size = await page.$eval('#view', (c) => ({ cw: c.clientWidth, w: c.width, h: c.height }));
+      assert(size.cw === 1024 && size.w === 2048 && size.h === 1024, `at DPR 2: ${JSON.stringify(size)}`);
+      const p = await picture(page);
+      assert(p.wallShare > 0.5, `at DPR 2 only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
+      await page.setViewport(VIEWPORT);
+      await frames(page, 3);
+      const back = await page.$eval('#view', (c) => c.width);
+      assert(back === 1024, `canvas ${back} px wide back at DPR 1`);
+    });
+
     await check('a bad map file shows file:line:column in #error and keeps the map', async () => {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-e2e-'));
       const file = path.join(dir, 'bad-map.txt');
