@@ -84,13 +84,9 @@
           :else
           (let [sw (cell/sub-extent cx px dx)
                 sh (cell/sub-extent cy py dy)
-                below (cell/below-diagonal? sw sh dy)
-                vertical (and below (not (zero? dx)))
-                horizontal (and (not below) (not (zero? dy)))
-                s (cond vertical (/ sw dx) horizontal (/ sh dy) :else 1)]
-            (recur (+ px (* dx s)) (+ py (* dy s))
-                   (cond vertical side-x horizontal side-y :else side-none)
-                   (inc steps))))))))
+                crossed (cell/crossing-side sw sh dx dy)
+                s (case crossed 0 (/ sw dx) 1 (/ sh dy) 1)]
+            (recur (+ px (* dx s)) (+ py (* dy s)) crossed (inc steps))))))))
 
 (defn- cast-dda!
   [^RayBuffer b i tiles w h ox oy max-dist]

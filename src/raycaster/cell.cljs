@@ -40,17 +40,29 @@
   (<= (js/Math.abs (js/Math.asin dy))
       (js/Math.abs (js/Math.asin (/ h (js/Math.sqrt (+ (* w w) (* h h))))))))
 
-(defn crossing-scale
-  "How far, in map units, to scale the unit direction (dx, dy) from the sub
-  cell's vertex to reach its side, given the sub cell's signed width `w` and
-  height `h`: w/dx for the vertical side (at or below the diagonal), h/dy for
-  the horizontal side, and 1 when the component it needs is zero."
+(defn crossing-side
+  "Which side of a sub cell with signed width `w` and height `h` the unit
+  direction (dx, dy) reaches from its vertex: 0 for the vertical side (a grid
+  line x = k; at or below the diagonal), 1 for the horizontal side, 2 when
+  the component it needs is zero (the article then steps by a scale of 1).
+  The codes are raycaster.cast's side codes."
   [w h dx dy]
   (let [below (below-diagonal? w h dy)]
     (cond
-      (and below (not= dx 0)) (/ w dx)
-      (and (not below) (not= dy 0)) (/ h dy)
-      :else 1)))
+      (and below (not (zero? dx))) 0
+      (and (not below) (not (zero? dy))) 1
+      :else 2)))
+
+(defn crossing-scale
+  "How far, in map units, to scale the unit direction (dx, dy) from the sub
+  cell's vertex to reach its side, given the sub cell's signed width `w` and
+  height `h`: w/dx for the vertical side, h/dy for the horizontal side, and 1
+  when the component it needs is zero (see `crossing-side`)."
+  [w h dx dy]
+  (case (crossing-side w h dx dy)
+    0 (/ w dx)
+    1 (/ h dy)
+    1))
 
 (defn parent-cell
   "The cell `[x y]` (map units) with unit direction `[dx dy]` is in, as

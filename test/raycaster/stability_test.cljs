@@ -8,10 +8,13 @@
 
 (defonce results (delay (st/run)))
 
+(defn- summary
+  "The summary of `method` (a label of st/methods) on `family`."
+  [method family]
+  (:summary (first (filter #(and (= family (:family %)) (= method (:method %))) @results))))
+
 (defn- failures [method family]
-  (let [{:keys [summary]} (first (filter #(and (= family (:family %)) (= method (:method %)))
-                                         @results))]
-    (select-keys summary [:wrong :wrong-ties])))
+  (select-keys (summary method family) [:wrong :wrong-ties]))
 
 (deftest dda-is-exact-but-for-corner-ties
   (doseq [{:keys [family method outcomes]} @results
@@ -69,12 +72,8 @@
     (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0]] (table "march 0.01")))))
 
 (deftest subcell-error-grows-along-long-rays
-  (let [long-err (:max-error (:summary (first (filter #(and (= "long" (:family %))
-                                                             (= "subcell" (:method %)))
-                                                       @results))))
-        dda-err (:max-error (:summary (first (filter #(and (= "long" (:family %))
-                                                            (= "dda" (:method %)))
-                                                      @results))))]
+  (let [long-err (:max-error (summary "subcell" "long"))
+        dda-err (:max-error (summary "dda" "long"))]
     (testing "each sub-cell step rounds the new point, so error accumulates with
               the cells crossed; DDA recomputes the length from the crossed line"
       (is (> long-err (* 10 dda-err)))
