@@ -314,7 +314,8 @@ function decodePng(buf) {
 
 check('render writes a PNG of the requested size with walls in it', () => {
   const out = path.join(tmp, 'frame.png');
-  ok(['render', '--map', courtyard, '--width', '96', '--height', '60', '--out', out]);
+  ok(['render', '--map', courtyard, '--width', '96', '--height', '60', '--out', out,
+      '--textures', 'off', '--floor', 'flat']);
   const img = decodePng(fs.readFileSync(out));
   assert.equal(img.width, 96);
   assert.equal(img.height, 60);
@@ -345,6 +346,47 @@ check('render: --rays, --minimap, --out -', () => {
   assert.deepEqual(pb.pixel(10, 10), [20, 20, 26, 255], "the minimap's floor");
   assert.notDeepEqual(pa.pixel(10, 10), pb.pixel(10, 10));
   assert.deepEqual(pa.pixel(150, 50), pb.pixel(150, 50), 'the view outside the minimap is unchanged');
+});
+
+// The golden picture: a fixed textured pose, compared pixel by pixel (decoded,
+// so a different PNG encoder or compression level does not matter).
+const GOLDEN = path.join('e2e', 'golden', 'courtyard-textured-160x80.png');
+const GOLDEN_ARGS = ['--map', 'courtyard', '--pos', '3.5,2.5', '--angle', '30', '--fov', '66',
+                     '--projection', 'plane', '--method', 'dda', '--width', '160', '--height', '80',
+                     '--textures', 'on', '--floor', 'textured'];
+
+check('render: the textured golden picture, exactly', () => {
+  const png = ok(['render', ...GOLDEN_ARGS, '--out', '-'], { binary: true });
+  const got = decodePng(png);
+  const want = decodePng(fs.readFileSync(path.join(root, GOLDEN)));
+  const regen = `if the picture is meant to change, regenerate it with: ` +
+    `npm run --silent render -- ${GOLDEN_ARGS.join(' ')} --out ${GOLDEN}`;
+  assert.deepEqual([got.width, got.height], [want.width, want.height], `size; ${regen}`);
+  let diff = 0, first = null;
+  for (let y = 0; y < want.height; y++) {
+    for (let x = 0; x < want.width; x++) {
+      const a = got.pixel(x, y), b = want.pixel(x, y);
+      if (a.some((c, i) => c !== b[i])) { diff += 1; if (!first) first = `(${x}, ${y}): ${a} instead of ${b}`; }
+    }
+  }
+  assert.equal(diff, 0, `${diff} pixels differ from ${GOLDEN}, the first at ${first}; ${regen}`);
+  // the picture is not trivially flat: many colours on walls, floor and ceiling
+  const colours = new Set();
+  for (let y = 0; y < want.height; y++) for (let x = 0; x < want.width; x++) colours.add(want.pixel(x, y).join());
+  assert.ok(colours.size > 500, `only ${colours.size} colours in the golden picture`);
+});
+
+check('render: --textures and --floor switch walls and floor between textures and flat', () => {
+  const pic = (t, f) => decodePng(ok(['render', ...GOLDEN_ARGS.slice(0, -4), '--textures', t, '--floor', f,
+                                      '--out', '-'], { binary: true }));
+  const pics = { onT: pic('on', 'textured'), onF: pic('on', 'flat'), offT: pic('off', 'textured'), offF: pic('off', 'flat') };
+  // row 40 crosses walls; row 79 is floor in every column here, row 0 ceiling
+  const row = (img, y) => Array.from({ length: 160 }, (_, x) => img.pixel(x, y).join()).join(' ');
+  assert.equal(row(pics.onT, 79), row(pics.offT, 79), 'the floor does not depend on the wall switch');
+  assert.notEqual(row(pics.onT, 79), row(pics.onF, 79), '--floor flat changes the floor');
+  assert.equal(new Set(row(pics.offF, 79).split(' ')).size, 1, 'a flat floor row is one colour');
+  assert.notEqual(row(pics.onT, 40), row(pics.offT, 40), '--textures off changes the walls');
+  assert.equal(row(pics.onF, 40), row(pics.onT, 40), 'the walls do not depend on the floor switch at the horizon');
 });
 
 check('--help prints usage and exits 0', () => {
@@ -406,6 +448,9 @@ const badCases = [
   [['render', '--map', courtyard, '--out', path.join(tmp, 'no', 'dir', 'x.png')], /--out: cannot write/],
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--rays-from', raysFile], /unknown option "--rays-from"/],
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--pos', '0,0'], /--pos: .*inside a wall/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--textures', 'maybe'], /--textures: unknown textures "maybe"; expected one of on, off/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--floor', 'carpet'], /--floor: unknown floor "carpet"; expected one of textured, flat/],
+  [['cast', '--map', courtyard, '--textures', 'on'], /unknown option "--textures"/],
   [['frobnicate'], /unknown command "frobnicate"/],
 ];
 

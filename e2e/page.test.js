@@ -55,6 +55,40 @@ const picture = (page) => page.evaluate(() => {
   return { w, h, hash, wallShare: walls / total };
 });
 
+/** Runs `fn` with flat walls, a flat floor and no fog (the colours `picture`
+ *  classifies), then switches them back on. */
+async function flat(page, fn) {
+  const set = (id, on) => page.$eval(`#${id}`, (e, on) => {
+    if (e.checked !== on) e.click();
+  }, on);
+  await set('textures', false);
+  await page.select('#floor', 'flat');
+  await set('fog', false);
+  await frames(page, 2);
+  try { return await fn(); } finally {
+    await set('textures', true);
+    await page.select('#floor', 'textured');
+    await set('fog', true);
+    await frames(page, 2);
+  }
+}
+
+/** Distinct colours per column in the +-16 rows around the horizon, averaged
+ *  over the 17 columns at the centre of the view. */
+const centreColours = (page) => page.evaluate(() => {
+  const c = document.getElementById('view');
+  const { width: w, height: h } = c;
+  const half = Math.floor(h / 2);
+  const d = c.getContext('2d').getImageData(Math.floor(w / 2) - 8, half - 16, 17, 32).data;
+  let sum = 0;
+  for (let x = 0; x < 17; x++) {
+    const seen = new Set();
+    for (let y = 0; y < 32; y++) { const i = 4 * (y * 17 + x); seen.add(`${d[i]},${d[i + 1]},${d[i + 2]}`); }
+    sum += seen.size;
+  }
+  return sum / 17;
+});
+
 function inWall(map, [x, y]) {
   const row = map[Math.floor(y)];
   if (!row) return true;
@@ -118,8 +152,43 @@ async function main() {
     });
 
     await check('the canvas shows walls around the horizon', async () => {
-      const p = await picture(page);
+      const p = await flat(page, () => picture(page));
       assert(p.wallShare > 0.5, `only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
+    });
+
+    await check('textured by default; T and the checkbox switch wall textures, G the floor; the HUD says which', async () => {
+      const s = await state(page);
+      assert(s.textures === true && s.floor === 'textured', `default ${JSON.stringify(s)}`);
+      const hud = () => page.$eval('#hud', (e) => e.textContent);
+      assert(/textured\s+floor textured/.test(await hud()), `HUD ${await hud()}`);
+      const before = await picture(page);
+      await page.focus('#view');
+      await page.keyboard.press('KeyT');
+      await frames(page, 3);
+      const off = await picture(page);
+      assert((await state(page)).textures === false, 'T did not switch textures off');
+      assert(off.hash !== before.hash, 'switching textures off did not change the canvas');
+      assert(/flat\s+floor textured/.test(await hud()), `HUD ${await hud()}`);
+      await page.click('#textures');
+      await frames(page, 3);
+      assert((await state(page)).textures === true, 'the checkbox did not switch textures on');
+      assert((await picture(page)).hash === before.hash, 'textures back on: not the same picture');
+      await page.focus('#view');
+      await page.keyboard.press('KeyG');
+      await frames(page, 3);
+      assert((await state(page)).floor === 'flat', 'G did not switch the floor to flat');
+      assert((await picture(page)).hash !== before.hash, 'a flat floor did not change the canvas');
+      assert(/floor flat/.test(await hud()), `HUD ${await hud()}`);
+      await page.keyboard.press('KeyG');
+      await frames(page, 3);
+      assert((await state(page)).floor === 'textured', 'G did not switch the floor back');
+    });
+
+    await check('with textures on, a wall region has many distinct colours (flat: one a column)', async () => {
+      const textured = await centreColours(page);
+      const plain = await flat(page, () => centreColours(page));
+      assert(textured >= 4, `textured walls: ${textured.toFixed(1)} colours per column`);
+      assert(plain <= 1.5, `flat walls: ${plain.toFixed(1)} colours per column`);
     });
 
     await check('the FOV slider changes the picture and the shown value', async () => {
@@ -175,7 +244,7 @@ async function main() {
       await frames(page, 3);
       const size = await page.$eval('#view', (c) => ({ cw: c.clientWidth, w: c.width, h: c.height }));
       assert(size.cw === 1024 && size.w === 2048 && size.h === 1024, `at DPR 2: ${JSON.stringify(size)}`);
-      const p = await picture(page);
+      const p = await flat(page, () => picture(page));
       assert(p.wallShare > 0.5, `at DPR 2 only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
       await page.setViewport(VIEWPORT);
       await frames(page, 3);
@@ -198,7 +267,7 @@ async function main() {
         const after = await state(page);
         assert(after.map === before.map && after.pos.join() === before.pos.join(),
           `map changed: ${before.map} ${before.pos} -> ${after.map} ${after.pos}`);
-        assert((await picture(page)).wallShare > 0.3, 'the view is no longer drawn');
+        assert((await flat(page, () => picture(page))).wallShare > 0.3, 'the view is no longer drawn');
       } finally { fs.rmSync(dir, { recursive: true, force: true }); }
     });
 
@@ -241,9 +310,9 @@ async function main() {
       const hudError = async () => {
         await sleep(700); // the HUD averages over 500 ms
         const hud = await page.$eval('#hud', (e) => e.textContent);
-        const m = /error vs dda ([\d.]+) px/.exec(hud);
-        assert(m, `HUD ${JSON.stringify(hud)} has no error figure`);
-        return { hud, px: Number(m[1]) };
+        const m = /error vs dda ([\d.]+) px ([\d.]+) texels/.exec(hud);
+        assert(m, `HUD ${JSON.stringify(hud)} has no error figures`);
+        return { hud, px: Number(m[1]), texels: Number(m[2]) };
       };
       // reddish pixels in the view's top row: only the overlay tints the ceiling red
       const redTop = () => page.evaluate(() => {
@@ -255,12 +324,14 @@ async function main() {
       });
       await page.select('#method', 'dda');
       const dda = await hudError();
-      assert(dda.px === 0, `DDA against itself: ${dda.hud}`);
+      assert(dda.px === 0 && dda.texels === 0, `DDA against itself: ${dda.hud}`);
       await page.select('#method', 'march');
       await page.select('#step', '1');
       const march = await hudError();
       assert(/march/.test(march.hud) && /step 1\b/.test(march.hud), `HUD does not name the method: ${march.hud}`);
       assert(march.px > 1, `march step 1 should be off by pixels: ${march.hud}`);
+      assert(march.texels > 1 && march.texels > dda.texels,
+        `march step 1 should read texels further off than DDA: ${march.hud}`);
       const plain = await redTop();
       await page.click('#overlay');
       await frames(page, 3);

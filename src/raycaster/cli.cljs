@@ -62,6 +62,8 @@ options:
   --width W            image width in pixels, 1 to 16384 (default 640)
   --height H           image height in pixels, 1 to 16384 (default 400)
   --rays N             rays, 1 to W (default W: one per column)
+  --textures on|off    textured walls, or flat colours (default on)
+  --floor F            textured | flat floor and ceiling (default textured)
   --minimap            draw the top-down map with the rays in the corner
   --out FILE           the PNG file to write, - for stdout (required)
   --help               this text
@@ -94,7 +96,8 @@ Bad input exits with code 2 and one line on stderr.\n")})
   "Per command: options that take a value, and flags."
   {"cast" {:options (into (conj casting-options "rays-from") camera-options)
            :flags #{"help"}}
-   "render" {:options (into casting-options (conj camera-options "width" "height" "out"))
+   "render" {:options (into casting-options (conj camera-options "width" "height" "out"
+                                                  "textures" "floor"))
              :flags #{"help" "minimap"}}})
 
 (defn- option-like?
@@ -396,10 +399,15 @@ Bad input exits with code 2 and one line on stderr.\n")})
               (when (> n w) (fail (str "--rays: " n " is more than --width " w)))
               n)
             w)
+        textures (choice-option opts "textures" :on [:on :off])
+        floor (choice-option opts "floor" :textured [:textured :flat])
         fb (render/framebuffer w h)
-        rays (cast/ray-buffer n)]
+        rays (cast/ray-buffer n)
+        ;; the floor follows one direction per pixel column, as in the page
+        cols (if (= n w) rays (camera/aim! (cast/ray-buffer w) camera projection))]
     (camera/cast-view! rays grid camera projection copts)
-    (render/draw-view! fb rays)
+    (render/draw-view! fb rays {:textured-walls? (= textures :on) :textured-floor? (= floor :textured)
+                                :origin (:pos camera) :columns cols})
     (when (get opts "minimap")
       (render/draw-minimap! fb grid rays (:pos camera)))
     (let [bytes (png/encode w h (.-bytes ^render/Framebuffer fb) #(.deflateSync zlib %))]

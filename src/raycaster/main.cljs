@@ -13,9 +13,9 @@
 
 ;; Effects-side scratch: held keys, reused buffers, frame timing.
 (defonce held (atom #{}))
-(defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
+(defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
                         :frames 0 :stats-ts 0 :acc {}
-                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
+                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}}))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
@@ -43,17 +43,20 @@
 
 (defn- buffers-for
   "Reused ray buffers (the method's, DDA's for the meter, the wrong-column
-  flags) and framebuffer, reallocated only when sizes change."
+  flags, one aimed per screen column for the floor) and framebuffer,
+  reallocated only when sizes change."
   [n w h]
-  (let [{:keys [^cast/RayBuffer rays ^render/Framebuffer fb] :as s} @scratch
+  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^render/Framebuffer fb] :as s} @scratch
         fresh-rays? (not (and rays (= n (.-n rays))))
+        fresh-cols? (not (and cols (= w (.-n cols))))
         fresh-fb? (not (and fb (= w (.-width fb)) (= h (.-height fb))))
         s' (cond-> s
              fresh-rays? (assoc :rays (cast/ray-buffer n) :ref (cast/ray-buffer n)
                                 :wrong (js/Uint8Array. n))
+             fresh-cols? (assoc :cols (cast/ray-buffer w))
              fresh-fb? (as-> s (let [fb (render/framebuffer w h)]
                                  (assoc s :fb fb :image (js/ImageData. (.-bytes fb) w h)))))]
-    (when (or fresh-rays? fresh-fb?) (reset! scratch s'))
+    (when (or fresh-rays? fresh-cols? fresh-fb?) (reset! scratch s'))
     s'))
 
 (defn- accumulate!
@@ -67,7 +70,8 @@
       (swap! scratch assoc :frames 0 :stats-ts ts :acc {}
              :stats (-> (update-vals acc #(/ % n))
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
-                               :error-px (:error-px sample))))
+                               :error-px (:error-px sample)
+                               :error-texels (:error-texels sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
 (defn- frame! [^js canvas ^js ctx ts]
@@ -76,23 +80,32 @@
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
         s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
-        {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
+        {:keys [rays ref wrong cols fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
-        opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
+        ;; with fog on, nothing past the fog is visible: rays stop there
+        opts {:method (:method s) :step (:step s) :max-distance (state/max-distance s)}
+        style (state/view-style s (:pos cam))
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
     (let [t1 (js/performance.now)
-          _ (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda))
-          error-px (meter/measure! rays ref wrong h)
-          t2 (js/performance.now)]
-      (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
+          dda? (= :dda (:method s))
+          ;; DDA against itself needs no second cast
+          _ (if dda?
+              (.fill wrong 0)
+              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda)))
+          error-px (if dda? 0 (meter/measure! rays ref wrong h))
+          error-texels (if dda? 0 (meter/texel-error rays ref))
+          t2 (js/performance.now)
+          floor-cols (when (:textured-floor? style)
+                       (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
+      (render/draw-view! fb rays (assoc style :columns floor-cols))
       (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
       (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
         (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
-                         :error-px error-px})))
+                         :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
     (show-error! (:error s))
     (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))
@@ -109,12 +122,14 @@
 
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays,
-  method, projection, map, error."
+  method, projection, map, error, textures (boolean), floor (textured or
+  flat)."
   []
   (let [s @app]
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
               :fov (:fov s) :rays (:rays s) :method (name (:method s))
-              :projection (name (:projection s)) :map (:map-name s) :error (:error s)})))
+              :projection (name (:projection s)) :map (:map-name s) :error (:error s)
+              :textures (:textures? s) :floor (name (:floor s))})))
 
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
@@ -131,6 +146,11 @@
     (ui/mount! (js/document.getElementById "controls") #(swap! app %))
     (js/addEventListener "keydown"
                          (fn [^js e]
+                           (when-let [f (ui/key-toggles (.-code e))]
+                             (when-not (or (.-repeat e)
+                                           (= "INPUT" (some-> js/document.activeElement .-tagName)))
+                               (.preventDefault e)
+                               (swap! app f)))
                            (when-let [a (key-actions (.-code e))]
                              (when-not (= "INPUT" (some-> js/document.activeElement .-tagName))
                                (.preventDefault e))

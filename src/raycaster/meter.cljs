@@ -1,7 +1,8 @@
 (ns raycaster.meter
   "The live accuracy meter: the rays of one method against DDA on the same
   directions, as column-height error in pixels."
-  (:require [raycaster.cast :as cast]))
+  (:require [raycaster.cast :as cast]
+            [raycaster.texture :as tex]))
 
 (defn column-height
   "The drawn height, in pixels, of a wall at `distance` map units in a view
@@ -36,4 +37,28 @@
           ;; deliberate mutation: the flags buffer is reused every frame
           (aset wrong i (if bad 1 0))
           (recur (inc i) (js/Math.max worst err)))
+        worst))))
+
+(defn- ray-u
+  "The wall texture coordinate u of ray `i` of RayBuffer `b` (a hit)."
+  [^cast/RayBuffer b i]
+  (tex/face-u (aget (.-side b) i) (aget (.-dir-x b) i) (aget (.-dir-y b) i)
+              (aget (.-hit-x b) i) (aget (.-hit-y b) i) (aget (.-cell-x b) i) (aget (.-cell-y b) i)))
+
+(defn texel-error
+  "The worst texture-coordinate error of RayBuffer `rays` against
+  `reference` (DDA on the same directions), in texels at `raycaster.texture/size`
+  texels per cell: |u - u_ref| x 64 over the rays that hit the same cell in
+  both. 0 when no ray does."
+  [^cast/RayBuffer rays ^cast/RayBuffer reference]
+  (let [n (.-n rays)
+        t (.-tile rays) rt (.-tile reference)
+        cx (.-cell-x rays) rcx (.-cell-x reference)
+        cy (.-cell-y rays) rcy (.-cell-y reference)]
+    (loop [i 0, worst 0]
+      (if (< i n)
+        (if (and (>= (aget t i) 0) (>= (aget rt i) 0)
+                 (== (aget cx i) (aget rcx i)) (== (aget cy i) (aget rcy i)))
+          (recur (inc i) (js/Math.max worst (* tex/size (js/Math.abs (- (ray-u rays i) (ray-u reference i))))))
+          (recur (inc i) worst))
         worst))))

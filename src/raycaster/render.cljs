@@ -5,18 +5,46 @@
 
   The renderer only consumes a cast `RayBuffer`: screen column x shows ray
   floor(x * rays / width), a wall column `height / distance` pixels tall
-  centred on the horizon (the seed's projection)."
-  (:require [raycaster.cast :as cast]))
+  centred on the horizon (the seed's projection). Walls are flat colours
+  or textures (`raycaster.texture`); floor and ceiling flat gradients or
+  textures cast per pixel.
 
-(deftype Framebuffer [width height pixels bytes])
+  Every pass runs over rows, top and bottom half together: a wall column
+  covers rows [top, height - top), symmetric about the centre, so the
+  row pair (y, height - 1 - y) is covered by the same columns and sees the
+  same floor distance. Writing whole rows keeps the memory access sequential
+  (a column of a 1920-pixel-wide frame touches a new cache line per pixel)."
+  (:require [raycaster.cast :as cast]
+            [raycaster.texture :as tex]))
+
+(deftype Framebuffer [width height pixels bytes all
+                      ;; per-frame scratch, written by prepare-columns! (one slot per
+                      ;; screen column or row): deliberate mutation, reused every frame
+                      top v0 vstep texel alpha colour kx ky line
+                      head next row-bg row-dist])
 
 (defn framebuffer
   "A `width` x `height` pixel framebuffer, all pixels transparent black.
   `pixels` is a Uint32Array, `bytes` a Uint8ClampedArray over the same
-  memory (RGBA order, as `ImageData` wants)."
+  memory (RGBA order, as `ImageData` wants); the rest is scratch the
+  passes reuse (two spare rows after the image, per-column and per-row
+  arrays). The passes write pixels through `all`, an Int32Array over the
+  image and the spare rows: an opaque pixel read as a signed 32-bit
+  integer is a small negative number, which V8 keeps unboxed (a Uint32
+  above 2^31 is a double)."
   [width height]
-  (let [buf (js/ArrayBuffer. (* 4 width height))]
-    (Framebuffer. width height (js/Uint32Array. buf) (js/Uint8ClampedArray. buf))))
+  (let [n (* width height)
+        buf (js/ArrayBuffer. (* 4 (+ n (* 2 width))))
+        row-dist (js/Float64Array. height)]
+    ;; the floor distance of each row below the horizon (see `row-distance`)
+    (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
+    (Framebuffer. width height (js/Uint32Array. buf 0 n) (js/Uint8ClampedArray. buf 0 (* 4 n))
+                  (js/Int32Array. buf)
+                  (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
+                  (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
+                  (js/Float64Array. width) (js/Float64Array. width) (js/Float64Array. 5)
+                  (js/Int32Array. (inc height)) (js/Int32Array. width)
+                  (js/Int32Array. height) row-dist)))
 
 (defn rgb
   "An opaque pixel value from 0-255 channels, for a little-endian
@@ -60,85 +88,443 @@
       (aset p (inc (* 2 code)) (rgb (* r 0.7) (* g 0.7) (* b 0.7))))
     p))
 
+(def textures
+  "The wall, floor and ceiling textures of the tile colours (`tile-rgb`), a
+  `raycaster.texture/TextureSet`, generated on first use."
+  (delay (tex/texture-set tile-rgb)))
+
 (def default-style
   "Colours and fog of the 3D view: `:ceiling` and `:floor` as [r g b] pairs
   (horizon, edge), `:fog` [r g b], `:fog-distance` in map units (nil for
-  none)."
+  none); `:textured-walls?` for textured walls (else flat colours);
+  `:textured-floor?` to cast textured floor and ceiling (else the flat
+  gradients; needs `:origin`, the camera position [x y] in map units);
+  `:textures` the TextureSet to use (default `textures`); `:columns` an
+  optional RayBuffer aimed once per screen column, whose directions the
+  floor uses (default: the rays of the view)."
   {:ceiling [[52 56 72] [24 26 36]]
    :floor [[70 62 54] [112 100 86]]
    :fog [40 42 52]
-   :fog-distance 24})
+   :fog-distance 24
+   :textures nil
+   :textured-walls? false
+   :textured-floor? false
+   :origin nil
+   :columns nil})
+
+(defn- full-style
+  "`style` over `default-style`, with the TextureSet filled in."
+  [style]
+  (let [s (merge default-style style)]
+    (if (and (nil? (:textures s)) (or (:textured-walls? s) (:textured-floor? s)))
+      (assoc s :textures @textures)
+      s)))
 
 (defn- lerp [a b f] (+ a (* (- b a) f)))
 
-(defn- fill-rows!
-  "Fills rows y0 (inclusive) to y1 (exclusive) with a vertical gradient from
-  colour `c0` at row `from` to `c1` at row `to`."
-  [^Framebuffer fb y0 y1 [r0 g0 b0] [r1 g1 b1] from to]
-  (let [w (.-width fb) px (.-pixels fb)
-        span (max 1 (- to from))]
-    (loop [y y0]
-      (when (< y y1)
-        (let [f (/ (js/Math.abs (- y from)) span)]
-          (.fill px (rgb (lerp r0 r1 f) (lerp g0 g1 f) (lerp b0 b1 f))
-                 (* y w) (* (inc y) w))
-          (recur (inc y)))))))
+(defn row-distance
+  "The floor (and ceiling) distance, in map units, seen at row `y` of a view
+  `h` pixels tall: the distance d whose wall column, h / d tall and centred
+  on the horizon, has its bottom edge at row y's centre y + 1/2, i.e.
+  h / (2y + 1 - h). Rows above the centre give the mirrored ceiling row's
+  distance negated; the centre row of an odd height is infinitely far."
+  [h y]
+  (/ h (- (+ (* 2 y) 1) h)))
 
-(defn draw-background!
-  "Fills the framebuffer with the ceiling (top half) and floor (bottom half)
-  gradients of `style` (see `default-style`). Returns `fb`."
-  [^Framebuffer fb style]
-  (let [{:keys [ceiling floor]} (merge default-style style)
-        h (.-height fb)
-        half (js/Math.floor (/ h 2))]
-    (fill-rows! fb 0 half (second ceiling) (first ceiling) 0 half)
-    (fill-rows! fb half h (first floor) (second floor) half h)
-    fb))
+(defn- fog-alpha
+  "The fog's weight, 0..256, at distance `d` for the fog factor `k` (1 /
+  fog distance, 0 for none)."
+  [d k]
+  (js/Math.min 256 (js/Math.round (* 256 (js/Math.min 1 (* d k))))))
 
-(defn draw-walls!
-  "Draws one wall slice per screen column from the cast RayBuffer `rays`:
-  `height / distance` pixels tall, centred on the horizon, shaded darker on
-  y-facing sides and fogged with distance per `style`. Columns whose ray
-  missed are left as they are. Returns `fb`."
+(defn- blend
+  "Pixel `p` blended towards the fog, `a` of 256; `fog-rb`, `fog-g` the fog
+  colour's red-blue and green channels premultiplied by `a`. Returns the
+  pixel as a signed 32-bit integer (the same bits)."
+  [p a fog-rb fog-g]
+  ;; red and blue move together in one 32-bit lane (0x00bb00rr), green alone
+  (let [na (- 256 a)]
+    (bit-or (bit-and (unsigned-bit-shift-right (+ (* (bit-and p 0xff00ff) na) fog-rb) 8) 0xff00ff)
+            (bit-and (unsigned-bit-shift-right (+ (* (bit-and p 0xff00) na) fog-g) 8) 0xff00)
+            -16777216)))
+
+(defn wall-span
+  "Where a wall column at distance `d` lands in a view `h` pixels tall, and
+  how its texture maps onto it: `[top bottom v0 vstep]`, the drawn rows
+  [top, bottom) clipped to the screen, the texture row at the centre of
+  screen row 0, (1/2 - yt) vstep, from the unclipped top edge
+  yt = (h - h/d) / 2 pixels (negative when the column is taller than the
+  screen), and the texels per pixel vstep = 64 d / h. See `wall-v`."
+  [h d]
+  (let [col-h (/ h d)
+        yt (/ (- h col-h) 2)
+        top (js/Math.max 0 (js/Math.floor yt))
+        vstep (/ tex/size col-h)]
+    [top (- h top) (* (- 0.5 yt) vstep) vstep]))
+
+(defn wall-v
+  "The texture row, in texels (0 .. 64, not yet clamped), at the centre of
+  screen row `y` of a wall column with `v0` and `vstep` of `wall-span`:
+  counted from the wall's own top edge, so a column clipped by the
+  screen's top starts part-way down its texture. (The walls pass inlines
+  this sum, so that no double is boxed per pixel.)"
+  [y v0 vstep]
+  (+ v0 (* y vstep)))
+
+(defn- ^number clamp-texel [v]
+  (js/Math.min tex/mask (js/Math.max 0 (js/Math.floor v))))
+
+(defn column-texels
+  "The texture rows (0..63) drawn at each row of [top, bottom) for a wall at
+  distance `d` in a view `h` pixels tall, as the renderer draws them:
+  `wall-v` of each row, truncated and clamped into the texture."
+  [h d]
+  (let [[top bottom v0 vstep] (wall-span h d)]
+    (mapv (fn [y] (clamp-texel (wall-v y v0 vstep))) (range top bottom))))
+
+(defn prepare-columns!
+  "Per screen column of `fb`, from the cast RayBuffer `rays` and `style`
+  (merged into `default-style`): the rows its wall covers, its flat colour
+  or texture column, texture step and fog; per row the flat background
+  colour; and, for a textured floor, the floor direction of each column.
+  The passes below read these. Returns `fb`."
   [^Framebuffer fb ^cast/RayBuffer rays style]
-  (let [{:keys [fog fog-distance]} (merge default-style style)
-        w (.-width fb) h (.-height fb) px (.-pixels fb)
+  (let [style (full-style style)
+        {:keys [fog fog-distance ceiling floor textured-walls? textured-floor? columns]} style
+        w (.-width fb) h (.-height fb)
         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
+        hit-x (.-hit-x rays) hit-y (.-hit-y rays) cell-x (.-cell-x rays) cell-y (.-cell-y rays)
+        dir-x (.-dir-x rays) dir-y (.-dir-y rays)
+        top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
+        alpha (.-alpha fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb)
+        row-bg (.-row-bg fb) row-dist (.-row-dist fb)
         [fr fg fb'] fog
-        fog-k (if fog-distance (/ 1 fog-distance) 0)]
+        fog-k (if fog-distance (/ 1 fog-distance) 0)
+        half (js/Math.floor (/ h 2))
+        [[cr0 cg0 cb0] [cr1 cg1 cb1]] ceiling
+        [[lr0 lg0 lb0] [lr1 lg1 lb1]] floor]
+    (.fill head -1)
+    ;; deliberate mutation from here on: the scratch arrays are reused every frame
     (loop [x 0]
       (when (< x w)
         (let [r (js/Math.floor (/ (* x n) w))
               t (aget tile r)]
-          (when (and (>= t 0) (< t 128))
+          (if (and (>= t 0) (< t 128))
             (let [d (aget dist r)
                   col-h (/ h d)
-                  top (js/Math.max 0 (js/Math.floor (/ (- h col-h) 2)))
-                  bottom (js/Math.min h (js/Math.ceil (/ (+ h col-h) 2)))
-                  base (aget palette (+ (* 2 t) (if (= 1 (aget side r)) 1 0)))
-                  f (js/Math.min 1 (* d fog-k))
-                  colour (if (> f 0)
-                           (rgb (lerp (bit-and base 255) fr f)
-                                (lerp (bit-and (unsigned-bit-shift-right base 8) 255) fg f)
-                                (lerp (bit-and (unsigned-bit-shift-right base 16) 255) fb' f))
-                           base)]
-              ;; deliberate mutation: one column of the reused framebuffer
-              (loop [i (+ (* top w) x)]
-                (when (< i (* bottom w))
-                  (aset px i colour)
-                  (recur (+ i w))))))
+                  yt (/ (- h col-h) 2)
+                  tp (js/Math.max 0 (js/Math.floor yt))
+                  step (/ tex/size col-h)
+                  s (aget side r)
+                  a (fog-alpha d fog-k)
+                  base (aget palette (+ (* 2 t) (if (== 1 s) 1 0)))]
+              (aset top x tp)
+              (aset v0 x (* (- 0.5 yt) step))
+              (aset vstep x step)
+              (aset alpha x a)
+              (aset colour x (if (> a 0)
+                               (blend base a (* a (bit-or fr (bit-shift-left fb' 16))) (* a (bit-shift-left fg 8)))
+                               base))
+              (when textured-walls?
+                (let [u (tex/face-u s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
+                                    (aget cell-x r) (aget cell-y r))]
+                  (aset texel x (+ (if (== 1 s) tex/dark-offset 0) (* t tex/texels)
+                                   (* tex/size (js/Math.floor (* u tex/size)))))))
+              ;; columns by their first uncovered row outward from the centre
+              (when (< tp h)
+                (aset nxt x (aget head tp))
+                (aset head tp x)))
+            (aset top x h))
           (recur (inc x)))))
+    ;; flat background: the gradients, fogged by each row's floor distance
+    (loop [y 0]
+      (when (< y h)
+        (let [floor? (>= y half)
+              ;; as the gradients always were: edge to horizon over the top
+              ;; half, horizon to edge over the bottom half
+              c (if floor?
+                  (let [f (/ (- y half) (js/Math.max 1 (- h half)))]
+                    (rgb (lerp lr0 lr1 f) (lerp lg0 lg1 f) (lerp lb0 lb1 f)))
+                  (let [f (/ y (js/Math.max 1 half))]
+                    (rgb (lerp cr1 cr0 f) (lerp cg1 cg0 f) (lerp cb1 cb0 f))))
+              a (if (> fog-k 0) (fog-alpha (aget row-dist (if floor? y (- h 1 y))) fog-k) 0)]
+          (aset row-bg y (if (> a 0)
+                           (blend c a (* a (bit-or fr (bit-shift-left fb' 16))) (* a (bit-shift-left fg 8)))
+                           c))
+          (recur (inc y)))))
+    (when textured-floor?
+      (let [^cast/RayBuffer cb (or columns rays)
+            cn (.-n cb) cdx (.-dir-x cb) cdy (.-dir-y cb) corr (.-corr cb)
+            kx (.-kx fb) ky (.-ky fb)]
+        ;; a floor point at drawn distance D along column x's ray lies at
+        ;; length D / corr: the same correction that turned its wall's length
+        ;; into the distance its height is drawn from
+        (loop [x 0]
+          (when (< x w)
+            (let [r (js/Math.floor (/ (* x cn) w))
+                  c (aget corr r)]
+              (aset kx x (/ (aget cdx r) c))
+              (aset ky x (/ (aget cdy r) c))
+              (recur (inc x)))))
+        ;; the camera plane's directions lie on a line (the plane projection):
+        ;; then the floor pass steps along it instead of multiplying per pixel
+        (let [line (.-line fb)
+              kx0 (aget kx 0) ky0 (aget ky 0)
+              dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
+              dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
+              linear (loop [x 0]
+                       (cond (>= x w) true
+                             (or (> (js/Math.abs (- (aget kx x) (+ kx0 (* x dkx)))) 1e-9)
+                                 (> (js/Math.abs (- (aget ky x) (+ ky0 (* x dky)))) 1e-9)) false
+                             :else (recur (inc x))))]
+          (aset line 0 (if linear 1 0))
+          (aset line 1 kx0) (aset line 2 dkx) (aset line 3 ky0) (aset line 4 dky))))
     fb))
+
+(defn- fog-parts
+  "The fog colour of `style` as [red-blue green] lanes (see `blend`)."
+  [{[fr fg fb] :fog}]
+  [(bit-or fr (bit-shift-left fb 16)) (bit-shift-left fg 8)])
+
+(defn- draw-flat-rows!
+  "Flat walls over the flat background, a whole row at a time: two spare
+  rows of the buffer hold the top and bottom row of the current pair,
+  updated as the pairs move outward from the centre (a column drops out
+  at its top row, the background changes colour every few rows), and are
+  copied into place with `copyWithin`."
+  [^Framebuffer fb]
+  (let [w (.-width fb) h (.-height fb) all (.-all fb)
+        top (.-top fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb) row-bg (.-row-bg fb)
+        half (js/Math.floor (/ h 2))
+        up (* w h) down (+ up w)]
+    ;; deliberate mutation: the framebuffer and its spare rows
+    (when (odd? h)
+      (let [o (* half w) c (aget row-bg half)]
+        (loop [x 0]
+          (when (< x w)
+            (aset all (+ o x) (if (<= (aget top x) half) (aget colour x) c))
+            (recur (inc x))))))
+    (when (> half 0)
+      (let [y0 (dec half)
+            cu (aget row-bg y0) cd (aget row-bg (- h 1 y0))]
+        (loop [x 0]
+          (when (< x w)
+            (let [covered (<= (aget top x) y0)]
+              (aset all (+ up x) (if covered (aget colour x) cu))
+              (aset all (+ down x) (if covered (aget colour x) cd)))
+            (recur (inc x))))
+        (.copyWithin all (* y0 w) up down)
+        (.copyWithin all (* (- h 1 y0) w) down (+ down w))
+        (loop [y (dec y0)]
+          (when (>= y 0)
+            (let [yd (- h 1 y)
+                  cu (aget row-bg y) cd (aget row-bg yd)]
+              (if (or (not (== cu (aget row-bg (inc y)))) (not (== cd (aget row-bg (dec yd)))))
+                ;; a new background colour: every uncovered column takes it
+                (loop [x 0]
+                  (when (< x w)
+                    (when (> (aget top x) y)
+                      (aset all (+ up x) cu)
+                      (aset all (+ down x) cd))
+                    (recur (inc x))))
+                ;; the same colours: only the columns whose top was row y + 1
+                (loop [x (aget head (inc y))]
+                  (when (>= x 0)
+                    (aset all (+ up x) cu)
+                    (aset all (+ down x) cd)
+                    (recur (aget nxt x)))))
+              (.copyWithin all (* y w) up down)
+              (.copyWithin all (* yd w) down (+ down w))
+              (recur (dec y)))))))
+    fb))
+
+(defn- fill-background-rows!
+  "Every row filled with its flat background colour."
+  [^Framebuffer fb]
+  (let [w (.-width fb) px (.-pixels fb) row-bg (.-row-bg fb)]
+    (dotimes [y (.-height fb)]
+      (.fill px (aget row-bg y) (* y w) (* (inc y) w)))
+    fb))
+
+(def ^:private texel-offset
+  "Added to a texel coordinate before truncating it with `| 0`, so that
+  coordinates down to -2^26 texels truncate like `floor` (a multiple of
+  the texture size: the texel read is unchanged)."
+  67108864)
+
+(def ^:private fixed-one
+  "1 in the 16.16 fixed point of the floor's stepped texel coordinates."
+  65536)
+
+(defn- draw-textured-floor!
+  "The floor and ceiling textures on every pixel no wall covers: row pair
+  (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
+  the point origin + D (kx, ky) of the floor and of the ceiling, fogged by
+  D. When the columns' (kx, ky) lie on a line (the plane projection), each
+  row steps along it in 16.16 fixed point, wrapping modulo 2^32 like the
+  texture (at most 0.03 texel off at 3840 columns); otherwise the point is
+  computed per pixel."
+  [^Framebuffer fb ^tex/TextureSet ts [ox oy] style]
+  (let [w (.-width fb) h (.-height fb) all (.-all fb)
+        top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
+        row-dist (.-row-dist fb) row-bg (.-row-bg fb)
+        floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
+        {:keys [fog-distance]} style
+        [frb fgg] (fog-parts style)
+        fog-k (if fog-distance (/ 1 fog-distance) 0)
+        fog-c (bit-or (rgb (bit-and frb 255) (bit-shift-right fgg 8) (bit-shift-right frb 16)) 0)
+        half (js/Math.floor (/ h 2))
+        linear (== 1 (aget line 0))
+        kx0 (aget line 1) dkx (aget line 2) ky0 (aget line 3) dky (aget line 4)
+        ;; origin in texels, offset so truncation floors
+        tox (+ texel-offset (* ox tex/size)) toy (+ texel-offset (* oy tex/size))]
+    ;; deliberate mutation: the framebuffer
+    (when (odd? h)
+      (let [o (* half w) c (aget row-bg half)]
+        (loop [x 0]
+          (when (< x w)
+            (when (> (aget top x) half) (aset all (+ o x) c))
+            (recur (inc x))))))
+    (loop [y 0]
+      (when (< y half)
+        (let [yd (- h 1 y)
+              d (aget row-dist yd)
+              a (if (> fog-k 0) (fog-alpha d fog-k) 0)
+              ou (* y w) od (* yd w)
+              ts (* d tex/size)
+              arb (* a frb) ag (* a fgg)]
+          (cond
+            (>= a 256)
+            (loop [x 0]
+              (when (< x w)
+                (when (> (aget top x) y)
+                  (aset all (+ ou x) fog-c)
+                  (aset all (+ od x) fog-c))
+                (recur (inc x))))
+
+            linear
+            (let [sx (bit-or (js/Math.round (* ts dkx fixed-one)) 0)
+                  sy (bit-or (js/Math.round (* ts dky fixed-one)) 0)]
+              (loop [x 0
+                     fx (bit-or (* (+ tox (* ts kx0)) fixed-one) 0)
+                     fy (bit-or (* (+ toy (* ts ky0)) fixed-one) 0)]
+                (when (< x w)
+                  (when (> (aget top x) y)
+                    (let [i (bit-or (bit-shift-left (bit-and (bit-shift-right fy 16) tex/mask) tex/bits)
+                                    (bit-and (bit-shift-right fx 16) tex/mask))
+                          pf (aget floor-t i) pc (aget ceil-t i)]
+                      (if (> a 0)
+                        (do (aset all (+ od x) (blend pf a arb ag))
+                            (aset all (+ ou x) (blend pc a arb ag)))
+                        (do (aset all (+ od x) pf)
+                            (aset all (+ ou x) pc)))))
+                  (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+
+            :else
+            (loop [x 0]
+              (when (< x w)
+                (when (> (aget top x) y)
+                  (let [i (bit-or (bit-shift-left (bit-and (bit-or (+ toy (* ts (aget ky x))) 0) tex/mask)
+                                                  tex/bits)
+                                  (bit-and (bit-or (+ tox (* ts (aget kx x))) 0) tex/mask))
+                        pf (aget floor-t i) pc (aget ceil-t i)]
+                    (if (> a 0)
+                      (do (aset all (+ od x) (blend pf a arb ag))
+                          (aset all (+ ou x) (blend pc a arb ag)))
+                      (do (aset all (+ od x) pf)
+                          (aset all (+ ou x) pc)))))
+                (recur (inc x))))))
+        (recur (inc y))))
+    fb))
+
+(defn- draw-textured-walls!
+  "The wall textures on every pixel a wall covers: row y of column x shows
+  texture row `wall-v` of the column's texel column, fogged by the
+  column's fog weight. Column by column, as Lode Vandevenne's tutorial
+  draws them: the atlas stores each texture's columns contiguously, and one
+  texture column per screen column keeps the stepping to an add."
+  [^Framebuffer fb ^tex/TextureSet ts style]
+  (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
+        top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
+        alpha (.-alpha fb)
+        [frb fgg] (fog-parts style)]
+    ;; deliberate mutation: the framebuffer
+    (loop [x 0]
+      (when (< x w)
+        (let [tp (aget top x)]
+          (when (< tp h)
+            (let [end (* (- h tp) w)
+                  base (aget texel x)
+                  step (aget vstep x)
+                  v0x (aget v0 x)
+                  a (aget alpha x)]
+              (if (> a 0)
+                (let [arb (* a frb) ag (* a fgg)]
+                  (loop [i (+ (* tp w) x), y tp]
+                    (when (< i end)
+                      (let [v (+ v0x (* y step))] ; wall-v, inlined
+                        (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
+                                           a arb ag)))
+                      (recur (+ i w) (inc y)))))
+                (loop [i (+ (* tp w) x), y tp]
+                  (when (< i end)
+                    (let [v (+ v0x (* y step))] ; wall-v, inlined
+                      (aset all i (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
+                    (recur (+ i w) (inc y))))))))
+        (recur (inc x))))
+    fb))
+
+(defn- draw-flat-walls!
+  "Flat wall colours on every pixel a wall covers (over a textured floor)."
+  [^Framebuffer fb]
+  (let [w (.-width fb) h (.-height fb) all (.-all fb) top (.-top fb) colour (.-colour fb)]
+    ;; deliberate mutation: the framebuffer
+    (loop [y 0]
+      (when (< (+ y y) h)
+        (let [ou (* y w) od (* (- h 1 y) w)]
+          (loop [x 0]
+            (when (< x w)
+              (when (<= (aget top x) y)
+                (aset all (+ ou x) (aget colour x))
+                (aset all (+ od x) (aget colour x)))
+              (recur (inc x)))))
+        (recur (inc y))))
+    fb))
+
+(defn draw-floor!
+  "Draws floor and ceiling for the columns `prepare-columns!` set up: the
+  floor and ceiling textures cast per pixel when `:textured-floor?`, else the
+  flat gradients; with flat walls and a flat floor this pass is empty
+  (`draw-walls!` paints whole rows, background included). Returns `fb`."
+  [fb style]
+  (let [{:keys [textures textured-walls? textured-floor? origin] :as style} (full-style style)]
+    (cond
+      textured-floor? (draw-textured-floor! fb textures origin style)
+      textured-walls? (fill-background-rows! fb)
+      :else fb)))
+
+(defn draw-walls!
+  "Draws the wall columns `prepare-columns!` set up, textured when
+  `:textured-walls?`, else flat (then, over a flat floor, whole rows with
+  the background). Columns whose ray missed show the floor and ceiling.
+  Returns `fb`."
+  [fb style]
+  (let [{:keys [textures textured-walls? textured-floor?] :as style} (full-style style)]
+    (cond
+      textured-walls? (draw-textured-walls! fb textures style)
+      textured-floor? (draw-flat-walls! fb)
+      :else (draw-flat-rows! fb))))
 
 (defn draw-view!
   "Draws the 3D view of the cast RayBuffer `rays` over the whole framebuffer:
-  `draw-background!` then `draw-walls!`. `style` overrides keys of
-  `default-style`. Returns `fb`."
+  `prepare-columns!`, `draw-floor!`, `draw-walls!`. `style` overrides keys
+  of `default-style`. Returns `fb`."
   ([fb rays] (draw-view! fb rays nil))
   ([fb rays style]
-   (draw-background! fb style)
-   (draw-walls! fb rays style)))
-
+   (let [style (full-style style)]
+     (prepare-columns! fb rays style)
+     (draw-floor! fb style)
+     (draw-walls! fb style))))
 (defn tint-columns!
   "Tints red the screen columns of every ray `i` with `(aget flags i)` = 1,
   for the accuracy overlay; `n` is the ray count. Returns `fb`."

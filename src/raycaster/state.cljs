@@ -26,6 +26,7 @@
      {:grid g :map-name map-name :player (fresh-player g)
       :fov 66 :rays 256 :max-rays 4096
       :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
+      :textures? true :floor :textured
       :error nil})))
 
 (defn set-fov
@@ -65,6 +66,56 @@
   "State with projection `p` (a keyword of `raycaster.camera/projections`)."
   [state p]
   (if (some #{p} camera/projections) (assoc state :projection p) state))
+
+(def floor-modes
+  "How floor and ceiling are drawn: cast textures or flat gradients."
+  [:textured :flat])
+
+(defn set-textures
+  "State with textured walls on (true) or flat colours (false)."
+  [state on?]
+  (assoc state :textures? (boolean on?)))
+
+(defn toggle-textures
+  "State with the wall textures switched on or off."
+  [state]
+  (set-textures state (not (:textures? state))))
+
+(defn set-floor
+  "State with floor mode `m` (a keyword of `floor-modes`); unknown values
+  leave the state as it is."
+  [state m]
+  (if (some #{m} floor-modes) (assoc state :floor m) state))
+
+(defn toggle-floor
+  "State with the floor switched between textured and flat."
+  [state]
+  (set-floor state (if (= :textured (:floor state)) :flat :textured)))
+
+(def fog-distance
+  "Where the fog is complete, map units: nothing further away is visible."
+  24)
+
+(defn view-style
+  "The `raycaster.render` style of `state` (fog, textures, floor) for a
+  camera at `origin` [x y]."
+  [state origin]
+  {:fog-distance (when (:fog? state) fog-distance)
+   :textured-walls? (boolean (:textures? state))
+   :textured-floor? (= :textured (:floor state))
+   :origin origin})
+
+(defn max-distance
+  "The longest ray worth casting for `state`, map units: with fog on, the
+  length at which even the most corrected ray (the view's edge, where the
+  drawn distance is length times cos(FOV/2); fisheye: no correction) is
+  fully fogged; infinite without fog."
+  [state]
+  (if (:fog? state)
+    (if (= :fisheye (:projection state))
+      fog-distance
+      (/ fog-distance (js/Math.cos (camera/deg->rad (/ (:fov state) 2)))))
+    js/Infinity))
 
 (defn load-map
   "State with the map parsed from `text` (called `name` in messages) and the

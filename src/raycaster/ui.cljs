@@ -33,11 +33,21 @@
     :update #(state/set-projection %1 (keyword %2))}
    {:id "fog" :label "Fog" :kind :checkbox :value :fog?
     :update #(assoc %1 :fog? (boolean %2))}
+   {:id "textures" :label "Textures (T)" :kind :checkbox :value :textures?
+    :update state/set-textures}
+   {:id "floor" :label "Floor (G)" :kind :select :options (map name state/floor-modes)
+    :value (comp name :floor)
+    :update #(state/set-floor %1 (keyword %2))}
    {:id "overlay" :label "Tint wrong columns" :kind :checkbox :value :overlay?
     :update #(assoc %1 :overlay? (boolean %2))}
    {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
     :value :map-name
     :update #(state/load-map %1 %2 (maps/text %2))}])
+
+(def key-toggles
+  "KeyboardEvent.code to the updater a key press (not a held key) applies."
+  {"KeyT" state/toggle-textures
+   "KeyG" state/toggle-floor})
 
 (defn- el [tag attrs & children]
   (let [e (js/document.createElement tag)]
@@ -103,15 +113,18 @@
   "The HUD for `state` and frame statistics `stats`: `:fps`, and in
   milliseconds per frame `:ms` (all), `:cast-ms` (the method's cast),
   `:draw-ms` (drawing and blit); `:error-px` the meter's worst column-height
-  error against DDA, pixels. Two lines."
-  [state {:keys [fps ms cast-ms draw-ms error-px]}]
+  error against DDA, pixels, `:error-texels` its worst texture-coordinate
+  error, texels. Two lines."
+  [state {:keys [fps ms cast-ms draw-ms error-px error-texels]}]
   (str (str/join "  " (remove nil?
                               [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
                                (str "FOV " (js/Math.round (:fov state)) "°")
                                (str (:rays state) " rays")
                                (name (:method state))
                                (when (= :march (:method state)) (str "step " (:step state)))
-                               (name (:projection state))]))
+                               (name (:projection state))
+                               (if (:textures? state) "textured" "flat")
+                               (str "floor " (name (:floor state)))]))
        "\n"
        "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
-       "error vs dda " (.toFixed error-px 1) " px"))
+       "error vs dda " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))

@@ -47,3 +47,19 @@
               other-cell? (or (not= (aget (.-cell-x coarse) i) (aget (.-cell-x ref) i))
                               (not= (aget (.-cell-y coarse) i) (aget (.-cell-y ref) i)))]
           (is (= (if (or (>= err 1) other-cell?) 1 0) (aget wrong i)) (str "ray " i)))))))
+
+(deftest texel-error-against-dda
+  (let [ref (cast-with :dda 0.01)]
+    (is (= 0 (meter/texel-error (cast-with :dda 0.01) ref)) "DDA against itself")
+    (let [coarse (cast-with :march 0.5)
+          fine (cast-with :march 0.01)
+          worst (meter/texel-error coarse ref)]
+      (is (> worst 1) (str "a march stopping up to half a cell inside the wall misreads texels: " worst))
+      (is (< (meter/texel-error fine ref) worst) "a finer step reads fewer texels wrong")
+      (is (<= worst 64) "at most a whole texture")))
+  (testing "rays that hit a different cell are left out"
+    (let [ref (cast-with :dda 0.01)
+          other (cast-with :dda 0.01)]
+      (aset (.-cell-x other) 0 99)
+      (aset (.-hit-y other) 0 -50)
+      (is (= 0 (meter/texel-error other ref))))))

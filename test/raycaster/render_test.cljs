@@ -6,7 +6,9 @@
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
-            [raycaster.render :as render]))
+            [raycaster.render :as render]
+            [raycaster.test-util :as tu]
+            [raycaster.texture :as tex]))
 
 (def ^:private room
   ;; @ at cell (1, 2): the player stands at (1.5, 2.5). Looking along +x the
@@ -160,3 +162,146 @@
       (is (= [20 20 26 255] (pixel fb (+ x (* 3 scale) 1) (+ y (* 1 scale) 1)))))
     (testing "rays are drawn from the player"
       (is (= [250 230 120 255] (pixel fb (+ px 6) py)) "the centre ray, along +x"))))
+
+;; --- textures ------------------------------------------------------------------
+
+(def ^:private textured {:fog-distance nil :textured-walls? true :textured-floor? true})
+
+(defn- textured-frame
+  "Like `frame`, textured walls and floor, no fog, the camera's position as
+  the floor's origin."
+  [g cam n w h projection]
+  (frame g cam n w h {:projection projection
+                      :style (assoc textured :origin (:pos cam))}))
+
+(deftest v-clipping-at-columns-taller-than-the-screen
+  (testing "a wall at d = 1/4 is 4 screens tall: the screen shows its middle half"
+    (let [h 80
+          [top bottom v0 vstep] (render/wall-span h 0.25)
+          rows (render/column-texels h 0.25)]
+      (is (= [0 80 24.1 0.2] [top bottom v0 vstep]) "the top edge is 120 px above the screen: (0.5 + 120) x 0.2")
+      (is (= 80 (count rows)))
+      (is (= 24 (first rows)) "row 0's centre is 120.5 px below the top edge: 24.1 texels")
+      (is (= 39 (peek rows)) "the last row mirrors the first: 64 - 24.1")
+      (is (= [31 32] [(nth rows 39) (nth rows 40)]) "the centre reaches texel 32")
+      (is (apply <= rows) "v only grows down the column")))
+  (testing "an unclipped column starts at texel 0 and ends at 63"
+    (let [rows (render/column-texels 80 2)]
+      (is (= 40 (count rows)))
+      (is (= [0 63] [(first rows) (peek rows)]))
+      (is (every? #{1 2} (map - (rest rows) rows))
+          "40 rows over 64 texels step 1.6 texels a row: by 1 or 2, never back, never 3")))
+  (testing "the rendered column shows exactly those texels"
+    (let [h 80, n 33, c 16
+          ;; 0.25 from the wall 3 at x = 5, looking +x: the centre column is 4 screens tall
+          cam {:pos [4.75 2.5] :angle 0 :fov 66}
+          [fb rays] (textured-frame room cam n n h :plane)
+          d (aget (.-dist rays) c)
+          u (js/Math.floor (* 64 (- (aget (.-hit-y rays) c) 2)))
+          want (mapv #(tex/wall-texel @render/textures (.charCodeAt "3" 0) u % false)
+                     (render/column-texels h d))]
+      (is (= 0.25 d))
+      (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range h)))))))
+
+(deftest floor-distance-per-row
+  (testing "row y of a view h tall sees the floor at h / (2y + 1 - h)"
+    (doseq [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
+      (is (= d (render/row-distance h y)) (str "h " h " row " y))))
+  (testing "the floor pixel at (x, y) is the floor texel under origin + D dir / corr"
+    ;; (the plane's rows are stepped in fixed point, a few hundredths of a
+    ;; texel off at most: near a texel's edge either neighbour may show)
+    (doseq [projection [:fan :plane :fisheye]
+            [w h] [[64 48] [301 97]]]
+      (let [cam {:pos [2.25 1.75] :angle 40 :fov 70}
+            [fb rays] (textured-frame room cam w w h projection)
+            ts @render/textures
+            texels (fn [c] (let [t (* 64 c) f (js/Math.floor t)]
+                             (set (map #(bit-and % 63)
+                                       (cond (< (- t f) 0.05) [f (dec f)]
+                                             (> (- t f) 0.95) [f (inc f)]
+                                             :else [f])))))
+            checked (atom 0)]
+        (doseq [x (distinct [0 7 31 50 (dec w) (quot w 3)]) y (distinct [(dec h) (- h 4) (- h 8) (quot (* 2 h) 3)])
+                :let [r x
+                      dd (render/row-distance h y)
+                      k (/ dd (aget (.-corr rays) r))
+                      fx (+ 2.25 (* k (aget (.-dir-x rays) r)))
+                      fy (+ 1.75 (* k (aget (.-dir-y rays) r)))
+                      covered (<= (aget (.-top fb) x) (- h 1 y))]
+                :when (not covered)]
+          (swap! checked inc)
+          (is (contains? (set (for [tx (texels fx) ty (texels fy)] (aget (.-floor ts) (+ (* 64 ty) tx))))
+                         (aget (.-pixels fb) (+ (* y w) x)))
+              (str projection " " w "x" h " floor at column " x " row " y))
+          (is (contains? (set (for [tx (texels fx) ty (texels fy)] (aget (.-ceiling ts) (+ (* 64 ty) tx))))
+                         (aget (.-pixels fb) (+ (* (- h 1 y) w) x)))
+              (str projection " ceiling mirrors it at row " (- h 1 y))))
+        (is (< 8 @checked) (str projection ": " @checked " floor pixels checked")))))
+  (testing "the plane's floor is stepped along a line; the fan's and fisheye's are not"
+    (doseq [[projection linear] [[:plane 1] [:fan 0] [:fisheye 0]]]
+      (let [[fb] (textured-frame room {:pos [2.25 1.75] :angle 40 :fov 70} 64 64 48 projection)]
+        (is (= linear (aget (.-line fb) 0)) (str projection))))))
+
+(deftest plane-floor-rows-are-straight
+  ;; the floor stays still while turning exactly when each screen row sees a
+  ;; straight line of floor at one depth along the view: then turning only
+  ;; turns that line. Under `plane` the per-column floor directions lie on the
+  ;; camera plane (depth 1, equal steps); the fan's do not.
+  (let [w 96, h 40
+        depth (fn [projection angle]
+                (let [[fb] (textured-frame room {:pos [2.5 2.5] :angle angle :fov 80} w w h projection)
+                      a (camera/deg->rad angle)
+                      kx (.-kx fb) ky (.-ky fb)]
+                  {:depths (mapv #(+ (* (aget kx %) (js/Math.cos a)) (* (aget ky %) (js/Math.sin a))) (range w))
+                   :steps (mapv #(js/Math.hypot (- (aget kx (inc %)) (aget kx %)) (- (aget ky (inc %)) (aget ky %)))
+                                (range (dec w)))}))]
+    (doseq [angle [0 33 90 211]]
+      (let [{:keys [depths steps]} (depth :plane angle)]
+        (is (every? #(tu/delta= 1 % 1e-12) depths) (str "plane at " angle "°: every column at depth 1"))
+        (is (every? #(tu/delta= (first steps) % 1e-12) steps) "equally spaced along the row")))
+    (let [{:keys [depths steps]} (depth :fan 33)]
+      (is (every? #(tu/delta= 1 % 1e-12) depths) "the fan's too are at depth 1 (its rays are corrected)")
+      (is (not-every? #(tu/delta= (first steps) % 1e-6) steps)
+          "but unequally spaced: equal angles, not equal steps (so the check above can fail)"))))
+
+(deftest every-pixel-is-painted
+  (doseq [style [no-fog {} textured (dissoc textured :fog-distance)
+                 {:textured-walls? true :fog-distance nil} {:textured-floor? true :fog-distance nil}]
+          projection [:fan :plane :fisheye]
+          [w h] [[40 30] [41 31] [7 1]]]
+    (let [[fb] (frame room {:pos [1.5 2.5] :angle 30 :fov 90} (min w 16) w h
+                      {:projection projection :style (assoc style :origin [1.5 2.5])})]
+      (is (.every (.-pixels fb) #(== 255 (unsigned-bit-shift-right % 24)))
+          (str "opaque everywhere: " style " " projection " " w "x" h)))))
+
+(deftest textured-walls-have-many-colours-and-keep-shading-and-fog
+  (let [cam {:pos [1.5 2.5] :angle 0 :fov 66}
+        [fb rays] (textured-frame room cam 64 64 64 :plane)
+        wall-px (for [x (range 20 44) y (range 26 38)] (aget (.-pixels fb) (+ (* y 64) x)))]
+    (is (= (.charCodeAt "3" 0) (aget (.-tile rays) 32)))
+    (is (< 30 (count (set wall-px))) (str (count (set wall-px)) " colours on the wall")))
+  (testing "a y side shows the dark copy; fog pulls textured pixels towards the fog colour"
+    (let [cam {:pos [1.5 2.5] :angle 90 :fov 66}
+          [fb rays] (textured-frame room cam 33 33 60 :plane)
+          [fogged] (frame room cam 33 33 60 {:projection :plane
+                                             :style (assoc textured :fog-distance 3 :origin [1.5 2.5])})
+          d (aget (.-dist rays) 16)
+          u (js/Math.floor (* 64 (tex/face-u 1 (aget (.-dir-x rays) 16) (aget (.-dir-y rays) 16)
+                                             (aget (.-hit-x rays) 16) (aget (.-hit-y rays) 16)
+                                             (aget (.-cell-x rays) 16) (aget (.-cell-y rays) 16))))
+          v (nth (render/column-texels 60 d) (- 30 (first (render/wall-span 60 d))))
+          p (aget (.-pixels fb) (+ (* 30 33) 16))
+          q (aget (.-pixels fogged) (+ (* 30 33) 16))
+          [fr fg fbl] (:fog render/default-style)]
+      (is (= 1 (aget (.-side rays) 16)))
+      (is (= (tex/wall-texel @render/textures (.charCodeAt "3" 0) u v true) p))
+      (is (not= p q))
+      (is (every? (fn [[c t f]] (<= (min t f) c (max t f)))
+                  (map vector (render/channels q) (render/channels p) [fr fg fbl]))))))
+
+(deftest flat-is-the-default-and-textures-change-the-picture
+  (let [cam {:pos [1.5 2.5] :angle 20 :fov 66}
+        [flat] (frame room cam 40 40 30)
+        [tex] (textured-frame room cam 40 40 30 :fan)]
+    (is (not= (vec (js/Array.from (.-pixels flat))) (vec (js/Array.from (.-pixels tex)))))
+    (is (< (count (set (js/Array.from (.-pixels flat)))) (count (set (js/Array.from (.-pixels tex))))))))

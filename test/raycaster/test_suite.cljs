@@ -16,6 +16,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.texture-test]
             [raycaster.ui-test]))
 
 (def namespaces
@@ -31,4 +32,5 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.texture-test
     raycaster.ui-test])

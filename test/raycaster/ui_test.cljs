@@ -22,7 +22,23 @@
   (is (= 0.25 (:step (set-control s0 "step" "0.25"))))
   (is (= :fisheye (:projection (set-control s0 "projection" "fisheye"))))
   (is (false? (:fog? (set-control s0 "fog" false))))
-  (is (= "maze" (:map-name (set-control s0 "map" "maze")))))
+  (is (= "maze" (:map-name (set-control s0 "map" "maze"))))
+  (is (false? (:textures? (set-control s0 "textures" false))))
+  (is (= :flat (:floor (set-control s0 "floor" "flat"))))
+  (is (= :textured (:floor (set-control s0 "floor" "shiny"))) "an unknown floor mode changes nothing"))
+
+(deftest textures-are-on-by-default-and-keys-toggle-them
+  (is (and (:textures? s0) (= :textured (:floor s0))) "the page starts textured")
+  (let [t (ui/key-toggles "KeyT") g (ui/key-toggles "KeyG")]
+    (is (false? (:textures? (t s0))))
+    (is (true? (:textures? (t (t s0)))))
+    (is (= :flat (:floor (g s0))))
+    (is (= :textured (:floor (g (g s0))))))
+  (testing "the render style follows the switches"
+    (is (= {:fog-distance 24 :textured-walls? true :textured-floor? true :origin [1 2]}
+           (state/view-style s0 [1 2])))
+    (is (= {:fog-distance nil :textured-walls? false :textured-floor? false :origin [1 2]}
+           (state/view-style (-> s0 state/toggle-textures state/toggle-floor (assoc :fog? false)) [1 2])))))
 
 (deftest every-option-a-control-offers-is-accepted
   (doseq [{:keys [id kind options value]} ui/controls
@@ -38,7 +54,13 @@
 (deftest hud-names-method-projection-and-timings
   (let [stats {:fps 59.6 :ms 3.21 :cast-ms 0.42 :draw-ms 1.5 :error-px 2.25}
         [line1 line2] (str/split-lines (ui/hud-text (-> s0 (state/set-method :march) (state/set-step 0.1)) stats))]
-    (is (= "60 fps  3.2 ms  FOV 66°  256 rays  march  step 0.1  fan" line1))
-    (is (= "cast 0.42 ms  draw 1.50 ms  error vs dda 2.3 px" line2)))
+    (is (= "60 fps  3.2 ms  FOV 66°  256 rays  march  step 0.1  fan  textured  floor textured" line1))
+    (is (= "cast 0.42 ms  draw 1.50 ms  error vs dda 2.3 px 0.00 texels" line2)))
+  (testing "the HUD names what is switched on, and the texel error"
+    (let [[line1 line2] (str/split-lines (ui/hud-text (-> s0 state/toggle-textures state/toggle-floor)
+                                                      {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0
+                                                       :error-texels 12.5}))]
+      (is (str/ends-with? line1 "fan  flat  floor flat"))
+      (is (str/ends-with? line2 "error vs dda 0.0 px 12.50 texels"))))
   (is (not (str/includes? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0}) "step"))
       "the march step shows only for the march"))

@@ -1,0 +1,259 @@
+(ns raycaster.texture
+  "Procedural textures, generated deterministically (fixed seeds, no image
+  files), and the texture coordinate of a wall hit.
+
+  A texture is `size` x `size` texels (64, a power of two, so a coordinate
+  wraps with a mask) of opaque RGBA pixel values in a `Uint32Array` (the
+  framebuffer's format: little-endian RGBA). Four patterns (brick, stone,
+  wood planks, metal panels), each wall character tinted by its own colour,
+  so the same character always gets the same texture and different
+  characters differ. Pure: nothing here touches the DOM.")
+
+(def ^:const size "Texels along each side of a texture." 64)
+(def ^:const bits "log2 of `size`." 6)
+(def ^:const mask "`size` - 1, for wrapping a texel coordinate." 63)
+(def ^:const texels "Texels in one texture." 4096)
+
+(def seed "The seed every texture is generated from." 0x5eed7)
+
+(defn rgb
+  "An opaque pixel value from 0-255 channels (clamped, truncated), for a
+  little-endian Uint32Array over RGBA bytes."
+  [r g b]
+  (let [c (fn [v] (js/Math.max 0 (js/Math.min 255 (js/Math.floor v))))]
+    (unsigned-bit-shift-right
+     (bit-or (bit-shift-left 255 24) (bit-shift-left (c b) 16) (bit-shift-left (c g) 8) (c r)) 0)))
+
+;; ---------------------------------------------------------------------------
+;; Deterministic noise
+
+(defn- hash2
+  "A pseudo-random number in [0, 1) for integer lattice point (x, y) and
+  `salt`: a 32-bit integer hash (multiply-xorshift, as in Wang's and
+  Jenkins' integer hashes)."
+  [x y salt]
+  (let [h (bit-xor (js/Math.imul (bit-or x 0) 0x27d4eb2d)
+                   (js/Math.imul (bit-or y 0) 0x165667b1)
+                   (js/Math.imul (bit-or salt 0) 0x9e3779b9))
+        h (js/Math.imul (bit-xor h (unsigned-bit-shift-right h 15)) 0x85ebca6b)
+        h (js/Math.imul (bit-xor h (unsigned-bit-shift-right h 13)) 0xc2b2ae35)
+        h (bit-xor h (unsigned-bit-shift-right h 16))]
+    (/ (unsigned-bit-shift-right h 0) 4294967296)))
+
+(defn- smooth [t] (* t t (- 3 (* 2 t))))
+
+(defn- value-noise
+  "Smoothly interpolated lattice noise in [0, 1) at (x, y) texels, lattice
+  spacing `cell` texels, wrapping every `size` texels so the texture tiles."
+  [x y cell salt]
+  (let [n (quot size cell)
+        gx (/ x cell) gy (/ y cell)
+        ix (js/Math.floor gx) iy (js/Math.floor gy)
+        fx (smooth (- gx ix)) fy (smooth (- gy iy))
+        w #(mod % n)
+        a (hash2 (w ix) (w iy) salt) b (hash2 (w (inc ix)) (w iy) salt)
+        c (hash2 (w ix) (w (inc iy)) salt) d (hash2 (w (inc ix)) (w (inc iy)) salt)]
+    (+ (* (- 1 fy) (+ a (* fx (- b a)))) (* fy (+ c (* fx (- d c)))))))
+
+(defn- fractal
+  "Three octaves of `value-noise`, in [0, 1)."
+  [x y salt]
+  (/ (+ (* 4 (value-noise x y 16 salt)) (* 2 (value-noise x y 8 (+ salt 1)))
+        (value-noise x y 4 (+ salt 2)))
+     7))
+
+;; ---------------------------------------------------------------------------
+;; Patterns: per texel a brightness (about 0.2 .. 1.2) and whether it is
+;; mortar / gap (drawn in a neutral colour rather than the tint).
+
+(defn- brick
+  [x y salt]
+  (let [row (quot y 16)
+        bx (+ x (if (odd? row) 16 0))
+        col (quot (mod bx size) 32)
+        mortar? (or (< (mod y 16) 2) (< (mod bx 32) 2))
+        shade (+ 0.72 (* 0.3 (hash2 col row salt)))
+        grain (* 0.25 (fractal x y salt))]
+    [(if mortar? (+ 0.55 grain) (+ shade grain -0.12)) mortar?]))
+
+(defn- stone
+  ;; irregular blocks: cellular noise (Worley 1996) on a wrapped 4x4 jittered
+  ;; grid; a texel near the border between its two nearest points is a crack
+  [x y salt]
+  (let [nearest
+        (loop [gy -1, best 1e9, second 1e9, id 0]
+          (if (> gy 4)
+            [best second id]
+            (let [[b s i] (loop [gx -1, b best, s second, i id]
+                            (if (> gx 4)
+                              [b s i]
+                              (let [wx (mod gx 4) wy (mod gy 4)
+                                    px (* 16 (+ gx 0.15 (* 0.7 (hash2 wx wy salt))))
+                                    py (* 16 (+ gy 0.15 (* 0.7 (hash2 wx wy (+ salt 7)))))
+                                    d (js/Math.hypot (- x px) (- y py))]
+                                (cond (< d b) (recur (inc gx) d b (+ wx (* 4 wy)))
+                                      (< d s) (recur (inc gx) b d i)
+                                      :else (recur (inc gx) b s i)))))]
+              (recur (inc gy) b s i))))
+        [d1 d2 id] nearest
+        crack? (< (- d2 d1) 1.6)
+        shade (+ 0.62 (* 0.3 (hash2 id 0 (+ salt 3))))]
+    [(if crack? 0.32 (+ shade (* 0.3 (fractal x y salt)) (* -0.004 d1))) false]))
+
+(defn- wood
+  [x y salt]
+  (let [plank (quot x 16)
+        gap? (< (mod x 16) 1)
+        ;; planks end at staggered heights
+        cut (* 16 (js/Math.floor (* 4 (hash2 plank 0 salt))))
+        end? (< (mod (+ y cut) size) 1)
+        grain (js/Math.sin (+ (* 0.9 (+ (mod x 16) (* 5 (value-noise x y 16 salt))))
+                              (* 0.08 y)))
+        shade (+ 0.7 (* 0.22 (hash2 plank 1 salt)))]
+    [(if (or gap? end?) 0.3 (+ shade (* 0.1 grain) (* 0.18 (fractal x y (+ salt 5))))) false]))
+
+(defn- metal
+  [x y salt]
+  (let [px (mod x 32) py (mod y 32)
+        edge (cond (or (< px 1) (< py 1)) 1.25     ; lit top and left edges
+                   (or (> px 30) (> py 30)) 0.45   ; shadowed bottom and right
+                   :else nil)
+        rivet? (and (#{3 28} px) (#{3 28} py))
+        brushed (* 0.12 (value-noise x (* 8 y) 4 salt))]
+    [(cond edge edge
+           rivet? 1.3
+           :else (+ 0.78 brushed (* 0.1 (hash2 (quot x 32) (quot y 32) salt))))
+     false]))
+
+(def patterns
+  "The pattern names, in the order `tile-pattern` cycles through them."
+  [:brick :stone :wood :metal])
+
+(def ^:private pattern-fns {:brick brick :stone stone :wood wood :metal metal})
+
+(def ^:private named-patterns
+  {"#" :stone "1" :brick "2" :wood "3" :metal "4" :wood "5" :brick "6" :metal
+   "B" :brick "W" :stone "G" :wood})
+
+(defn tile-pattern
+  "The pattern keyword of wall tile code `code` (a char code): a few
+  characters are named, the others cycle through `patterns` by code."
+  [code]
+  (or (named-patterns (js/String.fromCharCode code))
+      (nth patterns (mod code (count patterns)))))
+
+(defn generate
+  "A texture of `pattern` (a keyword of `patterns`) tinted [r g b] (0-255),
+  from salt `salt`: a fresh Uint32Array of `texels`, row-major (texel (u, v)
+  at v * size + u, u across, v down)."
+  [pattern [r g b] salt]
+  (let [f (pattern-fns pattern)
+        out (js/Uint32Array. texels)]
+    (dotimes [y size]
+      (dotimes [x size]
+        (let [[k mortar?] (f x y salt)]
+          (aset out (+ (* y size) x)
+                (if mortar?
+                  (rgb (* k 150) (* k 146) (* k 138))
+                  (rgb (* k r) (* k g) (* k b)))))))
+    out))
+
+;; ---------------------------------------------------------------------------
+;; Texture sets
+
+(deftype TextureSet [atlas floor ceiling
+                     ;; the same texels as Int32Arrays, for the renderer's loops
+                     signed-atlas signed-floor signed-ceiling])
+
+(def ^:const dark-offset
+  "Where the y-side (darker) wall textures start in a TextureSet's atlas."
+  (* 128 texels))
+
+(defn- darken [p k]
+  (rgb (* k (bit-and p 255)) (* k (bit-and (unsigned-bit-shift-right p 8) 255))
+       (* k (bit-and (unsigned-bit-shift-right p 16) 255))))
+
+(def ^:private grey-level
+  "The grey a pattern's brightness 1 is stored as (brighter texels up to
+  255 / grey-level keep their highlight)."
+  196)
+
+(defn texture-set
+  "Every texture the renderer uses, for tile colours `tile-rgb` (a function
+  of a char code to [r g b]): a `TextureSet` of
+
+  - `atlas`: a Uint32Array of 256 wall textures: one per char code, texture
+    `code` at offset code * texels, stored column by column (texel (u, v)
+    at code * texels + u * size + v, the order a wall column reads them),
+    then the same 128 shaded to 70 % for y-facing sides from `dark-offset`;
+  - `floor`, `ceiling`: one row-major texture each (texel (u, v) at
+    v * size + u);
+  - `signed-atlas`, `signed-floor`, `signed-ceiling`: Int32Array views of
+    the same three (see `raycaster.render/framebuffer` for why).
+
+  Deterministic: the same `tile-rgb` gives the same texels."
+  [tile-rgb]
+  (let [atlas (js/Uint32Array. (* 256 texels))
+        ;; one grey texture per pattern and salt, tinted per character below
+        greys (atom {})
+        grey (fn [pattern salt]
+               (or (@greys [pattern salt])
+                   (let [t (generate pattern [grey-level grey-level grey-level] salt)]
+                     (swap! greys assoc [pattern salt] t)
+                     t)))]
+    (dotimes [code 128]
+      (let [pattern (tile-pattern code)
+            ^js g (grey pattern (+ seed (mod code 3)))
+            [r gr b] (tile-rgb code)
+            base (* code texels)]
+        (dotimes [u size]
+          (dotimes [v size]
+            (let [p (aget g (+ (* v size) u))
+                  ;; grey brightness (grey-level = 1) times the tile colour;
+                  ;; mortar (the one non-grey colour) keeps its own hue
+                  pr (bit-and p 255) pg (bit-and (unsigned-bit-shift-right p 8) 255)
+                  pb (bit-and (unsigned-bit-shift-right p 16) 255)
+                  lit (if (and (== pr pg) (== pg pb))
+                        (rgb (/ (* pr r) grey-level) (/ (* pr gr) grey-level) (/ (* pr b) grey-level))
+                        (rgb (+ (* 0.5 pr) (* 0.25 r)) (+ (* 0.5 pg) (* 0.25 gr))
+                             (+ (* 0.5 pb) (* 0.25 b))))
+                  i (+ base (* u size) v)]
+              (aset atlas i lit)
+              (aset atlas (+ dark-offset i) (darken lit 0.7)))))))
+    (let [floor (generate :stone [150 132 112] (+ seed 11))
+          ceiling (generate :wood [100 94 88] (+ seed 12))
+          signed (fn [^js a] (js/Int32Array. (.-buffer a)))]
+      (TextureSet. atlas floor ceiling (signed atlas) (signed floor) (signed ceiling)))))
+
+(defn wall-texel
+  "Texel (u, v), texel coordinates 0..63, of the wall texture of char code
+  `code` in TextureSet `ts`; the y-side shade when `dark?`."
+  [^TextureSet ts code u v dark?]
+  (aget (.-atlas ts) (+ (if dark? dark-offset 0) (* code texels) (* u size) v)))
+
+;; ---------------------------------------------------------------------------
+;; Texture coordinates
+
+(def ^:private below-one
+  "The largest double below 1."
+  (- 1 (js/Math.pow 2 -53)))
+
+(defn face-u
+  "The texture coordinate u in [0, 1) of a wall hit: the hit point's position
+  along the face it entered, left to right as seen from outside the wall,
+  so no face shows its texture mirrored. `side` is the cast's side code (0:
+  crossed a vertical line x = k, 1: a horizontal line y = k, 2: none);
+  (dx, dy) the ray's direction, (hx, hy) the hit point, (cx, cy) the hit
+  cell, map units.
+
+  On an x side u follows y, on a y side x, measured from the cell's own
+  edge and clamped into [0, 1), so a point rounded just outside its cell, or
+  exactly on its far corner, reads the nearest edge texel. A ray going +x
+  sees y grow to its right (y grows down), one going -x sees it shrink: the
+  -x (east) face and the +y-going (north) face count from the other end."
+  [side dx dy hx hy cx cy]
+  (let [x-side (== side 0)
+        f (if x-side (- hy cy) (- hx cx))
+        mirrored (if x-side (< dx 0) (and (== side 1) (> dy 0)))
+        u (if mirrored (- 1 f) f)]
+    (js/Math.min below-one (js/Math.max 0 u))))
