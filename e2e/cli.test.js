@@ -74,7 +74,8 @@ function checkRay(r, withColumn) {
   const keys = ['dir', 'hit', 'length', 'distance', 'point', 'cell', 'tile', 'side', 'steps'];
   assert.deepEqual(Object.keys(r), withColumn ? ['column', ...keys] : keys);
   assert.equal(r.dir.length, 2);
-  assert.ok(close(Math.hypot(r.dir[0], r.dir[1]), 1), 'unit direction');
+  // a camera ray's direction is a unit vector; a --rays-from ray's is the one given
+  if (withColumn) assert.ok(close(Math.hypot(r.dir[0], r.dir[1]), 1), 'unit direction');
   assert.equal(typeof r.hit, 'boolean');
   assert.ok(Number.isFinite(r.length) && r.length >= 0, `length ${r.length}`);
   assert.ok(Number.isFinite(r.distance), `distance ${r.distance}`);
@@ -222,15 +223,14 @@ function ndjson(out) {
 }
 
 check('--rays-from FILE: 1000 rays give 1000 NDJSON lines that agree with cast', () => {
-  for (const method of ['dda', 'subcell', 'march']) {
+  for (const method of ['dda', 'subcell', 'subcell-fixed', 'march']) {
     const lines = ndjson(ok(['cast', '--map', courtyard, '--method', method, '--rays-from', raysFile]));
     assert.equal(lines.length, 1000);
     lines.forEach((r, i) => {
       checkRay(r, false);
       assert.equal(r.distance, r.length);
       const [, , dx, dy] = rays1000[i];
-      const l = Math.hypot(dx, dy);
-      assert.ok(close(r.dir[0], dx / l) && close(r.dir[1], dy / l), 'dir is the unit input direction');
+      assert.deepEqual(r.dir, [dx, dy], 'dir is the input direction, as given');
     });
     if (method !== 'march') assert.ok(lines.every((r) => r.hit), 'courtyard rays all hit');
     // the same ray through the camera: one ray is cast along the view angle

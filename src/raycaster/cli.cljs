@@ -31,7 +31,7 @@
   --angle DEG          view direction, 0 = +x, 90 = +y (default 0)
   --fov DEG            horizontal field of view, 0 < DEG < 180 (default 66)
   --projection P       fan | plane | fisheye (default fan)
-  --method M           subcell | dda | march (default dda)
+  --method M           subcell | subcell-fixed | dda | march (default dda)
   --step S             march step in map units, >= 1e-6 (default 0.01)
   --max-distance D     rays longer than D map units miss (default: none)")
 
@@ -284,7 +284,7 @@ Bad input exits with code 2 and one line on stderr.\n")})
 (defn parse-rays
   "The rays of `text` (one `x y dx dy` a line; blank lines and # comments
   skipped) on `grid`, as {:n :ox :oy :dx :dy} with Float64Arrays of
-  origins and unit directions. Checks every line before returning; throws a
+  origins and directions (as given). Checks every line before returning; throws a
   bad-input error `source:line: problem` on the first bad one."
   [text source grid]
   (let [lines (.split text #"\r?\n")
@@ -307,7 +307,7 @@ Bad input exits with code 2 and one line on stderr.\n")})
                              fields)
                   [x y ddx ddy] nums
                   _ (when-let [p (grid/position-problem grid x y)] (bad i p))
-                  [ux uy] (try (cast/unit [ddx ddy])
+                  [ux uy] (try (cast/check-direction [ddx ddy])
                                (catch ExceptionInfo e (bad i (ex-message e))))]
               (aset ox n x) (aset oy n y) (aset dx n ux) (aset dy n uy)
               (recur (inc i) (inc n)))))

@@ -4,9 +4,10 @@
   (:require [cljs.test :refer [deftest is testing]]
             [clojure.string :as str]
             [raycaster.cast :as cast]
+            [raycaster.exact :as exact]
             [raycaster.test-util :as u :refer [delta= rel=]]))
 
-(def all-methods [:subcell :dda :march])
+(def all-methods [:subcell :subcell-fixed :dda :march])
 
 (defn- ray [g o d method & {:as opts}]
   (cast/cast-ray g o d (merge {:method method :step 0.001} opts)))
@@ -144,3 +145,106 @@
               d [[1 1e-17] [1e-17 -1] [1 1] [-1 0.999999999999]]]
         (is (not (:hit? (ray g [32.000000000000001 31.999999999999996] d m :step 0.01)))
             (str m " " d))))))
+
+;; --- issue 8: directions as given, exact decisions, the repaired seed walk ---
+
+(def exact-methods [:subcell-fixed :dda])
+
+(defn- exact-ref
+  "The exact reference for `method`'s corner convention (DDA steps y first
+  at an exact corner tie, the sub-cell walks cross it diagonally)."
+  [g o d method]
+  (exact/cast-exact g o d {:corner (if (= method :dda) :y-first :diagonal)}))
+
+(defn- agrees-with-exact? [g o d method]
+  (let [e (exact-ref g o d method)
+        r (ray g o d method)]
+    (and (= (:hit? e) (:hit? r)) (= (:cell e) (:cell r))
+         (rel= (:length e) (:length r) 1e-15))))
+
+(deftest huge-components-do-not-overflow-into-a-miss
+  ;; hypot(1.797e308, 1e308) overflows: a normalised direction became [0 0]
+  (doseq [m all-methods
+          d [[1.7976931348623157e308 1e308] [-1.7976931348623157e308 -1.7976931348623157e308]
+             [1e308 -3e307]]]
+    (let [r (ray u/box [2.5 2.2] d m)]
+      (testing (str m " " d)
+        (is (:hit? r))
+        (is (= (:cell (exact-ref u/box [2.5 2.2] d m)) (:cell r)))
+        (is (js/isFinite (:length r)))))))
+
+(deftest subnormal-directions-keep-their-length
+  ;; [5e-324 5e-324] "normalised" to [1 1]: lengths 41 % (sqrt 2) too long
+  (doseq [m all-methods
+          d [[5e-324 5e-324] [5e-324 1e-323] [-2.5e-323 5e-324]]]
+    (let [e (exact-ref u/box [2.5 2.2] d m)
+          r (ray u/box [2.5 2.2] d m)]
+      (testing (str m " " d)
+        (is (= (:cell e) (:cell r)))
+        (if (= m :march)
+          (is (<= (:length e) (:length r) (+ (:length e) 0.001 1e-9)))
+          (is (rel= (:length e) (:length r) 1e-15)))))))
+
+(deftest a-tiny-component-keeps-its-sign
+  ;; -5e-324 / 3 rounds to -0: the ray from the grid line x = 2 then faced
+  ;; column 2 instead of column 1
+  ;; (the march cannot: 2 + 5e-324 t rounds to 2 for any t below 2^1021)
+  (doseq [m [:subcell :subcell-fixed :dda]]
+    (let [r (ray u/box [2 2.5] [-5e-324 -3.0] m)]
+      (is (= [1 0] (:cell r)) (str m))
+      (is (= [1 0] (:cell (exact-ref u/box [2 2.5] [-5e-324 -3.0] m)))))))
+
+(deftest exact-methods-match-the-reference-on-extreme-directions
+  (doseq [m exact-methods
+          o [[2.5 2.2] [2 2] [2 2.5] [1.5 3] [3.999999999999999 1.0000000000000002]]
+          d [[1.7976931348623157e308 5e-324] [5e-324 -1.7976931348623157e308]
+             [1e-310 1e300] [-3 5e-324] [1 1] [1 0.9999999999999999] [u/neg-zero 1]
+             [1e-200 1e-200]]]
+    (is (agrees-with-exact? u/box o d m) (str m " " o " " d))))
+
+(defn- staircase
+  "An `n` x `n` walled map with a wall on every cell just above the main
+  diagonal (x, x + 1): a ray one ulp below 45 degrees from (1.5, 1.5) passes
+  next to every lattice corner (k, k) and must never enter one of them."
+  [n]
+  (apply u/grid (for [y (range n)]
+                  (apply str (for [x (range n)]
+                               (if (or (= x 0) (= y 0) (= x (dec n)) (= y (dec n)) (= y (inc x)))
+                                 "#" "."))))))
+
+(deftest dda-decisions-do-not-drift-near-45-degrees
+  ;; the running sums tx + t-delta-x drifted: the old DDA hit (7, 8), a cell
+  ;; the ray never enters, 54 cells before the far wall
+  (let [g (staircase 64)]
+    (doseq [m exact-methods]
+      (let [r (ray g [1.5 1.5] [1.0 0.9999999999999999] m)]
+        (is (= [63 62] (:cell r)) (str m))
+        (is (agrees-with-exact? g [1.5 1.5] [1.0 0.9999999999999999] m) (str m))))))
+
+(deftest exact-corner-ties-keep-the-conventions
+  (testing "dda steps y first at an exact corner: from (1, 1) at 45 degrees it
+            enters (1, 2) before (2, 2), and (2, 3), a wall, before (3, 3)"
+    (let [g (u/grid "#####" "#...#" "#...#" "#.#.#" "#####")]
+      (is (= [2 3] (:cell (ray g [1 1] [1 1] :dda))))
+      (is (= [2 3] (:cell (exact/cast-exact g [1 1] [1 1] {:corner :y-first}))))
+      (testing "subcell-fixed crosses the corner diagonally, as the reference"
+        (is (= [4 4] (:cell (ray g [1 1] [1 1] :subcell-fixed))))
+        (is (= [4 4] (:cell (exact/cast-exact g [1 1] [1 1]))))))))
+
+(deftest subcell-fixed-repairs-the-pinned-failures
+  (testing "a vertical ray on a vertical grid line: no unit step, no overshoot"
+    (let [r (ray u/box [2 1.5] [0 1] :subcell-fixed)]
+      (is (= 2.5 (:length r)))
+      (is (= [2 4] (:cell r)))))
+  (testing "a horizontal ray along the map's top edge walks the top row (and
+            leaves the map at x = 6), one along y = 1 walks row 1"
+    (let [r (ray u/open-field [0.5 0] [1 0] :subcell-fixed)]
+      (is (not (:hit? r)))
+      (is (= 5.5 (:length r))))
+    (is (= [3 1] (:cell (ray u/open-field [0.5 1] [1 0] :subcell-fixed)))))
+  (testing "the parent cell of o = 1e-17 moving left is column 0, not -1"
+    (is (= (:cell (exact/cast-exact u/open-field [1e-17 1.5] [-1 1e-3]))
+           (:cell (ray u/open-field [1e-17 1.5] [-1 1e-3] :subcell-fixed)))))
+  (testing "each repair alone is selectable for the lab"
+    (doseq [rep (keys cast/repairs)]
+      (is (:hit? (ray u/box [2.5 2.5] [1 0.3] :subcell :repairs #{rep})) (str rep)))))

@@ -148,6 +148,7 @@
 (def methods
   "The methods the suite tries, as [label cast-options]."
   [["subcell" {:method :subcell}]
+   ["subcell-fixed" {:method :subcell-fixed}]
    ["dda" {:method :dda}]
    ["march 0.1" {:method :march :step 0.1}]
    ["march 0.01" {:method :march :step 0.01}]])
@@ -198,7 +199,8 @@
   hit or miss or a different wall cell, and `:error` is the absolute length
   difference in map units when both hit (nil otherwise)."
   [{:keys [grid origin dir] :as c} opts]
-  (let [e (exact/cast-exact grid origin dir)
+  (let [e (exact/cast-exact grid origin dir
+                           {:corner (if (= :dda (:method opts)) :y-first :diagonal)})
         g (cast/cast-ray grid origin dir opts)
         both (and (:hit? e) (:hit? g))]
     {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))

@@ -16,15 +16,15 @@
 (defn- failures [method family]
   (select-keys (summary method family) [:wrong :wrong-ties]))
 
-(deftest dda-is-exact-but-for-corner-ties
+(deftest dda-and-subcell-fixed-are-exact
+  ;; ties included: each is judged by its own corner convention
   (doseq [{:keys [family method outcomes]} @results
-          :when (= method "dda")
-          {:keys [exact got tie? wrong? error]} outcomes
-          :when (not tie?)]
-    (testing family
+          :when (#{"dda" "subcell-fixed"} method)
+          {:keys [exact got wrong? error]} outcomes]
+    (testing (str method " " family)
       (is (not wrong?) (pr-str exact got))
       (when error
-        (is (<= error (* 1e-12 (:length exact))) (pr-str exact got))))))
+        (is (<= error (* 1e-15 (:length exact))) (pr-str exact got))))))
 
 (deftest march-error-is-below-its-step-and-its-misses-are-predicted
   (doseq [{:keys [family method opts outcomes]} @results
@@ -62,10 +62,12 @@
             cannot tell a near-vertical ray from a sliver's diagonal (near-edge)
             nor which side of a sliver near a corner it leaves by (near-corner)"
     (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0]] (table "subcell"))))
-  (testing "dda: at an exact lattice-corner tie it steps y first and may stop at a
-            side cell the exact ray never enters; within rounding of a corner
-            its float comparison may pick either side"
-    (is (= [[0 0] [0 170] [0 0] [0 0] [0 0] [0 2] [0 0] [0 0] [0 0] [0 0]] (table "dda"))))
+  (testing "dda: exact against the reference with its own corner convention (y
+            first at an exact tie), ties included; its near-corner decisions no
+            longer depend on rounding"
+    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0]] (table "dda"))))
+  (testing "subcell-fixed: every repair applied, nothing left to pin"
+    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0]] (table "subcell-fixed"))))
   (testing "march: the walls it jumps over, more with the longer step; near
             corners it misses the slivers a ray clips"
     (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0]] (table "march 0.1")))

@@ -12,7 +12,9 @@
   Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint16Array) of
   length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code).
 
-  Depends on no other project namespace.")
+  Depends on no other project namespace. `raycaster.cast` uses
+  `compare-crossings` as the exact fallback of its float decisions, and
+  `cast-exact` for the rare direction its float walk cannot represent.")
 
 ;; ---------------------------------------------------------------------------
 ;; BigInt primitives. js* keeps these plain JS operators on BigInt values; cljs
@@ -206,6 +208,45 @@
 ;; ---------------------------------------------------------------------------
 ;; The caster
 
+;; ---------------------------------------------------------------------------
+;; The exact decision the float walks fall back to
+
+(defn- rational-diff
+  "The exact value of `l - o` for doubles l and o, as [num den] BigInts
+  (den a power of two > 0)."
+  [l o]
+  (let [[ln ld] (double->rational l)
+        [on od] (double->rational o)
+        den (bmax ld od)]
+    [(b- (b* ln (bquot den ld)) (b* on (bquot den od))) den]))
+
+(defn compare-crossings
+  "Which of two grid lines the ray from (ox, oy) along (dx, dy) reaches
+  first, decided exactly for the given doubles: -1 when it reaches the
+  vertical line x = `lx` before the horizontal line y = `ly`, 1 when it
+  reaches y = `ly` first, 0 when both at once (a lattice corner). A zero
+  component (or -0.0) never reaches a line on its axis. The ray parameters
+  compared are t_x = (lx - ox)/dx and t_y = (ly - oy)/dy, taken as given
+  (callers pass lines ahead of the ray, so both are >= 0); any common
+  scaling of (dx, dy) gives the same answer. Inputs are finite doubles,
+  (dx, dy) non-zero."
+  [ox oy dx dy lx ly]
+  (cond
+    (zero? dy) -1
+    (zero? dx) 1
+    :else
+    ;; |t_x| vs |t_y| = |X|/|dx| vs |Y|/|dy| = (|Xn| dxd / Xd |dxn|) vs
+    ;; (|Yn| dyd / Yd |dyn|), compared cross-multiplied in BigInts
+    (let [[xn xd] (rational-diff lx ox)
+          [yn yd] (rational-diff ly oy)
+          [dxn dxd] (double->rational dx)
+          [dyn dyd] (double->rational dy)
+          lhs (b* (b* (babs xn) dxd) (b* yd (babs dyn)))
+          rhs (b* (b* (babs yn) dyd) (b* xd (babs dxn)))]
+      (cond (b< lhs rhs) -1
+            (b< rhs lhs) 1
+            :else 0))))
+
 (def ^:private max-tie-cells 8)
 
 (defn- check-input! [what v]
@@ -257,7 +298,11 @@
   exactly (the ray passes through a lattice corner) the ray moves diagonally into
   (cx+sx, cy+sy) without entering either side cell.
 
-  opts: {:max-distance D}, D a double >= 0 in Euclidean length units (##Inf = no
+  opts: {:max-distance D :corner C}. C is :diagonal (the default, as above)
+  or :y-first, the convention of raycaster.cast's DDA: at an exact corner
+  tie the ray crosses the horizontal line first, entering (cx, cy+sy), then
+  the vertical one (so :corner-tie? and :tie-cells stay empty for such
+  passes, and :side is never :corner). D is a double >= 0 in Euclidean length units (##Inf = no
   limit). A hit or map exit whose length t*|d| exceeds D is replaced by a miss at
   length D; a hit at exactly D is a hit.
 
@@ -296,7 +341,8 @@
   ([grid o d] (cast-exact grid o d nil))
   ([grid o d opts]
    (let [ox (nth o 0) oy (nth o 1) dx (nth d 0) dy (nth d 1)
-         max-d (get opts :max-distance)]
+         max-d (get opts :max-distance)
+         y-first? (= :y-first (get opts :corner))]
      (check-input! "ox" ox) (check-input! "oy" oy)
      (check-input! "dx" dx) (check-input! "dy" dy)
      (when (and (zero? dx) (zero? dy))
@@ -350,6 +396,7 @@
                                    (zero? sx) :y
                                    (b< cax cay) :x
                                    (b< cay cax) :y
+                                   y-first? :y
                                    :else :corner)
                        steps (inc steps)]
                    (case which
