@@ -70,6 +70,19 @@ async function holdKey(page, code, ms) {
   await frames(page, 2);
 }
 
+/** Smallest signed difference b - a of two angles, degrees. */
+const turned = (a, b) => ((b - a + 540) % 360) - 180;
+
+/** Drags one finger from (x, y) by (dx, dy) CSS pixels of the page in `steps` moves,
+ *  holds it for `holdMs`, lifts it and waits two frames. */
+async function touchDrag(page, x, y, dx, dy, { steps = 8, holdMs = 0 } = {}) {
+  const t = await page.touchscreen.touchStart(x, y);
+  for (let k = 1; k <= steps; k++) await t.move(x + (dx * k) / steps, y + (dy * k) / steps);
+  if (holdMs) await sleep(holdMs);
+  await t.end();
+  await frames(page, 2);
+}
+
 async function main() {
   const server = await serve(path.join(root, 'resources', 'public'), 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
@@ -275,6 +288,117 @@ async function main() {
       await page.select('#method', 'dda');
       await page.select('#projection', 'fan');
       await frames(page, 2);
+    });
+
+    await check('mouse: a drag on the view turns by pixels x sensitivity (pointer lock or drag)', async () => {
+      await page.$eval('#sensitivity', (e) => { e.value = '0.4'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+      await frames(page, 2);
+      assert(await page.$eval('#sensitivity-value', (e) => e.textContent) === '0.40°/px', 'sensitivity not shown');
+      const box = await page.$eval('#view', (c) => { const r = c.getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
+      const s0 = await state(page);
+      await page.mouse.move(box.x + box.w / 2, box.y + box.h / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.w / 2 + 100, box.y + box.h / 2, { steps: 10 });
+      await page.mouse.up();
+      await frames(page, 3);
+      const locked = await page.evaluate(() => document.pointerLockElement === document.getElementById('view'));
+      const s1 = await state(page);
+      const d = turned(s0.angle, s1.angle);
+      console.log(`       pointer lock ${locked ? 'granted' : 'not granted'}; 100 px turned ${d.toFixed(2)}°`);
+      assert(Math.abs(d - 40) < 4, `100 px at 0.4°/px turned ${d}° (${s0.angle} -> ${s1.angle})`);
+      assert(s1.pos.join() === s0.pos.join(), `the mouse moved the player: ${s0.pos} -> ${s1.pos}`);
+      if (locked) {
+        await page.keyboard.press('Escape');
+        await page.evaluate(() => document.exitPointerLock());
+        await frames(page, 2);
+      }
+    });
+
+    await check('mouse: with pointer lock refused, dragging with a held button turns', async () => {
+      await page.evaluate(() => {
+        HTMLCanvasElement.prototype.requestPointerLock = function () {
+          return Promise.reject(new DOMException('refused by the test', 'NotSupportedError'));
+        };
+      });
+      const box = await page.$eval('#view', (c) => { const r = c.getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
+      const s0 = await state(page);
+      await page.mouse.move(box.x + 200, box.y + 100);
+      await page.mouse.down();
+      await page.mouse.move(box.x + 150, box.y + 300, { steps: 10 });
+      await page.mouse.up();
+      await page.mouse.move(box.x + 400, box.y + 100); // no button held: no turn
+      await frames(page, 3);
+      const d = turned(s0.angle, (await state(page)).angle);
+      assert(Math.abs(d + 20) < 1e-6, `-50 px at 0.4°/px turned ${d}°, expected -20°`);
+      assert(!(await page.evaluate(() => document.pointerLockElement)), 'pointer lock taken after refusal');
+    });
+
+    await check('touch: left half walks along the view, right half turns, both at once; the page does not scroll', async () => {
+      const tp = await browser.newPage();
+      tp.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (touch page): ${m.text()}`); });
+      tp.on('pageerror', (e) => problems.push(`page error (touch page): ${e.message}`));
+      try {
+        // a short viewport, so the page is taller than the window and a drag could scroll it
+        await tp.setViewport({ width: 1280, height: 420, deviceScaleFactor: 1, hasTouch: true });
+        await tp.goto(url, { waitUntil: 'load' });
+        await tp.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+        await frames(tp, 3);
+        const scrollable = await tp.evaluate(() => document.documentElement.scrollHeight - innerHeight);
+        assert(scrollable > 100, `the page is only ${scrollable} px taller than the window`);
+        const box = await tp.$eval('#view', (c) => { const r = c.getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
+        const scrolls = [];
+        const scrollY = () => tp.evaluate(() => window.scrollY);
+
+        // left half: a stick pushed up (beyond its radius) walks forward at -20°
+        await tp.evaluate(() => raycaster.main.set_pose(1.5, 5.5, 340));
+        await frames(tp, 2);
+        const a = await state(tp);
+        const t = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
+        for (let k = 1; k <= 8; k++) { await t.move(box.x + box.w / 4, box.y + 300 - 15 * k); scrolls.push(await scrollY()); }
+        await sleep(300);
+        scrolls.push(await scrollY());
+        await t.end();
+        await frames(tp, 2);
+        assert(scrolls.every((y) => y === 0), `the page scrolled during the drag: scrollY ${scrolls}`);
+        const b = await state(tp);
+        const [dx, dy] = [b.pos[0] - a.pos[0], b.pos[1] - a.pos[1]];
+        const moved = Math.hypot(dx, dy);
+        const h = [Math.cos(a.angle * Math.PI / 180), Math.sin(a.angle * Math.PI / 180)];
+        assert(moved > 0.2 && moved < 3, `the stick moved ${moved.toFixed(3)} map units: ${a.pos} -> ${b.pos}`);
+        assert((dx * h[0] + dy * h[1]) / moved > 0.99, `moved (${dx.toFixed(3)}, ${dy.toFixed(3)}), not along the view ${h}`);
+        assert(Math.abs(turned(a.angle, b.angle)) < 1e-9, `the stick turned the view: ${a.angle} -> ${b.angle}`);
+
+        // right half: a horizontal drag of 100 px turns 20° at the default 0.2°/px
+        await touchDrag(tp, box.x + (3 * box.w) / 4, box.y + 300, 100, -40);
+        const c = await state(tp);
+        assert(Math.abs(turned(b.angle, c.angle) - 20) < 1e-6, `a 100 px drag on the right half turned ${turned(b.angle, c.angle)}°`);
+        assert(c.pos.join() === b.pos.join(), `turning moved the player: ${b.pos} -> ${c.pos}`);
+
+        // two fingers: one walks, the other turns, at the same time
+        await tp.evaluate(() => raycaster.main.set_pose(1.5, 5.5, 0));
+        await frames(tp, 2);
+        const d0 = await state(tp);
+        const walk = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
+        const turn = await tp.touchscreen.touchStart(box.x + (3 * box.w) / 4, box.y + 300);
+        for (let k = 1; k <= 5; k++) {
+          await walk.move(box.x + box.w / 4, box.y + 300 - 20 * k);
+          await turn.move(box.x + (3 * box.w) / 4 - 10 * k, box.y + 300);
+        }
+        await sleep(200);
+        await walk.end();
+        await turn.end();
+        await frames(tp, 2);
+        const d1 = await state(tp);
+        assert(Math.abs(turned(d0.angle, d1.angle) + 10) < 1e-6, `the second finger turned ${turned(d0.angle, d1.angle)}°, expected -10°`);
+        assert(Math.hypot(d1.pos[0] - d0.pos[0], d1.pos[1] - d0.pos[1]) > 0.1, `the first finger did not walk: ${d0.pos} -> ${d1.pos}`);
+        assert(await scrollY() === 0, 'the page scrolled');
+
+        // the controls below the view still take touches
+        await tp.evaluate(() => document.getElementById('fog').scrollIntoView());
+        await tp.tap('#fog');
+        await frames(tp, 2);
+        assert(await tp.$eval('#fog', (e) => !e.checked), 'tapping the Fog checkbox did not change it');
+      } finally { await tp.close(); }
     });
 
     await check('no console errors or page errors during the session', async () => {

@@ -1,8 +1,9 @@
 (ns raycaster.main
-  "The page: the one state atom, the requestAnimationFrame loop, keyboard
-  input and the canvas. All effects live here; everything they feed is pure."
+  "The page: the one state atom, the requestAnimationFrame loop, keyboard,
+  mouse and touch input and the canvas. All effects live here; everything they feed is pure."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.input :as input]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render :as render]
@@ -11,8 +12,10 @@
 
 (defonce app (atom nil))
 
-;; Effects-side scratch: held keys, reused buffers, frame timing.
+;; Effects-side scratch: held keys, pointers on the view (raycaster.input),
+;; reused buffers, frame timing.
 (defonce held (atom #{}))
+(defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
                         :frames 0 :stats-ts 0 :acc {}
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
@@ -75,7 +78,11 @@
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
-        s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
+        ;; take the pointers' pending turn and clear it in one step
+        [in _] (swap-vals! pointers input/consume)
+        s (swap! app #(-> % (state/set-max-rays w)
+                          (state/tick (merge {:dt dt :keys @held}
+                                             (input/intents in (:sensitivity %))))))
         {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
         opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
@@ -124,6 +131,39 @@
                        s
                        (assoc s :player {:pos [x y] :angle angle})))))
 
+(defn- locked? [^js canvas] (identical? canvas (.-pointerLockElement js/document)))
+
+(defn- listen-pointers!
+  "Mouse and touch on the canvas, fed to the `pointers` model: a click asks
+  for pointer lock (mouse look; Esc gives it back); while it is not granted,
+  dragging with a held button turns. Touches are captured so a finger that
+  leaves the view keeps steering until it lifts."
+  [^js canvas]
+  (let [local (fn [^js e]
+                (let [r (.getBoundingClientRect canvas)]
+                  [(- (.-clientX e) (.-left r)) (- (.-clientY e) (.-top r)) (.-width r)]))
+        lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))]
+    (.addEventListener canvas "pointerdown"
+                       (fn [^js e]
+                         (let [[x y w] (local e)
+                               kind (if (= "mouse" (.-pointerType e)) :mouse :touch)]
+                           (when (and (= kind :mouse) (not (locked? canvas)) (.-requestPointerLock canvas))
+                             ;; newer browsers return a promise that rejects when refused
+                             (let [^js p (.requestPointerLock canvas)]
+                               (when (and p (.-catch p)) (.catch p (fn [_] nil)))))
+                           (when (.-setPointerCapture canvas)
+                             (try (.setPointerCapture canvas (.-pointerId e)) (catch :default _ nil)))
+                           (swap! pointers input/press (.-pointerId e) kind x y w))))
+    (.addEventListener canvas "pointermove"
+                       (fn [^js e]
+                         (if (and (= "mouse" (.-pointerType e)) (locked? canvas))
+                           (swap! pointers input/look (.-movementX e))
+                           (let [[x y] (local e)]
+                             (swap! pointers input/drag (.-pointerId e) x y)))))
+    (doseq [t ["pointerup" "pointercancel" "lostpointercapture"]]
+      (.addEventListener canvas t lift))
+    (js/addEventListener "blur" (fn [_] (swap! pointers input/release-all)))))
+
 (defn ^:export init []
   (let [^js canvas (js/document.getElementById "view")
         ctx (.getContext canvas "2d")]
@@ -137,4 +177,5 @@
                              (swap! held conj a))))
     (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
     (js/addEventListener "blur" (fn [_] (reset! held #{})))
+    (listen-pointers! canvas)
     (loop! canvas ctx)))

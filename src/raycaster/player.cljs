@@ -41,7 +41,7 @@
 
 (defn walk
   "The player after `dt` seconds of walking with `forward` and `strafe` in
-  {-1, 0, 1} (strafe 1 = to the right) and turning with `turn` in {-1, 0, 1}
+  [-1, 1], fractions of `speed` (strafe 1 = to the right) and turning with `turn` in {-1, 0, 1}
   (1 = clockwise on the map, i.e. to the right), at `speed` map units per
   second and `turn-speed` degrees per second."
   [g player {:keys [forward strafe turn dt speed turn-speed]}]

@@ -9,8 +9,8 @@
 
 (def limits
   "Ranges of the numeric settings: FOV in degrees, rays per frame, march step
-  in map units."
-  {:fov [20 170] :rays [16 4096] :step [0.001 1]})
+  in map units, mouse and touch turning in degrees per pixel."
+  {:fov [20 170] :rays [16 4096] :step [0.001 1] :sensitivity [0.05 1]})
 
 (defn clamp [lo hi x] (max lo (min hi x)))
 
@@ -19,14 +19,15 @@
 
 (defn initial-state
   "The state the page starts with: the first built-in map (or `map-name`),
-  the player at its start, a 66 degree fan of 256 DDA rays."
+  the player at its start, a 66 degree fan of 256 DDA rays, turning 0.2
+  degrees per pixel of mouse or touch movement."
   ([] (initial-state (ffirst maps/builtin)))
   ([map-name]
    (let [g (grid/parse (maps/text map-name) map-name)]
      {:grid g :map-name map-name :player (fresh-player g)
       :fov 66 :rays 256 :max-rays 4096
       :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
-      :error nil})))
+      :sensitivity 0.2 :error nil})))
 
 (defn set-fov
   "State with the FOV set to `fov` degrees, clamped to the limits."
@@ -54,6 +55,13 @@
   [state s]
   (let [[lo hi] (:step limits)]
     (if (js/isFinite s) (assoc state :step (clamp lo hi s)) state)))
+
+(defn set-sensitivity
+  "State turning `s` degrees per pixel of mouse or touch movement, clamped to
+  the limits."
+  [state s]
+  (let [[lo hi] (:sensitivity limits)]
+    (if (js/isFinite s) (assoc state :sensitivity (clamp lo hi s)) state)))
 
 (defn set-method
   "State with the casting method `m` (a keyword of `raycaster.cast/methods`);
@@ -101,16 +109,30 @@
     (-> (set-rays state (+ (:rays state) whole))
         (assoc :rays-acc (- acc whole)))))
 
+(defn- finite [x] (if (and (number? x) (js/isFinite x)) x 0))
+
+(defn- unit-capped
+  "[a b] shortened to length 1 when longer; non-finite parts count as 0."
+  [[a b]]
+  (let [a (finite a) b (finite b)
+        len (js/Math.hypot a b)]
+    (if (> len 1) [(/ a len) (/ b len)] [a b])))
+
 (defn tick
   "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
   :forward :back :left :right :strafe-left :strafe-right :fov-up :fov-down
-  :rays-up :rays-down."
-  [state {:keys [dt keys]}]
+  :rays-up :rays-down, and the pointer intents of `raycaster.input/intents`:
+  `turn` degrees to the right, applied at once, and `move` a vector
+  `[forward strafe]` of length at most 1 (longer is shortened), a fraction
+  of walking speed added to the keys' (each axis capped at full speed)."
+  [state {:keys [dt keys turn move]}]
   (let [dt (clamp 0 max-dt (if (js/isFinite dt) dt 0))
         keys (or keys #{})
-        p (player/walk (:grid state) (:player state)
-                       {:forward (axis keys :forward :back)
-                        :strafe (axis keys :strafe-right :strafe-left)
+        [mf ms] (unit-capped move)
+        p (player/walk (:grid state)
+                       (update (:player state) :angle #(mod (+ % (finite turn)) 360))
+                       {:forward (clamp -1 1 (+ (axis keys :forward :back) mf))
+                        :strafe (clamp -1 1 (+ (axis keys :strafe-right :strafe-left) ms))
                         :turn (axis keys :right :left)
                         :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})
         dfov (* (axis keys :fov-up :fov-down) (:fov speeds) dt)

@@ -22,6 +22,11 @@
    {:id "rays" :label "Rays" :kind :range :min (first (:rays state/limits)) :max :max-rays :step 1
     :value :rays :show str
     :update #(state/set-rays %1 (js/parseFloat %2))}
+   {:id "sensitivity" :label "Mouse/touch turn" :kind :range
+    :min (first (:sensitivity state/limits)) :max (constantly (second (:sensitivity state/limits)))
+    :step 0.05
+    :value :sensitivity :show #(str (.toFixed % 2) "°/px")
+    :update #(state/set-sensitivity %1 (js/parseFloat %2))}
    {:id "method" :label "Method" :kind :select :options (map name cast/methods)
     :value (comp name :method)
     :update #(state/set-method %1 (keyword %2))}
@@ -80,7 +85,7 @@
   "Makes every control in the document show `state`: positions, ranges and
   the printed values. Touches only what differs, so it is cheap per frame."
   [state]
-  (doseq [{:keys [id kind value show max]} controls]
+  (doseq [{:keys [id kind value show max step]} controls]
     (let [^js input (js/document.getElementById id)
           v (value state)]
       (when input
@@ -90,8 +95,9 @@
         (case kind
           :checkbox (when (not= (.-checked input) (boolean v))
                       (set! (.-checked input) (boolean v)))
-          ;; a range snaps to its step, so compare the snapped number
-          :range (when (not= (js/parseFloat (.-value input)) (js/Math.round v))
+          ;; a range snaps to its step: only a value off by more than half a
+          ;; step needs moving
+          :range (when (> (js/Math.abs (- (js/parseFloat (.-value input)) v)) (/ step 2))
                    (set! (.-value input) (str v)))
           (when (not= (.-value input) (str v))
             (set! (.-value input) (str v))))

@@ -11,6 +11,7 @@
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.grid-test]
+            [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.png-test]
             [raycaster.render-test]
@@ -26,6 +27,7 @@
     raycaster.cell-test
     raycaster.exact-test
     raycaster.grid-test
+    raycaster.input-test
     raycaster.meter-test
     raycaster.png-test
     raycaster.render-test

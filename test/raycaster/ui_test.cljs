@@ -20,6 +20,8 @@
   (is (= :march (:method (set-control s0 "method" "march"))))
   (is (= :dda (:method (set-control s0 "method" "warp"))))
   (is (= 0.25 (:step (set-control s0 "step" "0.25"))))
+  (is (= 0.35 (:sensitivity (set-control s0 "sensitivity" "0.35"))))
+  (is (= 1 (:sensitivity (set-control s0 "sensitivity" "7"))))
   (is (= :fisheye (:projection (set-control s0 "projection" "fisheye"))))
   (is (false? (:fog? (set-control s0 "fog" false))))
   (is (= "maze" (:map-name (set-control s0 "map" "maze")))))
