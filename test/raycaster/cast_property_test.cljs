@@ -9,6 +9,7 @@
             [clojure.test.check.properties :as prop]
             [raycaster.cast :as cast]
             [raycaster.exact :as exact]
+            [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.stability :as st]))
 
@@ -44,7 +45,7 @@
 
 (def gen-component
   (gen/one-of [(gen/double* {:min -1 :max 1 :NaN? false :infinite? false})
-               (gen/elements [0 st/neg-zero 1 -1 1e-300 -1e-300 5e-324 1e-17])]))
+               (gen/elements [0 fam/neg-zero 1 -1 1e-300 -1e-300 5e-324 1e-17])]))
 
 (def gen-ray
   "A map with an origin in an empty cell (or on its edges) and a non-zero

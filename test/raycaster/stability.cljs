@@ -1,147 +1,13 @@
 (ns raycaster.stability
-  "Where each casting method breaks: named families of rays, generated
-  deterministically, each ray cast by every method and by the exact
+  "Where each casting method breaks: the named families of rays of
+  `raycaster.families`, each ray cast by every method and by the exact
   reference. `raycaster.stability-test` asserts what each method guarantees
   and pins its known failures; `raycaster.stability-report` writes the table
   in docs/stability.md from the same data."
   (:refer-clojure :exclude [methods])
-  (:require [clojure.string :as str]
-            [raycaster.cast :as cast]
+  (:require [raycaster.cast :as cast]
             [raycaster.exact :as exact]
-            [raycaster.grid :as grid]))
-
-;; --- deterministic randomness ----------------------------------------------
-
-(defn rng
-  "A deterministic generator of doubles in [0, 1) from integer `seed`
-  (mulberry32), as a function of no arguments. Same seed, same sequence, on
-  every JS engine."
-  [seed]
-  (let [state (volatile! (bit-or seed 0))]
-    (fn []
-      (let [s (vswap! state #(bit-or (+ % 0x6D2B79F5) 0))
-            t (js/Math.imul (bit-xor s (unsigned-bit-shift-right s 15)) (bit-or s 1))
-            t (bit-xor t (+ t (js/Math.imul (bit-xor t (unsigned-bit-shift-right t 7)) (bit-or t 61))))]
-        (/ (unsigned-bit-shift-right (bit-xor t (unsigned-bit-shift-right t 14)) 0) 4294967296)))))
-
-(defn- pick [r xs] (nth xs (js/Math.floor (* (r) (count xs)))))
-(defn- between [r lo hi] (+ lo (* (r) (- hi lo))))
-
-;; --- maps ------------------------------------------------------------------
-
-(defn random-map
-  "A `w` x `h` map text with walls of density `p` inside and, when
-  `border?`, walls all round; tiles drawn from 1-4."
-  [r w h p border?]
-  (str/join "\n"
-            (for [y (range h)]
-              (apply str (for [x (range w)]
-                           (cond
-                             (and border? (or (= x 0) (= y 0) (= x (dec w)) (= y (dec h)))) "#"
-                             (< (r) p) (pick r ["1" "2" "3" "4"])
-                             :else "."))))))
-
-(defn corridor-map
-  "A corridor `n` cells long, one cell wide, walled all round."
-  [n]
-  (str/join "\n" [(apply str (repeat (+ n 2) "#"))
-                  (str "#" (apply str (repeat n ".")) "#")
-                  (apply str (repeat (+ n 2) "#"))]))
-
-(defn- random-empty-cell [r g]
-  (loop [k 0]
-    (let [x (js/Math.floor (* (r) (:width g))) y (js/Math.floor (* (r) (:height g)))]
-      (if (or (not (grid/solid? g x y)) (> k 10000)) [x y] (recur (inc k))))))
-
-(defn- interior-point [r g]
-  (let [[x y] (random-empty-cell r g)]
-    [(+ x (between r 0.01 0.99)) (+ y (between r 0.01 0.99))]))
-
-(defn- random-dir [r]
-  (let [a (* 2 js/Math.PI (r))] [(js/Math.cos a) (js/Math.sin a)]))
-
-;; --- the families ----------------------------------------------------------
-
-(def neg-zero (/ -1 js/Infinity))
-
-(defn families
-  "The case families, in report order: maps of `:name`, `:doc`, and `:cases`,
-  a vector of `{:grid g :origin [x y] :dir [dx dy]}`. `n` rays per family
-  (fewer for the long corridor)."
-  ([] (families 400))
-  ([n]
-   (let [r (rng 20261212)
-         room (grid/parse (random-map r 16 16 0.15 true) "room")
-         open (grid/parse (random-map r 24 24 0.04 false) "open")
-         corridor (grid/parse (corridor-map 1200) "corridor")
-         cases (fn [g k f] (vec (for [_ (range k)] (let [[o d] (f)] {:grid g :origin o :dir d}))))]
-     [{:name "axis"
-       :doc "angles exactly 0/90/180/270, as exact unit vectors, with negative-zero components, and as cos/sin of the angle in radians (components like 6e-17)"
-       :cases (cases room n
-                     #(vector (interior-point r room)
-                              (pick r [[1 0] [-1 0] [0 1] [0 -1] [neg-zero 1] [1 neg-zero]
-                                       [neg-zero -1] [-1 neg-zero]
-                                       [(js/Math.cos (/ js/Math.PI 2)) (js/Math.sin (/ js/Math.PI 2))]
-                                       [(js/Math.cos js/Math.PI) (js/Math.sin js/Math.PI)]
-                                       [(js/Math.cos (* 1.5 js/Math.PI)) (js/Math.sin (* 1.5 js/Math.PI))]])))}
-      {:name "corner-45"
-       :doc "45 degree rays from integer points: every grid crossing is a lattice corner"
-       :cases (cases room n
-                     #(vector (random-empty-cell r room)
-                              (pick r [[1 1] [1 -1] [-1 1] [-1 -1]])))}
-      {:name "edge-origin"
-       :doc "origins exactly on a vertical or horizontal cell edge, or on a corner, random directions (axis-aligned a quarter of the time)"
-       :cases (cases room n
-                     #(let [[x y] (interior-point r room)
-                            o (pick r [[(js/Math.floor x) y] [x (js/Math.floor y)]
-                                       [(js/Math.floor x) (js/Math.floor y)]])]
-                        [o (if (< (r) 0.25) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))}
-      {:name "tiny"
-       :doc "one direction component 1e-300, 5e-324 or 1e-17 (either sign), the other +-1"
-       :cases (cases room n
-                     #(let [t (* (pick r [1e-300 5e-324 1e-17]) (pick r [1 -1]))
-                            s (pick r [1 -1])]
-                        [(interior-point r room) (if (< (r) 0.5) [t s] [s t])]))}
-      {:name "near-edge"
-       :doc "origins within 1e-15 of a vertical or horizontal grid line, rays (nearly) parallel to it: one component 0, 1e-17 or 1e-300"
-       :cases (cases room n
-                     #(let [[x y] (random-empty-cell r room)
-                            off (* (pick r [1e-15 -1e-15 2e-15]) (pick r [1 2 4]))
-                            t (* (pick r [0 1e-17 1e-300]) (pick r [1 -1]))
-                            s (pick r [1 -1])]
-                        (if (< (r) 0.5)
-                          [[(+ x (if (neg? off) 1 0) off) (+ y (between r 0.05 0.95))] [t s]]
-                          [[(+ x (between r 0.05 0.95)) (+ y (if (neg? off) 1 0) off)] [s t]])))}
-      {:name "near-corner"
-       :doc "origins within a few 1e-15 of a lattice corner, rays at 45 degrees give or take 1e-12: the sub cell is a sliver and its diagonal nearly the ray"
-       :cases (cases room n
-                     #(let [[x y] (random-empty-cell r room)
-                            ex (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
-                            ey (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
-                            a (+ (* (pick r [1 3 5 7]) (/ js/Math.PI 4)) (* (pick r [-1 0 1]) 1e-12))]
-                        [[(+ x ex) (+ y ey)] [(js/Math.cos a) (js/Math.sin a)]]))}
-      {:name "long"
-       :doc "a corridor 1200 cells long: rays from its first cells along slopes that reach the far wall or the side walls far away"
-       :cases (cases corridor (max 20 (quot n 8))
-                     #(vector [(between r 1 4) (between r 1.05 1.95)]
-                              [1 (* (pick r [1 -1]) (js/Math.pow 10 (between r -12 -3)))]))}
-      {:name "open"
-       :doc "a map without border walls and few pillars: most rays leave the map"
-       :cases (cases open n #(vector (interior-point r open) (random-dir r)))}
-      {:name "map-edge"
-       :doc "origins on the open map's outer boundary (x = 0, x = W, y = 0 or y = H), rays inward, outward and along it"
-       :cases (cases open n
-                     #(let [w (:width open) h (:height open)
-                            u (between r 0 w) v (between r 0 h)]
-                        [(pick r [[0 v] [w v] [u 0] [u h] [0 0] [w h]])
-                         (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))}
-      {:name "random"
-       :doc "random walled maps (8 to 32 cells a side, 10-40% walls), random poses"
-       :cases (vec (for [_ (range n)]
-                     (let [g (grid/parse (random-map r (+ 8 (js/Math.floor (* 24 (r))))
-                                                     (+ 8 (js/Math.floor (* 24 (r))))
-                                                     (between r 0.1 0.4) true) "random")]
-                       {:grid g :origin (interior-point r g) :dir (random-dir r)})))}])))
+            [raycaster.families :as fam]))
 
 ;; --- running them ----------------------------------------------------------
 
@@ -227,9 +93,9 @@
      :max-rel-error (if (seq rels) (apply max rels) 0)}))
 
 (defn run
-  "Every family against every method: a vector of `{:family :method
-  :outcomes :summary}`."
-  ([] (run (families)))
+  "Every family (of `raycaster.families/families`) against every method: a
+  vector of `{:family :method :outcomes :summary}`."
+  ([] (run (fam/families)))
   ([fams]
    (vec (for [{:keys [name cases]} fams
               [label opts] methods]

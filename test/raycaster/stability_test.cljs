@@ -4,6 +4,7 @@
   shows. The same data makes docs/stability.md (npm run stability)."
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.grid :as grid]
+            [raycaster.families :as fam]
             [raycaster.stability :as st]))
 
 (defonce results (delay (st/run)))
@@ -55,7 +56,7 @@
 (deftest known-failures-are-pinned
   ;; [wrong, wrong-at-a-tie] per family, in family-order. A change here is a
   ;; change in behaviour: update the pin only with an explanation.
-  (is (= family-order (mapv :name (st/families 1))))
+  (is (= family-order (mapv :name (fam/families 1))))
   (testing "subcell: zero components count as negative, so axis-aligned rays on a
             grid line take the cell before it and the zero-width sub cell's
             fallback step of 1 overshoots (edge-origin, map-edge); its asin test

@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.meter-test]
             [raycaster.png-test]
@@ -25,6 +26,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.families-test
     raycaster.grid-test
     raycaster.meter-test
     raycaster.png-test

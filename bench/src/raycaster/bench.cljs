@@ -8,11 +8,11 @@
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.exact :as exact]
+            [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
             [raycaster.render :as render]
-            [raycaster.stability :as stab]
             [clojure.string :as str]))
 
 ;; --- fixed scenes ------------------------------------------------------------
@@ -40,9 +40,9 @@
          :angle (* 360 (r)) :fov fov}))))
 
 (defn- make-views []
-  (let [r (stab/rng pose-seed)
+  (let [r (fam/rng pose-seed)
         grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
-                    (grid/parse (stab/random-map (stab/rng map-seed) 32 32 0.2 true) "random-32"))]
+                    (grid/parse (fam/random-map (fam/rng map-seed) 32 32 0.2 true) "random-32"))]
     (vec (for [g grids, _ (range poses-per-scene)]
            {:grid g :cam (random-pose r g)}))))
 
@@ -202,7 +202,7 @@
   "`n` rays in the empty 600x600 walled map, each aimed at a point of the west
   wall's inner face from a length drawn log-uniformly in [1, 560]."
   [n]
-  (let [r (stab/rng 600)
+  (let [r (fam/rng 600)
         hi (dec long-map-size)]
     (loop [acc [] k 0]
       (if (or (>= (count acc) n) (> k (* 1000 n)))

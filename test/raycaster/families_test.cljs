@@ -1,0 +1,29 @@
+(ns raycaster.families-test
+  "The family generators: deterministic, and each case a usable ray."
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.families :as fam]
+            [raycaster.grid :as grid]))
+
+(deftest rng-is-deterministic
+  (let [a (fam/rng 7) b (fam/rng 7) c (fam/rng 8)
+        xs (repeatedly 5 a)]
+    (is (= xs (repeatedly 5 b)))
+    (is (not= xs (repeatedly 5 c)))
+    (is (every? #(and (>= % 0) (< % 1)) xs))))
+
+(deftest families-are-repeatable-and-well-formed
+  (let [f1 (fam/families 12) f2 (fam/families 12)]
+    (is (= (mapv :name f1) (mapv :name f2)))
+    (doseq [[a b] (map vector f1 f2)]
+      (testing (:name a)
+        (is (seq (:doc a)))
+        (is (= (mapv (juxt :origin :dir) (:cases a)) (mapv (juxt :origin :dir) (:cases b))))
+        (doseq [{g :grid [ox oy] :origin [dx dy] :dir} (:cases a)]
+          (is (and (js/isFinite ox) (js/isFinite oy)))
+          (is (<= 0 ox (:width g)))
+          (is (<= 0 oy (:height g)))
+          (is (not (and (zero? dx) (zero? dy))) "a zero direction"))))))
+
+(deftest corridor-of-one-cell-edge-case
+  (is (= "###\n#.#\n###" (fam/corridor-map 1)))
+  (is (= [3 3] ((juxt :width :height) (grid/parse (fam/corridor-map 1))))))
