@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
@@ -26,6 +27,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
