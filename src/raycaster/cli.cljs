@@ -10,6 +10,7 @@
   code) lives here. Bad input exits with code 2 and one line on stderr,
   nothing on stdout."
   (:require [clojure.string :as str]
+            [clojure.tools.cli :as cli]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
@@ -19,58 +20,6 @@
 
 (def ^js fs (js/require "fs"))
 (def ^js zlib (js/require "zlib"))
-
-;; ---------------------------------------------------------------------------
-;; Usage
-
-(def ^:private builtin-names (str/join ", " (map first maps/builtin)))
-
-(def ^:private camera-usage
-  "  --map FILE|NAME      map file, or a built-in map name (required)
-  --pos X,Y            camera position in map units (default: the map's start)
-  --angle DEG          view direction, 0 = +x, 90 = +y (default 0)
-  --fov DEG            horizontal field of view, 0 < DEG < 180 (default 66)
-  --projection P       fan | plane | fisheye (default fan)
-  --method M           subcell | dda | march (default dda)
-  --step S             march step in map units, >= 1e-6 (default 0.01)
-  --max-distance D     rays longer than D map units miss (default: none)")
-
-(def ^:private usages
-  {"cast" (str "usage: cast --map FILE [options]
-       cast --map FILE --rays-from FILE|- [--method M] [--step S] [--max-distance D]
-
-Casts one ray per column of the camera and prints one JSON object:
-{\"map\":{\"width\",\"height\"},\"camera\":{\"pos\",\"angle\",\"fov\"},\"method\",\"projection\",
- \"rays\":[{\"column\",\"dir\",\"hit\",\"length\",\"distance\",\"point\",\"cell\",\"tile\",\"side\",\"steps\"}]}
-With --rays-from, reads one ray per line, \"x y dx dy\" (blank lines and lines
-starting with # skipped; - is stdin) and prints one JSON object per ray (NDJSON).
-
-options:
-" camera-usage "
-  --rays N             number of rays, 1 to 100000 (default 64)
-  --rays-from FILE|-   rays to cast instead of the camera's
-  --help               this text
-
-built-in maps: " builtin-names "
-Bad input exits with code 2 and one line on stderr.\n")
-   "render" (str "usage: render --map FILE [options] --out FILE.png
-
-Renders the 3D view as the page does and writes it as a PNG (- for stdout).
-
-options:
-" camera-usage "
-  --width W            image width in pixels, 1 to 16384 (default 640)
-  --height H           image height in pixels, 1 to 16384 (default 400)
-  --rays N             rays, 1 to W (default W: one per column)
-  --minimap            draw the top-down map with the rays in the corner
-  --out FILE           the PNG file to write, - for stdout (required)
-  --help               this text
-
-built-in maps: " builtin-names "
-Bad input exits with code 2 and one line on stderr.\n")})
-
-(def ^:private general-usage
-  (str "usage: cast|render [options]   (cast --help, render --help for details)\n"))
 
 ;; ---------------------------------------------------------------------------
 ;; Errors
@@ -84,59 +33,11 @@ Bad input exits with code 2 and one line on stderr.\n")})
 
 (defn- one-line [s] (str/replace (str s) #"\s*[\r\n]+\s*" " "))
 
+(def ^:private builtin-names (str/join ", " (map first maps/builtin)))
+
 ;; ---------------------------------------------------------------------------
-;; Arguments
-
-(def ^:private camera-options #{"pos" "angle" "fov" "rays" "projection"})
-(def ^:private casting-options #{"map" "method" "step" "max-distance"})
-
-(def ^:private specs
-  "Per command: options that take a value, and flags."
-  {"cast" {:options (into (conj casting-options "rays-from") camera-options)
-           :flags #{"help"}}
-   "render" {:options (into casting-options (conj camera-options "width" "height" "out"))
-             :flags #{"help" "minimap"}}})
-
-(defn- option-like?
-  "True for an argument that looks like an option name rather than a value
-  (so `--angle -90` and `--rays-from -` still take their values)."
-  [s]
-  (or (str/starts-with? s "--") (= s "-h")))
-
-(defn parse-args
-  "The options of `args` for `command` as a map of option name (no dashes) to
-  string value, flags to true. Throws a bad-input error on an unknown
-  option, a missing value, an option given twice or a stray argument."
-  [command args]
-  (let [{:keys [options flags]} (specs command)]
-    (loop [args (seq args), out {}]
-      (if-not args
-        out
-        (let [a (first args)
-              [_ nm inline] (re-matches #"--([^=]+)(?:=(.*))?" a)
-              nm (if (= a "-h") "help" nm)]
-          (cond
-            (nil? nm)
-            (fail (str "unexpected argument " (quoted a) " (options start with --)"))
-
-            (contains? out nm)
-            (fail (str "--" nm ": given twice"))
-
-            (contains? flags nm)
-            (if inline
-              (fail (str "--" nm ": takes no value"))
-              (recur (next args) (assoc out nm true)))
-
-            (contains? options nm)
-            (if (some? inline)
-              (recur (next args) (assoc out nm inline))
-              (let [v (second args)]
-                (when (or (nil? v) (option-like? v))
-                  (fail (str "--" nm ": missing value")))
-                (recur (nnext args) (assoc out nm v))))
-
-            :else
-            (fail (str "unknown option " (quoted a) "; see " command " --help"))))))))
+;; Options, declared for clojure.tools.cli: each spec parses and checks its
+;; own value; checks that need the map or another option come after parsing.
 
 (def ^:private number-re #"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
@@ -148,40 +49,165 @@ Bad input exits with code 2 and one line on stderr.\n")})
       (let [n (js/Number s)]
         (when (js/isFinite n) n)))))
 
-(defn- number-option
-  "The number of option `nm` of `opts`, `default` when absent; the value
-  must satisfy `ok?` (described by `what`)."
-  ([opts nm default] (number-option opts nm default (constantly true) nil))
-  ([opts nm default ok? what]
-   (if-let [s (get opts nm)]
-     (let [n (parse-number s)]
-       (cond (nil? n) (fail (str "--" nm ": expected a number, got " (quoted s)))
-             (not (ok? n)) (fail (str "--" nm ": " s " is not " what))
-             :else n))
-     default)))
+(defn- bad-value
+  "Throws from a `:parse-fn`: tools.cli turns it into that option's error,
+  which `error-line` rewrites as `--option: msg`."
+  [msg]
+  (throw (js/Error. msg)))
 
-(defn- ^number int-option
-  "The integer of option `nm` in [lo, hi], `default` when absent."
-  [opts nm default lo hi]
-  (if-let [s (get opts nm)]
-    (let [n (if (re-matches #"\s*\+?\d+\s*" s) (js/parseInt s 10) js/NaN)]
-      (cond (js/isNaN n) (fail (str "--" nm ": expected a whole number, got " (quoted s)))
-            (< n lo) (fail (str "--" nm ": " n " is too small (at least " lo ")"))
-            (> n hi) (fail (str "--" nm ": " n " is too large (at most " hi ")"))
-            :else n))
-    default))
+(defn- value
+  "A `:parse-fn` that rejects an option name where a value should be (so
+  `--map --rays 5` says --map lacks its value; `--angle -90` and
+  `--rays-from -` still take theirs), then applies `f` to the string."
+  [f]
+  (fn [s]
+    (if (or (str/starts-with? s "--") (= s "-h"))
+      (bad-value "missing value")
+      (f s))))
 
-(defn- choice-option
-  "The keyword of option `nm`, one of `choices` (keywords), `default` when
-  absent."
-  [opts nm default choices]
-  (if-let [s (get opts nm)]
-    (let [k (keyword s)]
-      (if (some #{k} choices)
-        k
-        (fail (str "--" nm ": unknown " nm " " (quoted s) "; expected one of "
-                   (str/join ", " (map name choices))))))
-    default))
+(def ^:private a-number
+  (value #(or (parse-number %) (bad-value (str "expected a number, got " (quoted %))))))
+
+(def ^:private a-whole-number
+  (value #(if (re-matches #"\s*\+?\d+\s*" %)
+            (js/parseInt % 10)
+            (bad-value (str "expected a whole number, got " (quoted %))))))
+
+(defn- in-range
+  "`:validate` pairs for a whole number in [lo, hi]."
+  [lo hi]
+  [#(>= % lo) #(str % " is too small (at least " lo ")")
+   #(<= % hi) #(str % " is too large (at most " hi ")")])
+
+(defn- one-of
+  "A `:parse-fn` for option `nm` whose value names one of `choices` (keywords)."
+  [nm choices]
+  (value #(let [k (keyword %)]
+            (if (some #{k} choices)
+              k
+              (bad-value (str "unknown " nm " " (quoted %) "; expected one of "
+                              (str/join ", " (map name choices))))))))
+
+(defn- once
+  "`:assoc-fn` of every option: a second occurrence is noted in `::twice`
+  (reported after parsing) instead of replacing the first."
+  [m k v]
+  (if (contains? m k) (update m ::twice #(or % k)) (assoc m k v)))
+
+(defn- opt
+  "An option spec vector with `once` as its assoc-fn."
+  [& spec]
+  (into (vec spec) [:assoc-fn once]))
+
+(def ^:private map-spec
+  (opt nil "--map FILE|NAME" "map file, or a built-in map name (required)" :parse-fn (value identity)))
+
+(def ^:private camera-specs
+  [(opt nil "--pos X,Y" "camera position in map units (default: the map's start)"
+        :parse-fn (value identity))
+   (opt nil "--angle DEG" "view direction, 0 = +x, 90 = +y (default 0)" :parse-fn a-number)
+   (opt nil "--fov DEG" "horizontal field of view, 0 < DEG < 180 (default 66)" :parse-fn a-number
+        :validate [#(< 0 % 180) #(str % " is not between 0 and 180 (exclusive)")])
+   (opt nil "--projection P" "fan | plane | fisheye (default fan)"
+        :parse-fn (one-of "projection" camera/projections))])
+
+(def ^:private casting-specs
+  [(opt nil "--method M" "subcell | dda | march (default dda)" :parse-fn (one-of "method" cast/methods))
+   (opt nil "--step S" "march step in map units, >= 1e-6 (default 0.01)" :parse-fn a-number)
+   (opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
+
+(def ^:private help-spec (opt "-h" "--help" "this text"))
+
+(def option-specs
+  "Per command, the clojure.tools.cli option specs."
+  {"cast" (-> [map-spec]
+              (into camera-specs)
+              (into casting-specs)
+              (into [(opt nil "--rays N" "number of rays, 1 to 100000 (default 64)"
+                          :parse-fn a-whole-number :validate (in-range 1 100000))
+                     (opt nil "--rays-from FILE|-" "rays to cast instead of the camera's"
+                          :parse-fn (value identity))
+                     help-spec]))
+   "render" (-> [map-spec]
+                (into camera-specs)
+                (into casting-specs)
+                (into [(opt nil "--width W" "image width in pixels, 1 to 16384 (default 640)"
+                            :parse-fn a-whole-number :validate (in-range 1 16384))
+                       (opt nil "--height H" "image height in pixels, 1 to 16384 (default 400)"
+                            :parse-fn a-whole-number :validate (in-range 1 16384))
+                       (opt nil "--rays N" "rays, 1 to W (default W: one per column)"
+                            :parse-fn a-whole-number :validate (in-range 1 16384))
+                       (opt nil "--minimap" "draw the top-down map with the rays in the corner")
+                       (opt nil "--out FILE" "the PNG file to write, - for stdout (required)"
+                            :parse-fn (value identity))
+                       help-spec]))})
+
+(defn- error-line
+  "Our one-line form of a tools.cli error message `e` for `command`:
+  `--option: problem`, or `unknown option \"--x\"; see cast --help`."
+  [command e]
+  (or (when-let [[_ o] (re-matches #"Unknown option: (\".*\")" e)]
+        (str "unknown option " o "; see " command " --help"))
+      (when-let [[_ o] (re-matches #"Missing required argument for \"(-[^\s\"]+).*" e)]
+        (str o ": missing value"))
+      ;; "Failed to validate \"--rays 0\": msg", "Error while parsing option
+      ;; \"--rays x\": Error: msg" (the quoted part is pr-str'd: \" inside)
+      (when-let [[_ o msg] (re-matches #"(?:Failed to validate|Error while parsing option) \"(-[^\s\"]+)(?:[^\"\\]|\\.)*\": (?:Error: )?(.*)" e)]
+        (str o ": " msg))
+      e))
+
+(defn parse-args
+  "The options of `args` for `command` (a key of `option-specs`) parsed by
+  clojure.tools.cli: a map of option keyword to its parsed value, flags to
+  true. Throws a bad-input error on an unknown option, a missing or bad
+  value, an option given twice or a stray argument."
+  [command args]
+  (let [specs (option-specs command)
+        flags (set (keep #(when-not (str/includes? (second %) " ") (second %)) specs))
+        flag= (some #(when-let [[_ f] (re-matches #"(--[^=]+)=.*" %)] (when (flags f) f)) args)
+        {:keys [options arguments errors]} (cli/parse-opts args specs)]
+    (cond
+      flag= (fail (str flag= ": takes no value"))
+      (seq errors) (fail (one-line (error-line command (first errors))))
+      (::twice options) (fail (str "--" (name (::twice options)) ": given twice"))
+      (seq arguments) (fail (str "unexpected argument " (quoted (first arguments))
+                                 " (options start with --)"))
+      :else options)))
+
+;; ---------------------------------------------------------------------------
+;; Usage
+
+(defn- usage
+  "The --help text of `command`; the option lines come from its specs."
+  [command]
+  (let [summary (:summary (cli/parse-opts [] (option-specs command)))
+        tail (str "\n\nbuilt-in maps: " builtin-names
+                  "\nBad input exits with code 2 and one line on stderr.\n")]
+    (case command
+      "cast" (str "usage: cast --map FILE [options]
+       cast --map FILE --rays-from FILE|- [--method M] [--step S] [--max-distance D]
+
+Casts one ray per column of the camera and prints one JSON object:
+{\"map\":{\"width\",\"height\"},\"camera\":{\"pos\",\"angle\",\"fov\"},\"method\",\"projection\",
+ \"rays\":[{\"column\",\"dir\",\"hit\",\"length\",\"distance\",\"point\",\"cell\",\"tile\",\"side\",\"steps\"}]}
+With --rays-from, reads one ray per line, \"x y dx dy\" (blank lines and lines
+starting with # skipped; - is stdin) and prints one JSON object per ray (NDJSON).
+
+options:
+" summary tail)
+      "render" (str "usage: render --map FILE [options] --out FILE.png
+
+Renders the 3D view as the page does and writes it as a PNG (- for stdout).
+
+options:
+" summary tail))))
+
+(def ^:private general-usage
+  (str "usage: cast|render [options]   (cast --help, render --help for details)\n"))
+
+(def ^:private camera-options
+  "The options that place the camera (not allowed with --rays-from)."
+  [:pos :angle :fov :rays :projection])
 
 ;; ---------------------------------------------------------------------------
 ;; Maps
@@ -204,9 +230,9 @@ Bad input exits with code 2 and one line on stderr.\n")})
 (defn- casting
   "The checked casting options of `opts` ({:method :step :max-distance})."
   [opts]
-  (let [o {:method (choice-option opts "method" :dda cast/methods)
-           :step (number-option opts "step" 0.01)
-           :max-distance (number-option opts "max-distance" js/Infinity)}]
+  (let [o {:method (:method opts :dda)
+           :step (:step opts 0.01)
+           :max-distance (:max-distance opts js/Infinity)}]
     (try (cast/check-options o)
          (catch ExceptionInfo e
            (fail (str "--" (name (:option (ex-data e) "option")) ": " (ex-message e)))))))
@@ -215,7 +241,7 @@ Bad input exits with code 2 and one line on stderr.\n")})
   "The camera position of `opts` on `grid`: --pos, else the map's start."
   [opts grid]
   (let [[x y :as p]
-        (if-let [s (get opts "pos")]
+        (if-let [s (:pos opts)]
           (let [parts (str/split s #"," -1)
                 xy (when (= 2 (count parts)) (mapv parse-number parts))]
             (if (and xy (every? some? xy))
@@ -230,9 +256,9 @@ Bad input exits with code 2 and one line on stderr.\n")})
   "The camera and projection of `opts` on `grid`."
   [opts grid]
   {:camera {:pos (position opts grid)
-            :angle (number-option opts "angle" 0)
-            :fov (number-option opts "fov" 66 #(< 0 % 180) "between 0 and 180 (exclusive)")}
-   :projection (choice-option opts "projection" :fan camera/projections)})
+            :angle (:angle opts 0)
+            :fov (:fov opts 66)}
+   :projection (:projection opts :fan)})
 
 ;; ---------------------------------------------------------------------------
 ;; Output
@@ -269,7 +295,7 @@ Bad input exits with code 2 and one line on stderr.\n")})
 (defn- cast-camera!
   [opts grid]
   (let [{:keys [camera projection]} (view opts grid)
-        n (int-option opts "rays" 64 1 100000)
+        n (:rays opts 64)
         copts (casting opts)
         rays (camera/cast-view grid camera n (assoc copts :projection projection))]
     (out! (str (js/JSON.stringify
@@ -349,11 +375,11 @@ Bad input exits with code 2 and one line on stderr.\n")})
   "Runs `cast`; calls `k` with nothing when done (maybe asynchronously, when
   reading stdin) or with the error that stopped it."
   [opts k]
-  (let [grid (load-map (or (get opts "map") (fail (str "--map: missing (a map file or a built-in map: "
+  (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
                                                        builtin-names ")"))))]
-    (if-let [from (get opts "rays-from")]
+    (if-let [from (:rays-from opts)]
       (do (when-let [o (first (filter #(contains? opts %) (sort camera-options)))]
-            (fail (str "--rays-from: cannot be combined with --" o
+            (fail (str "--rays-from: cannot be combined with --" (name o)
                        " (each line gives a ray's origin and direction)")))
           (let [copts (casting opts)]
             (if (= from "-")
@@ -381,26 +407,24 @@ Bad input exits with code 2 and one line on stderr.\n")})
 
 (defn- run-render
   [opts k]
-  (let [grid (load-map (or (get opts "map") (fail (str "--map: missing (a map file or a built-in map: "
+  (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
                                                        builtin-names ")"))))
-        out (or (get opts "out") (fail "--out: missing (the PNG file to write, - for stdout)"))
+        out (or (:out opts) (fail "--out: missing (the PNG file to write, - for stdout)"))
         {:keys [camera projection]} (view opts grid)
         copts (casting opts)
-        w (int-option opts "width" 640 1 16384)
-        h (int-option opts "height" 400 1 16384)
+        w (:width opts 640)
+        h (:height opts 400)
         _ (when (> (* w h) max-pixels)
             (fail (str "--width, --height: " w "x" h " is " (* w h) " pixels, more than "
                        max-pixels)))
-        n (if (get opts "rays")
-            (let [n (int-option opts "rays" 0 1 16384)]
-              (when (> n w) (fail (str "--rays: " n " is more than --width " w)))
-              n)
+        n (if-let [n (:rays opts)]
+            (if (> n w) (fail (str "--rays: " n " is more than --width " w)) n)
             w)
         fb (render/framebuffer w h)
         rays (cast/ray-buffer n)]
     (camera/cast-view! rays grid camera projection copts)
     (render/draw-view! fb rays)
-    (when (get opts "minimap")
+    (when (:minimap opts)
       (render/draw-minimap! fb grid rays (:pos camera)))
     (let [bytes (png/encode w h (.-bytes ^render/Framebuffer fb) #(.deflateSync zlib %))]
       (if (= out "-")
@@ -431,14 +455,14 @@ Bad input exits with code 2 and one line on stderr.\n")})
   (let [[command & args] args]
     (cond
       (contains? #{"help" "--help" "-h"} command)
-      (out! (str general-usage "\n" (usages "cast") "\n" (usages "render")))
+      (out! (str general-usage "\n" (usage "cast") "\n" (usage "render")))
 
-      (contains? specs command)
+      (contains? option-specs command)
       (let [done (fn [e] (finish! command e))]
         (try
           (let [opts (parse-args command args)]
-            (if (get opts "help")
-              (out! (usages command))
+            (if (:help opts)
+              (out! (usage command))
               ((if (= command "cast") run-cast run-render) opts done)))
           (catch :default e (done e))))
 
