@@ -10,7 +10,9 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.families-test]
             [raycaster.grid-test]
+            [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.png-test]
             [raycaster.render-test]
@@ -25,7 +27,9 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.families-test
     raycaster.grid-test
+    raycaster.input-test
     raycaster.meter-test
     raycaster.png-test
     raycaster.render-test
