@@ -308,7 +308,8 @@ async function main() {
       assert(Math.abs(d - 40) < 4, `100 px at 0.4°/px turned ${d}° (${s0.angle} -> ${s1.angle})`);
       assert(s1.pos.join() === s0.pos.join(), `the mouse moved the player: ${s0.pos} -> ${s1.pos}`);
       if (locked) {
-        await page.keyboard.press('Escape');
+        // Esc is handled by the browser itself, not by a key event the page or CDP can send;
+        // headless Chromium keeps the lock on a synthetic Escape, so release it from script
         await page.evaluate(() => document.exitPointerLock());
         await frames(page, 2);
       }

@@ -157,7 +157,10 @@
     (.addEventListener canvas "pointermove"
                        (fn [^js e]
                          (if (and (= "mouse" (.-pointerType e)) (locked? canvas))
-                           (swap! pointers input/look (.-movementX e))
+                           ;; under the lock only movementX counts: drop the drag, so
+                           ;; leaving the lock mid-drag does not jump by a stale position
+                           (swap! pointers #(-> % (input/look (.-movementX e))
+                                                (input/release (.-pointerId e))))
                            (let [[x y] (local e)]
                              (swap! pointers input/drag (.-pointerId e) x y)))))
     (doseq [t ["pointerup" "pointercancel" "lostpointercapture"]]
