@@ -262,9 +262,11 @@
         (loop [x 0]
           (when (< x w)
             (let [r (js/Math.floor (/ (* x cn) w))
-                  c (aget corr r)]
-              (aset kx x (/ (aget cdx r) c))
-              (aset ky x (/ (aget cdy r) c))
+                  dx (aget cdx r) dy (aget cdy r)
+                  ;; the direction may have any length: per unit of length
+                  c (* (aget corr r) (js/Math.hypot dx dy))]
+              (aset kx x (/ dx c))
+              (aset ky x (/ dy c))
               (recur (inc x)))))
         ;; the camera plane's directions lie on a line (the plane projection):
         ;; then the floor pass steps along it instead of multiplying per pixel

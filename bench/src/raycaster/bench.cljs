@@ -8,11 +8,11 @@
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.exact :as exact]
+            [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
             [raycaster.render :as render]
-            [raycaster.stability :as stab]
             [clojure.string :as str]))
 
 ;; --- fixed scenes ------------------------------------------------------------
@@ -40,9 +40,9 @@
          :angle (* 360 (r)) :fov fov}))))
 
 (defn- make-views []
-  (let [r (stab/rng pose-seed)
+  (let [r (fam/rng pose-seed)
         grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
-                    (grid/parse (stab/random-map (stab/rng map-seed) 32 32 0.2 true) "random-32"))]
+                    (grid/parse (fam/random-map (fam/rng map-seed) 32 32 0.2 true) "random-32"))]
     (vec (for [g grids, _ (range poses-per-scene)]
            {:grid g :cam (random-pose r g)}))))
 
@@ -202,7 +202,7 @@
   "`n` rays in the empty 600x600 walled map, each aimed at a point of the west
   wall's inner face from a length drawn log-uniformly in [1, 560]."
   [n]
-  (let [r (stab/rng 600)
+  (let [r (fam/rng 600)
         hi (dec long-map-size)]
     (loop [acc [] k 0]
       (if (or (>= (count acc) n) (> k (* 1000 n)))
@@ -330,9 +330,9 @@
                (let [t0 (now)
                      _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
                      t1 (now)
-                     _ (render/draw-background! fb flat)
+                     _ (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
                      t2 (now)
-                     _ (render/draw-walls! fb rays flat)
+                     _ (render/draw-walls! fb flat)
                      t3 (now)
                      _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
                      t4 (now)
@@ -439,12 +439,12 @@
         (case stage
           "none" nil
           "cast" (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-          "background" (render/draw-background! fb flat)
-          "walls" (render/draw-walls! fb rays flat)
+          "background" (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
+          "walls" (render/draw-walls! fb flat)
           "minimap" (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
           "frame" (do (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-                      (render/draw-background! fb flat)
-                      (render/draw-walls! fb rays flat)
+                      (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
+                      (render/draw-walls! fb flat)
                       (render/draw-minimap! fb (:grid v) rays (:pos (:cam v))))
           "js" (let [[av ^cast/RayBuffer b] (nth avs (mod k nv)) g (:grid av) [x y] (:pos (:cam av))]
                  (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
