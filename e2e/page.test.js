@@ -70,6 +70,38 @@ async function holdKey(page, code, ms) {
   await frames(page, 2);
 }
 
+/** A hash of the right half of the 3D view: the walls, without the minimap (top left). */
+const viewHash = (page) => page.evaluate(() => {
+  const c = document.getElementById('view');
+  const d = c.getContext('2d').getImageData(Math.floor(c.width / 2), 0, Math.ceil(c.width / 2), c.height).data;
+  let hash = 0;
+  for (let i = 0; i < d.length; i += 4 * 3) hash = (hash * 31 + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
+  return hash;
+});
+
+/** The viewport point at the centre of map cell (cx, cy) of a map box of debug_state. */
+const cellPoint = (box, cx, cy) => [box.x + (cx + 0.5) * box.cell - box.scrollX,
+                                    box.y + (cy + 0.5) * box.cell - box.scrollY];
+
+const cellChar = (text, cx, cy) => text.split('\n')[cy][cx];
+
+const pressKey = async (page, code) => { await page.focus('#view'); await page.keyboard.press(code); await frames(page, 2); };
+
+/** Frames per second over `ms` while turning (every frame differs), and the HUD's ms per frame. */
+async function frameRate(page, ms = 3000) {
+  await page.focus('#view');
+  await page.keyboard.down('KeyD');
+  const n = await page.evaluate((ms) => new Promise((resolve) => {
+    let count = 0; const t0 = performance.now();
+    const f = (t) => { count++; if (t - t0 < ms) requestAnimationFrame(f); else resolve(count); };
+    requestAnimationFrame(f);
+  }), ms);
+  await page.keyboard.up('KeyD');
+  const hud = await page.$eval('#hud', (e) => e.textContent);
+  const m = /([\d.]+) fps\s+([\d.]+) ms/.exec(hud);
+  return { fps: n / (ms / 1000), frames: n, hudMs: m ? Number(m[2]) : NaN, hud };
+}
+
 async function main() {
   const server = await serve(path.join(root, 'resources', 'public'), 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
@@ -277,6 +309,141 @@ async function main() {
       await frames(page, 2);
     });
 
+    await check('clicking a minimap cell toggles it: mapText and the 3D view change; the player\'s cell stays empty', async () => {
+      await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 0));
+      await frames(page, 3);
+      const s0 = await state(page);
+      assert(s0.minimap && s0.minimap.cell > 2, `minimap box ${JSON.stringify(s0.minimap)}`);
+      assert(cellChar(s0.mapText, 5, 2) === '.', `cell (5, 2) is ${cellChar(s0.mapText, 5, 2)}`);
+      const h0 = await viewHash(page);
+      await page.mouse.click(...cellPoint(s0.minimap, 5, 2));
+      await frames(page, 3);
+      const s1 = await state(page);
+      assert(cellChar(s1.mapText, 5, 2) === '#', `after a click cell (5, 2) is ${cellChar(s1.mapText, 5, 2)}`);
+      assert(s1.edited, 'the map is not marked edited');
+      assert(await viewHash(page) !== h0, 'the 3D view did not change');
+      await page.mouse.click(...cellPoint(s1.minimap, 3, 2)); // the player's own cell
+      await frames(page, 2);
+      assert((await state(page)).mapText === s1.mapText, 'the player\'s cell was walled');
+      await page.mouse.click(...cellPoint(s1.minimap, 5, 2));
+      await frames(page, 3);
+      const s2 = await state(page);
+      assert(s2.mapText === s0.mapText, 'a second click did not empty the cell again');
+    });
+
+    await check('dragging on the minimap paints; "Download map" saves mapText, which loads back identically; "Reset map" restores', async () => {
+      const s0 = await state(page);
+      const [x0, y0] = cellPoint(s0.minimap, 9, 3);
+      const [x1] = cellPoint(s0.minimap, 12, 3);
+      await page.select('#edit-tile', '2');
+      await page.mouse.move(x0, y0);
+      await page.mouse.down();
+      await page.mouse.move(x1, y0, { steps: 12 });
+      await page.mouse.up();
+      await frames(page, 2);
+      const s1 = await state(page);
+      const row = s1.mapText.split('\n')[3];
+      assert(row.slice(9, 13) === '2222', `row 3 after the drag: ${row}`);
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-dl-'));
+      try {
+        const cdp = await page.createCDPSession();
+        await cdp.send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: dir });
+        await page.click('#download-map');
+        const file = path.join(dir, 'courtyard.txt');
+        const t0 = Date.now();
+        while (!fs.existsSync(file) && Date.now() - t0 < 10000) await sleep(100);
+        assert(fs.existsSync(file), `no download in ${dir}: ${fs.readdirSync(dir)}`);
+        const text = fs.readFileSync(file, 'utf8');
+        assert(text === s1.mapText, `the download differs from mapText:\n${text}\n---\n${s1.mapText}`);
+        await page.click('#reset-map');
+        await frames(page, 2);
+        const s2 = await state(page);
+        assert(s2.mapText === s0.mapText && !s2.edited, 'reset did not restore the map');
+        const input = await page.$('#map-file');
+        await input.uploadFile(file);
+        await page.waitForFunction(() => raycaster.main.debug_state().map === 'courtyard.txt', { timeout: 5000 });
+        const s3 = await state(page);
+        assert(s3.mapText === s1.mapText, 'the downloaded map did not load back identically');
+      } finally { fs.rmSync(dir, { recursive: true, force: true }); }
+      await page.select('#map', 'courtyard');
+      await page.select('#edit-tile', '#');
+      await frames(page, 2);
+    });
+
+    await check('explain mode (X) turns the minimap into a top-down view and marks the explained column', async () => {
+      await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 0));
+      await pressKey(page, 'KeyX');
+      await frames(page, 3);
+      const s = await state(page);
+      assert(s.explain.on && s.minimap === null, `explain ${JSON.stringify(s.explain)}, minimap ${JSON.stringify(s.minimap)}`);
+      assert(await page.$eval('#explain', (e) => !e.hidden), 'the explain panel is hidden');
+      assert(s.topdown && s.topdown.width > 300 && s.topdown.cell >= 14, `top-down box ${JSON.stringify(s.topdown)}`);
+      const view = await page.$eval('#view', (c) => c.getBoundingClientRect().toJSON());
+      assert(s.topdown.x >= view.right, 'the top-down view is not beside the 3D view');
+      assert(s.explain.column === Math.floor(s.rays / 2), `marked column ${s.explain.column} of ${s.rays}`);
+      // the mark: bright cyan pixels in the view's top row, around its middle
+      const cyan = await page.evaluate(() => {
+        const c = document.getElementById('view');
+        const d = c.getContext('2d').getImageData(0, 0, c.width, 1).data;
+        const xs = [];
+        for (let i = 0; i < d.length; i += 4) if (d[i] === 80 && d[i + 1] === 240 && d[i + 2] === 255) xs.push(i / 4);
+        return { xs, w: c.width };
+      });
+      assert(cyan.xs.length === 2 && Math.abs(cyan.xs[0] - cyan.w / 2) < 6, `mark at ${cyan.xs} of ${cyan.w}`);
+      const t = await page.evaluate(() => raycaster.main.trace());
+      assert(t && t.result.hit && t.result.cell[0] === 7 && t.result.cell[1] === 2, `trace ${JSON.stringify(t && t.result)}`);
+    });
+
+    await check('hovering a 3D column moves the explained ray, a click pins it', async () => {
+      const r = await page.$eval('#view', (c) => c.getBoundingClientRect().toJSON());
+      await page.mouse.move(r.left + r.width * 0.1, r.top + r.height / 2);
+      await frames(page, 3);
+      const s1 = await state(page);
+      assert(s1.explain.column === Math.floor(0.1 * s1.rays), `hover at 10%: column ${s1.explain.column} of ${s1.rays}`);
+      await page.mouse.click(r.left + r.width * 0.8, r.top + r.height / 2);
+      await page.mouse.move(r.left + r.width * 0.3, r.top + r.height / 2);
+      await frames(page, 3);
+      const s2 = await state(page);
+      assert(s2.explain.pinned && s2.explain.column === Math.floor(0.8 * s2.rays), `after a click at 80%: ${JSON.stringify(s2.explain)}`);
+      await page.mouse.click(r.left + r.width * 0.5, r.top + r.height / 2); // unpin
+      await frames(page, 2);
+    });
+
+    await check('dragging on the top-down view sets the ray\'s origin and direction; the walls tool toggles cells', async () => {
+      const s0 = await state(page);
+      const [x0, y0] = cellPoint(s0.topdown, 2, 4);
+      await page.mouse.move(x0, y0);
+      await page.mouse.down();
+      await page.mouse.move(x0, y0 + 3 * s0.topdown.cell, { steps: 6 });
+      await page.mouse.up();
+      await frames(page, 3);
+      const t = await page.evaluate(() => raycaster.main.trace());
+      assert(Math.abs(t.origin[0] - 2.5) < 0.05 && Math.abs(t.origin[1] - 4.5) < 0.05, `origin ${t.origin}`);
+      assert(Math.abs(t.dir[0]) < 1e-9 && t.dir[1] > 0, `direction ${t.dir}`);
+      assert(t.result.cell && t.result.cell[0] === 2 && t.result.cell[1] === 6, `hit ${JSON.stringify(t.result)}`);
+      await page.select('#tool', 'walls');
+      await page.mouse.click(...cellPoint(s0.topdown, 2, 5));
+      await frames(page, 3);
+      const s1 = await state(page);
+      assert(cellChar(s1.mapText, 2, 5) === '#', `cell (2, 5) is ${cellChar(s1.mapText, 2, 5)}`);
+      const t1 = await page.evaluate(() => raycaster.main.trace());
+      assert(t1.result.cell[0] === 2 && t1.result.cell[1] === 5, `the ray now hits ${t1.result.cell}`);
+      await page.click('#reset-map');
+      await page.select('#tool', 'ray');
+      await frames(page, 2);
+    });
+
+    await check('the explain mode keeps 60 fps: a frame\'s work fits in 1/60 s', async () => {
+      const r = await frameRate(page);
+      console.log(`       explain mode: ${r.frames} frames in 3 s = ${r.fps.toFixed(1)} fps; HUD "${r.hud}"`);
+      metrics.explainFps = r.fps;
+      assert(r.hudMs < 1000 / 60, `a frame takes ${r.hudMs} ms of work`);
+      assert(r.frames >= 20, `only ${r.frames} frames in 3 s`);
+      await pressKey(page, 'KeyX');
+      const s = await state(page);
+      assert(!s.explain.on && s.minimap, 'X did not leave the explain mode');
+    });
+
     await check('no console errors or page errors during the session', async () => {
       assert(problems.length === 0, problems.join('\n'));
     });
@@ -286,7 +453,8 @@ async function main() {
   }
   const failed = results.filter((r) => !r.ok).length;
   console.log(`E2E ran=${results.length} passed=${results.length - failed} failed=${failed}` +
-              ` fps=${(metrics.fps ?? NaN).toFixed(1)} hud_ms=${(metrics.hudMs ?? NaN).toFixed(1)}`);
+              ` fps=${(metrics.fps ?? NaN).toFixed(1)} hud_ms=${(metrics.hudMs ?? NaN).toFixed(1)}` +
+              ` explain_fps=${(metrics.explainFps ?? NaN).toFixed(1)}`);
   return failed === 0 ? 0 : 1;
 }
 

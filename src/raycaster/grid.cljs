@@ -147,3 +147,43 @@
     (solid? grid (js/Math.floor x) (js/Math.floor y))
     (str "position " x "," y " is inside a wall")
     :else nil))
+
+(defn to-text
+  "The map text of `grid` in the format `parse` reads: `.` for an empty
+  cell, `@` for the start cell (when the grid has one and it is empty), the
+  tile character of every wall; rows joined by newlines, no final newline.
+  `(parse (to-text g))` gives back the same tiles and start."
+  [grid]
+  (let [w (:width grid) h (:height grid) tiles (:tiles grid)
+        [sx sy] (:start grid)
+        rows (js/Array. h)]
+    (loop [y 0]
+      (when (< y h)
+        (let [row (js/Array. w)]
+          (loop [x 0]
+            (when (< x w)
+              (let [t (aget tiles (+ (* y w) x))]
+                ;; deliberate mutation: a scratch row of characters
+                (aset row x (cond (pos? t) (js/String.fromCharCode t)
+                                  (and (== x sx) (== y sy)) "@"
+                                  :else ".")))
+              (recur (inc x))))
+          (aset rows y (.join row "")))
+        (recur (inc y))))
+    (.join rows "\n")))
+
+(defn with-tile
+  "A new grid like `grid` with cell (x, y) set to tile `code` (a char code
+  of a printable non-space ASCII wall character, or `empty-code`); `grid`
+  itself is not changed. A start cell that becomes a wall is no longer the
+  start. Cells off the map, or codes that are not tiles, leave the grid as
+  it is."
+  [grid x y code]
+  (if (and (in-bounds? grid x y)
+           (or (= code empty-code)
+               (and (> code 32) (< code 127) (not (#{46 48 64} code))))) ; not . 0 @
+    (let [tiles (js/Uint16Array. (:tiles grid))]
+      (aset tiles (+ (* y (:width grid)) x) code)
+      (cond-> (assoc grid :tiles tiles)
+        (and (pos? code) (= [x y] (:start grid))) (assoc :start nil)))
+    grid))

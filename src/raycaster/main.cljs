@@ -3,10 +3,12 @@
   input and the canvas. All effects live here; everything they feed is pure."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.explain :as explain]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render :as render]
             [raycaster.state :as state]
+            [raycaster.topdown :as topdown]
             [raycaster.ui :as ui]))
 
 (defonce app (atom nil))
@@ -14,6 +16,7 @@
 ;; Effects-side scratch: held keys, reused buffers, frame timing.
 (defonce held (atom #{}))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
+                        :tfb nil :timage nil :topdown nil :walk nil :press nil
                         :frames 0 :stats-ts 0 :acc {}
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
 
@@ -23,6 +26,16 @@
    "KeyA" :left "ArrowLeft" :left "KeyD" :right "ArrowRight" :right
    "KeyQ" :strafe-left "KeyE" :strafe-right
    "KeyI" :fov-down "KeyO" :fov-up "KeyK" :rays-down "KeyL" :rays-up})
+
+(def key-commands
+  "KeyboardEvent.code to the updater a key press applies once (the explain
+  mode's keys); `:repeat?` when holding the key repeats it."
+  {"KeyX" {:update state/toggle-explain}
+   "Comma" {:update #(state/explain-step % :prev) :repeat? true :explain? true}
+   "Period" {:update #(state/explain-step % :next) :repeat? true :explain? true}
+   "Home" {:update #(state/explain-step % :first) :explain? true}
+   "End" {:update #(state/explain-step % :last) :explain? true}
+   "KeyP" {:update state/toggle-play :explain? true}})
 
 (defn- show-error! [msg]
   (let [^js e (js/document.getElementById "error")]
@@ -70,6 +83,32 @@
                                :error-px (:error-px sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
+(defn- show-explain!
+  "Shows or hides the explain panel (and widens the page for it)."
+  [on?]
+  (let [^js panel (js/document.getElementById "explain")]
+    (when (= on? (.-hidden panel))
+      (set! (.-hidden panel) (not on?))
+      (.toggle (.-classList (js/document.querySelector "main")) "explaining" on?))))
+
+(defn- draw-topdown!
+  "Draws the top-down view of state `s` and walk `w` (raycaster.explain)
+  into its canvas, and keeps its layout for the pointer handlers."
+  [s w]
+  (let [^js canvas (js/document.getElementById "topdown")
+        [tw th] (fit-canvas! canvas)
+        {:keys [^render/Framebuffer tfb timage]} @scratch
+        [tfb timage] (if (and tfb (= tw (.-width tfb)) (= th (.-height tfb)))
+                       [tfb timage]
+                       (let [fb (render/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
+        l (topdown/layout tw th (:grid s) (explain/focus s w))]
+    (topdown/draw! tfb l (:grid s) (explain/scene s w))
+    (.putImageData (.getContext canvas "2d") timage 0 0)
+    (swap! scratch assoc :tfb tfb :timage timage :topdown l :walk w)
+    (let [^js out (js/document.getElementById "step-text")
+          text (explain/step-text s w)]
+      (when (not= text (.-textContent out)) (set! (.-textContent out) text)))))
+
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @scratch
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
@@ -87,13 +126,19 @@
           t2 (js/performance.now)]
       (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
       (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
-      (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
+      (if (:explain? s)
+        (let [w (explain/walk (:grid s) (explain/ray-of s rays) s)]
+          (swap! app state/sync-trace (:steps (:result w)))
+          (when-let [c (get-in w [:ray :column])] (render/mark-column! fb c (:rays s)))
+          (draw-topdown! @app w))
+        (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
         (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px})))
     (ui/sync! s)
+    (show-explain! (:explain? s))
     (show-error! (:error s))
     (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))
 
@@ -107,14 +152,54 @@
          (show-error! (str "The renderer stopped: " (ex-message e)))
          (js/console.error e))))))
 
+(defn- box-on-page
+  "A map view `v` (`raycaster.render/minimap-view`'s shape, in backing-store
+  pixels of `canvas`) as CSS pixels of the page's viewport: `{:x :y :width
+  :height :cell :scrollX :scrollY}`; map point (mx, my) is at
+  (x + mx*cell - scrollX, y + my*cell - scrollY)."
+  [^js canvas {:keys [x y w h scale ox oy]}]
+  (let [r (.getBoundingClientRect canvas)
+        k (/ (.-width r) (max 1 (.-width canvas)))]
+    {:x (+ (.-left r) (* k x)) :y (+ (.-top r) (* k y)) :width (* k w) :height (* k h)
+     :cell (* k scale) :scrollX (* k ox) :scrollY (* k oy)}))
+
+(defn- minimap-view
+  "The minimap's view (raycaster.render/minimap-view) on the 3D canvas now."
+  [^js canvas s]
+  (render/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos])))
+
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays,
-  method, projection, map, error."
+  method, projection, map, error; `mapText` (the current map as text),
+  `edited`, `minimap` (its box on the page in CSS pixels and the size of a
+  cell, see `box-on-page`; null in the explain mode, which hides it),
+  `topdown` (the same for the explain mode's top-down view, else null),
+  `explain` (on, the shown step, the step count, the marked column, the
+  tool)."
   []
-  (let [s @app]
+  (let [s @app
+        ^js view (js/document.getElementById "view")
+        ex (:explain s)
+        l (:topdown @scratch)]
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
               :fov (:fov s) :rays (:rays s) :method (name (:method s))
-              :projection (name (:projection s)) :map (:map-name s) :error (:error s)})))
+              :projection (name (:projection s)) :map (:map-name s) :error (:error s)
+              :mapText (state/map-text s) :edited (:edited? s)
+              :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
+              :topdown (when (and (:explain? s) l)
+                         (box-on-page (js/document.getElementById "topdown") l))
+              :explain {:on (:explain? s) :step (state/shown-step s) :count (:count ex)
+                        :column (get-in @scratch [:walk :ray :column]) :tool (name (:tool s))
+                        :pinned (:pinned? ex)}})))
+
+(defn ^:export trace
+  "The explained ray's walk as plain data (JS): origin, direction, method,
+  the result, and one object per step with the numbers the page shows
+  (raycaster.explain/trace-data); null outside the explain mode."
+  []
+  (when-let [w (:walk @scratch)]
+    (when (:explain? @app)
+      (clj->js (explain/trace-data w)))))
 
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
@@ -124,17 +209,118 @@
                        s
                        (assoc s :player {:pos [x y] :angle angle})))))
 
+(defn- file-name
+  "A download name for the map called `map-name`: letters, digits, `.`, `_`
+  and `-` kept, the rest turned to `-`, ending in .txt."
+  [map-name]
+  (let [base (-> (str map-name) (.replace #"\.txt$" "") (.replace #"[^A-Za-z0-9._-]+" "-"))]
+    (str (if (seq base) base "map") ".txt")))
+
+(defn- download-map!
+  "Saves the current map, edits included, as a text file (exactly
+  `mapText` of `debug-state`)."
+  []
+  (let [s @app
+        blob (js/Blob. #js [(state/map-text s)] #js {:type "text/plain"})
+        url (js/URL.createObjectURL blob)
+        ^js a (js/document.createElement "a")]
+    (set! (.-href a) url)
+    (set! (.-download a) (file-name (:map-name s)))
+    (.append js/document.body a)
+    (.click a)
+    (.remove a)
+    (js/setTimeout #(js/URL.revokeObjectURL url) 10000)))
+
+(defn- pixel-at
+  "The position of pointer event `e` on `canvas` in backing-store pixels."
+  [^js canvas ^js e]
+  (let [r (.getBoundingClientRect canvas)
+        k (/ (.-width canvas) (max 1 (.-width r)))]
+    [(* k (- (.-clientX e) (.-left r))) (* k (- (.-clientY e) (.-top r)))]))
+
+(defn- capture! [^js el ^js e]
+  (when (.-setPointerCapture el)
+    (try (.setPointerCapture el (.-pointerId e)) (catch :default _ nil))))
+
+(defn- listen-editor!
+  "Pointer input of the explain mode and the map editor. On the 3D view: in
+  the explain mode hovering picks the explained column and a click pins it;
+  otherwise a press on the minimap toggles a cell and dragging paints. On
+  the top-down view: the `:ray` tool drags an origin and a direction, the
+  `:walls` tool toggles and paints cells. Returns true from the 3D view's
+  press when it used it (so other handlers leave it alone)."
+  [^js view ^js top]
+  (let [u-of (fn [^js e] (let [[x] (pixel-at view e)] (/ x (max 1 (.-width view)))))
+        map-point (fn [^js e]
+                    (when-let [{:keys [scale ox oy]} (:topdown @scratch)]
+                      (let [[x y] (pixel-at top e)] [(/ (+ x ox) scale) (/ (+ y oy) scale)])))
+        release (fn [_] (swap! scratch assoc :press nil) (swap! app state/end-paint))]
+    (.addEventListener view "pointerdown"
+                       (fn [^js e]
+                         (let [s @app]
+                           (if (:explain? s)
+                             (swap! app state/click-column (u-of e))
+                             (let [[x y] (pixel-at view e)]
+                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                                 (.stopImmediatePropagation e)
+                                 (capture! view e)
+                                 (swap! scratch assoc :press :minimap)
+                                 (swap! app state/toggle-cell cx cy)))))))
+    (.addEventListener view "pointermove"
+                       (fn [^js e]
+                         (let [s @app]
+                           (cond
+                             (= :minimap (:press @scratch))
+                             (let [[x y] (pixel-at view e)]
+                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                                 (swap! app state/paint-cell cx cy)))
+                             (:explain? s) (swap! app state/explain-column (u-of e) false)))))
+    (.addEventListener top "pointerdown"
+                       (fn [^js e]
+                         (when-let [[mx my :as p] (map-point e)]
+                           (capture! top e)
+                           (let [s @app]
+                             (if (= :walls (:tool s))
+                               (do (swap! scratch assoc :press :walls)
+                                   (swap! app state/toggle-cell (js/Math.floor mx) (js/Math.floor my)))
+                               (let [d (or (get-in @scratch [:walk :ray :dir]) [1 0])]
+                                 (swap! scratch assoc :press {:origin p})
+                                 (swap! app state/explain-ray p d)))))))
+    (.addEventListener top "pointermove"
+                       (fn [^js e]
+                         (let [press (:press @scratch)]
+                           (when-let [[mx my] (and press (map-point e))]
+                             (if (= :walls press)
+                               (swap! app state/paint-cell (js/Math.floor mx) (js/Math.floor my))
+                               (let [[ox oy :as o] (:origin press)
+                                     d [(- mx ox) (- my oy)]]
+                                 ;; a drag shorter than a tenth of a cell keeps the direction
+                                 (when (> (js/Math.hypot (first d) (second d)) 0.1)
+                                   (swap! app state/explain-ray o d))))))))
+    (doseq [el [view top] t ["pointerup" "pointercancel"]]
+      (.addEventListener el t release))))
+
 (defn ^:export init []
   (let [^js canvas (js/document.getElementById "view")
         ctx (.getContext canvas "2d")]
     (when (nil? @app) (reset! app (state/initial-state)))
-    (ui/mount! (js/document.getElementById "controls") #(swap! app %))
+    (ui/mount! (js/document.getElementById "controls") #(swap! app %) {:download download-map!})
+    (ui/mount-group! (js/document.getElementById "explain-controls") ui/explain-controls
+                     #(swap! app %) {})
+    (listen-editor! canvas (js/document.getElementById "topdown"))
     (js/addEventListener "keydown"
                          (fn [^js e]
-                           (when-let [a (key-actions (.-code e))]
-                             (when-not (= "INPUT" (some-> js/document.activeElement .-tagName))
-                               (.preventDefault e))
-                             (swap! held conj a))))
+                           (let [typing? (#{"INPUT" "SELECT" "TEXTAREA"}
+                                          (some-> js/document.activeElement .-tagName))]
+                             (when-let [a (key-actions (.-code e))]
+                               (when-not (= "INPUT" (some-> js/document.activeElement .-tagName))
+                                 (.preventDefault e))
+                               (swap! held conj a))
+                             (when-let [{:keys [update repeat? explain?]} (key-commands (.-code e))]
+                               (when (and (not typing?) (or repeat? (not (.-repeat e)))
+                                          (or (not explain?) (:explain? @app)))
+                                 (.preventDefault e)
+                                 (swap! app update))))))
     (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
     (js/addEventListener "blur" (fn [_] (reset! held #{})))
     (loop! canvas ctx)))

@@ -60,6 +60,12 @@
       (aset p (inc (* 2 code)) (rgb (* r 0.7) (* g 0.7) (* b 0.7))))
     p))
 
+(defn wall-colour
+  "The pixel value of tile code `code` (1-127) as the minimap draws it: the
+  x-facing side's colour."
+  [code]
+  (aget palette (* 2 code)))
+
 (def default-style
   "Colours and fog of the 3D view: `:ceiling` and `:floor` as [r g b] pairs
   (horizon, edge), `:fog` [r g b], `:fog-distance` in map units (nil for
@@ -161,7 +167,9 @@
         (recur (inc x))))
     fb))
 
-(defn- fill-rect!
+(defn fill-rect!
+  "Fills the pixels [x0, x1) x [y0, y1) (integers, clipped to the
+  framebuffer) with `colour`. Returns nil."
   [^Framebuffer fb x0 y0 x1 y1 colour]
   (let [w (.-width fb) px (.-pixels fb)
         x0 (max 0 x0) y0 (max 0 y0) x1 (min w x1) y1 (min (.-height fb) y1)]
@@ -171,7 +179,7 @@
           (.fill px colour (+ (* y w) x0) (+ (* y w) x1))
           (recur (inc y)))))))
 
-(defn- draw-line!
+(defn draw-line!
   "A one-pixel line from (x0, y0) to (x1, y1), pixels, clipped to the box
   [bx0, bx1) x [by0, by1)."
   [^Framebuffer fb x0 y0 x1 y1 colour bx0 by0 bx1 by1]
@@ -203,17 +211,46 @@
      :w (min (* scale gw) (js/Math.floor (* width 0.25)))
      :h (min (* scale gh) (js/Math.floor (* height 0.34)))}))
 
+(defn minimap-view
+  "The minimap's `minimap-layout` on a `width` x `height` framebuffer for
+  `grid` with the player at `[px py]` (map units), plus `:ox` `:oy`, the
+  pixels the map is scrolled by (a map bigger than the box scrolls with the
+  player): map point (mx, my) is drawn at (x + mx*scale - ox, y + my*scale - oy)."
+  [width height grid [px py]]
+  (let [{:keys [w h scale] :as l} (minimap-layout width height grid)]
+    (assoc l
+           :ox (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2))))
+           :oy (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2)))))))
+
+(defn view-cell
+  "The map cell `[x y]` (integers) under pixel (sx, sy) of a view `v` of
+  `minimap-view`'s shape, or nil outside its box."
+  [{:keys [x y w h scale ox oy]} sx sy]
+  (when (and (>= sx x) (< sx (+ x w)) (>= sy y) (< sy (+ y h)))
+    [(js/Math.floor (/ (+ (- sx x) ox) scale)) (js/Math.floor (/ (+ (- sy y) oy) scale))]))
+
+(defn mark-column!
+  "Outlines the screen columns of ray `i` of `n` (the chosen ray of the
+  explain mode) with two bright vertical lines, at least 3 pixels apart.
+  Returns `fb`."
+  [^Framebuffer fb i n]
+  (let [w (.-width fb) h (.-height fb)
+        x0 (js/Math.ceil (/ (* i w) n)) x1 (js/Math.ceil (/ (* (inc i) w) n))
+        x0 (js/Math.min x0 (- x1 1)) c (js/Math.floor (/ (+ x0 x1) 2))
+        l (js/Math.min (- x0 1) (- c 2)) r (js/Math.max x1 (+ c 2))
+        colour (rgb 80 240 255)]
+    (fill-rect! fb l 0 (inc l) h colour)
+    (fill-rect! fb r 0 (inc r) h colour)
+    fb))
+
 (defn draw-minimap!
   "Draws a top-down map in the top left corner: walls in their colours, the
   rays of `rays` from `pos` (map units) to their hit points, and the player.
   Draws at most `max-lines` rays (evenly picked). Returns `fb`."
   ([fb grid rays pos] (draw-minimap! fb grid rays pos 128))
-  ([^Framebuffer fb grid ^cast/RayBuffer rays [px py] max-lines]
-   (let [{:keys [x y w h scale]} (minimap-layout (.-width fb) (.-height fb) grid)
+  ([^Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines]
+   (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos)
          gw (:width grid) tiles (:tiles grid)
-         ;; a map bigger than the box scrolls with the player
-         ox (max 0 (min (- (* gw scale) w) (- (* px scale) (/ w 2))))
-         oy (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2))))
          floor-c (rgb 20 20 26)
          ray-c (rgb 250 230 120)
          x1 (+ x w) y1 (+ y h)]

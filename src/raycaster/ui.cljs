@@ -37,7 +37,34 @@
     :update #(assoc %1 :overlay? (boolean %2))}
    {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
     :value :map-name
-    :update #(state/load-map %1 %2 (maps/text %2))}])
+    :update #(state/load-map %1 %2 (maps/text %2))}
+   {:id "edit-tile" :label "Wall tile" :kind :select :options state/palette
+    :value :edit-tile
+    :update #(state/set-edit-tile %1 %2)}
+   {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
+    :update (fn [s _] (state/reset-map s))}
+   {:id "download-map" :label "Download map" :kind :button :effect :download}
+   {:id "explain" :label "Explain (X)" :kind :button :pressed :explain?
+    :update (fn [s _] (state/toggle-explain s))}])
+
+(def explain-controls
+  "The explain mode's controls, shown beside the top-down view: step
+  through the explained ray's walk, pick what a press on the view does,
+  jump to a ray where the method fails."
+  [{:id "step-first" :label "« first" :title "first step (Home)" :kind :button
+    :update (fn [s _] (state/explain-step s :first))}
+   {:id "step-prev" :label "‹ prev" :title "previous step (,)" :kind :button
+    :update (fn [s _] (state/explain-step s :prev))}
+   {:id "step-play" :label "▶ play" :title "play / pause (P)" :kind :button
+    :pressed #(get-in % [:explain :playing?])
+    :update (fn [s _] (state/toggle-play s))}
+   {:id "step-next" :label "next ›" :title "next step (.)" :kind :button
+    :update (fn [s _] (state/explain-step s :next))}
+   {:id "step-last" :label "last »" :title "last step (End)" :kind :button
+    :update (fn [s _] (state/explain-step s :last))}
+   {:id "tool" :label "Press on the view" :kind :select :options ["ray" "walls"]
+    :value (comp name :tool)
+    :update #(state/set-tool %1 (keyword %2))}])
 
 (defn- el [tag attrs & children]
   (let [e (js/document.createElement tag)]
@@ -45,8 +72,9 @@
     (doseq [c children] (.append e c))
     e))
 
-(defn- input-for [{:keys [id kind options step min]}]
+(defn- input-for [{:keys [id kind options step min label title]}]
   (case kind
+    :button (el "button" (cond-> {:type "button" :id id} title (assoc :title title)) label)
     :range (el "input" {:type "range" :id id :min (str min) :step (str step)})
     :select (apply el "select" {:id id} (for [o options] (el "option" {:value o} o)))
     :checkbox (el "input" {:type "checkbox" :id id})))
@@ -54,36 +82,54 @@
 (defn- input-value [^js input kind]
   (if (= kind :checkbox) (.-checked input) (.-value input)))
 
-(defn mount!
-  "Builds the controls inside DOM element `root` and calls `(dispatch! f)`
-  with a function of the state whenever one changes; a map file chosen with
-  the file input is read and dispatched as a `load-map`."
-  [^js root dispatch!]
-  (doseq [{:keys [id label kind update] :as c} controls]
+(defn mount-group!
+  "Builds the controls `cs` inside DOM element `root`: each input calls
+  `(dispatch! f)` with a function of the state when it changes, a button
+  with an `:effect` calls that function of `effects` instead."
+  [^js root cs dispatch! effects]
+  (doseq [{:keys [id label kind update effect] :as c} cs]
     (let [input (input-for c)
-          shown (el "output" {:id (str id "-value") :for id})
-          event (if (= kind :range) "input" "change")]
+          event (case kind :range "input" :button "click" "change")]
       (.addEventListener input event
-                         (fn [_] (let [v (input-value input kind)]
-                                   (dispatch! #(update % v)))))
-      (.append root (el "label" {:class "control"} (el "span" {} label) input shown))))
-  (let [file (el "input" {:type "file" :id "map-file" :accept ".txt,text/plain"})]
-    (.addEventListener file "change"
-                       (fn [_]
-                         (when-let [^js f (aget (.-files file) 0)]
-                           (-> (.text f)
-                               (.then (fn [text] (dispatch! #(state/load-map % (.-name f) text))))
-                               (.catch (fn [e] (dispatch! #(assoc % :error (str (.-name f) ": " e)))))))))
-    (.append root (el "label" {:class "control"} (el "span" {} "Map file") file))))
+                         (fn [_] (if effect
+                                   ((get effects effect))
+                                   (let [v (input-value input kind)]
+                                     (dispatch! #(update % v))))))
+      (.append root (if (= kind :button)
+                      input
+                      (el "label" {:class "control"} (el "span" {} label) input
+                          (el "output" {:id (str id "-value") :for id})))))))
+
+(defn mount!
+  "Builds the controls inside DOM element `root` (see `mount-group!`); a map
+  file chosen with the file input is read and dispatched as a `load-map`."
+  ([root dispatch!] (mount! root dispatch! {}))
+  ([^js root dispatch! effects]
+   (mount-group! root controls dispatch! effects)
+   (let [file (el "input" {:type "file" :id "map-file" :accept ".txt,text/plain"})]
+     (.addEventListener file "change"
+                        (fn [_]
+                          (when-let [^js f (aget (.-files file) 0)]
+                            (-> (.text f)
+                                (.then (fn [text] (dispatch! #(state/load-map % (.-name f) text))))
+                                (.catch (fn [e] (dispatch! #(assoc % :error (str (.-name f) ": " e)))))))))
+     (.append root (el "label" {:class "control"} (el "span" {} "Map file") file)))))
 
 (defn sync!
   "Makes every control in the document show `state`: positions, ranges and
   the printed values. Touches only what differs, so it is cheap per frame."
   [state]
-  (doseq [{:keys [id kind value show max]} controls]
+  (doseq [{:keys [id kind value show max pressed enabled]} (concat controls explain-controls)]
     (let [^js input (js/document.getElementById id)
-          v (value state)]
-      (when input
+          v (when value (value state))]
+      (when (and input (= kind :button))
+        (when pressed
+          (let [p (str (boolean (pressed state)))]
+            (when (not= (.getAttribute input "aria-pressed") p) (.setAttribute input "aria-pressed" p))))
+        (when enabled
+          (let [d (not (enabled state))]
+            (when (not= (.-disabled input) d) (set! (.-disabled input) d)))))
+      (when (and input (not= kind :button))
         (when max
           (let [m (str (max state))]
             (when (not= (.-max input) m) (set! (.-max input) m))))

@@ -76,3 +76,32 @@
                             (concat (for [x (range w)] [x 0]) (for [x (range w)] [x (dec h)])
                                     (for [y (range h)] [0 y]) (for [y (range h)] [(dec w) y])))))
               maps/builtin))))
+
+(deftest to-text-round-trips
+  (doseq [[name text] (conj maps/builtin ["zeros" "101\n1@1\n111"] ["no start" "###\n#.#\n###"])]
+    (let [g (grid/parse text name)
+          t (grid/to-text g)
+          g2 (grid/parse t name)]
+      (testing name
+        (is (= (vec (:tiles g)) (vec (:tiles g2))))
+        (is (= (:start g) (:start g2)))
+        (is (= t (grid/to-text g2)) "the text of the text is the same text"))))
+  (is (= "1.1\n1@1\n111" (grid/to-text (grid/parse "101\n1@1\n111"))) "0 is written as ."))
+
+(deftest with-tile-returns-a-new-grid
+  (let [g (grid/parse "#####\n#@..#\n#####" "t")
+        g2 (grid/with-tile g 2 1 (.charCodeAt "3" 0))]
+    (is (grid/solid? g2 2 1))
+    (is (not (grid/solid? g 2 1)) "the original is unchanged")
+    (is (= "#####\n#@3.#\n#####" (grid/to-text g2)))
+    (is (= "#####\n#@..#\n#####" (grid/to-text (grid/with-tile g2 2 1 grid/empty-code))))
+    (testing "walling the start cell drops the start"
+      (let [g3 (grid/with-tile g 1 1 35)]
+        (is (nil? (:start g3)))
+        (is (= "#####\n##..#\n#####" (grid/to-text g3)))))
+    (testing "edge cases: off the map, or a code that is not a wall character"
+      (is (identical? g (grid/with-tile g 5 1 35)))
+      (is (identical? g (grid/with-tile g -1 0 35)))
+      (is (identical? g (grid/with-tile g 2 1 46)) ". is not a wall")
+      (is (identical? g (grid/with-tile g 2 1 64)) "@ is not a wall")
+      (is (identical? g (grid/with-tile g 2 1 32)) "space is not a tile"))))

@@ -160,3 +160,33 @@
       (is (= [20 20 26 255] (pixel fb (+ x (* 3 scale) 1) (+ y (* 1 scale) 1)))))
     (testing "rays are drawn from the player"
       (is (= [250 230 120 255] (pixel fb (+ px 6) py)) "the centre ray, along +x"))))
+
+(deftest minimap-view-maps-pixels-to-cells
+  (let [v (render/minimap-view 256 128 room [1.5 2.5])
+        {:keys [x y scale]} v]
+    (is (= [0 0] [(:ox v) (:oy v)]) "a small map does not scroll")
+    (is (= [1 2] (render/view-cell v (+ x (* 1.5 scale)) (+ y (* 2.5 scale)))))
+    (is (= [0 0] (render/view-cell v x y)))
+    (is (nil? (render/view-cell v (dec x) y)) "edge case: just outside the box")
+    (is (nil? (render/view-cell v (+ x (:w v)) y))))
+  (testing "a map bigger than the box scrolls with the player, and cells follow"
+    (let [big (grid/parse (apply str (interpose "\n" (repeat 40 (apply str (repeat 200 ".")))) ) "big")
+          v (render/minimap-view 256 128 big [150.5 30.5])
+          {:keys [x y scale ox oy]} v]
+      (is (pos? ox))
+      (is (= [150 30] (render/view-cell v (- (+ x (* 150.5 scale)) ox) (- (+ y (* 30.5 scale)) oy)))))))
+
+(deftest mark-column-outlines-the-ray's-columns
+  (let [fb (render/framebuffer 64 8)
+        mark [80 240 255 255]]
+    (render/mark-column! fb 2 8)
+    ;; ray 2 of 8 covers columns 16..23: lines at 15 and 24
+    (is (= mark (pixel fb 15 0)))
+    (is (= mark (pixel fb 24 7)))
+    (is (= 16 (count (for [x (range 64) y (range 8) :when (= mark (pixel fb x y))] 1))))
+    (testing "edge case: one ray per column still leaves a gap between the lines"
+      (let [fb (render/framebuffer 64 8)]
+        (render/mark-column! fb 10 64)
+        (is (= mark (pixel fb 8 0)))
+        (is (= mark (pixel fb 12 0)))
+        (is (not= mark (pixel fb 10 0)))))))

@@ -74,3 +74,117 @@
       (is (<= player/radius x (- 3 player/radius)))
       (is (<= player/radius y (- 3 player/radius)))
       (is (not (player/blocked? open x y))))))
+
+(def room
+  (u/grid "#####"
+          "#...#"
+          "#...#"
+          "#####"))
+
+(defn- in-room [x y] (assoc s0 :grid room :map-text (grid/to-text room) :player {:pos [x y] :angle 0}))
+
+(deftest the-editor-toggles-and-paints-cells
+  (let [s (state/toggle-cell (in-room 1.5 1.5) 3 2)]
+    (is (grid/solid? (:grid s) 3 2))
+    (is (= "#" (grid/tile-char (grid/tile (:grid s) 3 2))) "the palette's default tile")
+    (is (:edited? s))
+    (is (= 35 (:paint s)) "the drag goes on walling")
+    (let [s (-> s (state/paint-cell 2 2) (state/paint-cell 3 1) state/end-paint)]
+      (is (= "#####\n#..##\n#.###\n#####" (state/map-text s)))
+      (is (nil? (:paint s)))
+      (is (= s (state/paint-cell s 2 1)) "no drag, no paint")
+      (testing "a click on a wall empties it and the drag goes on emptying"
+        (let [s (-> s (state/toggle-cell 3 2) (state/paint-cell 2 2) state/end-paint)]
+          (is (= "#####\n#..##\n#...#\n#####" (state/map-text s))))))))
+
+(deftest the-editor-uses-the-chosen-tile
+  (let [s (-> (in-room 1.5 1.5) (state/set-edit-tile "2") (state/toggle-cell 3 1))]
+    (is (= "2" (grid/tile-char (grid/tile (:grid s) 3 1)))))
+  (is (= "#" (:edit-tile (state/set-edit-tile s0 "@"))) "not a palette tile: unchanged"))
+
+(deftest the-players-cells-cannot-be-walled
+  (testing "the player's own cell"
+    (let [s (in-room 1.5 1.5)]
+      (is (= s (state/toggle-cell s 1 1)))))
+  (testing "edge case: a footprint over a cell corner covers four cells"
+    (let [s (in-room 2.1 1.9)]
+      (is (= #{[1 1] [2 1] [1 2] [2 2]} (set (state/player-cells s))))
+      (doseq [[x y] [[1 1] [2 1] [1 2] [2 2]]]
+        (is (= s (state/toggle-cell s x y)) (str [x y])))
+      (is (not= s (state/toggle-cell s 3 1)))))
+  (testing "a drag that starts elsewhere skips them"
+    (let [s (-> (in-room 1.5 1.5) (state/toggle-cell 2 1) (state/paint-cell 1 1))]
+      (is (not (grid/solid? (:grid s) 1 1)))))
+  (testing "off the map nothing happens"
+    (let [s (in-room 1.5 1.5)]
+      (is (= s (state/toggle-cell s 9 9))))))
+
+(deftest reset-restores-the-loaded-map
+  (let [s (state/load-map s0 "r.txt" "#####\n#@..#\n#...#\n#####")
+        edited (-> s (state/toggle-cell 3 2) state/end-paint)
+        back (state/reset-map edited)]
+    (is (not= (state/map-text s) (state/map-text edited)))
+    (is (= (state/map-text s) (state/map-text back)))
+    (is (false? (:edited? back)))
+    (is (= [1.5 1.5] (get-in back [:player :pos])) "the player stays where they stand"))
+  (testing "a player standing where the restored map has a wall goes to the start"
+    (let [s (state/load-map s0 "r.txt" "#####\n#@.##\n#####")
+          s (-> s (state/toggle-cell 3 1) state/end-paint (assoc :player {:pos [3.5 1.5] :angle 0}))]
+      (is (= [1.5 1.5] (get-in (state/reset-map s) [:player :pos]))))))
+
+(deftest explain-steps-stay-within-the-trace
+  (let [s (-> s0 state/toggle-explain (state/sync-trace 5))]
+    (is (:explain? s))
+    (is (= 5 (state/shown-step s)) "a new ray shows its last step")
+    (is (= 4 (state/shown-step (state/explain-step s :prev))))
+    (is (= 1 (state/shown-step (state/explain-step s :first))))
+    (is (= 2 (state/shown-step (-> s (state/explain-step :first) (state/explain-step :next)))))
+    (is (= 5 (state/shown-step (state/explain-step s :next))) "next at the last stays")
+    (is (= 1 (state/shown-step (-> s (state/explain-step :first) (state/explain-step :prev)))))
+    (is (= 3 (state/shown-step (-> s (state/explain-step :first) (state/sync-trace 3) (state/explain-step :last)))))
+    (testing "a shorter trace pulls the step in"
+      (is (= 2 (state/shown-step (-> s (state/explain-step :prev) (state/sync-trace 2))))))
+    (testing "edge case: a trace without steps shows step 0"
+      (is (= 0 (state/shown-step (state/sync-trace s 0))))
+      (is (= 0 (state/shown-step (-> s (state/sync-trace 0) (state/explain-step :next))))))))
+
+(deftest playing-advances-one-step-per-period
+  (let [s (-> s0 state/toggle-explain (state/sync-trace 4) state/toggle-play)]
+    (is (= 1 (state/shown-step s)) "playing from the last step starts at the first")
+    (is (get-in s [:explain :playing?]))
+    ;; ticks of 1/16 s (exact in binary), never longer than state/max-dt
+    (let [ticks #(nth (iterate (fn [s] (state/tick s {:dt (/ 1 16) :keys #{}})) %1) %2)
+          per (* 16 state/play-period)]
+      (is (= 1 (state/shown-step (ticks s (dec per)))))
+      (is (= 2 (state/shown-step (ticks s per))))
+      (is (= 3 (state/shown-step (ticks s (* 2 per))))))
+    (let [s (nth (iterate #(state/sync-trace (state/tick % {:dt 0.1 :keys #{}}) 4) s) 40)]
+      (is (= 4 (state/shown-step s)))
+      (is (not (get-in s [:explain :playing?])) "stops at the last step"))
+    (is (not (get-in (state/toggle-play s) [:explain :playing?])) "pause")))
+
+(deftest picking-the-explained-ray
+  (let [s (state/explain-column s0 0.25 false)]
+    (is (= {:column 0.25} (get-in s [:explain :ray])))
+    (let [pinned (state/click-column s 0.75)]
+      (is (get-in pinned [:explain :pinned?]))
+      (is (= pinned (state/explain-column pinned 0.1 false)) "hovering leaves a pinned column")
+      (is (= {:column 0.3} (get-in (state/click-column pinned 0.3) [:explain :ray])) "a second click unpins")
+      (is (not (get-in (state/click-column pinned 0.3) [:explain :pinned?])))))
+  (is (= 0.999999 (get-in (state/explain-column s0 7 true) [:explain :ray :column])) "clamped")
+  (is (= {:origin [1 2] :dir [0 1]} (get-in (state/explain-ray s0 [1 2] [0 1]) [:explain :ray])))
+  (is (= s0 (state/explain-ray s0 [1 2] [0 0])) "edge case: a zero direction is refused")
+  (is (= s0 (state/explain-ray s0 [1 2] [js/NaN 1]))))
+
+(deftest show-case-sets-up-map-pose-and-ray
+  (let [s (state/show-case s0 {:grid room :origin [2 1.5] :dir [0 -1] :label "axis #3" :step 2})]
+    (is (= "axis #3" (:map-name s)))
+    (is (= [2 1.5] (get-in s [:player :pos])))
+    (is (delta= 270 (get-in s [:player :angle])))
+    (is (= {:origin [2 1.5] :dir [0 -1]} (get-in s [:explain :ray])))
+    (is (:explain? s))
+    (is (= (grid/to-text room) (:map-text s)) "reset restores the case's map"))
+  (testing "edge case: an origin where the player cannot stand puts the player at the start"
+    (let [s (state/show-case s0 {:grid room :origin [0 1.5] :dir [1 0] :label "edge"})]
+      (is (= (grid/start-position room) (get-in s [:player :pos])))
+      (is (= [0 1.5] (get-in s [:explain :ray :origin]))))))

@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.meter-test]
@@ -17,6 +18,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.topdown-test]
             [raycaster.ui-test]))
 
 (def namespaces
@@ -26,6 +28,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
     raycaster.meter-test
@@ -33,4 +36,5 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.topdown-test
     raycaster.ui-test])

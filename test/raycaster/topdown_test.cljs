@@ -1,0 +1,48 @@
+(ns raycaster.topdown-test
+  "The explain mode's top-down view: its layout, segment clipping, and the
+  pixels it draws."
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.render :as render]
+            [raycaster.test-util :as u :refer [delta=]]
+            [raycaster.topdown :as topdown]))
+
+(deftest layout-fits-small-maps-and-scrolls-big-ones
+  (let [l (topdown/layout 200 100 u/box [2.5 2.5])]
+    (is (= 20 (:scale l)) "5x5 in 200x100: 20 px cells")
+    (is (delta= -50 (:ox l)) "centred across")
+    (is (delta= 0 (:oy l))))
+  (let [long (u/grid (apply str (repeat 100 ".")))
+        l (topdown/layout 140 140 long [50 0.5])]
+    (is (= topdown/min-cell (:scale l)) "never smaller than min-cell")
+    (is (delta= (- (* 50 topdown/min-cell) 70) (:ox l)) "the focus in the middle")
+    (testing "edge case: a focus at the map's end stops the scroll at the edge"
+      (is (delta= (- (* 100 topdown/min-cell) 140) (:ox (topdown/layout 140 140 long [100 0.5]))))
+      (is (delta= 0 (:ox (topdown/layout 140 140 long [-5 0.5])))))))
+
+(deftest clip-segment-keeps-the-visible-part
+  (is (= [10 10 20 20] (topdown/clip-segment 10 10 20 20 100 100)) "inside: unchanged")
+  (is (nil? (topdown/clip-segment -50 -50 -20 -20 100 100)) "outside")
+  (let [[x0 y0 x1 y1] (topdown/clip-segment -100 50 1e300 50 100 100)]
+    (is (delta= -1 x0))
+    (is (delta= 101 x1))
+    (is (= 50 y0 y1)))
+  (testing "edge case: a vertical segment on the box's edge line"
+    (is (= [0 -1 0 101] (topdown/clip-segment 0 -10 0 200 100 100)))))
+
+(defn- pixel [fb x y]
+  (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
+
+(deftest draw-shows-walls-grid-and-scene
+  (let [fb (render/framebuffer 100 100)
+        l (topdown/layout 100 100 u/box [2.5 2.5])
+        scene {:rects [{:x 1 :y 1 :w 1 :h 1 :rgb [255 0 0] :alpha 1}]
+               :lines [{:from [1.5 3.5] :to [3.5 3.5] :rgb [0 255 0]}]
+               :points [{:at [3 2] :rgb [0 0 255] :size 3}]}]
+    (topdown/draw! fb l u/box scene)
+    (is (= 20 (:scale l)))
+    (is (= (render/channels (render/wall-colour (.charCodeAt "3" 0))) (pixel fb 50 10)) "north wall, tile 3")
+    (is (= [24 24 30 255] (pixel fb 50 50)) "an empty cell's floor")
+    (is (= [52 54 64 255] (pixel fb 40 50)) "a grid line at x = 2")
+    (is (= [255 0 0 255] (pixel fb 30 30)) "the opaque rect over cell (1, 1)")
+    (is (= [0 255 0 255] (pixel fb 50 70)) "the line along y = 3.5")
+    (is (= [0 0 255 255] (pixel fb 61 41)) "the point at (3, 2)")))
