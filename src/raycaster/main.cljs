@@ -1,9 +1,10 @@
 (ns raycaster.main
-  "The page: the one state atom, the requestAnimationFrame loop, keyboard
-  input and the canvas. All effects live here; everything they feed is pure."
+  "The page: the one state atom, the requestAnimationFrame loop, keyboard,
+  mouse and touch input and the canvas. All effects live here; everything they feed is pure."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.explain :as explain]
+            [raycaster.input :as input]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render :as render]
@@ -13,8 +14,10 @@
 
 (defonce app (atom nil))
 
-;; Effects-side scratch: held keys, reused buffers, frame timing.
+;; Effects-side scratch: held keys, pointers on the view (raycaster.input),
+;; reused buffers, frame timing.
 (defonce held (atom #{}))
+(defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
                         :tfb nil :timage nil :topdown nil :walk nil :press nil
                         :frames 0 :stats-ts 0 :acc {}
@@ -114,7 +117,11 @@
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
-        s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
+        ;; take the pointers' pending turn and clear it in one step
+        [in _] (swap-vals! pointers input/consume)
+        s (swap! app #(-> % (state/set-max-rays w)
+                          (state/tick (merge {:dt dt :keys @held}
+                                             (input/intents in (:sensitivity %))))))
         {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
         opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
@@ -247,8 +254,8 @@
   the explain mode hovering picks the explained column and a click pins it;
   otherwise a press on the minimap toggles a cell and dragging paints. On
   the top-down view: the `:ray` tool drags an origin and a direction, the
-  `:walls` tool toggles and paints cells. Returns true from the 3D view's
-  press when it used it (so other handlers leave it alone)."
+  `:walls` tool toggles and paints cells. Added before `listen-pointers!`:
+  a press on the 3D view that this uses goes no further (no mouse look)."
   [^js view ^js top]
   (let [u-of (fn [^js e] (let [[x] (pixel-at view e)] (/ x (max 1 (.-width view)))))
         map-point (fn [^js e]
@@ -259,7 +266,11 @@
                        (fn [^js e]
                          (let [s @app]
                            (if (:explain? s)
-                             (swap! app state/click-column (u-of e))
+                             ;; a mouse click picks the column (not mouse look);
+                             ;; touches still walk and turn
+                             (when (= "mouse" (.-pointerType e))
+                               (.stopImmediatePropagation e)
+                               (swap! app state/click-column (u-of e)))
                              (let [[x y] (pixel-at view e)]
                                (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
                                  (.stopImmediatePropagation e)
@@ -299,6 +310,38 @@
                                    (swap! app state/explain-ray o d))))))))
     (doseq [el [view top] t ["pointerup" "pointercancel"]]
       (.addEventListener el t release))))
+(defn- locked? [^js canvas] (identical? canvas (.-pointerLockElement js/document)))
+
+(defn- listen-pointers!
+  "Mouse and touch on the canvas, fed to the `pointers` model: a click asks
+  for pointer lock (mouse look; Esc gives it back); while it is not granted,
+  dragging with a held button turns. Touches are captured so a finger that
+  leaves the view keeps steering until it lifts."
+  [^js canvas]
+  (let [local (fn [^js e]
+                (let [r (.getBoundingClientRect canvas)]
+                  [(- (.-clientX e) (.-left r)) (- (.-clientY e) (.-top r)) (.-width r)]))
+        lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))]
+    (.addEventListener canvas "pointerdown"
+                       (fn [^js e]
+                         (let [[x y w] (local e)
+                               kind (if (= "mouse" (.-pointerType e)) :mouse :touch)]
+                           (when (and (= kind :mouse) (not (locked? canvas)) (.-requestPointerLock canvas))
+                             ;; newer browsers return a promise that rejects when refused
+                             (let [^js p (.requestPointerLock canvas)]
+                               (when (and p (.-catch p)) (.catch p (fn [_] nil)))))
+                           (when (.-setPointerCapture canvas)
+                             (try (.setPointerCapture canvas (.-pointerId e)) (catch :default _ nil)))
+                           (swap! pointers input/press (.-pointerId e) kind x y w))))
+    (.addEventListener canvas "pointermove"
+                       (fn [^js e]
+                         (if (and (= "mouse" (.-pointerType e)) (locked? canvas))
+                           (swap! pointers input/look (.-movementX e))
+                           (let [[x y] (local e)]
+                             (swap! pointers input/drag (.-pointerId e) x y)))))
+    (doseq [t ["pointerup" "pointercancel" "lostpointercapture"]]
+      (.addEventListener canvas t lift))
+    (js/addEventListener "blur" (fn [_] (swap! pointers input/release-all)))))
 
 (defn ^:export init []
   (let [^js canvas (js/document.getElementById "view")
@@ -323,4 +366,5 @@
                                  (swap! app update))))))
     (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
     (js/addEventListener "blur" (fn [_] (reset! held #{})))
+    (listen-pointers! canvas)
     (loop! canvas ctx)))

@@ -13,6 +13,7 @@
             [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
+            [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.png-test]
             [raycaster.render-test]
@@ -31,6 +32,7 @@
     raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
+    raycaster.input-test
     raycaster.meter-test
     raycaster.png-test
     raycaster.render-test
