@@ -100,6 +100,8 @@ async function frameRate(page, ms = 3000) {
   const hud = await page.$eval('#hud', (e) => e.textContent);
   const m = /([\d.]+) fps\s+([\d.]+) ms/.exec(hud);
   return { fps: n / (ms / 1000), frames: n, hudMs: m ? Number(m[2]) : NaN, hud };
+}
+
 /** Smallest signed difference b - a of two angles, degrees. */
 const turned = (a, b) => ((b - a + 540) % 360) - 180;
 
@@ -352,9 +354,10 @@ async function main() {
       });
       const box = await page.$eval('#view', (c) => { const r = c.getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
       const s0 = await state(page);
-      await page.mouse.move(box.x + 200, box.y + 100);
+      // (right of the minimap: a press on the minimap draws walls instead)
+      await page.mouse.move(box.x + 600, box.y + 100);
       await page.mouse.down();
-      await page.mouse.move(box.x + 150, box.y + 300, { steps: 10 });
+      await page.mouse.move(box.x + 550, box.y + 300, { steps: 10 });
       await page.mouse.up();
       await page.mouse.move(box.x + 400, box.y + 100); // no button held: no turn
       await frames(page, 3);
@@ -544,6 +547,7 @@ async function main() {
       assert(Math.abs(t.dir[0]) < 1e-9 && t.dir[1] > 0, `direction ${t.dir}`);
       assert(t.result.cell && t.result.cell[0] === 2 && t.result.cell[1] === 6, `hit ${JSON.stringify(t.result)}`);
       await page.select('#tool', 'walls');
+      await page.select('#edit-tile', '#');
       await page.mouse.click(...cellPoint(s0.topdown, 2, 5));
       await frames(page, 3);
       const s1 = await state(page);
