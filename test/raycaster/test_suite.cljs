@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
@@ -19,6 +20,7 @@
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.texture-test]
+            [raycaster.topdown-test]
             [raycaster.ui-test]))
 
 (def namespaces
@@ -28,6 +30,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
@@ -37,4 +40,5 @@
     raycaster.stability-test
     raycaster.state-test
     raycaster.texture-test
+    raycaster.topdown-test
     raycaster.ui-test])
