@@ -12,6 +12,8 @@ async function load() {
 
 /** The floor that zero errors are drawn at on the log axes. */
 const ERROR_FLOOR = 1e-17;
+/** The floor that zero texel errors are drawn at (log axis). */
+const TEXEL_FLOOR = 1e-12;
 
 async function svg(spec) {
   const { vega, vegaLite } = await load();
@@ -87,25 +89,61 @@ function errorVsLength(r) {
   };
 }
 
-const STAGES = ['cast', 'background', 'walls', 'minimap', 'blit'];
+const STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit'];
 
 function frameStages(r) {
   const rows = [];
   for (const f of r.frames) {
-    STAGES.forEach((s, i) => rows.push({ width: String(f.width), stage: s, order: i, ms: f.stages[s].median }));
+    STAGES.forEach((s, i) => rows.push({ width: String(f.width), mode: f.mode || 'flat', stage: s, order: i,
+                                         ms: f.stages[s] ? f.stages[s].median : 0 }));
   }
+  const widths = [...new Set(r.frames.map((f) => String(f.width)))];
   return {
     ...base,
     title: { text: 'Frame time by stage (x 1080 rows, DDA, plane, no fog)',
-             subtitle: 'median ms per frame of each stage; one ray per column' },
-    width: 460, height: 320, data: { values: rows },
+             subtitle: 'median ms per frame of each stage; one ray per column; flat and textured' },
+    data: { values: rows },
+    facet: { column: { field: 'mode', type: 'nominal', title: null, sort: ['flat', 'textured'] } },
+    spec: {
+      width: 300, height: 300,
+      mark: 'bar',
+      encoding: { x: { field: 'width', type: 'ordinal', sort: widths, title: 'columns' },
+                  y: { field: 'ms', type: 'quantitative', stack: 'zero', title: 'ms per frame' },
+                  color: { field: 'stage', type: 'nominal', sort: STAGES, title: 'stage' },
+                  order: { field: 'order', type: 'quantitative' } },
+    },
+  };
+}
+
+function texelError(r) {
+  // one point per method: plane cost against the worst texel error of the
+  // rays that hit the right cell
+  const rows = r.cost.filter((c) => c.projection === 'plane').map((c) => {
+    const a = r.accuracy.find((x) => x.label === c.label && x.projection === 'plane');
+    const t = a.max_texel_error;
+    return { label: c.label, method: c.method, step: c.step, ns: c.ns_per_ray.median,
+             texels: Math.max(TEXEL_FLOOR, t === undefined ? NaN : t) };
+  }).filter((x) => Number.isFinite(x.texels));
+  return {
+    ...base,
+    title: { text: 'Texture error against speed (plane projection, fixed scenes)',
+             subtitle: [`ns per ray (median) vs max |u - u_exact| x 64 texels over the rays that hit the right cell;`,
+                        `zero drawn at ${TEXEL_FLOOR}`] },
+    width: 560, height: 360, data: { values: rows },
     layer: [
-      { mark: 'bar',
-        encoding: { x: { field: 'width', type: 'ordinal', sort: r.frames.map((f) => String(f.width)), title: 'columns' },
-                    y: { field: 'ms', type: 'quantitative', stack: 'zero', title: 'ms per frame' },
-                    color: { field: 'stage', type: 'nominal', sort: STAGES, title: 'stage' },
-                    order: { field: 'order', type: 'quantitative' } } },
-      { data: { values: [{ y: 8 }] }, mark: { type: 'rule', color: 'red', strokeDash: [4, 3] },
+      { transform: [{ filter: "datum.method === 'march'" }],
+        mark: { type: 'line', color: '#999', strokeDash: [4, 3] },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'texels', type: 'quantitative' },
+                    order: { field: 'step', type: 'quantitative' } } },
+      { mark: { type: 'point', filled: true, size: 70 },
+        encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
+                    y: { field: 'texels', type: 'quantitative', scale: { type: 'log' },
+                         title: 'max texel error (right cell), texels (log)' },
+                    color: { field: 'method', type: 'nominal', title: 'method' } } },
+      { mark: { type: 'text', align: 'left', dx: 6, dy: -6, fontSize: 10 },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'texels', type: 'quantitative' },
+                    text: { field: 'label' } } },
+      { data: { values: [{ y: 1 }] }, mark: { type: 'rule', color: 'red', strokeDash: [4, 3] },
         encoding: { y: { field: 'y', type: 'quantitative' } } },
     ],
   };
@@ -129,7 +167,8 @@ function straightness(r) {
 }
 
 const CHARTS = { 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
-                 'frame-stages.svg': frameStages, 'straightness.svg': straightness };
+                 'frame-stages.svg': frameStages, 'straightness.svg': straightness,
+                 'texel-error.svg': texelError };
 
 /** Writes every chart into `dir`; resolves to the paths written. */
 async function write(results, dir) {

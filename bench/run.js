@@ -12,7 +12,7 @@
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
-const { execSync } = require('child_process');
+const { execSync, spawnSync } = require('child_process');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -32,6 +32,7 @@ const FULL = {
   frameSamples: 9, frameMinMs: 60, frameWarm: 16,
   compareSamples: 11, compareMinMs: 25,
   longRays: 600, allocFrames: 64, allocRepeats: 2,
+  bigSizes: [250, 1000, 3000], bigSamples: 7, bigMinMs: 20, pageMs: 3000,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -41,9 +42,25 @@ const QUICKCFG = {
   frameSamples: 3, frameMinMs: 20, frameWarm: 4,
   compareSamples: 3, compareMinMs: 8,
   longRays: 120, allocFrames: 16, allocRepeats: 1,
+  bigSizes: [250, 1000], bigSamples: 3, bigMinMs: 8, pageMs: 1500,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 const PROJECTIONS = ['fan', 'plane', 'fisheye'];
+const FRAME_MODES = ['flat', 'textured'];
+const FRAME_STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit', 'total'];
+const STAGES = 11;
+
+/** The grazing view rendered once per method for docs/bench.md (the CLI's `render`). */
+const GRAZING = {
+  map: path.join('bench', 'grazing.txt'),
+  args: ['--pos', '1.5,2.5', '--angle', '4', '--fov', '66', '--projection', 'plane',
+         '--width', '480', '--height', '240', '--textures', 'on', '--floor', 'textured'],
+  methods: [{ label: 'subcell', args: ['--method', 'subcell'] },
+            { label: 'dda', args: ['--method', 'dda'] },
+            { label: 'march 0.1', args: ['--method', 'march', '--step', '0.1'] },
+            { label: 'march 0.5', args: ['--method', 'march', '--step', '0.5'] }],
+  file: (label) => require('./report').grazingFile(label),
+};
 
 /** The method variants: subcell, dda, then march at each step. */
 function variants() {
@@ -85,8 +102,8 @@ async function measure() {
   const { launch } = require('../script/chromium');
 
   if (!NO_BUILD) {
-    log('stage 1/8: compiling the bench page (advanced, build/bench.edn) ...');
-    build(['bench']);
+    log(`stage 1/${STAGES}: compiling the bench page and the page itself (advanced, build/bench.edn, build/app.edn) ...`);
+    build(['bench', 'app']);
   }
   const server = await serve(path.join(__dirname, 'page'));
   const browser = await launch(['--disable-renderer-backgrounding', '--disable-background-timer-throttling',
@@ -115,7 +132,7 @@ async function measure() {
     log(`page up: ${results.machine.chromium}, timer resolution ${results.page.timer_resolution_ms} ms, ` +
         `${results.page.views.length} views x ${results.page.rays_per_view} rays`);
 
-    log(`stage 2/8: cost, ${variants().length} methods x ${PROJECTIONS.length} projections ...`);
+    log(`stage 2/${STAGES}: cost, ${variants().length} methods x ${PROJECTIONS.length} projections ...`);
     results.cost = [];
     for (const v of variants()) {
       for (const p of PROJECTIONS) {
@@ -126,7 +143,7 @@ async function measure() {
       log(`  ${v.label}: ${plane.ns_per_ray.median.toFixed(1)} ns/ray (plane)`);
     }
 
-    log('stage 3/8: accuracy against the exact reference ...');
+    log(`stage 3/${STAGES}: accuracy against the exact reference ...`);
     results.accuracy = [];
     results.exact_ms = {};
     for (const p of PROJECTIONS) {
@@ -137,7 +154,7 @@ async function measure() {
       log(`  ${p}: exact reference in ${(results.exact_ms[p] / 1000).toFixed(1)} s`);
     }
 
-    log(`stage 4/8: error against ray length (${CFG.longRays} rays, open 600x600 map) ...`);
+    log(`stage 4/${STAGES}: error against ray length (${CFG.longRays} rays, open 600x600 map) ...`);
     results.error_vs_length = [];
     for (const v of variants()) {
       const rows = await page.evaluate((m, s, n) => raycaster.bench.error_vs_length(m, s, n),
@@ -145,33 +162,46 @@ async function measure() {
       results.error_vs_length.push({ label: v.label, method: v.method, step: v.step, rays: rows });
     }
 
-    log('stage 5/8: projection geometry (wall straightness) ...');
+    log(`stage 5/${STAGES}: projection geometry (wall straightness) ...`);
     results.straightness = [];
     for (const p of PROJECTIONS) {
       for (const f of CFG.fovs) results.straightness.push(await call('straightness', p, f));
     }
 
-    log(`stage 6/8: frame stages at ${CFG.widths.join(', ')} columns x 1080 ...`);
+    log(`stage 6/${STAGES}: frame stages at ${CFG.widths.join(', ')} columns x 1080, ${FRAME_MODES.join(' and ')} ...`);
     results.frames = [];
-    for (const w of CFG.widths) {
-      const r = await call('frame_stages', w, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
-      const stages = {};
-      for (const k of ['cast', 'background', 'walls', 'minimap', 'blit', 'total']) {
-        stages[k] = summary(r.samples.map((s) => s[k]));
+    for (const mode of FRAME_MODES) {
+      for (const w of CFG.widths) {
+        const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+        const stages = {};
+        for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
+        results.frames.push({ width: w, height: r.height, rays: r.rays, mode,
+                              frames_per_sample: r.samples.map((s) => s.frames), stages });
+        log(`  ${mode} ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
       }
-      results.frames.push({ width: w, height: r.height, rays: r.rays,
-                            frames_per_sample: r.samples.map((s) => s.frames), stages });
-      log(`  ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
     }
 
-    log('stage 7/8: plain JavaScript DDA against the cljs dda ...');
+    log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
     results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
     results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
     log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop), ` +
         `max length difference ${results.plain_js.check.max_diff}`);
 
-    log('stage 8/8: allocation (sampling heap profiler) ...');
+    log(`stage 8/${STAGES}: allocation (sampling heap profiler) ...`);
     results.allocation = await allocation(page);
+
+    log(`stage 9/${STAGES}: big open maps (${CFG.bigSizes.join(', ')} cells a side), fog off and on ...`);
+    results.big_maps = [];
+    for (const n of CFG.bigSizes) {
+      const r = await call('big_map', n, CFG.bigSamples, CFG.bigMinMs);
+      results.big_maps.push(r);
+      log(`  ${n}x${n}: fog off ${r.fog_off.ms_per_frame.median.toFixed(2)} ms (${r.fog_off.ns_per_step.toFixed(2)} ns/cell), ` +
+          `fog on ${r.fog_on.ms_per_frame.median.toFixed(3)} ms`);
+    }
+
+    log(`stage 10/${STAGES}: the page itself (1024x512, 512 rays, whole rAF callback) ...`);
+    results.page_frames = await pageFrames(browser);
+    for (const f of results.page_frames) log(`  ${f.label}: ${f.ms.median.toFixed(2)} ms/frame, ${f.fps.toFixed(1)} fps`);
     results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
   } catch (e) {
     console.error(`bench: ${e.stack || e.message}`);
@@ -199,7 +229,7 @@ async function allocation(page) {
     const { profile } = await cdp.send('HeapProfiler.stopSampling');
     return { bytes: sumSelf(profile.head), samples: profile.samples.length, rays };
   };
-  const stages = ['none', 'cast', 'background', 'walls', 'minimap', 'frame', 'js'];
+  const stages = ['none', 'cast', 'background', 'walls', 'textured', 'minimap', 'frame', 'js'];
   const raw = {};
   for (const s of stages) {
     raw[s] = [];
@@ -219,6 +249,62 @@ async function allocation(page) {
   return out;
 }
 
+/** The built page (resources/public) in its own tab at 1024x512, 512 rays:
+ *  the whole requestAnimationFrame callback (raycaster.main/frame_times)
+ *  while turning, flat (the seed demo's own work) and textured (the default). */
+async function pageFrames(browser) {
+  const { serve } = require('../script/serve');
+  const server = await serve(path.join(root, 'resources', 'public'), 0);
+  const out = [];
+  try {
+    const page = await browser.newPage();
+    page.on('pageerror', (e) => console.error(`page error: ${e.message}`));
+    await page.setViewport({ width: 1280, height: 1000, deviceScaleFactor: 1 });
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.frame_times);
+    await page.$eval('#rays', (e) => { e.value = '512'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+    const setTextured = async (on) => {
+      await page.$eval('#textures', (e, on) => { if (e.checked !== on) e.click(); }, on);
+      await page.select('#floor', on ? 'textured' : 'flat');
+    };
+    for (const mode of [{ label: 'flat (the seed demo)', textured: false }, { label: 'textured (the default)', textured: true }]) {
+      await setTextured(mode.textured);
+      await page.focus('#view');
+      await page.keyboard.down('KeyD'); // keep turning so every frame differs
+      await new Promise((r) => setTimeout(r, 500));
+      const before = await page.evaluate(() => raycaster.main.frames_drawn());
+      const t0 = Date.now();
+      await new Promise((r) => setTimeout(r, CFG.pageMs));
+      const [after, times] = await page.evaluate(() => [raycaster.main.frames_drawn(), Array.from(raycaster.main.frame_times())]);
+      const elapsed = Date.now() - t0;
+      await page.keyboard.up('KeyD');
+      const state = await page.evaluate(() => raycaster.main.debug_state());
+      const recent = times.slice(-Math.max(1, Math.min(times.length, after - before)));
+      out.push({ label: mode.label, textured: mode.textured, width: 1024, height: 512, rays: state.rays,
+                 method: state.method, projection: state.projection, fog: true, frames: after - before,
+                 fps: (after - before) / (elapsed / 1000),
+                 ms: summary(recent), hud: await page.$eval('#hud', (e) => e.textContent) });
+    }
+    await page.close();
+  } finally { server.close(); }
+  return out;
+}
+
+/** Renders the grazing view once per method with the CLI into `dir`; returns the files. */
+function grazingPictures(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  const files = [];
+  for (const m of GRAZING.methods) {
+    const file = path.join(dir, GRAZING.file(m.label));
+    const r = spawnSync(process.execPath, [path.join(root, 'script', 'cli.js'), 'render', '--map', GRAZING.map,
+                                           ...GRAZING.args, ...m.args, '--out', file],
+                        { cwd: root, stdio: ['ignore', 'inherit', 'inherit'] });
+    if (r.status !== 0) throw new Error(`render of the grazing view (${m.label}) failed (exit ${r.status})`);
+    files.push(file);
+  }
+  return files;
+}
+
 async function main() {
   const resultsDir = path.join(__dirname, 'results');
   const latest = path.join(resultsDir, 'latest.json');
@@ -235,6 +321,9 @@ async function main() {
   }
   const report = require('./report');
   const headline = report.headline(results);
+  log(`stage 11/${STAGES}: the grazing view once per method (npm run render) ...`);
+  const grazingDir = QUICK ? fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-grazing-')) : path.join(root, 'docs', 'charts');
+  for (const f of grazingPictures(grazingDir)) log(`  wrote ${path.relative(root, f)}`);
   if (QUICK) {
     console.log(report.headlineText(headline));
     log('quick run: docs/bench.md, the charts, latest.json and README left alone');

@@ -17,6 +17,8 @@
 ;; Effects-side scratch: held keys, pointers on the view (raycaster.input),
 ;; reused buffers, frame timing.
 (defonce held (atom #{}))
+(defonce frame-log (js/Float64Array. 240))
+(defonce frame-count (atom 0))
 (defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
                         :tfb nil :timage nil :topdown nil :walk nil :press nil
@@ -158,12 +160,32 @@
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
-        (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
+        ;; the HUD's frame time is the whole previous callback (known only at its end)
+        (accumulate! ts {:ms (:prev-ms @scratch 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
     (show-explain! (:explain? s))
     (show-error! (:error s))
-    (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))
+    (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))
+    (let [full (- (js/performance.now) t0)]
+      ;; deliberate mutation: the ring of recent frame times
+      (aset frame-log (mod @frame-count (.-length frame-log)) full)
+      (swap! frame-count inc)
+      (swap! scratch assoc :prev-ms full))))
+
+(defn ^:export frames-drawn
+  "How many frames the page has drawn since it loaded; for the benchmark."
+  []
+  @frame-count)
+
+(defn ^:export frame-times
+  "The durations, in ms, of the page's last frames (up to 240, oldest
+  first): each the whole requestAnimationFrame callback, from reading the
+  input to the HUD text, everything the page does per frame; for the
+  benchmark."
+  []
+  (let [n (.-length frame-log) c @frame-count]
+    (into-array (for [k (range (max 0 (- c n)) c)] (aget frame-log (mod k n))))))
 
 (defn- loop! [canvas ctx]
   (js/requestAnimationFrame

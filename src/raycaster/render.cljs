@@ -118,7 +118,7 @@
    :origin nil
    :columns nil})
 
-(defn- full-style
+(defn full-style
   "`style` over `default-style`, with the TextureSet filled in."
   [style]
   (let [s (merge default-style style)]

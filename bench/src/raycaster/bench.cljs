@@ -13,6 +13,8 @@
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
             [raycaster.render :as render]
+            [raycaster.state :as state]
+            [raycaster.texture :as tex]
             [clojure.string :as str]))
 
 ;; --- fixed scenes ------------------------------------------------------------
@@ -137,7 +139,11 @@
                         (let [o (:pos cam) dx (.-dir-x buf) dy (.-dir-y buf)]
                           (vec (for [i (range rays-per-view)]
                                  (let [e (exact/cast-exact grid o [(aget dx i) (aget dy i)])]
-                                   {:length (:length e) :cell (:cell e) :hit? (:hit? e)})))))
+                                   {:length (:length e) :cell (:cell e) :hit? (:hit? e)
+                                    :point (:point e)
+                                    ;; a corner entry counts as an x side, as the casts do
+                                    :side (case (:side e) :x cast/side-x :y cast/side-y
+                                                :corner cast/side-x cast/side-none)})))))
                       @views)]
         (swap! exact-cache assoc proj res)
         res)))
@@ -150,14 +156,17 @@
 (defn ^:export accuracy
   "Every fixed view cast with `method` under `projection`, against the exact
   reference on the same directions: distance error (corrected, map units),
-  share of rays in the wrong cell (different hit/miss or cell), and the
-  worst column-height error in pixels at 1080 rows (rays both hit)."
+  share of rays in the wrong cell (different hit/miss or cell), the
+  worst column-height error in pixels at 1080 rows (rays both hit), and the
+  texture-coordinate error |u - u_exact| x 64 in texels
+  (`raycaster.texture/face-u`, over the rays that hit the right cell)."
   [method step projection]
   (let [proj (keyword projection)
         opts (method-opts method step)
         ex (exact-rays proj)
         buf (cast/ray-buffer rays-per-view)
-        acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0})]
+        acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
+                        :texel 0 :sum-texel 0 :right 0})]
     (doseq [[v es] (map vector @views ex)]
       (camera/cast-view! buf (:grid v) (:cam v) proj opts)
       (dotimes [i rays-per-view]
@@ -172,17 +181,31 @@
               col (if (and hit (:hit? e))
                     (js/Math.abs (- (meter/column-height view-height d)
                                     (meter/column-height view-height de)))
-                    0)]
+                    0)
+              right (and hit (not wrong))
+              dx (aget (.-dir-x buf) i) dy (aget (.-dir-y buf) i)
+              texel (if right
+                      (let [[px py] (:point e) [cx cy] (:cell e)]
+                        (* tex/size
+                           (js/Math.abs
+                            (- (tex/face-u (aget (.-side buf) i) dx dy (aget (.-hit-x buf) i)
+                                           (aget (.-hit-y buf) i) (aget (.-cell-x buf) i)
+                                           (aget (.-cell-y buf) i))
+                               (tex/face-u (:side e) dx dy px py cx cy)))))
+                      0)]
           (vswap! acc (fn [a] (-> a (update :n inc) (update :sum + err) (update :max max err)
                                   (update :max-same max (if wrong 0 err))
                                   (update :wrong + (if wrong 1 0))
                                   (update :col max col) (update :sum-col + col)
-                                  (update :both + (if (and hit (:hit? e)) 1 0))))))))
-    (let [{:keys [n sum max max-same wrong col sum-col both]} @acc]
+                                  (update :both + (if (and hit (:hit? e)) 1 0))
+                                  (update :texel max texel) (update :sum-texel + texel)
+                                  (update :right + (if right 1 0))))))))
+    (let [{:keys [n sum max max-same wrong col sum-col both texel sum-texel right]} @acc]
       (clj->js {:method method :step (when (= method "march") step) :projection projection
                 :rays n :max-error max :mean-error (/ sum n) :max-error-right-cell max-same
                 :wrong-cell-share (/ wrong n) :wrong-cell-rays wrong
-                :max-column-px col :mean-column-px (/ sum-col (js/Math.max 1 both))}))))
+                :max-column-px col :mean-column-px (/ sum-col (js/Math.max 1 both))
+                :max-texel-error texel :mean-texel-error (/ sum-texel (js/Math.max 1 right))}))))
 
 ;; --- error against length --------------------------------------------------------
 
@@ -313,53 +336,109 @@
 (defn- frame-teardown [{:keys [^js canvas]}]
   (.remove canvas))
 
+(def ^:private frame-styles
+  "The frames' render styles: `flat` today's picture (flat walls, flat
+  floor and ceiling), `textured` walls, floor and ceiling textured. No fog."
+  {"flat" {:fog-distance nil}
+   "textured" {:fog-distance nil :textured-walls? true :textured-floor? true}})
+
+(def frame-stage-keys
+  "The stages `frame-stages` times, in order."
+  [:cast :columns :floor :walls :minimap :blit :total])
+
 (defn ^:export frame-stages
   "Whole frames at `w` x 1080, one ray per column, DDA, plane projection, no
-  fog, each stage timed: cast (`cast-view!`), floor and ceiling
-  (`draw-background!`), walls (`draw-walls!`), minimap (`draw-minimap!`),
+  fog, in `mode` (a key of `frame-styles`), each stage timed: cast
+  (`cast-view!`), columns (`prepare-columns!`: per column the wall's rows,
+  texture column and fog, per row the flat background), floor and ceiling
+  (`draw-floor!`; empty for flat walls over a flat floor, whose walls pass
+  paints whole rows), walls (`draw-walls!`), minimap (`draw-minimap!`),
   blit (`putImageData` then a 1-pixel `getImageData`, which waits for the
   put to complete). A sample draws every fixed view once (or more frames,
-  to last `min-ms`); returns per sample {frames, cast, background, walls,
-  minimap, blit, total} in ms per frame."
-  [w samples min-ms warm-frames]
+  to last `min-ms`); returns per sample {frames, cast, columns, floor,
+  walls, minimap, blit, total} in ms per frame."
+  [w mode samples min-ms warm-frames]
   (let [{:keys [fb rays ^js ctx image] :as s} (frame-setup w)
         vs @views
         nv (count vs)
-        acc (js/Float64Array. 6)
-        one! (fn [v]
-               (let [t0 (now)
+        base-style (or (frame-styles mode) (throw (ex-info (str "unknown frame mode " mode) {})))
+        ;; the styles are built outside the timing (one per view: the origin)
+        styles (mapv #(render/full-style (assoc base-style :origin (:pos (:cam %)) :columns rays)) vs)
+        acc (js/Float64Array. 7)
+        one! (fn [k]
+               (let [v (nth vs k) style (nth styles k)
+                     t0 (now)
                      _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
                      t1 (now)
-                     _ (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
+                     _ (render/prepare-columns! fb rays style)
                      t2 (now)
-                     _ (render/draw-walls! fb flat)
+                     _ (render/draw-floor! fb style)
                      t3 (now)
-                     _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+                     _ (render/draw-walls! fb style)
                      t4 (now)
+                     _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+                     t5 (now)
                      _ (.putImageData ctx image 0 0)
                      _ (.getImageData ctx 0 0 1 1)
-                     t5 (now)]
+                     t6 (now)]
                  (aset acc 0 (+ (aget acc 0) (- t1 t0)))
                  (aset acc 1 (+ (aget acc 1) (- t2 t1)))
                  (aset acc 2 (+ (aget acc 2) (- t3 t2)))
                  (aset acc 3 (+ (aget acc 3) (- t4 t3)))
                  (aset acc 4 (+ (aget acc 4) (- t5 t4)))
-                 (aset acc 5 (+ (aget acc 5) (- t5 t0)))))]
-    (dotimes [k warm-frames] (one! (nth vs (mod k nv))))
+                 (aset acc 5 (+ (aget acc 5) (- t6 t5)))
+                 (aset acc 6 (+ (aget acc 6) (- t6 t0)))))]
+    (dotimes [k warm-frames] (one! (mod k nv)))
     (let [res (vec (for [_ (range samples)]
                      (do (.fill acc 0)
                          (let [t0 (now)
                                frames (loop [k 0]
-                                        (one! (nth vs (mod k nv)))
+                                        (one! (mod k nv))
                                         (if (or (< (inc k) nv) (< (- (now) t0) min-ms))
                                           (recur (inc k))
                                           (inc k)))]
                            (into {:frames frames}
                                  (map (fn [key i] [key (/ (aget acc i) frames)])
-                                      [:cast :background :walls :minimap :blit :total]
-                                      (range 6)))))))]
+                                      frame-stage-keys (range 7)))))))]
       (frame-teardown s)
-      (clj->js {:width w :height frame-height :rays w :samples res}))))
+      (clj->js {:width w :height frame-height :rays w :mode mode :samples res}))))
+
+;; --- big open maps -----------------------------------------------------------------
+
+(defn- open-room
+  "An empty `n` x `n` map with walls all round (map text)."
+  [n]
+  (let [wall (apply str (repeat n "#"))
+        row (str "#" (apply str (repeat (- n 2) ".")) "#")]
+    (str/join "\n" (concat [wall] (repeat (- n 2) row) [wall]))))
+
+(def big-rays "Rays per frame on the big maps (the issue's 520)." 520)
+
+(defn ^:export big-map
+  "The cast on an empty `n` x `n` room (walls all round), camera in the
+  middle, `big-rays` fan rays, DDA: with fog off (every ray walks to the
+  far wall) and with fog on (rays stop where the page's fog is complete,
+  `raycaster.state/max-distance`). Per mode: ms per frame (median of
+  `samples`), steps (cells crossed) per ray, ns per crossed cell."
+  [n samples min-ms]
+  (let [t0 (now)
+        g (grid/parse (open-room n) (str "open-" n))
+        parse-ms (- (now) t0)
+        buf (cast/ray-buffer big-rays)
+        cam {:pos [(+ 0.37 (quot n 2)) (+ 0.61 (quot n 2))] :angle 23 :fov fov}
+        page (state/initial-state)
+        run (fn [fog?]
+              (let [opts {:method :dda :step 0.01
+                          :max-distance (state/max-distance (assoc page :fog? fog? :fov fov :projection :fan))}
+                    f #(camera/cast-view! buf g cam :fan opts)
+                    _ (f)
+                    steps (sum-steps buf)
+                    reps (calibrate f 50 min-ms)
+                    ms (vec (repeatedly samples #(sample f reps)))
+                    med (:median (stats ms))]
+                {:fog fog? :max-distance (:max-distance opts) :ms-per-frame (stats ms)
+                 :steps-per-ray (/ steps big-rays) :ns-per-step (/ (* med 1e6) steps)}))]
+    (clj->js {:size n :rays big-rays :parse-ms parse-ms :fog-off (run false) :fog-on (run true)})))
 
 ;; --- plain JavaScript DDA ------------------------------------------------------------
 
@@ -425,9 +504,12 @@
 
 (def ^:private alloc-state (atom nil))
 
+(def ^:private tex-style (frame-styles "textured"))
+
 (defn ^:export alloc-run
   "Runs `frames` frames of one stage (\"none\" for the empty harness, \"cast\",
-  \"background\", \"walls\", \"minimap\", \"frame\" = all four, \"js\" = the
+  \"background\" (columns and floor), \"walls\", \"textured\" (columns,
+  floor and walls textured), \"minimap\", \"frame\" = the flat four, \"js\" = the
   plain JS DDA on 640-ray views) on the prepared buffers; returns the rays cast."
   [stage frames]
   (let [{:keys [fb rays avs]} @alloc-state
@@ -441,6 +523,10 @@
           "cast" (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
           "background" (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
           "walls" (render/draw-walls! fb flat)
+          "textured" (let [st (assoc tex-style :origin (:pos (:cam v)) :columns rays)]
+                       (render/prepare-columns! fb rays st)
+                       (render/draw-floor! fb st)
+                       (render/draw-walls! fb st))
           "minimap" (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
           "frame" (do (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
                       (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
@@ -458,7 +544,7 @@
   (let [s (frame-setup w)
         avs (aimed-views)]
     (reset! alloc-state (assoc s :w w :avs avs))
-    (dotimes [_ 3] (doseq [k ["none" "cast" "background" "walls" "minimap" "frame" "js"]]
+    (dotimes [_ 3] (doseq [k ["none" "cast" "background" "walls" "textured" "minimap" "frame" "js"]]
                      (alloc-run k 20)))
     w))
 
