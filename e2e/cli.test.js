@@ -364,6 +364,11 @@ fs.writeFileSync(ragged, '####\n#..#\n#...#\n####\n');
 const badRays = path.join(tmp, 'bad-rays.txt');
 fs.writeFileSync(badRays, '3.5 2.5 1 0\n3.5 2.5 0 1\n\n# fine so far\n3.5 2.5 1\n');
 
+const wide = path.join(tmp, 'wide.txt');
+fs.writeFileSync(wide, `${'.'.repeat(4096)}\n${'.'.repeat(4096)}\n`);
+const hugeLine = `3.5 2.5 1 ${'x'.repeat(10 * 1024 * 1024)}\n`;
+const hugeWord = `${'y'.repeat(10 * 1024 * 1024)}\n`;
+
 const badCases = [
   [['cast'], /--map: missing/],
   [['cast', '--map'], /--map: missing value/],
@@ -395,6 +400,14 @@ const badCases = [
   [['cast', '--map', courtyard, '--rays-from', '-', { input: '0.5 0.5 1 0\n' }], /<stdin>:1: .*inside a wall/],
   [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 NaN 1 0\n' }], /<stdin>:1: expected a number/],
   [['cast', '--map', courtyard, '--rays-from', path.join(tmp, 'none.txt')], /--rays-from: cannot read/],
+  // a rejected 10 MB line is quoted, not echoed whole (the one line stays short)
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: hugeLine }], /^cast: <stdin>:1: expected a number, got "x{40}"\.\.\. \(10485760 characters\)$/],
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: hugeWord }], /^cast: <stdin>:1: expected 4 numbers "x y dx dy", got 1 field in "y{40}"\.\.\. \(10485760 characters\)$/],
+  // a byte-order mark is skipped at the start of a stream (as of a map), refused elsewhere
+  [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 2.5 1 0\n\uFEFF3.5 2.5 0 1\n' }], /<stdin>:2: byte-order mark U\+FEFF at column 1/],
+  // march work is bounded up front
+  [['cast', '--map', wide, '--method', 'march', '--step', '1e-6'], /^cast: --step: march step 0\.000001 on a 4096x2 map: 64 rays x 4\.1e\+9 samples exceed the budget of 200000000 samples; use a step of at least .* or fewer rays$/],
+  [['render', '--map', wide, '--method', 'march', '--step', '1e-6', '--out', path.join(tmp, 'x.png')], /--step: march step 0\.000001 .* exceed the budget/],
   [['cast', '--map', courtyard, '--rays-from', raysFile, '--pos', '3.5,2.5'], /--rays-from: cannot be combined with --pos/],
   [['render', '--map', courtyard], /--out: missing/],
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', '0'], /--width/],
@@ -408,6 +421,26 @@ const badCases = [
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--pos', '0,0'], /--pos: .*inside a wall/],
   [['frobnicate'], /unknown command "frobnicate"/],
 ];
+
+check('a byte-order mark at the start of a map file or a --rays-from stream is skipped', () => {
+  const bomMap = path.join(tmp, 'bom-map.txt');
+  fs.writeFileSync(bomMap, '\uFEFF' + fs.readFileSync(courtyard, 'utf8'));
+  const plain = castJson(['--map', courtyard, '--pos', '3.5,2.5', '--rays', '4']);
+  assert.deepEqual(castJson(['--map', bomMap, '--pos', '3.5,2.5', '--rays', '4']).rays, plain.rays);
+  const lines = ndjson(ok(['cast', '--map', bomMap, '--rays-from', '-'], { input: '\uFEFF3.5 2.5 1 0\n' }));
+  assert.equal(lines.length, 1);
+  assert.ok(lines[0].hit);
+});
+
+check('directions are walked as given: huge, subnormal, tiny next to large', () => {
+  const input = '3.5 2.5 1.7976931348623157e308 1e308\n3.5 2.2 5e-324 5e-324\n3 2.5 -5e-324 -3.0\n';
+  const [huge, sub, tiny] = ndjson(ok(['cast', '--map', courtyard, '--rays-from', '-'], { input }));
+  assert.ok(huge.hit, 'no overflow into a false miss');
+  assert.deepEqual(huge.dir, [1.7976931348623157e308, 1e308]);
+  assert.ok(sub.hit && Math.abs(sub.length - Math.hypot(sub.point[0] - 3.5, sub.point[1] - 2.2)) < 1e-12,
+            'length is the distance to the hit');
+  assert.ok(tiny.hit && tiny.cell[0] === 2, `faces column 2, the cell before x = 3: ${tiny.cell}`);
+});
 
 check('bad input: exit 2, one line on stderr, nothing on stdout', () => {
   for (const c of badCases) {

@@ -326,21 +326,74 @@
                     (let [nly (+ ly sy)]
                       (recur ncx ncy lx nly tx (/ (- nly oy) dy) (inc steps)))))))))))))
 
+;; --- march: bounded work ----------------------------------------------------------
+
+(def march-budget
+  "The most samples one march request may take, rays x samples per ray
+  (`march-samples`): 2e8, a second or two of work. `check-march-work`
+  refuses more up front; `cast-all!` caps the step so a frame stays within
+  it; `page-march-budget` is the page's smaller per-frame share."
+  2e8)
+
+(def page-march-budget
+  "The most march samples the page spends on one frame (its cast and its
+  meter's reference are separate): 2e7, so a tiny step slows the page to a
+  few frames a second at worst instead of freezing it."
+  2e7)
+
+(def ^:private ^:const max-samples-per-ray 2147483647) ; fits the Int32Array step slot
+
+(defn march-reach
+  "How far, in map units, a march ray may sample on a `w` x `h` map: the
+  map's diagonal plus 2, or `max-dist` when shorter."
+  [w h max-dist]
+  (js/Math.min max-dist (+ 2 (js/Math.sqrt (+ (* w w) (* h h))))))
+
+(defn march-samples
+  "The most samples one march ray of `step` takes on a `w` x `h` map: 1 +
+  ceil(reach / step), at most 2^31 - 1 (the walk stops there, a miss)."
+  [w h step max-dist]
+  (js/Math.min max-samples-per-ray
+               (+ 1 (js/Math.ceil (/ (march-reach w h max-dist) step)))))
+
+(defn march-step-floor
+  "The smallest march step that keeps `n` rays on `grid` within `budget`
+  samples (rays x reach / step): a step in map units (0 when any step
+  fits; never below what the budget allows)."
+  [n grid max-dist budget]
+  (let [reach (march-reach (:width grid) (:height grid) max-dist)]
+    ;; n (2 + reach / step) <= budget, with a hair of room for rounding
+    (if (js/isFinite reach) (* 1.000000001 (/ (* n reach) (- budget (* 2 n)))) js/Infinity)))
+
+(defn check-march-work
+  "Throws a one-line error naming the limit when `n` march rays of `step`
+  on `grid` could take more than `march-budget` samples; returns nil."
+  [n grid step max-dist]
+  (let [w (:width grid) h (:height grid)
+        per (+ 1 (js/Math.ceil (/ (march-reach w h max-dist) step)))
+        total (* n per)]
+    (when (> total march-budget)
+      (throw (ex-info (str "march step " step " on a " w "x" h " map: " n " ray" (when (not= 1 n) "s")
+                           " x " (.toPrecision per 2) " samples exceed the budget of "
+                           march-budget " samples; use a step of at least "
+                           (.toPrecision (* 1.01 (march-step-floor n grid max-dist march-budget)) 2)
+                           (when (< 1 n) " or fewer rays"))
+                      {:option :step :samples total :budget march-budget})))))
+
 (defn- cast-march!
   [^RayBuffer b i tiles w h ox oy max-dist step]
   ;; Samples p_k = o + k*step*u for k = 1, 2, ... (u the unit direction) and
   ;; stops at the first one in a wall, so the reported point lies up to one
   ;; step inside it, and a wall whose chord along the ray is shorter than the
   ;; step can be jumped over. The sample count is bounded by the map's
-  ;; diagonal as well as max-dist.
+  ;; diagonal as well as max-dist, and by 2^31 - 1 (march-samples).
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         ks (dir-scale gx gy)
         sdx (* gx ks) sdy (* gy ks)
         norm (js/Math.sqrt (+ (* sdx sdx) (* sdy sdy)))
         dx (keep-nonzero (/ sdx norm) gx)
         dy (keep-nonzero (/ sdy norm) gy)
-        reach (js/Math.min max-dist (+ 2 (js/Math.sqrt (+ (* w w) (* h h)))))
-        budget (+ 1 (js/Math.ceil (/ reach step)))]
+        budget (march-samples w h step max-dist)]
     (loop [k 1, pcx (js/Math.floor ox), pcy (js/Math.floor oy)]
       (let [t (* k step)
             x (+ ox (* dx t))
@@ -390,11 +443,14 @@
 (defn cast-all!
   "Casts every ray of RayBuffer `b` as `cast-into!` does, then sets each
   ray's distance to its length times its `corr` factor. The grid and the
-  method are looked up once, not per ray. Returns `b`."
+  method are looked up once, not per ray. A march step too small for
+  `march-budget` samples over all the rays is raised to the smallest that
+  fits (`march-step-floor`; the page shows it). Returns `b`."
   [^RayBuffer b grid ox oy method step max-dist]
   (let [tiles (:tiles grid) w (:width grid) h (:height grid)
         code (method-code method)
-        n (.-n b) len (.-len b) dist (.-dist b) corr (.-corr b)]
+        n (.-n b) len (.-len b) dist (.-dist b) corr (.-corr b)
+        step (if (== code 2) (js/Math.max step (march-step-floor n grid max-dist march-budget)) step)]
     (loop [i 0]
       (when (< i n)
         (case code
@@ -491,7 +547,8 @@
   lab: a set of keys of `repairs` applied to `:subcell`). Returns the map of
   `read-ray`, with `:length` the Euclidean length from the origin to the hit
   (or exit) in map units (`:distance` equals it). Throws a one-line error on
-  a non-finite origin, a zero or non-finite direction, or a bad option."
+  a non-finite origin, a zero or non-finite direction, a bad option, or a
+  march whose samples would exceed `march-budget`."
   ([grid origin direction] (cast-ray grid origin direction {}))
   ([grid [ox oy :as origin] direction opts]
    (when-not (and (number? ox) (number? oy) (js/isFinite ox) (js/isFinite oy))
@@ -499,6 +556,7 @@
                      {:option :origin})))
    (let [{:keys [method step max-distance repairs]} (check-options opts)
          [dx dy] (check-direction direction)
+         _ (when (= method :march) (check-march-work 1 grid step max-distance))
          b (ray-buffer 1)]
      (aset (.-dir-x b) 0 dx)
      (aset (.-dir-y b) 0 dy)

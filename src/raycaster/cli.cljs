@@ -29,7 +29,19 @@
   [msg]
   (throw (ex-info msg {::bad-input true})))
 
-(defn- quoted [s] (js/JSON.stringify (str s)))
+(def ^:private quote-limit
+  "The most characters of a rejected input an error message quotes."
+  40)
+
+(defn- quoted
+  "`s` as a JSON string for a message, cut to its first `quote-limit`
+  characters (and its length said) when longer: an error stays one short
+  line whatever the input."
+  [s]
+  (let [s (str s) n (count s)]
+    (if (> n quote-limit)
+      (str (js/JSON.stringify (subs s 0 quote-limit)) "... (" n " characters)")
+      (js/JSON.stringify s))))
 
 (defn- one-line [s] (str/replace (str s) #"\s*[\r\n]+\s*" " "))
 
@@ -292,11 +304,20 @@ options:
 ;; ---------------------------------------------------------------------------
 ;; cast
 
+(defn- check-march!
+  "Fails with a one-line --step error when `n` rays of the march in `copts`
+  would take more than raycaster.cast/march-budget samples on `grid`."
+  [n grid {:keys [method step max-distance]}]
+  (when (= method :march)
+    (try (cast/check-march-work n grid step max-distance)
+         (catch ExceptionInfo e (fail (str "--step: " (ex-message e)))))))
+
 (defn- cast-camera!
   [opts grid]
   (let [{:keys [camera projection]} (view opts grid)
         n (:rays opts 64)
         copts (casting opts)
+        _ (check-march! n grid copts)
         rays (camera/cast-view grid camera n (assoc copts :projection projection))]
     (out! (str (js/JSON.stringify
                 #js {"map" #js {"width" (:width grid) "height" (:height grid)}
@@ -313,14 +334,21 @@ options:
   origins and directions (as given). Checks every line before returning; throws a
   bad-input error `source:line: problem` on the first bad one."
   [text source grid]
-  (let [lines (.split text #"\r?\n")
+  (let [;; a byte-order mark is skipped at the very start, as raycaster.grid/parse
+        ;; does for a map; anywhere else it is an error
+        text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
+        lines (.split text #"\r?\n")
         n-lines (.-length lines)
         ox (js/Float64Array. n-lines) oy (js/Float64Array. n-lines)
         dx (js/Float64Array. n-lines) dy (js/Float64Array. n-lines)
         bad (fn [i msg] (fail (str source ":" (inc i) ": " msg)))]
     (loop [i 0, n 0]
       (if (< i n-lines)
-        (let [line (.trim (aget lines i))]
+        (let [raw (aget lines i)
+              _ (when (str/includes? raw "\uFEFF")
+                  (bad i (str "byte-order mark U+FEFF at column " (inc (.indexOf raw "\uFEFF"))
+                              " (one is allowed only at the start of the stream)")))
+              line (.trim raw)]
           (if (or (= "" line) (str/starts-with? line "#"))
             (recur (inc i) n)
             (let [fields (.split line #"\s+")
@@ -343,6 +371,7 @@ options:
   "Casts the rays of `text` and streams one JSON line per ray."
   [text source grid copts]
   (let [{:keys [n ox oy dx dy]} (parse-rays text source grid)
+        _ (check-march! n grid copts)
         {:keys [method step max-distance]} copts
         ^cast/RayBuffer b (cast/ray-buffer n)
         chunk 2048]
@@ -420,6 +449,7 @@ options:
         n (if-let [n (:rays opts)]
             (if (> n w) (fail (str "--rays: " n " is more than --width " w)) n)
             w)
+        _ (check-march! n grid copts)
         fb (render/framebuffer w h)
         rays (cast/ray-buffer n)]
     (camera/cast-view! rays grid camera projection copts)

@@ -220,32 +220,96 @@
         den (bmax ld od)]
     [(b- (b* ln (bquot den ld)) (b* on (bquot den od))) den]))
 
+(defn compare-crossings-big
+  "`compare-crossings` in BigInt rationals (any finite doubles): the slow
+  path, and the check of the fast one in the tests."
+  [ox oy dx dy lx ly]
+  ;; t_x vs t_y = X/dx vs Y/dy, compared as X sgn(dx) |dy| vs Y sgn(dy) |dx|
+  ;; over the common positive denominators
+  (let [[xn xd] (rational-diff lx ox)
+        [yn yd] (rational-diff ly oy)
+        [dxn dxd] (double->rational dx)
+        [dyn dyd] (double->rational dy)
+        xs (if (bneg? dxn) (bneg xn) xn)
+        ys (if (bneg? dyn) (bneg yn) yn)
+        lhs (b* (b* xs dxd) (b* yd (babs dyn)))
+        rhs (b* (b* ys dyd) (b* xd (babs dxn)))]
+    (cond (b< lhs rhs) -1
+          (b< rhs lhs) 1
+          :else 0)))
+
+;; Shewchuk (1997), "Adaptive precision floating-point arithmetic and fast
+;; robust geometric predicates": two-sum and two-product (Dekker's split, no
+;; FMA) are error-free, so X sgn(dx)|dy| - Y sgn(dy)|dx| becomes an exact sum
+;; of eight doubles; grow-expansion sums it without error, and the sign of
+;; the largest component is the sign of the sum. Valid without overflow or
+;; underflow: factors below 2^996 and no product below 2^-900 (else BigInts).
+
+(def ^:private ^js expansion (js/Float64Array. 16))
+(def ^:private ^:const splitter 134217729) ; 2^27 + 1
+
+(defn- grow!
+  "Adds `x` to the expansion of `n` components in `expansion`, without error
+  (zero components dropped); returns the new component count."
+  [n x]
+  (let [e expansion]
+    (loop [i 0, q x, m 0]
+      (if (< i n)
+        (let [ei (aget e i)
+              s (+ q ei)
+              bv (- s q)
+              h (+ (- q (- s bv)) (- ei bv))]
+          (if (zero? h)
+            (recur (inc i) s m)
+            (do (aset e m h) (recur (inc i) s (inc m)))))
+        (do (aset e m q) (inc m))))))
+
+(defn- grow-product!
+  "Adds the exact product a * b (two doubles) to the expansion; returns the
+  new count, or -1 when the product is out of the exact range."
+  [n a b]
+  (let [p (* a b)]
+    (cond
+      (or (zero? a) (zero? b)) n
+      (or (< (js/Math.abs p) 1.2e-271) (> (js/Math.abs a) 1e290) (> (js/Math.abs b) 1e290)) -1
+      :else
+      (let [c (* splitter a) ah (- c (- c a)) al (- a ah)
+            d (* splitter b) bh (- d (- d b)) bl (- b bh)
+            err (+ (+ (+ (- (* ah bh) p) (* ah bl)) (* al bh)) (* al bl))]
+        (grow! (grow! n err) p)))))
+
 (defn compare-crossings
   "Which of two grid lines the ray from (ox, oy) along (dx, dy) reaches
   first, decided exactly for the given doubles: -1 when it reaches the
   vertical line x = `lx` before the horizontal line y = `ly`, 1 when it
   reaches y = `ly` first, 0 when both at once (a lattice corner). A zero
-  component (or -0.0) never reaches a line on its axis. The ray parameters
-  compared are t_x = (lx - ox)/dx and t_y = (ly - oy)/dy, taken as given
-  (callers pass lines ahead of the ray, so both are >= 0); any common
-  scaling of (dx, dy) gives the same answer. Inputs are finite doubles,
-  (dx, dy) non-zero."
+  component (or -0.0) never reaches a line on its axis. Compares the ray
+  parameters t_x = (lx - ox)/dx and t_y = (ly - oy)/dy, signs included;
+  any common scaling of (dx, dy) gives the same answer. Exact floating-point
+  expansions (Shewchuk) where they cannot overflow or underflow, BigInt
+  rationals otherwise. Inputs are finite doubles, (dx, dy) non-zero."
   [ox oy dx dy lx ly]
   (cond
     (zero? dy) -1
     (zero? dx) 1
     :else
-    ;; |t_x| vs |t_y| = |X|/|dx| vs |Y|/|dy| = (|Xn| dxd / Xd |dxn|) vs
-    ;; (|Yn| dyd / Yd |dyn|), compared cross-multiplied in BigInts
-    (let [[xn xd] (rational-diff lx ox)
-          [yn yd] (rational-diff ly oy)
-          [dxn dxd] (double->rational dx)
-          [dyn dyd] (double->rational dy)
-          lhs (b* (b* (babs xn) dxd) (b* yd (babs dyn)))
-          rhs (b* (b* (babs yn) dyd) (b* xd (babs dxn)))]
-      (cond (b< lhs rhs) -1
-            (b< rhs lhs) 1
-            :else 0))))
+    (let [;; X = lx - ox and Y = ly - oy as exact two-sums (hi + lo)
+          x1 (- lx ox) xb (- x1 lx) x0 (+ (- lx (- x1 xb)) (- (- ox) xb))
+          y1 (- ly oy) yb (- y1 ly) y0 (+ (- ly (- y1 yb)) (- (- oy) yb))
+          fy (if (neg? dx) (- (js/Math.abs dy)) (js/Math.abs dy))
+          fx (if (neg? dy) (js/Math.abs dx) (- (js/Math.abs dx)))
+          n (grow-product! 0 x1 fy)
+          n (if (neg? n) n (grow-product! n x0 fy))
+          n (if (neg? n) n (grow-product! n y1 fx))
+          n (if (neg? n) n (grow-product! n y0 fx))]
+      (if (neg? n)
+        (compare-crossings-big ox oy dx dy lx ly)
+        ;; the most significant non-zero component has the sign of the sum
+        (loop [i (dec n)]
+          (if (< i 0)
+            0
+            (let [v (aget expansion i)]
+              (cond (neg? v) -1 (pos? v) 1 :else (recur (dec i))))))))))
 
 (def ^:private max-tie-cells 8)
 

@@ -44,14 +44,18 @@
 (defn parse
   "Parses map text into a grid (see the namespace docstring). `source` names
   the text in error messages (a file name, say). Throws `ex-info` with a
-  message `source:line:column: problem` on: an empty map, a ragged row, a
+  message `source:line:column: problem` (a leading byte-order mark is
+  skipped) on: an empty map, a ragged row, a
   character that is not a tile, more than one `@`, a map larger than
   `max-size`, or a map without an empty cell."
   ([text] (parse text "map"))
   ([text source]
    (when-not (string? text)
      (throw (ex-info (str source ": map text must be a string") {:type :map-parse})))
-   (let [lines (split-lines text)
+   (let [;; a UTF-8 byte-order mark at the very start is not part of the map
+         ;; (as for a --rays-from stream); anywhere else it is not a tile
+         text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
+         lines (split-lines text)
          height (count lines)
          width (count (first lines))]
      (when (or (zero? width) (and (= 1 height) (str/blank? (first lines))))

@@ -85,7 +85,7 @@
                                              (input/intents in (:sensitivity %))))))
         {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
-        opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
+        opts {:method (:method s) :step (state/march-step s) :max-distance js/Infinity}
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
     (let [t1 (js/performance.now)

@@ -50,6 +50,15 @@
   [state columns]
   (set-rays (assoc state :max-rays (max 16 (js/Math.floor columns))) (:rays state)))
 
+(defn march-step
+  "The march step, map units, the page casts `state` with: its `:step`,
+  raised when needed so one frame's rays stay within
+  raycaster.cast/page-march-budget samples (a tiny step on a big map slows
+  the page down, it never freezes it)."
+  [state]
+  (js/Math.max (:step state)
+               (cast/march-step-floor (:rays state) (:grid state) js/Infinity cast/page-march-budget)))
+
 (defn set-step
   "State with the march step set to `s` map units, clamped to the limits."
   [state s]

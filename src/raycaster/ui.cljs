@@ -116,7 +116,11 @@
                                (str "FOV " (js/Math.round (:fov state)) "°")
                                (str (:rays state) " rays")
                                (name (:method state))
-                               (when (= :march (:method state)) (str "step " (:step state)))
+                               (when (= :march (:method state))
+                                 (let [used (state/march-step state)]
+                                   (str "step " (:step state)
+                                        (when (> used (:step state))
+                                          (str " (" (.toPrecision used 2) " for speed)")))))
                                (name (:projection state))]))
        "\n"
        "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "

@@ -248,3 +248,26 @@
   (testing "each repair alone is selectable for the lab"
     (doseq [rep (keys cast/repairs)]
       (is (:hit? (ray u/box [2.5 2.5] [1 0.3] :subcell :repairs #{rep})) (str rep)))))
+
+(deftest march-work-is-bounded-up-front
+  (testing "a 1e-6 step on a 4096x4096 map is refused, naming the budget
+            (64 rays took about 48 s each and the Int32 step counter overflowed)"
+    (let [big {:width 4096 :height 4096}
+          msg (try (cast/check-march-work 64 big 1e-6 js/Infinity) nil
+                   (catch :default e (ex-message e)))]
+      (is (some? msg))
+      (is (re-find #"exceed the budget of 200000000 samples" msg))
+      (is (re-find #"use a step of at least" msg))
+      (is (< (count msg) 200) "one short line")))
+  (testing "cast-ray refuses a single ray over the budget, allows one under it"
+    (let [g (apply u/grid (repeat 150 (apply str (repeat 150 "."))))]
+      (is (thrown-with-msg? js/Error #"budget" (cast/cast-ray g [0.5 0.5] [1 1] {:method :march :step 1e-6})))
+      (is (cast/cast-ray u/box [2.5 2.5] [1 0] {:method :march :step 1e-6}))))
+  (testing "no ray's step count can overflow the Int32 slot"
+    (is (<= (cast/march-samples 4096 4096 1e-6 js/Infinity) 2147483647)))
+  (testing "the step floor keeps n rays within the budget"
+    (let [g {:width 4096 :height 4096}]
+      (doseq [n [1 64 640 4096]]
+        (let [s (cast/march-step-floor n g js/Infinity cast/march-budget)]
+          (is (<= (* n (cast/march-samples 4096 4096 s js/Infinity)) cast/march-budget) (str n))
+          (is (nil? (cast/check-march-work n g s js/Infinity)) (str n)))))))

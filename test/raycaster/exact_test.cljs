@@ -302,3 +302,41 @@
       (is (every? (fn [x] (let [[n d] (exact/double->rational x)]
                             (= x (exact/rational->double n d))))
                   xs)))))
+
+;; --- the exact decision the walks fall back to ---------------------------------
+
+(defn- next-up [x]
+  (let [b (js/Float64Array. 1) u (js/Uint32Array. (.-buffer b))]
+    (aset b 0 x)
+    (if (== (aget u 0) 0xffffffff) (do (aset u 0 0) (aset u 1 (inc (aget u 1)))) (aset u 0 (inc (aget u 0))))
+    (aget b 0)))
+
+(deftest compare-crossings-decides-ties-and-near-ties
+  (testing "an exact corner: 45 degrees from a lattice point"
+    (is (= 0 (exact/compare-crossings 1 1 1 1 2 2)))
+    (is (= 0 (exact/compare-crossings 1.5 1.5 -3 -3 1 1))))
+  (testing "one ulp off either way"
+    (is (= 1 (exact/compare-crossings 1.5 1.5 1 (next-up 1) 2 2)) "steeper: y first")
+    (is (= -1 (exact/compare-crossings 1.5 1.5 1 0.9999999999999999 2 2)) "flatter: x first"))
+  (testing "zero components never reach their axis's line"
+    (is (= -1 (exact/compare-crossings 1.5 1.5 1 0 2 2)))
+    (is (= 1 (exact/compare-crossings 1.5 1.5 (/ -1 js/Infinity) 1 2 2)))))
+
+(deftest the-fast-exact-path-agrees-with-bigint-rationals
+  ;; near-ties from random origins, directions a few ulps off the corner's,
+  ;; and extreme magnitudes (which take the BigInt path inside)
+  (let [r (let [s (volatile! 7)] #(do (vswap! s (fn [x] (mod (+ (* x 1103515245) 12345) 2147483648)))
+                                      (/ @s 2147483648)))]
+    (doseq [_ (range 3000)]
+      (let [ox (+ (js/Math.floor (* 50 (r))) (if (< (r) 0.3) 0 (r)))
+            oy (+ (js/Math.floor (* 50 (r))) (if (< (r) 0.3) 0 (r)))
+            lx (+ (js/Math.floor ox) (if (< (r) 0.5) 1 2))
+            ly (+ (js/Math.floor oy) (if (< (r) 0.5) 1 2))
+            dx (- lx ox) dy (- ly oy)
+            dy (loop [d dy k (js/Math.floor (* 4 (r)))] (if (pos? k) (recur (next-up d) (dec k)) d))
+            m (nth [1 1e-300 5e-324 1e300 3.7] (js/Math.floor (* 5 (r))))
+            dx (* dx m) dy (* dy m)]
+        (when (and (not (zero? dx)) (not (zero? dy)))
+          (is (= (exact/compare-crossings-big ox oy dx dy lx ly)
+                 (exact/compare-crossings ox oy dx dy lx ly))
+              (pr-str [ox oy dx dy lx ly])))))))

@@ -76,3 +76,12 @@
                             (concat (for [x (range w)] [x 0]) (for [x (range w)] [x (dec h)])
                                     (for [y (range h)] [0 y]) (for [y (range h)] [(dec w) y])))))
               maps/builtin))))
+
+(deftest a-leading-byte-order-mark-is-skipped
+  ;; refused before ("character U+FEFF is not a tile") while a --rays-from
+  ;; stream accepted one: now both skip it at the very start
+  (let [g (grid/parse "\uFEFF###\n#.#\n###" "bom.txt")]
+    (is (= 3 (:width g)))
+    (is (grid/solid? g 0 0)))
+  (is (thrown-with-msg? js/Error #"bom.txt:2:2: character U\+FEFF is not a tile"
+                        (grid/parse "###\n#\uFEFF#\n###" "bom.txt"))))

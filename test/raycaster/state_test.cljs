@@ -1,5 +1,7 @@
 (ns raycaster.state-test
   (:require [cljs.test :refer [deftest is testing]]
+            [clojure.string :as str]
+            [raycaster.cast :as cast]
             [raycaster.grid :as grid]
             [raycaster.player :as player]
             [raycaster.state :as state]
@@ -74,3 +76,13 @@
       (is (<= player/radius x (- 3 player/radius)))
       (is (<= player/radius y (- 3 player/radius)))
       (is (not (player/blocked? open x y))))))
+
+(deftest a-tiny-march-step-is-raised-on-big-maps-only
+  (let [small (state/set-step (state/set-method s0 :march) 0.001)
+        big (assoc small :grid (grid/parse (str/join "\n" (repeat 600 (apply str (repeat 600 "."))))
+                                           "big")
+                   :rays 512)]
+    (is (= 0.001 (state/march-step small)) "the built-in map fits the frame budget")
+    (is (> (state/march-step big) 0.001) "600x600 at 512 rays does not")
+    (is (<= (* 512 (cast/march-samples 600 600 (state/march-step big) js/Infinity))
+            cast/page-march-budget))))

@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.fuzz-test]
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
@@ -27,6 +28,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.fuzz-test
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
