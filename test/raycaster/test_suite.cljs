@@ -11,6 +11,7 @@
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
+            [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
@@ -19,6 +20,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.topdown-test]
             [raycaster.ui-test]))
 
 (def namespaces
@@ -29,6 +31,7 @@
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test
+    raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
@@ -37,4 +40,5 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.topdown-test
     raycaster.ui-test])
