@@ -18,10 +18,10 @@
 ;; reused buffers, frame timing.
 (defonce held (atom #{}))
 (defonce pointers (atom input/empty-input))
-(defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
+(defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
                         :tfb nil :timage nil :topdown nil :walk nil :press nil
                         :frames 0 :stats-ts 0 :acc {}
-                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
+                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}}))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
@@ -33,12 +33,15 @@
 (def key-commands
   "KeyboardEvent.code to the updater a key press applies once (the explain
   mode's keys); `:repeat?` when holding the key repeats it."
-  {"KeyX" {:update state/toggle-explain}
+  (merge
+   ;; the view's switches, declared with the controls
+   (update-vals ui/key-toggles (fn [f] {:update f}))
+   {"KeyX" {:update state/toggle-explain}
    "Comma" {:update #(state/explain-step % :prev) :repeat? true :explain? true}
    "Period" {:update #(state/explain-step % :next) :repeat? true :explain? true}
    "Home" {:update #(state/explain-step % :first) :explain? true}
    "End" {:update #(state/explain-step % :last) :explain? true}
-   "KeyP" {:update state/toggle-play :explain? true}})
+   "KeyP" {:update state/toggle-play :explain? true}}))
 
 (defn- show-error! [msg]
   (let [^js e (js/document.getElementById "error")]
@@ -59,17 +62,20 @@
 
 (defn- buffers-for
   "Reused ray buffers (the method's, DDA's for the meter, the wrong-column
-  flags) and framebuffer, reallocated only when sizes change."
+  flags, one aimed per screen column for the floor) and framebuffer,
+  reallocated only when sizes change."
   [n w h]
-  (let [{:keys [^cast/RayBuffer rays ^render/Framebuffer fb] :as s} @scratch
+  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^render/Framebuffer fb] :as s} @scratch
         fresh-rays? (not (and rays (= n (.-n rays))))
+        fresh-cols? (not (and cols (= w (.-n cols))))
         fresh-fb? (not (and fb (= w (.-width fb)) (= h (.-height fb))))
         s' (cond-> s
              fresh-rays? (assoc :rays (cast/ray-buffer n) :ref (cast/ray-buffer n)
                                 :wrong (js/Uint8Array. n))
+             fresh-cols? (assoc :cols (cast/ray-buffer w))
              fresh-fb? (as-> s (let [fb (render/framebuffer w h)]
                                  (assoc s :fb fb :image (js/ImageData. (.-bytes fb) w h)))))]
-    (when (or fresh-rays? fresh-fb?) (reset! scratch s'))
+    (when (or fresh-rays? fresh-cols? fresh-fb?) (reset! scratch s'))
     s'))
 
 (defn- accumulate!
@@ -83,7 +89,8 @@
       (swap! scratch assoc :frames 0 :stats-ts ts :acc {}
              :stats (-> (update-vals acc #(/ % n))
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
-                               :error-px (:error-px sample))))
+                               :error-px (:error-px sample)
+                               :error-texels (:error-texels sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
 (defn- show-explain!
@@ -122,16 +129,25 @@
         s (swap! app #(-> % (state/set-max-rays w)
                           (state/tick (merge {:dt dt :keys @held}
                                              (input/intents in (:sensitivity %))))))
-        {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
+        {:keys [rays ref wrong cols fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
-        opts {:method (:method s) :step (state/march-step s) :max-distance js/Infinity}
+        ;; with fog on, nothing past the fog is visible: rays stop there
+        opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
+        style (state/view-style s (:pos cam))
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
     (let [t1 (js/performance.now)
-          _ (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda))
-          error-px (meter/measure! rays ref wrong h)
-          t2 (js/performance.now)]
-      (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
+          dda? (= :dda (:method s))
+          ;; DDA against itself needs no second cast
+          _ (if dda?
+              (.fill wrong 0)
+              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda)))
+          error-px (if dda? 0 (meter/measure! rays ref wrong h))
+          error-texels (if dda? 0 (meter/texel-error rays ref))
+          t2 (js/performance.now)
+          floor-cols (when (:textured-floor? style)
+                       (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
+      (render/draw-view! fb rays (assoc style :columns floor-cols))
       (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
       (if (:explain? s)
         (let [w (explain/walk (:grid s) (explain/ray-of s rays) s)]
@@ -143,7 +159,7 @@
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
         (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
-                         :error-px error-px})))
+                         :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
     (show-explain! (:explain? s))
     (show-error! (:error s))
@@ -177,7 +193,8 @@
 
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays,
-  method, projection, map, error; `mapText` (the current map as text),
+  method, projection, map, error, textures (boolean), floor (textured or
+  flat); `mapText` (the current map as text),
   `edited`, `minimap` (its box on the page in CSS pixels and the size of a
   cell, see `box-on-page`; null in the explain mode, which hides it),
   `topdown` (the same for the explain mode's top-down view, else null),
@@ -191,6 +208,7 @@
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
               :fov (:fov s) :rays (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
+              :textures (:textures? s) :floor (name (:floor s))
               :mapText (state/map-text s) :edited (:edited? s)
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)

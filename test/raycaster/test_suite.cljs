@@ -20,6 +20,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]))
 
@@ -40,5 +41,6 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test])
