@@ -173,7 +173,11 @@
                                (str "FOV " (js/Math.round (:fov state)) "°")
                                (str (:rays state) " rays")
                                (name (:method state))
-                               (when (= :march (:method state)) (str "step " (:step state)))
+                               (when (= :march (:method state))
+                                 (let [used (state/march-step state)]
+                                   (str "step " (:step state)
+                                        (when (> used (:step state))
+                                          (str " (" (.toPrecision used 2) " for speed)")))))
                                (name (:projection state))
                                (if (:textures? state) "textured" "flat")
                                (str "floor " (name (:floor state)))]))
