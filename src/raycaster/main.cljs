@@ -46,9 +46,11 @@
    "KeyP" {:update state/toggle-play :explain? true}}))
 
 (defn- show-error! [msg]
-  (let [^js e (js/document.getElementById "error")]
-    (set! (.-textContent e) (or msg ""))
-    (set! (.-hidden e) (nil? msg))))
+  (let [^js e (js/document.getElementById "error")
+        text (or msg "")]
+    ;; called every frame: touch the DOM only when something changed
+    (when (not= text (.-textContent e)) (set! (.-textContent e) text))
+    (when (not= (nil? msg) (.-hidden e)) (set! (.-hidden e) (nil? msg)))))
 
 (defn- fit-canvas!
   "Gives the canvas a backing store of its CSS size times devicePixelRatio;
@@ -166,7 +168,10 @@
     (ui/sync! s)
     (show-explain! (:explain? s))
     (show-error! (:error s))
-    (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))
+    (let [^js hud (js/document.getElementById "hud")
+          text (ui/hud-text s (:stats @scratch))]
+      ;; the text changes twice a second (the stats), not every frame
+      (when (not= text (.-textContent hud)) (set! (.-textContent hud) text)))
     (let [full (- (js/performance.now) t0)]
       ;; deliberate mutation: the ring of recent frame times
       (aset frame-log (mod @frame-count (.-length frame-log)) full)

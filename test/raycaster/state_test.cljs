@@ -200,3 +200,24 @@
     (let [s (state/show-case s0 {:grid room :origin [0 1.5] :dir [1 0] :label "edge"})]
       (is (= (grid/start-position room) (get-in s [:player :pos])))
       (is (= [0 1.5] (get-in s [:explain :ray :origin]))))))
+
+(deftest textures-and-floor-switches
+  (is (and (:textures? s0) (= :textured (:floor s0))) "textured by default")
+  (is (false? (:textures? (state/toggle-textures s0))))
+  (is (true? (:textures? (state/set-textures s0 "yes"))) "any truthy value is on")
+  (is (= :flat (:floor (state/set-floor s0 :flat))))
+  (is (= :textured (:floor (state/set-floor s0 :carpet))) "edge case: an unknown floor mode changes nothing")
+  (is (= :textured (:floor (state/toggle-floor (state/toggle-floor s0))))))
+
+(deftest rays-stop-at-the-fog
+  (testing "with fog on, the longest ray worth casting is fully fogged even at the view's edge"
+    (let [s (assoc s0 :fov 90 :projection :fan)]
+      (is (delta= (/ state/fog-distance (js/Math.cos (/ js/Math.PI 4))) (state/max-distance s) 1e-12))
+      (is (delta= (/ state/fog-distance (js/Math.cos (/ js/Math.PI 4)))
+                  (state/max-distance (assoc s :projection :plane)) 1e-12))
+      (is (= state/fog-distance (state/max-distance (assoc s :projection :fisheye)))
+          "fisheye: no correction, the length is the drawn distance")))
+  (testing "a corrected ray at that length is drawn at the fog distance or further"
+    (let [s (assoc s0 :fov 120 :projection :plane)]
+      (is (<= state/fog-distance (+ 1e-9 (* (state/max-distance s) (js/Math.cos (/ js/Math.PI 3))))))))
+  (is (= js/Infinity (state/max-distance (assoc s0 :fog? false))) "no fog: no limit"))
