@@ -212,6 +212,22 @@ function markdown(r) {
     `Ratio cljs ÷ JS speed (cast loop): ${num(pj.ratio_cast)} (per-sample ${num(pj.ratio_cast_spread.min)}–` +
     `${num(pj.ratio_cast_spread.max)}); target ${JS_RATIO_TARGET}: ${target(pj.ratio_cast, JS_RATIO_TARGET, 'higher')}.`);
 
+  // the step recorder
+  if (r.recorder) {
+    p('## The step recorder', '',
+      'The explain mode records a ray\'s steps through the renderer\'s own walks: `defwalk` ' +
+      '(src/raycaster/cast.clj) compiles each walk twice from one source, once with its `rec!` forms removed ' +
+      '(what `cast-all!` and `cast-into!` run: the recorder off costs no instruction) and once writing each step ' +
+      'into a reused StepBuffer (`cast-traced!`). Plane projection, every pose, sampled interleaved; ' +
+      '"off ÷ renderer" compares the per-ray loop with the renderer\'s loop over the same walks.', '',
+      table(['method', 'renderer `cast-all!` ns/ray', 'recorder off (`cast-into!`) ns/ray', 'recorder on (`cast-traced!`) ns/ray',
+             'off ÷ renderer', 'on ÷ off', 'rays differing'],
+            r.recorder.map((x) => [x.method + (x.step ? ` ${x.step}` : ''),
+                                   spread(x.renderer_ns_per_ray, (v) => num(v, 1)), spread(x.off_ns_per_ray, (v) => num(v, 1)),
+                                   spread(x.on_ns_per_ray, (v) => num(v, 1)), num(x.off_over_renderer), num(x.on_over_off),
+                                   x.mismatched_rays])));
+  }
+
   // allocation
   const al = r.allocation;
   const names = { cast: '`cast-view!`', background: '`draw-background!`', walls: '`draw-walls!`',

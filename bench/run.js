@@ -170,6 +170,14 @@ async function measure() {
     log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop), ` +
         `max length difference ${results.plain_js.check.max_diff}`);
 
+    log('stage 7/8 (b): the step recorder, off and on ...');
+    results.recorder = await call('recorder_cost', ['subcell', 'subcell-fixed', 'dda', 'march'], 0.05,
+                                  CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+    for (const r of results.recorder) {
+      log(`  ${r.method}: renderer ${r.renderer_ns_per_ray.median.toFixed(1)}, off ${r.off_ns_per_ray.median.toFixed(1)}, ` +
+          `on ${r.on_ns_per_ray.median.toFixed(1)} ns/ray; ${r.mismatched_rays} rays differ`);
+    }
+
     log('stage 8/8: allocation (sampling heap profiler) ...');
     results.allocation = await allocation(page);
     results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));

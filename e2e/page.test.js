@@ -560,6 +560,77 @@ async function main() {
       await frames(page, 2);
     });
 
+    await check('next / previous (keys and buttons) change the shown step and its words; trace() returns the steps', async () => {
+      await page.evaluate(() => raycaster.main.set_pose(1.5, 1.5, 30));
+      await page.select('#method', 'subcell');
+      await frames(page, 3);
+      const text = () => page.$eval('#step-text', (e) => e.textContent);
+      const s0 = await state(page);
+      const t = await page.evaluate(() => raycaster.main.trace());
+      assert(s0.explain.count >= 2 && s0.explain.count === t.result.steps && t.steps.length === t.count,
+        `count ${s0.explain.count}, trace ${t.count} steps, result ${t.result.steps}, ${t.steps.length} recorded`);
+      assert(s0.explain.step === s0.explain.count, `a new ray shows its last step: ${JSON.stringify(s0.explain)}`);
+      const last = t.steps[t.steps.length - 1];
+      assert(last.newPoint[0] === t.result.point[0] && last.newPoint[1] === t.result.point[1],
+        `the last step ends at ${last.newPoint}, the hit is at ${t.result.point}`);
+      assert(['parent', 'sub', 'side', 'rayAngle', 'diagonalAngle', 'scale', 'newPoint'].every((k) => k in t.steps[0]),
+        `step fields: ${Object.keys(t.steps[0])}`);
+      const w0 = await text();
+      await pressKey(page, 'Comma');
+      const s1 = await state(page);
+      const w1 = await text();
+      assert(s1.explain.step === s0.explain.step - 1, `after ',' step ${s1.explain.step}`);
+      assert(w1 !== w0 && w1.includes(`subcell: step ${s1.explain.step} of ${s1.explain.count}`), `step text:\n${w1}`);
+      assert(/parent cell/.test(w1) && /diagonal angle/.test(w1) && /side chosen/.test(w1) && /new point/.test(w1),
+        `the step's words:\n${w1}`);
+      await page.click('#step-first');
+      await frames(page, 2);
+      assert((await state(page)).explain.step === 1, 'first');
+      await page.click('#step-next');
+      await frames(page, 2);
+      assert((await state(page)).explain.step === 2, 'next');
+      await page.click('#step-prev');
+      await frames(page, 2);
+      assert((await state(page)).explain.step === 1, 'prev');
+      await pressKey(page, 'Period');
+      assert((await state(page)).explain.step === 2, "'.'");
+      await pressKey(page, 'End');
+      assert((await state(page)).explain.step === s0.explain.count, 'End');
+    });
+
+    await check('"show a failing ray" for subcell lands on a stability-family ray whose exact hit differs, at the step where the walks part', async () => {
+      await page.select('#method', 'subcell');
+      await page.click('#failing-ray');
+      await page.waitForFunction(() => /^Failing ray/.test(document.getElementById('step-text').textContent), { timeout: 20000 });
+      await frames(page, 3);
+      const s = await state(page);
+      const t = await page.evaluate(() => raycaster.main.trace());
+      const differs = t.result.hit !== t.exact.hit || String(t.result.cell) !== String(t.exact.cell);
+      assert(differs, `the walk hits ${JSON.stringify(t.result)}, the exact ray ${JSON.stringify(t.exact)}`);
+      assert(t.parting !== null && s.explain.step === Math.min(t.parting, t.count) && s.explain.count === t.count,
+        `shown step ${s.explain.step} of ${s.explain.count}, parting at ${t.parting}`);
+      assert(/ #\d+$/.test(s.map), `map ${s.map}`);
+      const note = (await page.$eval('#step-text', (e) => e.textContent)).split('\n')[0];
+      // the families and counts are those of docs/stability.md (npm run stability)
+      const doc = fs.readFileSync(path.join(root, 'docs', 'stability.md'), 'utf8');
+      const expected = [];
+      for (const m of doc.matchAll(/^\| ([\w-]+) \| subcell \| \d+ \| \d+ \| (\d+) \| (\d+) \|/gm)) {
+        const n = Number(m[2]) + Number(m[3]);
+        if (n) expected.push(`${m[1]} ${n}`);
+      }
+      const total = expected.reduce((a, x) => a + Number(x.split(' ')[1]), 0);
+      assert(expected.length && note.includes(`of ${total} for subcell`) && note.includes(`(${expected.join(', ')})`),
+        `note "${note}", docs/stability.md says ${expected.join(', ')}`);
+      await page.click('#failing-ray');
+      await frames(page, 3);
+      const s2 = await state(page);
+      assert(s2.map !== s.map || (await page.$eval('#step-text', (e) => e.textContent)).startsWith('Failing ray 2 of'),
+        'a second press goes to the next failing ray');
+      await page.select('#map', 'courtyard');
+      await page.select('#method', 'dda');
+      await frames(page, 2);
+    });
+
     await check('the explain mode keeps 60 fps: a frame\'s work fits in 1/60 s', async () => {
       const r = await frameRate(page);
       console.log(`       explain mode: ${r.frames} frames in 3 s = ${r.fps.toFixed(1)} fps; HUD "${r.hud}"`);

@@ -23,7 +23,7 @@
   (:refer-clojure :exclude [methods])
   (:require [raycaster.cell :as cell]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss!]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk rec!]]))
 
 (def methods
   "The casting methods, in the order the UI and the benchmark list them."
@@ -154,7 +154,7 @@
     (js/Math.floor o)
     (if exact? (- (js/Math.ceil o) 1) (js/Math.ceil (- o 1)))))
 
-(defn- cast-subcell!
+(defwalk cast-subcell! cast-subcell-rec!
   [^RayBuffer b i tiles w h ox oy max-dist rep]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         k (dir-scale gx gy)
@@ -183,6 +183,8 @@
                 ey (- py oy)
                 l2 (+ (* ex ex) (* ey ey))
                 l (if origin? (* t norm) (js/Math.sqrt l2))]
+            ;; the point the last step reached: see `read-step`
+            (rec! rec steps 0 px py t cx cy)
             (cond
               (if origin? (> l max-dist) (> l2 max2))
               (limit-miss! b i ox oy ux uy max-dist steps)
@@ -227,6 +229,12 @@
                     ncx (if (or (== crossed 0) (== crossed 3)) (+ cx (if (< ux 0) -1 1)) cx)
                     ncy (if (or (== crossed 1) (== crossed 3)) (+ cy (if (< uy 0) -1 1)) cy)
                     nside (if (== crossed 3) side-x crossed)]
+                ;; the step's sub cell and its side test, both the seed's
+                ;; angles and the repaired cross product terms
+                (rec! rec (inc steps) 5 px py cx cy sw sh crossed
+                      (js/Math.abs (js/Math.asin uy))
+                      (js/Math.abs (js/Math.asin (/ sh (js/Math.sqrt (+ (* sw sw) (* sh sh))))))
+                      (* (js/Math.abs sw) ady) (* (js/Math.abs sh) adx))
                 (if origin?
                   (case crossed
                     0 (let [nt (/ (- fx ox) dx)]
@@ -260,7 +268,7 @@
 (def ^:private ^:const dda-safe 0.9999999999999991) ; 1 - 2^-50
 (def ^:private ^:const tiny-t 1.1830521861667747e-271) ; 2^-900
 
-(defn- cast-dda!
+(defwalk cast-dda! cast-dda-rec!
   [^RayBuffer b i tiles w h ox oy max-dist]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         k (dir-scale gx gy)]
@@ -299,6 +307,11 @@
                     ;; the parameter and the norm, not one per cell
                     t (if vertical tx ty)
                     l (* t norm)]
+                ;; the candidates, the winner (and whether floats proved it),
+                ;; the next cell and the crossing: see `read-step`
+                (rec! rec steps 0 tx ty (if vertical 0 1) ncx ncy t l
+                      (if vertical lx (+ ox (* dx t))) (if vertical (+ oy (* dy t)) ly)
+                      (if (or (< tx (* ty safe)) (< ty (* tx safe))) 0 1) cx cy norm)
                 (cond
                   (> l max-dist)
                   (let [s (/ max-dist norm)]
@@ -326,7 +339,7 @@
                     (let [nly (+ ly sy)]
                       (recur ncx ncy lx nly tx (/ (- nly oy) dy) (inc steps)))))))))))))
 
-(defn- cast-march!
+(defwalk cast-march! cast-march-rec!
   [^RayBuffer b i tiles w h ox oy max-dist step]
   ;; Samples p_k = o + k*step*u for k = 1, 2, ... (u the unit direction) and
   ;; stops at the first one in a wall, so the reported point lies up to one
@@ -347,6 +360,7 @@
             y (+ oy (* dy t))
             cx (js/Math.floor x)
             cy (js/Math.floor y)]
+        (rec! rec k 0 t x y cx cy)
         (cond
           (> t max-dist)
           (limit-miss! b i ox oy dx dy max-dist k)
@@ -406,6 +420,77 @@
         (aset dist i (* (aget len i) (aget corr i)))
         (recur (inc i))))
     b))
+
+(deftype StepBuffer [capacity data count])
+
+(def step-stride
+  "Doubles per recorded step in a StepBuffer's `data`."
+  16)
+
+(defn step-buffer
+  "A StepBuffer for the walk of one ray: room for `capacity` steps, reused
+  from ray to ray (`cast-traced!` resets it)."
+  [capacity]
+  (StepBuffer. capacity (js/Float64Array. (* capacity step-stride)) (js/Int32Array. 1)))
+
+(defn step-count
+  "The number of steps the last walk recorded into StepBuffer `rec` took
+  (it may exceed the capacity: only the first `capacity` are stored)."
+  [^StepBuffer rec]
+  (aget (.-count rec) 0))
+
+(defn cast-traced!
+  "Casts ray `i` of RayBuffer `b` as `cast-into!` does, through the same
+  walk (see `defwalk` in raycaster/cast.clj), writing each step into
+  StepBuffer `rec` (reset first). Afterwards `(step-count rec)` equals the
+  ray's `steps`, and `read-step` reads step k. Returns nil."
+  [b i grid ox oy method step max-dist ^StepBuffer rec]
+  (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
+    ;; deliberate mutation: the recorder is reused from ray to ray
+    (aset (.-count rec) 0 0)
+    (case (method-code method)
+      0 (cast-subcell-rec! b i tiles w h ox oy max-dist 0 rec)
+      1 (cast-dda-rec! b i tiles w h ox oy max-dist rec)
+      2 (cast-march-rec! b i tiles w h ox oy max-dist step rec)
+      3 (cast-subcell-rec! b i tiles w h ox oy max-dist repairs-all rec))
+    nil))
+
+(def ^:private crossed-name {0 :x 1 :y 2 :unit-step 3 :corner})
+
+(defn read-step
+  "Step `k` (1-based, at most the capacity) of the walk last recorded into
+  StepBuffer `rec` by `method`, as a map; positions in map units.
+  - `:subcell`, `:subcell-fixed`: `:point` where the step starts (the sub
+    cell's vertex), `:parent` cell, `:sub` [w h] (signed), `:side` crossed
+    (`:x` the vertical side, `:y` the horizontal one, `:unit-step` the
+    seed's fallback, `:corner`), `:ray-angle` |asin dy| and
+    `:diagonal-angle` |asin (h / sqrt(w^2 + h^2))| (radians, the seed's
+    test), `:cross` [|w| |dy|, |h| |dx|] (the repaired test: x first when
+    the first is smaller), `:new-point`, `:new-parent` (the cell the new
+    point is in, for the next step), `:scale` (the distance stepped);
+  - `:dda`: `:t-max-x` `:t-max-y` (ray parameters of the next vertical and
+    horizontal lines), `:winner` (`:x` or `:y`), `:exact?` (decided by the
+    exact fallback), `:cell`, `:next-cell`, `:t`, `:length`, `:new-point`
+    (the crossing), `:norm` (|d|, parameter to length);
+  - `:march`: `:k`, `:t` (distance), `:new-point` (the sample), `:cell`."
+  [^StepBuffer rec method k]
+  (let [d (.-data rec) b (* (dec k) step-stride) at #(aget d (+ b %))
+        ;; the new point of step k is written at the start of the next
+        ;; iteration, into step k's first slots
+        pt #(vector (at %1) (at %2))]
+    (case method
+      (:subcell :subcell-fixed)
+      (let [p (pt 5 6) np (pt 0 1)]
+        {:k k :point p :parent (pt 7 8) :sub (pt 9 10) :side (crossed-name (at 11))
+         :ray-angle (at 12) :diagonal-angle (at 13) :cross (pt 14 15)
+         :new-point np :new-parent (pt 3 4) :t (at 2)
+         :scale (js/Math.hypot (- (first np) (first p)) (- (second np) (second p)))})
+      :dda
+      {:k k :t-max-x (at 0) :t-max-y (at 1) :winner (if (zero? (at 2)) :x :y)
+       :exact? (== 1 (at 9)) :cell (pt 10 11) :next-cell (pt 3 4) :t (at 5) :length (at 6)
+       :new-point (pt 7 8) :norm (at 12)}
+      :march
+      {:k k :t (at 0) :new-point (pt 1 2) :cell (pt 3 4)})))
 
 (defn check-options
   "Throws a one-line error when `method`, `step`, `max-distance` or

@@ -1,8 +1,16 @@
 (ns raycaster.explain
-  "The explain mode's pure half: which ray is explained, its walk, and the
-  shapes the top-down view draws for it (map units), computed from the
-  state and the frame's cast rays; `raycaster.topdown` only rasterises them."
-  (:require [raycaster.cast :as cast]))
+  "The explain mode's pure half: which ray is explained, its walk recorded
+  step by step through the renderer's own walk (`raycaster.cast/cast-traced!`),
+  the step's numbers in words, the shapes the top-down view draws for it
+  (map units; `raycaster.topdown` only rasterises them), where a walk parts
+  from the exact one, and the stability families' rays where a method
+  fails."
+  (:require [clojure.string :as str]
+            [raycaster.cast :as cast]
+            [raycaster.exact :as exact]
+            [raycaster.families :as fam]))
+
+;; --- which ray -----------------------------------------------------------------
 
 (defn- column-ray
   "Ray index of view fraction `u` among `n` rays."
@@ -10,14 +18,14 @@
   (min (dec n) (max 0 (js/Math.floor (* u n)))))
 
 (defn- nearest-column
-  "The index of the ray of `rays` whose unit direction is closest to `[dx
-  dy]` (largest dot product), or nil when none is within half a degree."
+  "The index of the ray of `rays` whose direction is closest to `[dx dy]`
+  (largest cosine), or nil when none is within half a degree."
   [^cast/RayBuffer rays [dx dy]]
-  (let [l (js/Math.hypot dx dy) ux (/ dx l) uy (/ dy l)
+  (let [[ux uy] (cast/unit [dx dy])
         n (.-n rays) xs (.-dir-x rays) ys (.-dir-y rays)]
     (loop [i 0 best -1 best-dot -2]
       (if (< i n)
-        (let [d (+ (* ux (aget xs i)) (* uy (aget ys i)))]
+        (let [d (/ (+ (* ux (aget xs i)) (* uy (aget ys i))) (js/Math.hypot (aget xs i) (aget ys i)))]
           (if (> d best-dot) (recur (inc i) i d) (recur (inc i) best best-dot)))
         (when (and (>= best 0) (> best-dot (js/Math.cos (/ js/Math.PI 360)))) best)))))
 
@@ -38,52 +46,139 @@
       {:origin origin :dir dir
        :column (when (and (= origin pos) (pos? n)) (nearest-column rays dir))})))
 
+;; --- the walk ------------------------------------------------------------------
+
+(defn exact-options
+  "The exact reference's options that match `method`: the DDA steps y
+  first through an exact lattice corner, the others take the corner
+  diagonally (as raycaster.families/outcome compares them)."
+  [method]
+  {:corner (if (= method :dda) :y-first :diagonal)})
+
+(defn walk
+  "The ray `ray` (of `ray-of`) cast on `grid` with `opts` (`:method`,
+  `:step`) through the renderer's walk with the step recorder `rec` (a
+  `raycaster.cast/step-buffer`, overwritten): `{:ray :grid :method :step
+  :result r :count n :stored m :exact e}`, `r` the map of
+  `raycaster.cast/read-ray`, `n` the steps taken (= the result's
+  `:steps`), `m` those `rec` holds, `e` the exact reference's result for
+  the same ray."
+  [grid {[ox oy :as origin] :origin dir :dir :as ray} {:keys [method step]} rec]
+  (let [b (cast/ray-buffer 1)
+        [dx dy] (cast/check-direction dir)]
+    (aset (.-dir-x b) 0 dx)
+    (aset (.-dir-y b) 0 dy)
+    (aset (.-corr b) 0 1)
+    (cast/cast-traced! b 0 grid ox oy method step js/Infinity rec)
+    (aset (.-dist b) 0 (aget (.-len b) 0))
+    (let [n (cast/step-count rec)]
+      {:ray ray :grid grid :method method :step step :rec rec
+       :result (cast/read-ray b 0) :count n
+       :stored (min n (.-capacity ^cast/StepBuffer rec))
+       :exact (exact/cast-exact grid origin dir (exact-options method))})))
+
+(defn step
+  "Step `k` (1-based) of walk `w` as the map of `raycaster.cast/read-step`,
+  or nil outside the recorded steps. Read from the walk's recorder, so only
+  until the next walk overwrites it."
+  [{:keys [rec method stored]} k]
+  (when (<= 1 k stored) (cast/read-step rec method k)))
+
 (defn end-point
   "Where a cast result `r` (a map of `raycaster.cast/read-ray`) ends: its
   hit point, or for a miss the point `:length` along its direction from
   `origin`."
   [origin r]
   (or (:point r)
-      (let [[ox oy] origin [dx dy] (:dir r) l (js/Math.hypot dx dy) t (/ (:length r) l)]
-        [(+ ox (* dx t)) (+ oy (* dy t))])))
+      (let [[ox oy] origin [ux uy] (cast/unit (:dir r)) l (:length r)]
+        [(+ ox (* ux l)) (+ oy (* uy l))])))
 
-(defn walk
-  "The explained ray `ray` (of `ray-of`) cast on `grid` with the state's
-  method: `{:ray ray :result r}`, `r` the map of `raycaster.cast/cast-ray`."
-  [grid {:keys [origin dir] :as ray} {:keys [method step]}]
-  {:ray ray
-   :result (cast/cast-ray grid origin dir {:method method :step step})})
+(defn- after-cell
+  "The cell the walk is in after step `s` (of `method`)."
+  [method s]
+  (case method
+    (:subcell :subcell-fixed) (:new-parent s)
+    :dda (:next-cell s)
+    :march (:cell s)))
 
-(def colours
-  "The top-down view's colours, [r g b]."
-  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :hit [255 255 255]})
+(defn- start-cell
+  "The cell the walk starts in, from its first step `s`; nil for the march
+  (its samples start one step out)."
+  [method s]
+  (case method
+    (:subcell :subcell-fixed) (:parent s)
+    :dda (:cell s)
+    nil))
 
-(defn scene
-  "The shapes the top-down view draws for `state` and the walk `w` (of
-  `walk`, or nil outside the explain mode): the player's view edges, the
-  explained ray from its origin to its end, its end point, the player."
-  [state w]
-  (let [[px py :as pos] (get-in state [:player :pos])
-        a (* (get-in state [:player :angle]) (/ js/Math.PI 180))
-        half (* (:fov state) (/ js/Math.PI 360))
-        edge (fn [off] {:from pos :to [(+ px (* 2 (js/Math.cos (+ a off)))) (+ py (* 2 (js/Math.sin (+ a off))))]
-                        :rgb (:view colours)})
-        {:keys [ray result]} w
-        end (when w (end-point (:origin ray) result))]
-    {:rects []
-     :lines (cond-> [(edge (- half)) (edge half)]
-              w (conj {:from (:origin ray) :to end :rgb (:ray colours) :width 2}))
-     :points (cond-> [{:at pos :rgb (:player colours) :size 7}]
-               w (conj {:at end :rgb (:hit colours) :size 5}))}))
+;; --- where the walk and the exact walk part ----------------------------------------
 
-(defn focus
-  "The point the top-down view keeps in sight for walk `w`: the ray's end."
-  [state w]
-  (if w (end-point (get-in w [:ray :origin]) (:result w)) (get-in state [:player :pos])))
+(defn- ^boolean t< [an ad bn bd] (js* "(~{} * ~{} < ~{} * ~{})" an bd bn ad))
+(defn- ^boolean t= [an ad bn bd] (js* "(~{} * ~{} === ~{} * ~{})" an bd bn ad))
+
+(defn- on-exact-path?
+  "True when cell `[cx cy]` is one the exact ray `e` (of `cast-exact` for
+  `origin`, `dir` on `grid`) enters up to its end: found exactly by casting
+  the ray on a map where that cell alone is a wall, and comparing the
+  parameter where it enters with the exact end's. A cell off the map is on
+  the path when the exact ray leaves the map."
+  [grid origin dir opts e [cx cy]]
+  (let [w (:width grid) h (:height grid)]
+    (if-not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h))
+      (= :left-map (:reason e))
+      (let [tiles (js/Uint16Array. (* w h))]
+        ;; deliberate mutation: a one-wall copy of the map's size
+        (aset tiles (+ (* cy w) cx) 1)
+        (let [c (exact/cast-exact {:width w :height h :tiles tiles} origin dir opts)]
+          (boolean
+           (and (:hit? c)
+                (or (t< (:t-num c) (:t-den c) (:t-num e) (:t-den e))
+                    (and (t= (:t-num c) (:t-den c) (:t-num e) (:t-den e))
+                         (= [cx cy] (:cell e)))))))))))
+
+(defn parting-step
+  "The first step (1-based) of walk `w` after which the walk is in a cell
+  the exact walk never enters before its own end (or leaves the map when
+  the exact ray hits, or the other way round), i.e. where the two walks
+  part. A wrong starting cell parts at step 1; a walk that stays on the
+  exact path but ends elsewhere parts at its last step (0 when it takes no
+  step: it starts in a wall the exact ray is not in); nil when the walks
+  agree."
+  [{:keys [grid ray method stored exact result count] :as w}]
+  (let [{:keys [origin dir]} ray
+        opts (exact-options method)
+        on? (memoize #(on-exact-path? grid origin dir opts exact %))]
+    (or (loop [k 1 prev nil]
+          (when (<= k stored)
+            (let [s (step w k)
+                  c0 (when (= k 1) (start-cell method s))
+                  c (after-cell method s)]
+              (cond
+                (and c0 (not (on? c0))) 1
+                (and (not= c prev) (not (on? c))) k
+                :else (recur (inc k) c)))))
+        (when (not= [(:hit? result) (:cell result)] [(:hit? exact) (:cell exact)])
+          count))))
+
+;; --- the families' failing rays --------------------------------------------------
+
+(defn failures
+  "The cases of `families` (of `raycaster.families/families`) where the
+  casting options `opts` disagree with the exact reference as the stability
+  suite counts them (`raycaster.families/outcome`: a different hit or miss,
+  or a different wall cell; ties included), in family order: a vector of
+  `{:family name :index i :case c :outcome o}`."
+  [families opts]
+  (vec (for [{:keys [name cases]} families
+             [i c] (map-indexed vector cases)
+             :let [o (fam/outcome c opts)]
+             :when (:wrong? o)]
+         {:family name :index i :case c :outcome o})))
+
+;; --- words -----------------------------------------------------------------------
 
 (defn- fmt
   "A number for the step text: up to 6 significant digits, tiny and huge
-  values in exponent form."
+  values in exponent form, -0 and infinities spelled out."
   [x]
   (cond (not (number? x)) (str x)
         (zero? x) (if (neg? (/ 1 x)) "-0" "0")
@@ -92,30 +187,200 @@
         :else (str (js/parseFloat (.toPrecision x 6)))))
 
 (defn- pt [[x y]] (str "(" (fmt x) ", " (fmt y) ")"))
+(defn- cell-str [[x y]] (str "(" x ", " y ")"))
+(defn- deg [r] (str (fmt r) " rad (" (fmt (* r (/ 180 js/Math.PI))) "°)"))
+
+(defn- solid-at? [grid [x y]]
+  (and (>= x 0) (< x (:width grid)) (>= y 0) (< y (:height grid))
+       (pos? (aget (:tiles grid) (+ (* y (:width grid)) x)))))
+
+(defn- cell-words [grid c]
+  (cond (not (and (>= (first c) 0) (< (first c) (:width grid))
+                  (>= (second c) 0) (< (second c) (:height grid)))) "off the map"
+        (solid-at? grid c) "a wall"
+        :else "empty"))
+
+(defn march-jump
+  "The wall cell the march jumps between sample `k - 1` (the origin for
+  k = 1) and sample `k` of walk `w`, or nil: the exact ray from the earlier
+  sample, cast no further than one step, hits a wall the later sample is not
+  in. Only samples in cells that are not the same or edge neighbours are
+  checked (a step between those cannot pass through a third cell)."
+  [{:keys [grid ray] march-step :step :as w} k]
+  (when-let [s (step w k)]
+    (let [p (if (= k 1) (:origin ray) (:new-point (step w (dec k))))
+          c0 [(js/Math.floor (first p)) (js/Math.floor (second p))]
+          c1 (:cell s)]
+      (when (and (> (+ (js/Math.abs (- (first c1) (first c0))) (js/Math.abs (- (second c1) (second c0)))) 1)
+                 (not (solid-at? grid c1)))
+        (let [e (exact/cast-exact grid p (:dir ray) {:max-distance march-step})]
+          (when (and (:hit? e) (not= (:cell e) c1)) (:cell e)))))))
+
+(defn- side-words [side s]
+  (let [[px py] (:point s) [sw sh] (:sub s)]
+    (case side
+      :x (str "the vertical side x = " (fmt (+ px sw)))
+      :y (str "the horizontal side y = " (fmt (+ py sh)))
+      :corner (str "the corner (" (fmt (+ px sw)) ", " (fmt (+ py sh)) "), both sides at once")
+      :unit-step "neither: the component it needs is zero, so the seed steps by a scale of 1"
+      (str side))))
+
+(defn- subcell-words [{:keys [method grid]} s]
+  (let [{:keys [point parent sub side ray-angle diagonal-angle cross new-point new-parent scale]} s
+        [sw sh] sub [a c] cross]
+    [(str "at " (pt point) " in parent cell " (cell-str parent))
+     (str "sub cell: width " (fmt sw) ", height " (fmt sh)
+          " (from the point to the parent's far sides)")
+     (str "diagonal: " (pt point) " to " (pt [(+ (first point) sw) (+ (second point) sh)]))
+     (if (= method :subcell)
+       (str "ray angle |asin dy| = " (deg ray-angle) (if (<= ray-angle diagonal-angle) " ≤ " " > ")
+            "diagonal angle |asin(h/√(w²+h²))| = " (deg diagonal-angle)
+            (if (<= ray-angle diagonal-angle) ": at or below the diagonal" ": above the diagonal"))
+       (str "side test |w|·|dy| = " (fmt a) (cond (< a c) " < " (> a c) " > " :else " = ")
+            "|h|·|dx| = " (fmt c)
+            (when (< (js/Math.abs (- a c)) (* 1e-14 (+ a c))) " (too close for floats: decided exactly)")))
+     (str "side chosen: " (side-words side s))
+     (str "scale: " (fmt scale) " along the ray")
+     (str "new point: " (pt new-point) ", in cell " (cell-str new-parent) ", " (cell-words grid new-parent))]))
+
+(defn- dda-words [{:keys [grid]} {:keys [t-max-x t-max-y winner exact? cell next-cell length new-point norm]}]
+  [(str "in cell " (cell-str cell))
+   (str "t-max-x = " (fmt t-max-x) " (length " (fmt (* t-max-x norm)) ") to the next vertical line")
+   (str "t-max-y = " (fmt t-max-y) " (length " (fmt (* t-max-y norm)) ") to the next horizontal line")
+   (str "winner: " (if (= winner :x) "t-max-x" "t-max-y")
+        (if exact? " (too close for floats: decided exactly)" " (smaller)")
+        ", crossing at " (pt new-point) ", length " (fmt length))
+   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))])
+
+(defn- march-words [{:keys [grid] march-step :step :as w} {:keys [k t new-point cell]}]
+  (cond-> [(str "sample " k ": t = " k " × " (fmt march-step) " = " (fmt t))
+           (str "at " (pt new-point) " in cell " (cell-str cell) ", " (cell-words grid cell))]
+    (march-jump w k) (conj (str "jumps the wall at cell " (cell-str (march-jump w k))
+                                " between the last sample and this one"))))
+
+(defn- result-words [{:keys [hit? point cell length steps]}]
+  (if hit?
+    (str "hits cell " (cell-str cell) " at " (pt point) ", length " (fmt length) ", " steps " steps")
+    (str "misses (leaves the map) after " steps " steps, length " (fmt length))))
 
 (defn step-text
-  "The explain panel's text for `state` and walk `w`: the ray, then the
-  result."
-  [state {:keys [ray result]}]
-  (str "ray from " (pt (:origin ray)) " along " (pt (:dir ray))
-       (when-let [c (:column ray)] (str ", column " c))
-       "\nmethod " (name (:method state)) ": "
-       (if (:hit? result)
-         (str "hits cell " (pt (:cell result)) " at " (pt (:point result))
-              ", length " (fmt (:length result)) ", " (:steps result) " steps")
-         (str "misses after " (:steps result) " steps, length " (fmt (:length result))))))
+  "The explain panel's text for walk `w` (of `walk`) at step `k`: the ray,
+  the step's numbers in words, the walk's result and the exact one's;
+  `note`, when given, comes first (e.g. which failing ray this is)."
+  ([w k] (step-text w k nil))
+  ([{:keys [ray method result exact count stored] :as w} k note]
+   (let [s (step w k)]
+     (str/join
+      "\n"
+      (concat
+       (when note [note])
+       [(str "ray from " (pt (:origin ray)) " along " (pt (:dir ray))
+             (when-let [c (:column ray)] (str ", column " c)))
+        (str (name method) ": step " k " of " count
+             (when (< stored count) (str " (the first " stored " recorded)")))]
+       (cond
+         s (map #(str "  " %) (case method
+                               (:subcell :subcell-fixed) (subcell-words w s)
+                               :dda (dda-words w s)
+                               :march (march-words w s)))
+         (zero? count) ["  no steps: the ray starts in a wall or off the map"]
+         :else [])
+       [(str (name method) " " (result-words result))
+        (str "exact " (result-words exact))])))))
 
-(defn- result-data
-  "A cast result (`raycaster.cast/read-ray`) with JS-friendly keys."
-  [{:keys [hit? length point cell tile side steps]}]
-  {:hit hit? :length length :point point :cell cell :tile tile
-   :side (some-> side name) :steps steps})
+(defn- camel
+  "A keyword's name in camelCase, without a final ?: :t-max-x -> tMaxX."
+  [k]
+  (let [[h & more] (str/split (str/replace (name k) #"\?$" "") #"-")]
+    (apply str h (map str/capitalize more))))
 
 (defn trace-data
-  "Walk `w` as plain data for `raycaster.main/trace`: `:origin`, `:dir`,
-  `:column`, `:result` (hit, length, point, cell, tile, side, steps) and
-  `:steps`."
-  [{:keys [ray result]}]
-  {:origin (:origin ray) :dir (:dir ray) :column (:column ray)
-   :result (result-data result)
-   :steps []})
+  "Walk `w` as plain JS data for `raycaster.main/trace`: `origin`, `dir`,
+  `column`, `method`, `result` and `exact` (hit, length, point, cell,
+  side, steps), `count`, `parting` (see `parting-step`) and `steps`, one
+  object per recorded step with the fields `raycaster.cast/read-step`
+  gives (camelCase)."
+  [{:keys [ray method result exact count stored] :as w}]
+  (let [res (fn [r] (select-keys r [:hit? :length :point :cell :tile :side :steps]))]
+    (clj->js {:origin (:origin ray) :dir (:dir ray) :column (:column ray) :method method
+              :result (res result) :exact (res exact) :count count :parting (parting-step w)
+              :steps (mapv #(step w %) (range 1 (inc stored)))}
+             :keyword-fn camel)))
+
+;; --- the top-down view's shapes ---------------------------------------------------
+
+(def colours
+  "The top-down view's colours, [r g b]."
+  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :rest [110 100 60]
+   :parent [90 140 255] :sub [80 240 255] :diagonal [80 240 255] :step [255 255 255]
+   :cand-x [255 120 220] :cand-y [120 255 140] :exact [60 255 60] :end [255 255 255]
+   :wall-jump [255 60 60]})
+
+(defn- along
+  "The point at length `l` along `dir` from `origin`."
+  [[ox oy] dir l]
+  (let [[ux uy] (cast/unit dir)] [(+ ox (* ux l)) (+ oy (* uy l))]))
+
+(defn- step-shapes
+  "The shapes of step `k` of walk `w`."
+  [{:keys [method ray] :as w} k]
+  (when-let [s (step w k)]
+    (let [{:keys [origin dir]} ray
+          np (:new-point s)
+          first-k (if (= method :march) (max 1 (- k 200)) 1)
+          dots (for [j (range first-k k)] {:at (:new-point (step w j)) :rgb (:step colours) :size 3})
+          so-far {:from origin :to np :rgb (:ray colours) :width 3}]
+      (case method
+        (:subcell :subcell-fixed)
+        (let [{[px py] :point [cx cy] :parent [sw sh] :sub} s]
+          {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
+                   {:x px :y py :w sw :h sh :rgb (:sub colours) :alpha 0.35}]
+           :lines [so-far {:from [px py] :to [(+ px sw) (+ py sh)] :rgb (:diagonal colours)}]
+           :points (conj (vec dots) {:at np :rgb (:step colours) :size 7})})
+        :dda
+        (let [{[cx cy] :cell [nx ny] :next-cell :keys [t-max-x t-max-y norm]} s
+              cand (fn [t c] (when (js/isFinite t) {:at (along origin dir (* t norm)) :rgb c :size 7}))]
+          {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
+                   {:x nx :y ny :w 1 :h 1 :rgb (:sub colours) :alpha 0.3}]
+           :lines [so-far]
+           :points (into (vec dots) (remove nil? [(cand t-max-x (:cand-x colours))
+                                                  (cand t-max-y (:cand-y colours))]))})
+        :march
+        (let [[cx cy] (:cell s) jump (march-jump w k)]
+          {:rects (cond-> [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.3}]
+                    jump (conj {:x (first jump) :y (second jump) :w 1 :h 1 :rgb (:wall-jump colours) :alpha 0.6}))
+           :lines [so-far]
+           :points (conj (vec dots) {:at np :rgb (:step colours) :size 7})})))))
+
+(defn scene
+  "The shapes the top-down view draws for `state`, walk `w` (of `walk`,
+  or nil) shown at step `k`: the player's view edges, the whole ray dimly,
+  the step's cells shaded, its diagonal or candidate crossings, the ray so
+  far, the points reached, the walk's end, the exact hit (green) and the
+  player."
+  [state w k]
+  (let [[px py :as pos] (get-in state [:player :pos])
+        a (* (get-in state [:player :angle]) (/ js/Math.PI 180))
+        half (* (:fov state) (/ js/Math.PI 360))
+        edge (fn [off] {:from pos :to [(+ px (* 2 (js/Math.cos (+ a off)))) (+ py (* 2 (js/Math.sin (+ a off))))]
+                        :rgb (:view colours)})
+        {:keys [ray result exact]} w
+        end (when w (end-point (:origin ray) result))
+        ex (when w (:point exact))
+        ss (when w (step-shapes w k))]
+    {:rects (vec (:rects ss))
+     :lines (cond-> [(edge (- half)) (edge half)]
+              w (conj {:from (:origin ray) :to end :rgb (:rest colours)})
+              ss (into (:lines ss)))
+     :points (cond-> (vec (:points ss))
+               w (conj {:at end :rgb (:end colours) :size 5})
+               ex (conj {:at ex :rgb (:exact colours) :size 5})
+               true (conj {:at pos :rgb (:player colours) :size 7}))}))
+
+(defn focus
+  "The point the top-down view keeps in sight: walk `w`'s step `k` point,
+  else its end, else the player."
+  [state w k]
+  (or (when w (:new-point (step w k)))
+      (when w (end-point (get-in w [:ray :origin]) (:result w)))
+      (get-in state [:player :pos])))

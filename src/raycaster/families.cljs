@@ -1,8 +1,12 @@
 (ns raycaster.families
   "The stability suite's families of awkward rays, generated
   deterministically: one definition for `raycaster.stability` (the tests and
-  docs/stability.md), the benchmark and the page's \"show a failing ray\"."
+  docs/stability.md), the benchmark and the page's \"show a failing ray\",
+  and `outcome`, how the suite judges one ray of a method against the exact
+  reference."
   (:require [clojure.string :as str]
+            [raycaster.cast :as cast]
+            [raycaster.exact :as exact]
             [raycaster.grid :as grid]))
 
 ;; --- deterministic randomness ----------------------------------------------
@@ -137,3 +141,32 @@
                                                      (+ 8 (js/Math.floor (* 24 (r))))
                                                      (between r 0.1 0.4) true) "random")]
                        {:grid g :origin (interior-point r g) :dir (random-dir r)})))}])))
+
+;; --- judging a ray --------------------------------------------------------
+
+(defn near-corner?
+  "True when a ray along `dir`, not axis-aligned, hits at `[x y]` within 1e-9
+  of a lattice corner in both coordinates: in floating point that is a
+  corner tie. (A ray along a grid line meets lattice points without any tie:
+  its row or column is fixed.)"
+  [[x y] dir]
+  (let [[ux uy] (cast/unit dir)]
+    (boolean (and x (> (js/Math.abs ux) 1e-9) (> (js/Math.abs uy) 1e-9)
+                  (< (js/Math.abs (- x (js/Math.round x))) 1e-9)
+                  (< (js/Math.abs (- y (js/Math.round y))) 1e-9)))))
+
+(defn outcome
+  "One case cast by the method with `opts` and by the exact reference:
+  `{:case c :exact e :got g :tie? :wrong? :error}`, where `:tie?` means the
+  exact ray passed exactly through a lattice corner or hits within 1e-9 of
+  one, `:wrong?` means a different
+  hit or miss or a different wall cell, and `:error` is the absolute length
+  difference in map units when both hit (nil otherwise)."
+  [{:keys [grid origin dir] :as c} opts]
+  (let [e (exact/cast-exact grid origin dir
+                           {:corner (if (= :dda (:method opts)) :y-first :diagonal)})
+        g (cast/cast-ray grid origin dir opts)
+        both (and (:hit? e) (:hit? g))]
+    {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))
+     :wrong? (or (not= (:hit? e) (:hit? g)) (and both (not= (:cell e) (:cell g))))
+     :error (when both (js/Math.abs (- (:length g) (:length e))))}))

@@ -1,9 +1,11 @@
 (ns raycaster.main
   "The page: the one state atom, the requestAnimationFrame loop, keyboard,
   mouse and touch input and the canvas. All effects live here; everything they feed is pure."
-  (:require [raycaster.camera :as camera]
+  (:require [clojure.string :as str]
+            [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.explain :as explain]
+            [raycaster.families :as fam]
             [raycaster.input :as input]
             [raycaster.meter :as meter]
             [raycaster.player]
@@ -19,7 +21,8 @@
 (defonce held (atom #{}))
 (defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
-                        :tfb nil :timage nil :topdown nil :walk nil :press nil
+                        :tfb nil :timage nil :topdown nil :walk nil :walk-key nil :press nil
+                        :rec nil :text-key nil :failures {} :fail-next {}
                         :frames 0 :stats-ts 0 :acc {}
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
 
@@ -94,9 +97,30 @@
       (set! (.-hidden panel) (not on?))
       (.toggle (.-classList (js/document.querySelector "main")) "explaining" on?))))
 
+(defn- recorder
+  "The explain mode's step recorder, made once: room for 32768 steps (a
+  march with a fine step on a big map may take more; those are counted,
+  not stored)."
+  []
+  (or (:rec @scratch)
+      (let [r (cast/step-buffer 32768)] (swap! scratch assoc :rec r) r)))
+
+(defn- explained-walk
+  "The walk of the explained ray of state `s` for this frame's `rays`,
+  recast only when the map, the ray, the method or the step changed."
+  [s rays]
+  (let [ray (explain/ray-of s rays)
+        k [(:grid s) (:origin ray) (:dir ray) (:column ray) (:method s) (:step s)]]
+    (if (= k (:walk-key @scratch))
+      (:walk @scratch)
+      (let [w (explain/walk (:grid s) ray s (recorder))]
+        (swap! scratch assoc :walk w :walk-key k)
+        w))))
+
 (defn- draw-topdown!
   "Draws the top-down view of state `s` and walk `w` (raycaster.explain)
-  into its canvas, and keeps its layout for the pointer handlers."
+  at the shown step into its canvas, and keeps its layout for the pointer
+  handlers; the step's words go into #step-text."
   [s w]
   (let [^js canvas (js/document.getElementById "topdown")
         [tw th] (fit-canvas! canvas)
@@ -104,13 +128,15 @@
         [tfb timage] (if (and tfb (= tw (.-width tfb)) (= th (.-height tfb)))
                        [tfb timage]
                        (let [fb (render/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
-        l (topdown/layout tw th (:grid s) (explain/focus s w))]
-    (topdown/draw! tfb l (:grid s) (explain/scene s w))
+        k (state/shown-step s)
+        note (get-in s [:explain :note])
+        l (topdown/layout tw th (:grid s) (explain/focus s w k))]
+    (topdown/draw! tfb l (:grid s) (explain/scene s w k))
     (.putImageData (.getContext canvas "2d") timage 0 0)
-    (swap! scratch assoc :tfb tfb :timage timage :topdown l :walk w)
-    (let [^js out (js/document.getElementById "step-text")
-          text (explain/step-text s w)]
-      (when (not= text (.-textContent out)) (set! (.-textContent out) text)))))
+    (swap! scratch assoc :tfb tfb :timage timage :topdown l)
+    (when (not= [w k note] (:text-key @scratch))
+      (swap! scratch assoc :text-key [w k note])
+      (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
 
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @scratch
@@ -134,8 +160,8 @@
       (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
       (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
       (if (:explain? s)
-        (let [w (explain/walk (:grid s) (explain/ray-of s rays) s)]
-          (swap! app state/sync-trace (:steps (:result w)))
+        (let [w (explained-walk s rays)]
+          (swap! app state/sync-trace (:count w))
           (when-let [c (get-in w [:ray :column])] (render/mark-column! fb c (:rays s)))
           (draw-topdown! @app w))
         (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
@@ -206,7 +232,7 @@
   []
   (when-let [w (:walk @scratch)]
     (when (:explain? @app)
-      (clj->js (explain/trace-data w)))))
+      (explain/trace-data w))))
 
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
@@ -237,6 +263,36 @@
     (.click a)
     (.remove a)
     (js/setTimeout #(js/URL.revokeObjectURL url) 10000)))
+
+(defn- show-failing-ray!
+  "Sets up the next ray of the stability families (raycaster.families)
+  where the current method disagrees with the exact reference: its map and
+  pose, shown at the step where its walk parts from the exact walk. The
+  failures of a method are found once (the first press takes a moment)."
+  []
+  (let [s @app
+        opts (cast/check-options {:method (:method s) :step (:step s)})
+        label (str (name (:method s)) (when (= :march (:method s)) (str " " (:step s))))
+        fails (or (get-in @scratch [:failures label])
+                  (let [f (explain/failures (fam/families) opts)]
+                    (swap! scratch assoc-in [:failures label] f)
+                    f))
+        i (get-in @scratch [:fail-next label] 0)]
+    (if (empty? fails)
+      (swap! app assoc-in [:explain :note]
+             (str "No failing ray: " label " agrees with the exact reference on every ray of the stability families."))
+      (let [{:keys [family index case]} (nth fails (mod i (count fails)))
+            w (explain/walk (:grid case) case opts (recorder))
+            k (explain/parting-step w)
+            per (frequencies (map :family fails))
+            counts (str/join ", " (for [f (distinct (map :family fails))] (str f " " (per f))))]
+        (swap! scratch assoc-in [:fail-next label] (inc i))
+        (swap! app state/show-case
+               {:grid (:grid case) :origin (:origin case) :dir (:dir case)
+                :label (str family " #" index) :step k
+                :note (str "Failing ray " (inc (mod i (count fails))) " of " (count fails) " for " label
+                           " in the stability families (" counts "): " family " #" index ", "
+                           (if k (str "parts from the exact walk at step " k) "same walk, different end"))})))))
 
 (defn- pixel-at
   "The position of pointer event `e` on `canvas` in backing-store pixels."
@@ -352,7 +408,7 @@
     (when (nil? @app) (reset! app (state/initial-state)))
     (ui/mount! (js/document.getElementById "controls") #(swap! app %) {:download download-map!})
     (ui/mount-group! (js/document.getElementById "explain-controls") ui/explain-controls
-                     #(swap! app %) {})
+                     #(swap! app %) {:failing-ray show-failing-ray!})
     (listen-editor! canvas (js/document.getElementById "topdown"))
     (js/addEventListener "keydown"
                          (fn [^js e]

@@ -23,8 +23,9 @@
   width) or `{:origin [x y] :dir [dx dy]}` (map units, any non-zero
   length); `:step` the shown step, 1-based, nil for the last; `:count` the
   trace's step count, kept by `sync-trace`; `:pinned?` true when a click
-  fixed the column, so hovering no longer moves it."
-  {:ray {:column 0.5} :step nil :count 0 :playing? false :play-acc 0 :pinned? false})
+  fixed the column, so hovering no longer moves it; `:note` a line shown
+  above the step's words (which failing ray this is)."
+  {:ray {:column 0.5} :step nil :count 0 :playing? false :play-acc 0 :pinned? false :note nil})
 
 (defn initial-state
   "The state the page starts with: the first built-in map (or `map-name`),
@@ -205,7 +206,7 @@
     (if (and (:pinned? ex) (not pin?))
       state
       (update state :explain assoc :ray {:column u} :step nil :playing? false
-              :pinned? (boolean pin?)))))
+              :pinned? (boolean pin?) :note nil))))
 
 (defn click-column
   "State after a click on the view column at fraction `u` of its width: pins
@@ -224,7 +225,7 @@
   ([state [ox oy :as origin] [dx dy :as dir] step]
    (if (and (every? js/isFinite [ox oy dx dy]) (not (and (zero? dx) (zero? dy))))
      (update state :explain assoc :ray {:origin origin :dir dir} :step step
-             :playing? false :pinned? true)
+             :playing? false :pinned? true :note nil)
      state)))
 
 (defn shown-step
@@ -284,15 +285,17 @@
   "State set up to explain one ray of a stability family: `grid` as the
   map (called `label`), the player at the ray's `origin` facing along `dir`
   when they can stand there (else at the map's start), the explained ray
-  exactly `origin` and `dir`, shown at `step` (1-based, nil for the last)."
-  [state {:keys [grid origin dir label step]}]
+  exactly `origin` and `dir`, shown at `step` (1-based, nil for the last),
+  with `note` (which case this is) above the step's words."
+  [state {:keys [grid origin dir label step note]}]
   (let [[ox oy] origin [dx dy] dir
         angle (mod (* (js/Math.atan2 dy dx) (/ 180 js/Math.PI)) 360)
         pos (if (player/blocked? grid ox oy) (grid/start-position grid) [ox oy])]
     (-> state
         (assoc :grid grid :map-name label :map-text (grid/to-text grid) :edited? false
                :player {:pos pos :angle angle} :error nil :explain? true)
-        (explain-ray origin dir step))))
+        (explain-ray origin dir step)
+        (assoc-in [:explain :note] note))))
 
 (def speeds
   "Movement rates: map units per second, degrees per second, FOV degrees per

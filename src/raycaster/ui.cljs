@@ -49,7 +49,7 @@
    {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
     :update (fn [s _] (state/reset-map s))}
    {:id "download-map" :label "Download map" :kind :button :effect :download}
-   {:id "explain" :label "Explain (X)" :kind :button :pressed :explain?
+   {:id "explain-mode" :label "Explain (X)" :kind :button :pressed :explain?
     :update (fn [s _] (state/toggle-explain s))}])
 
 (def explain-controls
@@ -67,6 +67,8 @@
     :update (fn [s _] (state/explain-step s :next))}
    {:id "step-last" :label "last »" :title "last step (End)" :kind :button
     :update (fn [s _] (state/explain-step s :last))}
+   {:id "failing-ray" :label "Show a failing ray" :title "a ray of the stability families where this method is wrong"
+    :kind :button :effect :failing-ray}
    {:id "tool" :label "Press on the view" :kind :select :options ["ray" "walls"]
     :value (comp name :tool)
     :update #(state/set-tool %1 (keyword %2))}])

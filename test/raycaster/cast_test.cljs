@@ -5,6 +5,7 @@
             [clojure.string :as str]
             [raycaster.cast :as cast]
             [raycaster.exact :as exact]
+            [raycaster.families :as fam]
             [raycaster.test-util :as u :refer [delta= rel=]]))
 
 (def all-methods [:subcell :subcell-fixed :dda :march])
@@ -248,3 +249,108 @@
   (testing "each repair alone is selectable for the lab"
     (doseq [rep (keys cast/repairs)]
       (is (:hit? (ray u/box [2.5 2.5] [1 0.3] :subcell :repairs #{rep})) (str rep)))))
+
+;; --- the step recorder ---------------------------------------------------------
+
+(defn- traced
+  "Casts one ray with `cast-traced!` and with `cast-into!`: [traced-result
+  plain-result steps], the steps read from the recorder."
+  [g [ox oy] [dx dy] method step]
+  (let [b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 32768)]
+    (doseq [x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
+    (cast/cast-traced! b 0 g ox oy method step js/Infinity rec)
+    (cast/cast-into! b2 0 g ox oy method step js/Infinity)
+    [(cast/read-ray b 0) (cast/read-ray b2 0)
+     (mapv #(cast/read-step rec method %) (range 1 (inc (min 32768 (cast/step-count rec)))))
+     (cast/step-count rec)]))
+
+(def ^:private trace-cases
+  "Rays for the recorder: a few named ones and 12 of every stability family
+  but the 1200-cell corridor (3 of those)."
+  (concat [{:grid u/box :origin [2.5 2.5] :dir [1 0]}
+           {:grid u/box :origin [2.5 2.5] :dir [1 1]}
+           {:grid u/box :origin [2 2.5] :dir [-1 0.3]}
+           {:grid u/box :origin [0.5 0.5] :dir [1 0]}          ; starts in a wall
+           {:grid u/open-field :origin [1.5 1.5] :dir [-1 -0.2]}  ; leaves the map
+           {:grid u/box :origin [7 7] :dir [1 0]}]              ; starts off the map
+          (mapcat (fn [{:keys [name cases]}] (take (if (= name "long") 3 12) cases))
+                  (fam/families 12))))
+
+(deftest recorded-steps-are-the-walk
+  (doseq [method all-methods
+          {:keys [grid origin dir]} trace-cases
+          :let [step (if (= method :march) 0.05 0.01)
+                [r plain steps n] (traced grid origin dir method step)
+                last-step (peek steps)]]
+    (testing (str (name method) " " (pr-str origin) " " (pr-str dir))
+      (is (= plain r) "the traced walk returns what the renderer's walk returns")
+      (is (= (:steps r) n (count steps)) "one recorded step per step")
+      (when last-step
+        (is (= (if (:hit? r) (:point r) (:new-point last-step)) (:new-point last-step))
+            "the last step ends exactly at the result's point")
+        (when (and (:hit? r) (not= method :march))
+          (is (= (:cell r) (if (= method :dda) (:next-cell last-step) (:new-parent last-step)))
+              "and in its cell"))
+        (when (= method :march)
+          (is (= (:cell last-step) (or (:cell r) (:cell last-step))))))
+      (when (#{:subcell :subcell-fixed} method)
+        (doseq [[a b] (partition 2 1 steps)]
+          (is (= (:new-point a) (:point b)) "each step starts where the last one ended"))))))
+
+(deftest subcell-steps-satisfy-the-articles-relations
+  (doseq [method [:subcell :subcell-fixed]
+          {:keys [grid origin dir]} trace-cases
+          :let [[_ _ steps] (traced grid origin dir method 0.01)
+                [ux uy] (cast/unit dir)]
+          {:keys [point sub side new-point ray-angle diagonal-angle cross] :as s} steps
+          :let [[px py] point [sw sh] sub [nx ny] new-point]]
+    (testing (str (name method) " " (pr-str origin) " " (pr-str dir) " step " (:k s))
+      (let [[cx cy] (:parent s)
+            far-x (if (< ux 0) cx (inc cx))
+            far-y (if (< uy 0) cy (inc cy))
+            near? #(delta= %1 %2 1e-9)]
+        (testing "the sub cell has the point as a vertex and reaches the parent's far sides"
+          (is (near? (+ px sw) far-x) (pr-str s))
+          (is (near? (+ py sh) far-y) (pr-str s)))
+        (testing "the new point lies on the side chosen (exactly, once repaired)"
+          (let [on? (if (= method :subcell-fixed) = near?)]
+            (case side
+              :x (is (on? far-x nx) (pr-str s))
+              :y (is (on? far-y ny) (pr-str s))
+              :corner (is (and (on? far-x nx) (on? far-y ny)) (pr-str s))
+              :unit-step (is (delta= 1 (:scale s) 1e-9) "the seed's fallback steps by 1")))))
+      (testing "the side chosen is the one the test picks"
+        (if (= method :subcell)
+          ;; the article: at or below the diagonal's angle -> the vertical side
+          (cond
+            (and (<= ray-angle diagonal-angle) (not (zero? ux))) (is (= :x side))
+            (and (> ray-angle diagonal-angle) (not (zero? uy))) (is (= :y side))
+            :else (is (= :unit-step side)))
+          ;; repaired: |w| |dy| < |h| |dx| -> the vertical side first
+          (let [[a c] cross]
+            (cond (< a (* c (- 1 1e-12))) (is (= :x side) (pr-str s))
+                  (> a (* c (+ 1 1e-12))) (is (= :y side) (pr-str s))
+                  :else (is (#{:x :y :corner} side)))))))))
+
+(deftest the-recorder-counts-steps-beyond-its-capacity
+  (let [b (cast/ray-buffer 1) rec (cast/step-buffer 4)
+        g (u/grid "##########" "#........#" "##########")]
+    (aset (.-dir-x b) 0 1) (aset (.-dir-y b) 0 0)
+    (cast/cast-traced! b 0 g 1.5 1.5 :march 0.5 js/Infinity rec)
+    (is (= 15 (cast/step-count rec) (:steps (cast/read-ray b 0))) "edge case: 15 samples, 4 stored")
+    (is (= [3.5 1.5] (:new-point (cast/read-step rec :march 4))))
+    (testing "a second ray resets the count"
+      (cast/cast-traced! b 0 g 8.5 1.5 :march 0.5 js/Infinity rec)
+      (is (= 1 (cast/step-count rec))))))
+
+(deftest the-renderers-walks-carry-no-recorder
+  ;; defwalk (raycaster/cast.clj) compiles each walk twice: the renderer's
+  ;; copy has its rec! forms removed, so not one recording instruction
+  (doseq [[label off on] [["subcell" (js* "raycaster.cast.cast_subcell_BANG_") (js* "raycaster.cast.cast_subcell_rec_BANG_")]
+                          ["dda" (js* "raycaster.cast.cast_dda_BANG_") (js* "raycaster.cast.cast_dda_rec_BANG_")]
+                          ["march" (js* "raycaster.cast.cast_march_BANG_") (js* "raycaster.cast.cast_march_rec_BANG_")]]]
+    (testing label
+      (is (= (inc (.-length off)) (.-length on)) "the recording copy takes the recorder as well")
+      (is (str/includes? (str on) ".capacity"))
+      (is (not (str/includes? (str off) ".capacity")))
+      (is (not (str/includes? (str off) ".count"))))))

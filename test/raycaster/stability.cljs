@@ -6,7 +6,6 @@
   in docs/stability.md from the same data."
   (:refer-clojure :exclude [methods])
   (:require [raycaster.cast :as cast]
-            [raycaster.exact :as exact]
             [raycaster.families :as fam]))
 
 ;; --- running them ----------------------------------------------------------
@@ -46,33 +45,6 @@
     {:k k :cell [(js/Math.floor (+ (first origin) (* ux t)))
                  (js/Math.floor (+ (second origin) (* uy t)))]}))
 
-(defn near-corner?
-  "True when a ray along `dir`, not axis-aligned, hits at `[x y]` within 1e-9
-  of a lattice corner in both coordinates: in floating point that is a
-  corner tie. (A ray along a grid line meets lattice points without any tie:
-  its row or column is fixed.)"
-  [[x y] dir]
-  (let [[ux uy] (cast/unit dir)]
-    (boolean (and x (> (js/Math.abs ux) 1e-9) (> (js/Math.abs uy) 1e-9)
-                  (< (js/Math.abs (- x (js/Math.round x))) 1e-9)
-                  (< (js/Math.abs (- y (js/Math.round y))) 1e-9)))))
-
-(defn outcome
-  "One case cast by the method with `opts` and by the exact reference:
-  `{:case c :exact e :got g :tie? :wrong? :error}`, where `:tie?` means the
-  exact ray passed exactly through a lattice corner or hits within 1e-9 of
-  one, `:wrong?` means a different
-  hit or miss or a different wall cell, and `:error` is the absolute length
-  difference in map units when both hit (nil otherwise)."
-  [{:keys [grid origin dir] :as c} opts]
-  (let [e (exact/cast-exact grid origin dir
-                           {:corner (if (= :dda (:method opts)) :y-first :diagonal)})
-        g (cast/cast-ray grid origin dir opts)
-        both (and (:hit? e) (:hit? g))]
-    {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))
-     :wrong? (or (not= (:hit? e) (:hit? g)) (and both (not= (:cell e) (:cell g))))
-     :error (when both (js/Math.abs (- (:length g) (:length e))))}))
-
 (defn summarize
   "Statistics of a family's outcomes for one method: `:rays`, `:ties` (rays
   through a lattice corner before the hit or hitting next to one), `:wrong` (wrong hit/miss or cell,
@@ -101,5 +73,5 @@
   ([fams]
    (vec (for [{:keys [name cases]} fams
               [label opts] methods]
-          (let [outs (mapv #(outcome % opts) cases)]
+          (let [outs (mapv #(fam/outcome % opts) cases)]
             {:family name :method label :opts opts :outcomes outs :summary (summarize outs)})))))

@@ -421,6 +421,66 @@
               ;; per-sample ratios, for their spread
               :ratio-cast-samples (mapv #(/ (nth % 1) (nth % 0)) ts)})))
 
+;; --- the step recorder ---------------------------------------------------------------
+
+(defn ^:export recorder-cost
+  "What the explain mode's step recorder costs, per method (`methods`, JS
+  array of names; `step` for march), plane projection, every fixed view:
+  ns per ray, sampled interleaved, of the renderer's path
+  (`raycaster.cast/cast-all!`), the same walks ray by ray through
+  `cast-into!` (recorder off: the walk `defwalk` compiles without its
+  `rec!` forms) and through `cast-traced!` into one reused StepBuffer
+  (recorder on). Also checks that the traced walks return the same lengths,
+  cells and step counts as the renderer's."
+  [methods step min-ms samples warm-ms]
+  (let [avs (aimed-views)
+        rec (cast/step-buffer 65536)
+        rays (* rays-per-view (count avs))
+        one (cast/ray-buffer rays-per-view)]
+    (clj->js
+     (vec
+      (for [m (js->clj methods)
+            :let [method (keyword m)
+                  opts (assoc frame-opts :method method :step step)
+                  {:keys [max-distance]} opts
+                  per-ray! (fn [traced?]
+                             (doseq [[v ^cast/RayBuffer b] avs]
+                               (let [g (:grid v) [x y] (:pos (:cam v))]
+                                 (.set (.-dir-x one) (.-dir-x b))
+                                 (.set (.-dir-y one) (.-dir-y b))
+                                 (dotimes [i rays-per-view]
+                                   (if traced?
+                                     (cast/cast-traced! one i g x y method step max-distance rec)
+                                     (cast/cast-into! one i g x y method step max-distance))))))
+                  mismatch (reduce
+                            (fn [acc [v ^cast/RayBuffer b]]
+                              (let [g (:grid v) [x y] (:pos (:cam v))]
+                                (cljs-cast-only! b g x y opts)
+                                (.set (.-dir-x one) (.-dir-x b))
+                                (.set (.-dir-y one) (.-dir-y b))
+                                (+ acc (count (for [i (range rays-per-view)
+                                                    :let [_ (cast/cast-traced! one i g x y method step max-distance rec)]
+                                                    :when (not (and (= (aget (.-len b) i) (aget (.-len one) i))
+                                                                    (= (aget (.-cell-x b) i) (aget (.-cell-x one) i))
+                                                                    (= (aget (.-steps b) i) (aget (.-steps one) i)
+                                                                       (cast/step-count rec))))]
+                                                i)))))
+                            0 avs)
+                  f-all #(doseq [[v b] avs]
+                           (let [[x y] (:pos (:cam v))] (cljs-cast-only! b (:grid v) x y opts)))
+                  f-off #(per-ray! false)
+                  f-on #(per-ray! true)
+                  r-all (calibrate f-all warm-ms min-ms)
+                  r-off (calibrate f-off warm-ms min-ms)
+                  r-on (calibrate f-on warm-ms min-ms)
+                  ts (vec (for [_ (range samples)]
+                            [(sample f-all r-all) (sample f-off r-off) (sample f-on r-on)]))
+                  nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]]
+        {:method m :step (when (= m "march") step) :rays rays :mismatched-rays mismatch
+         :renderer-ns-per-ray (nsr 0) :off-ns-per-ray (nsr 1) :on-ns-per-ray (nsr 2)
+         :off-over-renderer (/ (:median (nsr 1)) (:median (nsr 0)))
+         :on-over-off (/ (:median (nsr 2)) (:median (nsr 1)))})))))
+
 ;; --- allocation ----------------------------------------------------------------------
 
 (def ^:private alloc-state (atom nil))
