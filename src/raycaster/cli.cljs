@@ -137,6 +137,10 @@
                             :parse-fn a-whole-number :validate (in-range 1 16384))
                        (opt nil "--rays N" "rays, 1 to W (default W: one per column)"
                             :parse-fn a-whole-number :validate (in-range 1 16384))
+                       (opt nil "--textures on|off" "textured walls, or flat colours (default on)"
+                            :parse-fn (one-of "textures" [:on :off]))
+                       (opt nil "--floor F" "textured | flat floor and ceiling (default textured)"
+                            :parse-fn (one-of "floor" [:textured :flat]))
                        (opt nil "--minimap" "draw the top-down map with the rays in the corner")
                        (opt nil "--out FILE" "the PNG file to write, - for stdout (required)"
                             :parse-fn (value identity))
@@ -421,9 +425,13 @@ options:
             (if (> n w) (fail (str "--rays: " n " is more than --width " w)) n)
             w)
         fb (render/framebuffer w h)
-        rays (cast/ray-buffer n)]
+        rays (cast/ray-buffer n)
+        ;; the floor follows one direction per pixel column, as in the page
+        cols (if (= n w) rays (camera/aim! (cast/ray-buffer w) camera projection))]
     (camera/cast-view! rays grid camera projection copts)
-    (render/draw-view! fb rays)
+    (render/draw-view! fb rays {:textured-walls? (not= :off (:textures opts))
+                                :textured-floor? (not= :flat (:floor opts))
+                                :origin (:pos camera) :columns cols})
     (when (:minimap opts)
       (render/draw-minimap! fb grid rays (:pos camera)))
     (let [bytes (png/encode w h (.-bytes ^render/Framebuffer fb) #(.deflateSync zlib %))]

@@ -19,6 +19,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]))
 
@@ -38,5 +39,6 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test])

@@ -330,9 +330,9 @@
                (let [t0 (now)
                      _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
                      t1 (now)
-                     _ (render/draw-background! fb flat)
+                     _ (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
                      t2 (now)
-                     _ (render/draw-walls! fb rays flat)
+                     _ (render/draw-walls! fb flat)
                      t3 (now)
                      _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
                      t4 (now)
@@ -499,12 +499,12 @@
         (case stage
           "none" nil
           "cast" (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-          "background" (render/draw-background! fb flat)
-          "walls" (render/draw-walls! fb rays flat)
+          "background" (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
+          "walls" (render/draw-walls! fb flat)
           "minimap" (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
           "frame" (do (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-                      (render/draw-background! fb flat)
-                      (render/draw-walls! fb rays flat)
+                      (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
+                      (render/draw-walls! fb flat)
                       (render/draw-minimap! fb (:grid v) rays (:pos (:cam v))))
           "js" (let [[av ^cast/RayBuffer b] (nth avs (mod k nv)) g (:grid av) [x y] (:pos (:cam av))]
                  (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
