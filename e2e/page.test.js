@@ -703,6 +703,7 @@ async function main() {
     });
 
     await check('the explain mode keeps 60 fps: a frame\'s work fits in 1/60 s', async () => {
+      await sleep(1000); // let the garbage of the failing-ray search be collected first
       const r = await frameRate(page);
       console.log(`       explain mode: ${r.frames} frames in 3 s = ${r.fps.toFixed(1)} fps; HUD "${r.hud}"`);
       metrics.explainFps = r.fps;
