@@ -158,7 +158,7 @@
         {:keys [rays ref wrong cols fb image]} (buffers-for (:rays s) w h)
         cam (state/camera s)
         ;; with fog on, nothing past the fog is visible: rays stop there
-        opts {:method (:method s) :step (:step s) :max-distance (state/max-distance s)}
+        opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
         style (state/view-style s (:pos cam))
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)

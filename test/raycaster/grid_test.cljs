@@ -77,6 +77,15 @@
                                     (for [y (range h)] [0 y]) (for [y (range h)] [(dec w) y])))))
               maps/builtin))))
 
+(deftest a-leading-byte-order-mark-is-skipped
+  ;; refused before ("character U+FEFF is not a tile") while a --rays-from
+  ;; stream accepted one: now both skip it at the very start
+  (let [g (grid/parse "\uFEFF###\n#.#\n###" "bom.txt")]
+    (is (= 3 (:width g)))
+    (is (grid/solid? g 0 0)))
+  (is (thrown-with-msg? js/Error #"bom.txt:2:2: character U\+FEFF is not a tile"
+                        (grid/parse "###\n#\uFEFF#\n###" "bom.txt"))))
+
 (deftest to-text-round-trips
   (doseq [[name text] (conj maps/builtin ["zeros" "101\n1@1\n111"] ["no start" "###\n#.#\n###"])]
     (let [g (grid/parse text name)
