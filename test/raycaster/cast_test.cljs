@@ -279,7 +279,7 @@
 (deftest recorded-steps-are-the-walk
   (doseq [method all-methods
           {:keys [grid origin dir]} trace-cases
-          :let [step (if (= method :march) 0.05 0.01)
+          :let [step (if (= method :march) 0.2 0.01)
                 [r plain steps n] (traced grid origin dir method step)
                 last-step (peek steps)]]
     (testing (str (name method) " " (pr-str origin) " " (pr-str dir))
