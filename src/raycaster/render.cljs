@@ -445,41 +445,54 @@
         (recur (inc y))))
     fb))
 
+(def ^:private band
+  "Rows per band of the textured walls pass (see `draw-textured-walls!`)."
+  32)
+
 (defn- draw-textured-walls!
   "The wall textures on every pixel a wall covers: row y of column x shows
   texture row `wall-v` of the column's texel column, fogged by the
   column's fog weight. Column by column, as Lode Vandevenne's tutorial
-  draws them: the atlas stores each texture's columns contiguously, and one
-  texture column per screen column keeps the stepping to an add."
+  draws them (the atlas stores each texture's columns contiguously), but a
+  band of `band` rows at a time: a whole column of a wide frame touches
+  over a thousand cache lines, a band's columns share a few, so the cost
+  per pixel does not grow with the width."
   [^Framebuffer fb ^tex/TextureSet ts style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
         alpha (.-alpha fb)
-        [frb fgg] (fog-parts style)]
+        [frb fgg] (fog-parts style)
+        first-row (loop [x 0, m h] (if (< x w) (recur (inc x) (js/Math.min m (aget top x))) m))]
     ;; deliberate mutation: the framebuffer
-    (loop [x 0]
-      (when (< x w)
-        (let [tp (aget top x)]
-          (when (< tp h)
-            (let [end (* (- h tp) w)
-                  base (aget texel x)
-                  step (aget vstep x)
-                  v0x (aget v0 x)
-                  a (aget alpha x)]
-              (if (> a 0)
-                (let [arb (* a frb) ag (* a fgg)]
-                  (loop [i (+ (* tp w) x), y tp]
-                    (when (< i end)
-                      (let [v (+ v0x (* y step))] ; wall-v, inlined
-                        (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
-                                           a arb ag)))
-                      (recur (+ i w) (inc y)))))
-                (loop [i (+ (* tp w) x), y tp]
-                  (when (< i end)
-                    (let [v (+ v0x (* y step))] ; wall-v, inlined
-                      (aset all i (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
-                    (recur (+ i w) (inc y))))))))
-        (recur (inc x))))
+    (loop [b0 first-row]
+      (when (< b0 (- h first-row))
+        (let [b1 (js/Math.min (+ b0 band) (- h first-row))]
+          (loop [x 0]
+            (when (< x w)
+              (let [tp (aget top x)
+                    y0 (js/Math.max tp b0)
+                    y1 (js/Math.min (- h tp) b1)]
+                (when (< y0 y1)
+                  (let [end (+ (* y1 w) x)
+                        base (aget texel x)
+                        step (aget vstep x)
+                        v0x (aget v0 x)
+                        a (aget alpha x)]
+                    (if (> a 0)
+                      (let [arb (* a frb) ag (* a fgg)]
+                        (loop [i (+ (* y0 w) x), y y0]
+                          (when (< i end)
+                            (let [v (+ v0x (* y step))] ; wall-v, inlined
+                              (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
+                                                 a arb ag)))
+                            (recur (+ i w) (inc y)))))
+                      (loop [i (+ (* y0 w) x), y y0]
+                        (when (< i end)
+                          (let [v (+ v0x (* y step))] ; wall-v, inlined
+                            (aset all i (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
+                          (recur (+ i w) (inc y))))))))
+              (recur (inc x))))
+          (recur b1))))
     fb))
 
 (defn- draw-flat-walls!
