@@ -277,6 +277,142 @@ async function main() {
       await frames(page, 2);
     });
 
+    const setRange = (id, v) => page.$eval(`#${id}`, (e, v) => {
+      e.value = String(v); e.dispatchEvent(new Event('input', { bubbles: true }));
+    }, v);
+
+    await check("the seed's keys: I/O widen/narrow the FOV 1° a press, K/L double/halve the rays", async () => {
+      await setRange('fov', 66);
+      await setRange('rays', 256);
+      await frames(page, 2);
+      await page.focus('#view');
+      const press = async (code, n = 1) => { for (let i = 0; i < n; i++) await page.keyboard.press(code); await frames(page, 2); };
+      await press('KeyI');
+      let s = await state(page);
+      assert(s.fov === 67, `I: fov ${s.fov}, expected 67`);
+      await press('KeyO', 3);
+      s = await state(page);
+      assert(s.fov === 64, `O three times: fov ${s.fov}, expected 64`);
+      await press('KeyK');
+      s = await state(page);
+      assert(s.rays === 512, `K: rays ${s.rays}, expected 512`);
+      await press('KeyL', 2);
+      s = await state(page);
+      assert(s.rays === 128, `L twice: rays ${s.rays}, expected 128`);
+      await press('KeyK', 5);
+      s = await state(page);
+      assert(s.rays === 1024, `K five times: rays ${s.rays}, expected the column count 1024`);
+      const help = await page.$eval('.help', (e) => e.textContent);
+      assert(/I\/O: wider\/narrower FOV/.test(help) && /K\/L: double\/halve rays/.test(help), `help line ${help}`);
+      await setRange('fov', 66);
+    });
+
+    await check('settings survive a transient resize: 50 px casts 26 rays, widening brings back the count asked', async () => {
+      await setRange('rays', 512);
+      await frames(page, 2);
+      await page.setViewport({ ...VIEWPORT, width: 50 });
+      await frames(page, 3);
+      let s = await state(page);
+      const cw = await page.$eval('#view', (c) => c.width);
+      assert(cw === 26, `canvas ${cw} px wide at a 50 px viewport`);
+      assert(s.rays === 26 && s.rays_asked === 512, `at 50 px: rays ${s.rays}, asked ${s.rays_asked}`);
+      await page.setViewport(VIEWPORT);
+      await frames(page, 3);
+      s = await state(page);
+      assert(s.rays === 512, `after widening: rays ${s.rays}, expected 512 again`);
+    });
+
+    /** A fresh tab on `u`, its console and page errors collected in `errs`. */
+    const openPage = async (u, errs) => {
+      const p = await browser.newPage();
+      await p.setViewport(VIEWPORT);
+      p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
+      p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
+      await p.goto(u, { waitUntil: 'load' });
+      await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+      await frames(p, 5);
+      return p;
+    };
+    const near = (a, b, eps) => Math.abs(a - b) <= eps;
+
+    await check('the URL fragment follows the view, and a reload comes back to it', async () => {
+      await holdKey(page, 'KeyD', 300);
+      await holdKey(page, 'KeyW', 300);
+      await setRange('fov', 90);
+      await page.select('#method', 'march');
+      await page.select('#step', '0.1');
+      await page.select('#projection', 'plane');
+      await setRange('rays', 300);
+      await page.click('#overlay');
+      await sleep(600); // the fragment is written at most every 250 ms
+      const before = await state(page);
+      const hash = await page.evaluate(() => location.hash);
+      for (const part of ['map=courtyard', 'fov=90', 'rays=300', 'method=march', 'step=0.1', 'projection=plane', 'overlay=1']) {
+        assert(hash.includes(part), `fragment ${hash} lacks ${part}`);
+      }
+      await page.reload({ waitUntil: 'load' });
+      await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+      await frames(page, 3);
+      const after = await state(page);
+      assert(near(after.pos[0], before.pos[0], 1e-4) && near(after.pos[1], before.pos[1], 1e-4) &&
+             near(after.angle, before.angle, 0.01), `pose ${after.pos} ${after.angle} after reload, was ${before.pos} ${before.angle}`);
+      for (const k of ['fov', 'rays', 'method', 'projection', 'map']) {
+        assert(after[k] === before[k], `${k} ${after[k]} after reload, was ${before[k]}`);
+      }
+      assert(await page.$eval('#overlay', (e) => e.checked), 'the overlay switch is off after reload');
+      assert(await page.$eval('#error', (e) => e.hidden), 'an error shows after reload');
+      await page.click('#overlay');
+      await page.select('#method', 'dda');
+      await page.select('#projection', 'fan');
+      await setRange('fov', 66);
+    });
+
+    await check('a shared link opens its view (in a new tab, and by changing the fragment)', async () => {
+      const errs = [];
+      const link = '#map=maze&pos=3.5,1.5&angle=30&fov=90&method=march&step=0.1&rays=200';
+      const p = await openPage(url + link, errs);
+      try {
+        const s = await state(p);
+        assert(s.map === 'maze' && s.pos[0] === 3.5 && s.pos[1] === 1.5 && s.angle === 30 &&
+               s.fov === 90 && s.method === 'march' && s.rays === 200, `state ${JSON.stringify(s)}`);
+        assert(await p.$eval('#error', (e) => e.hidden), 'an error shows for a good link');
+        assert((await picture(p)).wallShare > 0.3, 'no walls drawn');
+        await p.evaluate(() => { location.hash = 'map=courtyard&pos=5.5,3.5&angle=90'; });
+        await frames(p, 3);
+        const t = await state(p);
+        assert(t.map === 'courtyard' && t.pos[0] === 5.5 && t.angle === 90 && t.fov === 66,
+               `after changing the fragment: ${JSON.stringify(t)}`);
+        assert(errs.length === 0, errs.join('\n'));
+      } finally { await p.close(); }
+    });
+
+    await check('a bad fragment falls back to defaults with a visible message', async () => {
+      const errs = [];
+      const p = await openPage(url + '#map=nowhere&fov=wide&pos=0.5,0.5&zoom=2&%E0%A4%A', errs);
+      try {
+        const s = await state(p);
+        assert(s.map === 'courtyard' && s.fov === 66 && s.pos[0] === 3.5 && s.pos[1] === 2.5, `state ${JSON.stringify(s)}`);
+        assert(!(await p.$eval('#error', (e) => e.hidden)), 'no message shown');
+        const text = await p.$eval('#error', (e) => e.textContent);
+        for (const part of ['map=nowhere', 'fov=wide', 'pos=0.5,0.5', '"zoom"']) {
+          assert(text.includes(part), `message ${JSON.stringify(text)} does not name ${part}`);
+        }
+        assert((await picture(p)).wallShare > 0.5, 'the default view is not drawn');
+        assert(errs.length === 0, errs.join('\n'));
+      } finally { await p.close(); }
+    });
+
+    await check('init runs once: a second call starts no second loop', async () => {
+      const s0 = await state(page);
+      assert(s0.inits === 1, `init called ${s0.inits} times on load`);
+      await page.evaluate(() => raycaster.main.init());
+      const a = (await state(page)).frames;
+      await frames(page, 30);
+      const b = (await state(page)).frames;
+      assert(b - a < 45, `${b - a} frames drawn in 30 animation frames: a second loop runs`);
+      assert(await page.$$eval('#fov', (l) => l.length) === 1, 'controls mounted twice');
+    });
+
     await check('no console errors or page errors during the session', async () => {
       assert(problems.length === 0, problems.join('\n'));
     });

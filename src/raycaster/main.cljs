@@ -7,22 +7,27 @@
             [raycaster.player]
             [raycaster.render :as render]
             [raycaster.state :as state]
-            [raycaster.ui :as ui]))
+            [raycaster.ui :as ui]
+            [raycaster.url :as url]))
 
 (defonce app (atom nil))
 
 ;; Effects-side scratch: held keys, reused buffers, frame timing.
 (defonce held (atom #{}))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :fb nil :image nil :last-ts nil
-                        :frames 0 :stats-ts 0 :acc {}
+                        :frames 0 :frame-count 0 :stats-ts 0 :acc {}
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0}}))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
   {"KeyW" :forward "ArrowUp" :forward "KeyS" :back "ArrowDown" :back
    "KeyA" :left "ArrowLeft" :left "KeyD" :right "ArrowRight" :right
-   "KeyQ" :strafe-left "KeyE" :strafe-right
-   "KeyI" :fov-down "KeyO" :fov-up "KeyK" :rays-down "KeyL" :rays-up})
+   "KeyQ" :strafe-left "KeyE" :strafe-right})
+
+(def key-presses
+  "KeyboardEvent.code to the action of `raycaster.state/press` each keydown
+  (the keyboard's own repeat repeats it while the key is held)."
+  {"KeyI" :fov-wider "KeyO" :fov-narrower "KeyK" :rays-double "KeyL" :rays-halve})
 
 (defn- show-error! [msg]
   (let [^js e (js/document.getElementById "error")]
@@ -70,13 +75,35 @@
                                :error-px (:error-px sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
+(defonce ^:private inits (atom 0))
+
+(defn- from-url!
+  "Sets the state to the view the URL fragment names, over the defaults; a
+  bad part of it keeps its default and is named in the error line."
+  []
+  (let [{s :state :keys [problems]} (url/restore (state/initial-state) js/location.hash)]
+    (reset! app (cond-> s (seq problems) (assoc :error (url/message problems))))
+    (swap! scratch assoc :fragment (url/fragment s))))
+
+(defn- write-url!
+  "Keeps the URL fragment showing the view of `s` (at most every 250 ms of
+  frame time `ts`, only when it changed, replacing the history entry), so a
+  reload comes back to it and the address bar shares it."
+  [s ts]
+  (let [{:keys [fragment url-ts]} @scratch]
+    (when (>= (- ts (or url-ts 0)) 250)
+      (let [f (url/fragment s)]
+        (swap! scratch assoc :url-ts ts :fragment f)
+        (when (not= f fragment)
+          (js/history.replaceState nil "" (str "#" f)))))))
+
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @scratch
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
         s (swap! app #(-> % (state/set-max-rays w) (state/tick {:dt dt :keys @held})))
-        {:keys [rays ref wrong fb image]} (buffers-for (:rays s) w h)
+        {:keys [rays ref wrong fb image]} (buffers-for (state/ray-count s) w h)
         cam (state/camera s)
         opts {:method (:method s) :step (:step s) :max-distance js/Infinity}
         tc (js/performance.now)]
@@ -86,14 +113,15 @@
           error-px (meter/measure! rays ref wrong h)
           t2 (js/performance.now)]
       (render/draw-view! fb rays {:fog-distance (when (:fog? s) 24)})
-      (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
+      (when (:overlay? s) (render/tint-columns! fb wrong (state/ray-count s)))
       (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
-        (swap! scratch assoc :last-ts ts)
+        (swap! scratch #(-> % (assoc :last-ts ts) (update :frame-count inc)))
         (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px})))
     (ui/sync! s)
+    (write-url! s ts)
     (show-error! (:error s))
     (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))
 
@@ -108,13 +136,15 @@
          (js/console.error e))))))
 
 (defn ^:export debug-state
-  "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays,
-  method, projection, map, error."
+  "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
+  (cast), rays_asked, method, projection, map, error, inits (how many times
+  `init` was called), frames (drawn since the page loaded)."
   []
   (let [s @app]
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
-              :fov (:fov s) :rays (:rays s) :method (name (:method s))
-              :projection (name (:projection s)) :map (:map-name s) :error (:error s)})))
+              :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
+              :projection (name (:projection s)) :map (:map-name s) :error (:error s)
+              :inits @inits :frames (:frame-count @scratch)})))
 
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
@@ -124,17 +154,40 @@
                        s
                        (assoc s :player {:pos [x y] :angle angle})))))
 
-(defn ^:export init []
-  (let [^js canvas (js/document.getElementById "view")
-        ctx (.getContext canvas "2d")]
-    (when (nil? @app) (reset! app (state/initial-state)))
-    (ui/mount! (js/document.getElementById "controls") #(swap! app %))
-    (js/addEventListener "keydown"
-                         (fn [^js e]
-                           (when-let [a (key-actions (.-code e))]
-                             (when-not (= "INPUT" (some-> js/document.activeElement .-tagName))
-                               (.preventDefault e))
-                             (swap! held conj a))))
-    (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
-    (js/addEventListener "blur" (fn [_] (reset! held #{})))
-    (loop! canvas ctx)))
+(defn- mount-controls! []
+  (let [^js root (js/document.getElementById "controls")]
+    (.replaceChildren root)
+    (ui/mount! root #(swap! app %))))
+
+(defn ^:export init
+  "Starts the page: state from the URL fragment, controls, keys, the frame
+  loop. Runs once: index.html calls it, and so does shadow-cljs's
+  `:init-fn`; later calls do nothing."
+  []
+  (when (= 1 (swap! inits inc))
+    (let [^js canvas (js/document.getElementById "view")
+          ctx (.getContext canvas "2d")]
+      (when (nil? @app) (from-url!))
+      (mount-controls!)
+      (js/addEventListener "hashchange"
+                           (fn [_] (when (not= (subs js/location.hash 1) (:fragment @scratch))
+                                     (from-url!))))
+      (js/addEventListener "keydown"
+                           (fn [^js e]
+                             (let [in-input? (= "INPUT" (some-> js/document.activeElement .-tagName))]
+                               (when-let [a (key-actions (.-code e))]
+                                 (when-not in-input? (.preventDefault e))
+                                 (swap! held conj a))
+                               (when-let [a (key-presses (.-code e))]
+                                 (when-not in-input? (.preventDefault e))
+                                 (swap! app state/press a)))))
+      (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
+      (js/addEventListener "blur" (fn [_] (reset! held #{})))
+      (loop! canvas ctx))))
+
+(defn ^:dev/after-load remount!
+  "Called by shadow-cljs after a hot reload: rebuilds the controls from the
+  new code. The state atom and the frame loop are kept, so the player stays
+  where they were."
+  []
+  (mount-controls!))

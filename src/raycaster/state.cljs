@@ -35,8 +35,8 @@
     (if (js/isFinite fov) (assoc state :fov (clamp lo hi fov)) state)))
 
 (defn set-rays
-  "State with the ray count set to `n`, rounded and clamped to 16 .. the
-  number of screen columns (`:max-rays`)."
+  "State with the ray count the user asks for set to `n`, rounded and
+  clamped to 16 .. the number of screen columns (`:max-rays`) at the time."
   [state n]
   (let [[lo hi] (:rays limits)]
     (if (js/isFinite n)
@@ -44,10 +44,17 @@
       state)))
 
 (defn set-max-rays
-  "State for a view `columns` pixels wide: rays never need to exceed the
-  column count, so the ray count is clamped to it."
+  "State for a view `columns` pixels wide. Only the cast count follows the
+  view (`ray-count`); the count asked for in `:rays` stays, so narrowing
+  the window and widening it again loses nothing."
   [state columns]
-  (set-rays (assoc state :max-rays (max 16 (js/Math.floor columns))) (:rays state)))
+  (assoc state :max-rays (max 16 (js/Math.floor columns))))
+
+(defn ray-count
+  "The number of rays to cast: the count asked for (`:rays`), at most the
+  view's column count (`:max-rays`)."
+  [state]
+  (min (:rays state) (:max-rays state)))
 
 (defn set-step
   "State with the march step set to `s` map units, clamped to the limits."
@@ -80,9 +87,8 @@
 (defn clear-error [state] (assoc state :error nil))
 
 (def speeds
-  "Movement rates: map units per second, degrees per second, FOV degrees per
-  second, rays per second."
-  {:move 3 :turn 110 :fov 40 :rays 240})
+  "Movement rates: map units per second, degrees per second."
+  {:move 3 :turn 110})
 
 (def max-dt
   "The longest time step, in seconds, that `tick` takes at once, so a stalled
@@ -92,19 +98,9 @@
 (defn- axis [keys plus minus]
   (- (if (keys plus) 1 0) (if (keys minus) 1 0)))
 
-(defn- change-rays
-  "State with `d` more rays (a fraction, from holding K or L): the whole part
-  goes to the ray count, the rest is kept in `:rays-acc` for later ticks."
-  [state d]
-  (let [acc (+ (:rays-acc state 0) d)
-        whole (js/Math.trunc acc)]
-    (-> (set-rays state (+ (:rays state) whole))
-        (assoc :rays-acc (- acc whole)))))
-
 (defn tick
   "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
-  :forward :back :left :right :strafe-left :strafe-right :fov-up :fov-down
-  :rays-up :rays-down."
+  :forward :back :left :right :strafe-left :strafe-right."
   [state {:keys [dt keys]}]
   (let [dt (clamp 0 max-dt (if (js/isFinite dt) dt 0))
         keys (or keys #{})
@@ -112,12 +108,23 @@
                        {:forward (axis keys :forward :back)
                         :strafe (axis keys :strafe-right :strafe-left)
                         :turn (axis keys :right :left)
-                        :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})
-        dfov (* (axis keys :fov-up :fov-down) (:fov speeds) dt)
-        drays (* (axis keys :rays-up :rays-down) (:rays speeds) dt)]
-    (cond-> (assoc state :player p)
-      (not= 0 dfov) (set-fov (+ (:fov state) dfov))
-      (not= 0 drays) (change-rays drays))))
+                        :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})]
+    (assoc state :player p)))
+
+(def presses
+  "What a key press does (the seed demo's keys; a held key repeats as the
+  keyboard repeats it): I widens the FOV by 1 degree, O narrows it, K
+  doubles the rays cast, L halves them (16 .. the column count)."
+  {:fov-wider #(set-fov % (inc (:fov %)))
+   :fov-narrower #(set-fov % (dec (:fov %)))
+   :rays-double #(set-rays % (* 2 (ray-count %)))
+   :rays-halve #(set-rays % (/ (ray-count %) 2))})
+
+(defn press
+  "State after one press of `action`, a key of `presses`; other values leave
+  the state as it is."
+  [state action]
+  (if-let [f (presses action)] (f state) state))
 
 (defn camera
   "The camera of `state`: `{:pos :angle :fov}`."

@@ -20,7 +20,7 @@
     :value :fov :show #(str (js/Math.round %) "°")
     :update #(state/set-fov %1 (js/parseFloat %2))}
    {:id "rays" :label "Rays" :kind :range :min (first (:rays state/limits)) :max :max-rays :step 1
-    :value :rays :show str
+    :value state/ray-count :show str
     :update #(state/set-rays %1 (js/parseFloat %2))}
    {:id "method" :label "Method" :kind :select :options (map name cast/methods)
     :value (comp name :method)
@@ -108,7 +108,7 @@
   (str (str/join "  " (remove nil?
                               [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
                                (str "FOV " (js/Math.round (:fov state)) "°")
-                               (str (:rays state) " rays")
+                               (str (state/ray-count state) " rays")
                                (name (:method state))
                                (when (= :march (:method state)) (str "step " (:step state)))
                                (name (:projection state))]))

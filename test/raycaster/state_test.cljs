@@ -15,7 +15,7 @@
   (is (= 16 (:rays (state/set-rays s0 1))))
   (is (= 300 (:rays (state/set-rays (state/set-max-rays s0 300) 5000))) "never more rays than columns")
   (is (= 100 (:rays (state/set-rays s0 99.6))) "rounded")
-  (is (= 120 (:rays (state/set-max-rays (state/set-rays s0 400) 120))) "a narrower view lowers the count")
+  (is (= 120 (state/ray-count (state/set-max-rays (state/set-rays s0 400) 120))) "a narrower view casts fewer")
   (is (= 0.001 (:step (state/set-step s0 0))))
   (is (= :march (:method (state/set-method s0 :march))))
   (is (= :dda (:method (state/set-method s0 :teleport))))
@@ -46,13 +46,41 @@
   (testing "a huge time step is clamped"
     (let [s (state/tick (at 2.5 1.5 0) {:dt 1000 :keys #{:forward}})]
       (is (delta= 2.8 (first (get-in s [:player :pos]))))))
-  (testing "I/O and K/L change FOV and rays"
-    (is (> (:fov (state/tick s0 {:dt 0.1 :keys #{:fov-up}})) (:fov s0)))
-    (is (< (:rays (state/tick s0 {:dt 0.1 :keys #{:rays-down}})) (:rays s0))))
-  (testing "L held over many short frames still adds rays: fractions accumulate"
-    ;; 1/256 s frames keep the sums exact in binary floating point
-    (let [s (nth (iterate #(state/tick % {:dt (/ 1 256) :keys #{:rays-up}}) s0) 128)]
-      (is (= (+ (:rays s0) 120) (:rays s)) "0.5 s at 240 rays per second"))))
+  (testing "time alone changes neither FOV nor rays (those are key presses)"
+    (let [s (state/tick s0 {:dt 0.1 :keys #{}})]
+      (is (= (:fov s0) (:fov s)))
+      (is (= (:rays s0) (:rays s))))))
+
+(deftest the-seed's-keys
+  (let [s (state/set-max-rays s0 1024)]
+    (testing "I widens the FOV by 1 degree a press, O narrows it"
+      (is (= 67 (:fov (state/press s :fov-wider))))
+      (is (= 65 (:fov (state/press s :fov-narrower))))
+      (is (= 76 (:fov (nth (iterate #(state/press % :fov-wider) s) 10))) "a held key repeats")
+      (is (= 170 (:fov (state/press (state/set-fov s 170) :fov-wider))) "clamped at the top")
+      (is (= 20 (:fov (state/press (state/set-fov s 20) :fov-narrower))) "and at the bottom"))
+    (testing "K doubles the rays, L halves them, 16 .. the column count"
+      (is (= 512 (:rays (state/press s :rays-double))))
+      (is (= 128 (:rays (state/press s :rays-halve))))
+      (is (= 1024 (:rays (nth (iterate #(state/press % :rays-double) s) 5))) "at most the columns")
+      (is (= 16 (:rays (nth (iterate #(state/press % :rays-halve) s) 9))) "at least 16")
+      (is (= 16 (:rays (state/press (state/set-rays s 20) :rays-halve))) "10 is below 16"))
+    (testing "K and L start from the count cast, not a larger one asked for"
+      (let [narrow (state/set-max-rays (state/set-rays s 1000) 100)]
+        (is (= 100 (state/ray-count narrow)))
+        (is (= 50 (state/ray-count (state/press narrow :rays-halve))))))
+    (is (= s (state/press s :warp)) "an unknown action changes nothing")))
+
+(deftest settings-survive-a-transient-resize
+  (testing "the issue's case: a 26-column view, then a wide one again"
+    (let [s (-> s0 (state/set-max-rays 1024) (state/set-rays 512))
+          narrow (state/set-max-rays s 26)
+          wide (state/set-max-rays narrow 1024)]
+      (is (= 26 (state/ray-count narrow)) "cast min(asked, columns)")
+      (is (= 512 (:rays narrow)) "the count asked for is kept")
+      (is (= 512 (state/ray-count wide)) "widening brings it back")))
+  (testing "a view narrower than 16 columns still casts 16"
+    (is (= 16 (state/ray-count (state/set-max-rays s0 3))))))
 
 (deftest walls-block-and-the-player-slides
   (testing "walking into the east wall stops short of it"

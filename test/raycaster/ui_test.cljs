@@ -33,7 +33,8 @@
 (deftest the-slider-ranges-are-the-state-limits
   (is (= (first (:fov state/limits)) (:min (control "fov"))))
   (is (= (second (:fov state/limits)) ((:max (control "fov")) s0)))
-  (is (= 300 ((:max (control "rays")) (state/set-max-rays s0 300)))))
+  (is (= 300 ((:max (control "rays")) (state/set-max-rays s0 300))))
+  (is (= 300 ((:value (control "rays")) (-> s0 (state/set-rays 1000) (state/set-max-rays 300)))) "the slider shows the count cast"))
 
 (deftest hud-names-method-projection-and-timings
   (let [stats {:fps 59.6 :ms 3.21 :cast-ms 0.42 :draw-ms 1.5 :error-px 2.25}

@@ -1,0 +1,174 @@
+(ns raycaster.url
+  "The view in the URL fragment, so a reload keeps it and a link shares it:
+
+      #map=maze&pos=3.5,2.5&angle=30&fov=90&rays=256&method=march&step=0.1&projection=fan&fog=1&overlay=0
+
+  Pure and driven by data: `fields` lists every setting once (its name in
+  the fragment, its kind, how to read it from the state and the clamping
+  updater that writes it back); `fragment` and `restore` only walk that
+  list. Adding a setting is one line in `fields`. A fragment that does not
+  decode never breaks the page: every bad, unknown or clamped field is named
+  in the message `restore` returns and the default stays for it."
+  (:require [clojure.string :as str]
+            [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
+            [raycaster.maps :as maps]
+            [raycaster.player :as player]
+            [raycaster.state :as state]))
+
+;; ---------------------------------------------------------------------------
+;; Kinds of values: how each is written into and read from the fragment. A
+;; reader returns the value, or nil when the text does not spell one.
+
+(def ^:private number-re #"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
+
+(defn- read-number [s]
+  (when (re-matches number-re s)
+    (let [n (js/Number s)] (when (js/isFinite n) n))))
+
+(defn- write-number
+  "`x` rounded to `digits` decimals (default 6), shortest spelling."
+  [x digits]
+  (let [k (js/Math.pow 10 (or digits 6))]
+    (str (/ (js/Math.round (* x k)) k))))
+
+(def kinds
+  "Per kind of field: `:write` (value, field -> text), `:read` (text, field
+  -> value or nil) and `:expected` (what the text should be, for messages)."
+  {:number {:write #(write-number %1 (:digits %2))
+            :read (fn [s _] (read-number s))
+            :expected "a number"}
+   :int {:write (fn [x _] (str x))
+         :read (fn [s _] (when (re-matches #"\d+" s) (js/parseInt s 10)))
+         :expected "a whole number"}
+   :pair {:write (fn [[x y] f] (str (write-number x (:digits f)) "," (write-number y (:digits f))))
+          :read (fn [s _] (let [[a b :as parts] (str/split s #"," -1)]
+                            (when (= 2 (count parts))
+                              (let [x (read-number a) y (read-number b)]
+                                (when (and x y) [x y])))))
+          :expected "two numbers X,Y"}
+   :bool {:write (fn [b _] (if b "1" "0"))
+          :read (fn [s _] ({"1" true "0" false "true" true "false" false "on" true "off" false} s))
+          :expected "1 or 0"}
+   :choice {:write (fn [k _] (name k))
+            :read (fn [s f] (some #(when (= s (name %)) %) (:choices f)))
+            :expected nil}
+   :text {:write (fn [s _] (str s))
+          :read (fn [s _] s)
+          :expected "text"}})
+
+(defn- expected [f]
+  (or (:expected (kinds (:kind f)))
+      (str "one of " (str/join ", " (map name (:choices f))))))
+
+;; ---------------------------------------------------------------------------
+;; The fields, in the order they are applied (the map before the pose).
+;; Each: `:name` in the fragment, `:kind` (a key of `kinds`), `:get` the
+;; value from the state, `:set` (state, value -> state, through a clamping
+;; updater), optional `:check` (state, value -> a problem or nil, before
+;; `:set`), `:choices` for a :choice, `:digits` for numbers.
+
+(defn- pose-problem [s [x y]]
+  (or (grid/position-problem (:grid s) x y)
+      (when (player/blocked? (:grid s) x y)
+        (str "position " x "," y " is too close to a wall"))))
+
+(def fields
+  "Every setting the fragment carries."
+  [{:name "map" :kind :text :get :map-name
+    :check (fn [_ v] (when-not (maps/text v)
+                       (str "no built-in map called " (pr-str v) " (built-in: "
+                            (str/join ", " (map first maps/builtin)) ")")))
+    :set (fn [s v] (state/load-map s v (maps/text v)))}
+   {:name "pos" :kind :pair :digits 4 :get #(get-in % [:player :pos]) :check pose-problem
+    :set #(assoc-in %1 [:player :pos] %2)}
+   {:name "angle" :kind :number :digits 2 :get #(get-in % [:player :angle])
+    :set #(assoc-in %1 [:player :angle] %2)}
+   {:name "fov" :kind :number :digits 2 :get :fov :set state/set-fov}
+   {:name "rays" :kind :int :get :rays :set state/set-rays}
+   {:name "method" :kind :choice :choices cast/methods :get :method :set state/set-method}
+   {:name "step" :kind :number :get :step :set state/set-step}
+   {:name "projection" :kind :choice :choices camera/projections :get :projection
+    :set state/set-projection}
+   {:name "fog" :kind :bool :get :fog? :set #(assoc %1 :fog? %2)}
+   {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}])
+
+;; ---------------------------------------------------------------------------
+
+(defn- write-field [s f]
+  ;; commas are fine in a fragment and keep "pos=3.5,2.5" readable
+  (str (:name f) "=" (str/replace (js/encodeURIComponent ((:write (kinds (:kind f))) ((:get f) s) f))
+                                  "%2C" ",")))
+
+(defn fragment
+  "The URL fragment (without `#`) of `state`: every field of `fields`, in
+  order, `name=value` joined by `&`."
+  ([state] (fragment state fields))
+  ([state fields]
+   (str/join "&" (map #(write-field state %) fields))))
+
+(defn parse-fragment
+  "The `name=value` pairs of fragment text `s` (a leading `#` is dropped) as
+  {:pairs [[name text] ...] :problems [...]}: URL escapes decoded, empty
+  parts skipped; a part without `=` or with a broken escape is a problem."
+  [s]
+  (let [s (cond-> (or s "") (str/starts-with? (or s "") "#") (subs 1))]
+    (reduce (fn [acc part]
+              (let [i (.indexOf part "=")
+                    decoded (fn [t] (try (js/decodeURIComponent (str/replace t "+" " "))
+                                         (catch :default _ nil)))]
+                (cond
+                  (neg? i) (update acc :problems conj (str (pr-str part) " is not name=value"))
+                  :else (let [k (decoded (subs part 0 i)) v (decoded (subs part (inc i)))]
+                          (if (and k v)
+                            (update acc :pairs conj [k v])
+                            (update acc :problems conj (str (pr-str part) " has a broken %-escape")))))))
+            {:pairs [] :problems []}
+            (remove str/blank? (str/split s #"&")))))
+
+(defn- apply-field
+  "[state problems] after applying text `v` of field `f`."
+  [[s problems] f v]
+  (let [{:keys [read write]} (kinds (:kind f))
+        x (read v f)
+        label (str (:name f) "=" v)]
+    (if (nil? x)
+      [s (conj problems (str label ": expected " (expected f)))]
+      (if-let [p (when-let [check (:check f)] (check s x))]
+        [s (conj problems (str label ": " p))]
+        (let [s' ((:set f) s x)
+              got ((:get f) s')]
+          (cond
+            (:error s') [s (conj problems (str label ": " (:error s')))]
+            (not= (write got f) (write x f))
+            [s' (conj problems (str label ": out of range, using " (write got f)))]
+            :else [s' problems]))))))
+
+(defn restore
+  "The state `base` (normally the defaults) with the settings of fragment
+  text `s` applied field by field through their updaters, as
+  {:state :problems}: `:problems` lists, one string each, the parts that
+  were bad (not decodable, unknown, given twice, out of range, a position
+  in a wall); those keep `base`'s value. An empty fragment gives `base`."
+  ([base s] (restore base s fields))
+  ([base s fields]
+   (let [{:keys [pairs problems]} (parse-fragment s)
+         known (set (map :name fields))
+         by-name (group-by first pairs)
+         problems (-> problems
+                      (into (for [[k _] pairs :when (not (known k))] (str "unknown setting " (pr-str k))))
+                      (into (for [[k vs] by-name :when (and (known k) (> (count vs) 1))]
+                              (str k " is given " (count vs) " times; using the last"))))]
+     (let [[s problems] (reduce (fn [acc f]
+                                  (if-let [[_ v] (last (by-name (:name f)))]
+                                    (apply-field acc f v)
+                                    acc))
+                                [base problems] fields)]
+       {:state s :problems problems}))))
+
+(defn message
+  "The one-line message for `problems` of `restore`, or nil when none."
+  [problems]
+  (when (seq problems)
+    (str "Link: " (str/join "; " problems) " (defaults used for those)")))
