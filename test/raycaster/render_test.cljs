@@ -35,23 +35,23 @@
      (render/draw-view! fb rays style)
      [fb rays])))
 
-(defn- pixel [fb x y]
+(defn- pixel [^render/Framebuffer fb x y]
   (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
 
-(defn- column [fb x]
+(defn- column [^render/Framebuffer fb x]
   (mapv #(pixel fb x %) (range (.-height fb))))
 
 (defn- opaque [[r g b]] [r g b 255])
 
 (defn- wall-rows
   "The rows of column `x` whose pixel is `rgba`."
-  [fb x rgba]
+  [^render/Framebuffer fb x rgba]
   (filterv #(= rgba (pixel fb x %)) (range (.-height fb))))
 
 (defn- ceiling? [[r _ b a]] (and (= 255 a) (> b r)))
 (defn- floor? [[r _ b a]] (and (= 255 a) (> r b)))
 
-(defn- code [c] (.charCodeAt c 0))
+(defn- code [^string c] (.charCodeAt c 0))
 
 (defn- wall-colour
   "The unfogged pixel of tile `t` on side `side` (0 x, 1 y: 70%, truncated)."
@@ -66,7 +66,7 @@
   (doseq [method [:dda :subcell :march]]
     (testing (str method)
       (let [h 120, n 33, centre 16                 ; odd n: ray 16 looks straight ahead
-            [fb rays] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} n n h {:method method})
+            [fb ^cast/RayBuffer rays] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} n n h {:method method})
             d (aget (.-dist rays) centre)
             rows (wall-rows fb centre tile-3)]
         (is (< (js/Math.abs (- d 3.5)) 0.02) "the centre ray meets the wall 3.5 units ahead")
@@ -84,7 +84,7 @@
 
 (deftest closer-walls-are-taller
   (let [h 120
-        [fb rays] (frame room {:pos [2.5 2.5] :angle 0 :fov 66} 33 33 h)
+        [fb ^cast/RayBuffer rays] (frame room {:pos [2.5 2.5] :angle 0 :fov 66} 33 33 h)
         rows (wall-rows fb 16 tile-3)]
     (is (= 2.5 (aget (.-dist rays) 16)))
     (is (= 48 (count rows)) "120 / 2.5 rows")
@@ -93,7 +93,7 @@
 (deftest y-sides-are-darker
   (let [h 120
         [fbx] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} 33 33 h)
-        [fby raysy] (frame room {:pos [1.5 2.5] :angle 90 :fov 66} 33 33 h)
+        [fby ^cast/RayBuffer raysy] (frame room {:pos [1.5 2.5] :angle 90 :fov 66} 33 33 h)
         [xr xg xb] (pixel fbx 16 60)
         [yr yg yb ya :as y-px] (pixel fby 16 60)]
     (is (= (code "3") (aget (.-tile raysy) 16)))
@@ -116,7 +116,7 @@
 
 (deftest miss-columns-have-no-wall
   (let [h 64, w 40
-        [fb rays] (frame open-field {:pos [2.5 1.5] :angle 30 :fov 90} 40 w h)]
+        [fb ^cast/RayBuffer rays] (frame open-field {:pos [2.5 1.5] :angle 30 :fov 90} 40 w h)]
     (is (every? #(= -1 (aget (.-tile rays) %)) (range 40)) "every ray leaves the open map")
     (doseq [x [0 13 20 39]]
       (let [col (column fb x)]
@@ -125,7 +125,7 @@
 
 (deftest fewer-rays-than-columns
   (let [n 8, w 64, h 80
-        [fb rays] (frame room {:pos [1.5 1.5] :angle 20 :fov 90} n w h)
+        [fb ^cast/RayBuffer rays] (frame room {:pos [1.5 1.5] :angle 20 :fov 90} n w h)
         groups (partition (/ w n) (map #(column fb %) (range w)))]
     (testing "column x shows ray floor(x * rays / width)"
       (is (every? #(apply = %) groups) "the 8 columns of each ray are identical"))
@@ -142,7 +142,7 @@
 
 (deftest minimap-draws-walls-and-player
   (let [w 256, h 128, pos [1.5 2.5]
-        [fb rays] (frame room {:pos pos :angle 0 :fov 66} 33 w h)
+        [fb ^cast/RayBuffer rays] (frame room {:pos pos :angle 0 :fov 66} 33 w h)
         _ (render/draw-minimap! fb room rays pos)
         {:keys [x y scale] :as layout} (render/minimap-layout w h room)
         px (js/Math.round (+ x (* 1.5 scale)))
