@@ -11,7 +11,7 @@ const { spawnSync } = require('node:child_process');
 const fs = require('node:fs');
 const os = require('node:os');
 const path = require('node:path');
-const zlib = require('node:zlib');
+const { PNG } = require('pngjs');
 
 const root = path.join(__dirname, '..');
 const cliScript = path.join(root, 'script', 'cli.js');
@@ -263,52 +263,15 @@ check('--rays-from - reads stdin', () => {
 });
 
 // ---------------------------------------------------------------------------
-// PNG decoding, enough to check the renderer's output.
-
-const CRC_TABLE = Array.from({ length: 256 }, (_, n) => {
-  let c = n;
-  for (let k = 0; k < 8; k++) c = c & 1 ? 0xEDB88320 ^ (c >>> 1) : c >>> 1;
-  return c >>> 0;
-});
-function crc32(buf) {
-  let c = 0xFFFFFFFF;
-  for (const b of buf) c = CRC_TABLE[(c ^ b) & 0xFF] ^ (c >>> 8);
-  return (c ^ 0xFFFFFFFF) >>> 0;
-}
+// PNG decoding with pngjs, the library the CLI encodes with (it checks every
+// chunk's CRC and the zlib stream).
 
 /** Decodes an 8-bit RGBA non-interlaced PNG: {width, height, pixel(x, y) -> [r,g,b,a]}. */
 function decodePng(buf) {
   assert.deepEqual([...buf.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], 'PNG signature');
-  const chunks = [];
-  for (let at = 8; at < buf.length;) {
-    const n = buf.readUInt32BE(at);
-    const type = buf.toString('latin1', at + 4, at + 8);
-    assert.equal(buf.readUInt32BE(at + 8 + n), crc32(buf.subarray(at + 4, at + 8 + n)), `${type} CRC`);
-    chunks.push({ type, data: buf.subarray(at + 8, at + 8 + n) });
-    at += 12 + n;
-  }
-  assert.equal(chunks[0].type, 'IHDR');
-  assert.equal(chunks[chunks.length - 1].type, 'IEND');
-  const ihdr = chunks[0].data;
-  const width = ihdr.readUInt32BE(0), height = ihdr.readUInt32BE(4);
-  assert.deepEqual([...ihdr.subarray(8)], [8, 6, 0, 0, 0], '8-bit RGBA, deflate, filter 0, no interlace');
-  const raw = zlib.inflateSync(Buffer.concat(chunks.filter((c) => c.type === 'IDAT').map((c) => c.data)));
-  const stride = 4 * width;
-  assert.equal(raw.length, height * (stride + 1));
-  const px = Buffer.alloc(height * stride);
-  for (let y = 0; y < height; y++) {
-    const f = raw[y * (stride + 1)];
-    for (let i = 0; i < stride; i++) {
-      const v = raw[y * (stride + 1) + 1 + i];
-      const a = i >= 4 ? px[y * stride + i - 4] : 0;
-      const b = y > 0 ? px[(y - 1) * stride + i] : 0;
-      const c = i >= 4 && y > 0 ? px[(y - 1) * stride + i - 4] : 0;
-      const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
-      const pred = [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f];
-      assert.ok(pred !== undefined, `filter type ${f}`);
-      px[y * stride + i] = (v + pred) & 0xFF;
-    }
-  }
+  const img = PNG.sync.read(buf);
+  assert.deepEqual([img.depth, img.colorType, img.interlace], [8, 6, false], '8-bit RGBA, no interlace');
+  const { width, height, data: px } = img;
   return { width, height, pixel: (x, y) => [...px.subarray(4 * (y * width + x), 4 * (y * width + x) + 4)] };
 }
 

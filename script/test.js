@@ -1,12 +1,13 @@
-// `npm test`: checks the test suite list, compiles the Node, Karma, page and
-// CLI builds in one JVM, then runs the Node unit tests, the Karma unit tests
-// (headless Chromium), the end-to-end page checks and the CLI checks. Every stage runs even
-// when an earlier one failed (unless it has nothing to run), then one summary
-// line; exits non-zero on any failure.
+// `npm test`: checks the test suite list and shadow-cljs.edn (statically),
+// compiles the Node, Karma, page and CLI builds in one JVM, then runs the
+// Node unit tests, the Karma unit tests (headless Chromium), the end-to-end
+// page checks, the `npm run dev` check and the CLI checks. Every stage runs
+// even when an earlier one failed (unless it has nothing to run), then one
+// summary line; exits non-zero on any failure.
 //
 // Quiet by default: a stage's own output is shown only when it fails.
 // TEST_VERBOSE=1 shows everything. TEST_STAGES=node,karma (any of suite,
-// build, node, karma, e2e, cli) runs a subset, e.g. to skip the e2e stage.
+// shadow, build, node, karma, e2e, dev, cli) runs a subset, e.g. to skip the e2e stage.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -97,7 +98,7 @@ function stage(name, n, total, label) { say(`[${n}/${total}] ${label} ...`); }
 
 function showFailure(out) { if (out.trim()) console.log(indent(out)); }
 
-const TOTAL = 6;
+const TOTAL = 8;
 let built = { 'test-node': false, 'test-karma': false, app: false, cli: false };
 
 if (want('suite')) {
@@ -113,11 +114,21 @@ if (want('suite')) {
   }
 }
 
+if (want('shadow')) {
+  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj)');
+  const r = run(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
+  const kv = machineLine(r.out, 'SHADOW');
+  const ok = r.status === 0 && kv && kv.problems === 0;
+  if (verbose || !ok) showFailure(r.out.split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n'));
+  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
+  record('shadow', ok, `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}`);
+}
+
 // the builds the selected stages need
 const names = !want('build') ? [] : ['test-node', 'test-karma', 'app', 'cli'].filter((b) =>
   want({ 'test-node': 'node', 'test-karma': 'karma', app: 'e2e', cli: 'cli' }[b]));
 if (names.length) {
-  stage('build', 2, TOTAL, `compiling ${names.join(', ')} (one JVM)`);
+  stage('build', 3, TOTAL, `compiling ${names.join(', ')} (one JVM)`);
   const start = Date.now();
   // build() echoes the compiler's stderr; keep it unless the build fails
   const write = process.stderr.write;
@@ -143,13 +154,13 @@ if (names.length) {
     record('build', true, `built in ${secs(Date.now() - start)}`);
   }
 } else if (want('node') || want('karma') || want('e2e')) {
-  say('[2/6] build skipped (TEST_STAGES)');
+  say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
   built = { 'test-node': true, 'test-karma': true, app: true, cli: true };
 }
 
 let nodeCounts = null;
 if (want('node')) {
-  stage('node', 3, TOTAL, 'Node unit tests (out/test-node.js)');
+  stage('node', 4, TOTAL, 'Node unit tests (out/test-node.js)');
   if (!built['test-node']) record('node', false, 'node not run (build failed)');
   else {
     const r = run(process.execPath, ['out/test-node.js']);
@@ -165,7 +176,7 @@ if (want('node')) {
 }
 
 if (want('karma')) {
-  stage('karma', 4, TOTAL, 'Karma unit tests (headless Chromium)');
+  stage('karma', 5, TOTAL, 'Karma unit tests (headless Chromium)');
   if (!built['test-karma']) record('karma', false, 'karma not run (build failed)');
   else {
     const r = run(process.execPath, [path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js']);
@@ -185,7 +196,7 @@ if (want('karma')) {
 }
 
 if (want('e2e')) {
-  stage('e2e', 5, TOTAL, 'end-to-end page checks (e2e/page.test.js)');
+  stage('e2e', 6, TOTAL, 'end-to-end page checks (e2e/page.test.js)');
   if (!built.app) record('e2e', false, 'e2e not run (build failed)');
   else {
     const r = run(process.execPath, ['e2e/page.test.js']);
@@ -198,8 +209,19 @@ if (want('e2e')) {
   }
 }
 
+if (want('dev')) {
+  stage('dev', 7, TOTAL, 'npm run dev: edit, reload, error overlay, recovery (e2e/dev.test.js)');
+  const r = run(process.execPath, ['e2e/dev.test.js']);
+  const kv = machineLine(r.out, 'DEV');
+  const ok = r.status === 0 && kv && kv.failed === 0 && kv.ran > 0;
+  if (verbose || !ok) showFailure(r.out);
+  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.passed}/${kv.ran} checks` : 'no DEV line'}` +
+      `${kv && kv.rebuild_ms ? ` (edit to reloaded page: ${kv.rebuild_ms} ms)` : ''}`);
+  record('dev', ok, `dev ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}`, { ms: r.ms });
+}
+
 if (want('cli')) {
-  stage('cli', 6, TOTAL, 'command-line checks (e2e/cli.test.js)');
+  stage('cli', 8, TOTAL, 'command-line checks (e2e/cli.test.js)');
   if (!built.cli) record('cli', false, 'cli not run (build failed)');
   else {
     const r = run(process.execPath, ['e2e/cli.test.js']);
@@ -212,7 +234,7 @@ if (want('cli')) {
 }
 
 const failed = stages.filter((s) => !s.ok);
-let shown = stages.filter((s) => s.name !== 'build' && s.name !== 'suite' || !s.ok);
+let shown = stages.filter((s) => !['build', 'suite', 'shadow'].includes(s.name) || !s.ok);
 if (!shown.length) shown = stages;
 console.log(`npm test: ${shown.map((s) => s.summary).join(' · ')} — ` +
             `${failed.length ? `FAIL (${failed.map((s) => s.name).join(', ')})` : 'PASS'} in ${secs(Date.now() - t0)}`);

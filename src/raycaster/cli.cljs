@@ -5,21 +5,22 @@
       cast   --map FILE --rays-from FILE|- [casting options]  NDJSON, a line a ray
       render --map FILE [camera options] [casting options] --out FILE.png
 
-  The same pure namespaces as the page (grid, cast, camera, render) plus the
-  PNG encoder; everything that touches Node (files, streams, zlib, the exit
-  code) lives here. Bad input exits with code 2 and one line on stderr,
-  nothing on stdout."
+  The same pure namespaces as the page (grid, cast, camera, render); options
+  are parsed by clojure.tools.cli, PNGs written by pngjs. Everything that
+  touches Node (files, streams, the exit code) lives here. Bad input exits
+  with code 2 and one line on stderr, nothing on stdout."
   (:require [clojure.string :as str]
             [clojure.tools.cli :as cli]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
-            [raycaster.png :as png]
             [raycaster.render :as render]))
 
 (def ^js fs (js/require "fs"))
-(def ^js zlib (js/require "zlib"))
+(def ^js PNG
+  "pngjs's PNG class (the npm package pngjs): the PNG encoder."
+  (.-PNG (js/require "pngjs")))
 
 ;; ---------------------------------------------------------------------------
 ;; Errors
@@ -401,6 +402,14 @@ options:
 ;; ---------------------------------------------------------------------------
 ;; render
 
+(def ^:private png-options
+  "pngjs options: 8-bit RGBA, filter type 0 (None) on every row and zlib's
+  default level and strategy. Our flat-shaded frames then take a fraction of
+  the time pngjs's defaults (adaptive filters, level 9, RLE) take, for a
+  file up to twice as large; `npm run bench:png` measures every variant."
+  #js {:colorType 6 :inputColorType 6 :bitDepth 8 :filterType 0
+       :deflateLevel 6 :deflateStrategy 0})
+
 (def max-pixels
   "Largest image the renderer accepts, in pixels (256 MiB of RGBA)."
   (* 8192 8192))
@@ -426,7 +435,9 @@ options:
     (render/draw-view! fb rays)
     (when (:minimap opts)
       (render/draw-minimap! fb grid rays (:pos camera)))
-    (let [bytes (png/encode w h (.-bytes ^render/Framebuffer fb) #(.deflateSync zlib %))]
+    (let [^js img (PNG. #js {:width w :height h})
+          _ (.set (.-data img) (.-bytes ^render/Framebuffer fb))
+          bytes (.write (.-sync PNG) img png-options)]
       (if (= out "-")
         (.write js/process.stdout bytes)
         (try (.writeFileSync fs out bytes)

@@ -13,11 +13,11 @@
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.meter-test]
-            [raycaster.png-test]
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
-            [raycaster.ui-test]))
+            [raycaster.ui-test]
+            [raycaster.url-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -29,8 +29,8 @@
     raycaster.families-test
     raycaster.grid-test
     raycaster.meter-test
-    raycaster.png-test
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
-    raycaster.ui-test])
+    raycaster.ui-test
+    raycaster.url-test])
