@@ -113,7 +113,7 @@
         :parse-fn (one-of "projection" camera/projections))])
 
 (def ^:private casting-specs
-  [(opt nil "--method M" "subcell | dda | march (default dda)" :parse-fn (one-of "method" cast/methods))
+  [(opt nil "--method M" "subcell | subcell-fixed | dda | march (default dda)" :parse-fn (one-of "method" cast/methods))
    (opt nil "--step S" "march step in map units, >= 1e-6 (default 0.01)" :parse-fn a-number)
    (opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
 
@@ -311,7 +311,7 @@ options:
 (defn parse-rays
   "The rays of `text` (one `x y dx dy` a line; blank lines and # comments
   skipped) on `grid`, as {:n :ox :oy :dx :dy} with Float64Arrays of
-  origins and unit directions. Checks every line before returning; throws a
+  origins and directions (as given). Checks every line before returning; throws a
   bad-input error `source:line: problem` on the first bad one."
   [text source grid]
   (let [lines (.split text #"\r?\n")
@@ -334,7 +334,7 @@ options:
                              fields)
                   [x y ddx ddy] nums
                   _ (when-let [p (grid/position-problem grid x y)] (bad i p))
-                  [ux uy] (try (cast/unit [ddx ddy])
+                  [ux uy] (try (cast/check-direction [ddx ddy])
                                (catch ExceptionInfo e (bad i (ex-message e))))]
               (aset ox n x) (aset oy n y) (aset dx n ux) (aset dy n uy)
               (recur (inc i) (inc n)))))

@@ -1,7 +1,7 @@
 (ns raycaster.url
   "The view in the URL fragment, so a reload keeps it and a link shares it:
 
-      #map=maze&pos=3.5,2.5&angle=30&fov=90&rays=256&method=march&step=0.1&projection=fan&fog=1&overlay=0
+      #map=maze&pos=3.5,1.5&angle=30&fov=90&rays=256&method=march&step=0.1&projection=fan&fog=1&overlay=0&sensitivity=0.2
 
   Pure and driven by data: `fields` lists every setting once (its name in
   the fragment, its kind, how to read it from the state and the clamping
@@ -92,7 +92,8 @@
    {:name "projection" :kind :choice :choices camera/projections :get :projection
     :set state/set-projection}
    {:name "fog" :kind :bool :get :fog? :set #(assoc %1 :fog? %2)}
-   {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}])
+   {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}
+   {:name "sensitivity" :kind :number :digits 3 :get :sensitivity :set state/set-sensitivity}])
 
 ;; ---------------------------------------------------------------------------
 

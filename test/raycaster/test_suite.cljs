@@ -12,6 +12,7 @@
             [raycaster.exact-test]
             [raycaster.families-test]
             [raycaster.grid-test]
+            [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.render-test]
             [raycaster.stability-test]
@@ -28,6 +29,7 @@
     raycaster.exact-test
     raycaster.families-test
     raycaster.grid-test
+    raycaster.input-test
     raycaster.meter-test
     raycaster.render-test
     raycaster.stability-test

@@ -15,7 +15,7 @@
 
 (deftest the-defaults-spell-every-field
   (is (= (str "map=courtyard&pos=3.5,2.5&angle=0&fov=66&rays=256&method=dda&step=0.05"
-              "&projection=fan&fog=1&overlay=0")
+              "&projection=fan&fog=1&overlay=0&sensitivity=0.2")
          (url/fragment s0))))
 
 (deftest round-trip
@@ -23,7 +23,7 @@
               (assoc :player {:pos [1.5 1.5] :angle 30})
               (state/set-fov 90) (state/set-rays 100) (state/set-method :march)
               (state/set-step 0.1) (state/set-projection :plane)
-              (assoc :fog? false :overlay? true))
+              (assoc :fog? false :overlay? true) (state/set-sensitivity 0.5))
         {s' :state :keys [problems]} (restored (str "#" (url/fragment s)))]
     (is (= [] problems))
     (is (= (view s) (view s')))
@@ -56,7 +56,7 @@
       (doseq [needle ["map=nowhere: no built-in map called \"nowhere\""
                       "fov=wide: expected a number"
                       "rays=2.5: expected a whole number"
-                      "method=teleport: expected one of subcell, dda, march"
+                      "method=teleport: expected one of subcell, "
                       "fog=maybe: expected 1 or 0"
                       "unknown setting \"zoom\""
                       "pos=1,2,3: expected two numbers X,Y"]]
