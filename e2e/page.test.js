@@ -424,6 +424,8 @@ async function main() {
       const b = (await state(page)).frames;
       assert(b - a < 45, `${b - a} frames drawn in 30 animation frames: a second loop runs`);
       assert(await page.$$eval('#fov', (l) => l.length) === 1, 'controls mounted twice');
+    });
+
     await check('mouse: a drag on the view turns by pixels x sensitivity (pointer lock or drag)', async () => {
       await page.$eval('#sensitivity', (e) => { e.value = '0.4'; e.dispatchEvent(new Event('input', { bubbles: true })); });
       await frames(page, 2);
