@@ -37,12 +37,17 @@ function SummaryReporter(baseReporterDecorator) {
 }
 SummaryReporter.$inject = ['baseReporterDecorator'];
 
+// KARMA_BUNDLE=out/shadow/karma.js runs shadow-cljs's :karma build instead
+// (shadow-cljs.edn), through the karma-cljs-test adapter it expects.
+const shadowBundle = process.env.KARMA_BUNDLE;
+
 module.exports = (config) => {
   config.set({
     basePath: __dirname,
-    frameworks: [],
-    files: ['out/test-karma.js'],
-    plugins: ['karma-chrome-launcher', { 'reporter:summary': ['type', SummaryReporter] }],
+    frameworks: shadowBundle ? ['cljs-test'] : [],
+    files: [shadowBundle || 'out/test-karma.js'],
+    plugins: ['karma-chrome-launcher', { 'reporter:summary': ['type', SummaryReporter] },
+              ...(shadowBundle ? ['karma-cljs-test'] : [])],
     reporters: ['summary'],
     browsers: ['ChromiumHeadlessCI'],
     customLaunchers: {
@@ -53,7 +58,8 @@ module.exports = (config) => {
                 '--disable-dev-shm-usage'],
       },
     },
-    client: { captureConsole: true, clearContext: false },
+    client: { captureConsole: true, clearContext: false,
+              ...(shadowBundle ? { args: ['shadow.test.karma.init'] } : {}) },
     singleRun: true,
     autoWatch: false,
     concurrency: 1,

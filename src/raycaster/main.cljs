@@ -170,7 +170,7 @@
   leaves the view keeps steering until it lifts."
   [^js canvas]
   (let [local (fn [^js e]
-                (let [r (.getBoundingClientRect canvas)]
+                (let [^js r (.getBoundingClientRect canvas)]
                   [(- (.-clientX e) (.-left r)) (- (.-clientY e) (.-top r)) (.-width r)]))
         lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))]
     (.addEventListener canvas "pointerdown"

@@ -115,7 +115,7 @@
   parts skipped; a part without `=` or with a broken escape is a problem."
   [s]
   (let [s (cond-> (or s "") (str/starts-with? (or s "") "#") (subs 1))]
-    (reduce (fn [acc part]
+    (reduce (fn [acc ^string part]
               (let [i (.indexOf part "=")
                     decoded (fn [t] (try (js/decodeURIComponent (str/replace t "+" " "))
                                          (catch :default _ nil)))]
