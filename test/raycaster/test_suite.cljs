@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
@@ -17,6 +18,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.topdown-test]
             [raycaster.ui-test]
             [raycaster.url-test]))
 
@@ -27,6 +29,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
@@ -34,5 +37,6 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.topdown-test
     raycaster.ui-test
     raycaster.url-test])
