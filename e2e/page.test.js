@@ -410,6 +410,7 @@ async function main() {
       await page.select('#method', 'dda');
       await page.select('#projection', 'fan');
       await setRange('fov', 66);
+      await setRange('rays', 512); // as the checks before left it
     });
 
     await check('a shared link opens its view (in a new tab, and by changing the fragment)', async () => {
