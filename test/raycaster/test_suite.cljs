@@ -18,6 +18,7 @@
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]
             [raycaster.url-test]))
@@ -37,6 +38,7 @@
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test
     raycaster.url-test])

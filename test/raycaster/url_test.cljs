@@ -15,7 +15,7 @@
 
 (deftest the-defaults-spell-every-field
   (is (= (str "map=courtyard&pos=3.5,2.5&angle=0&fov=66&rays=256&method=dda&step=0.05"
-              "&projection=fan&fog=1&overlay=0&sensitivity=0.2")
+              "&projection=fan&fog=1&overlay=0&sensitivity=0.2&textures=1&floor=textured")
          (url/fragment s0))))
 
 (deftest round-trip
@@ -23,7 +23,8 @@
               (assoc :player {:pos [1.5 1.5] :angle 30})
               (state/set-fov 90) (state/set-rays 100) (state/set-method :march)
               (state/set-step 0.1) (state/set-projection :plane)
-              (assoc :fog? false :overlay? true) (state/set-sensitivity 0.5))
+              (assoc :fog? false :overlay? true) (state/set-sensitivity 0.5)
+              (state/set-textures false) (state/set-floor :flat))
         {s' :state :keys [problems]} (restored (str "#" (url/fragment s)))]
     (is (= [] problems))
     (is (= (view s) (view s')))
