@@ -18,10 +18,12 @@
 ;; Effects-side scratch: held keys, pointers on the view (raycaster.input),
 ;; reused buffers, frame timing.
 (defonce held (atom #{}))
+(defonce frame-log (js/Float64Array. 240))
+(defonce frame-count (atom 0))
 (defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
                         :tfb nil :timage nil :topdown nil :walk nil :press nil
-                        :frames 0 :frame-count 0 :stats-ts 0 :acc {}
+                        :frames 0 :stats-ts 0 :acc {}
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}}))
 
 (def key-actions
@@ -159,7 +161,7 @@
         {:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
         cam (state/camera s)
         ;; with fog on, nothing past the fog is visible: rays stop there
-        opts {:method (:method s) :step (:step s) :max-distance (state/max-distance s)}
+        opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
         style (state/view-style s (:pos cam))
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
@@ -184,14 +186,34 @@
         (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
-        (swap! scratch #(-> % (assoc :last-ts ts) (update :frame-count inc)))
-        (accumulate! ts {:ms (- t3 t0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
+        (swap! scratch assoc :last-ts ts)
+        ;; the HUD's frame time is the whole previous callback (known only at its end)
+        (accumulate! ts {:ms (:prev-ms @scratch 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
     (write-url! s ts)
     (show-explain! (:explain? s))
     (show-error! (:error s))
-    (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))))
+    (set! (.-textContent (js/document.getElementById "hud")) (ui/hud-text s (:stats @scratch)))
+    (let [full (- (js/performance.now) t0)]
+      ;; deliberate mutation: the ring of recent frame times
+      (aset frame-log (mod @frame-count (.-length frame-log)) full)
+      (swap! frame-count inc)
+      (swap! scratch assoc :prev-ms full))))
+
+(defn ^:export frames-drawn
+  "How many frames the page has drawn since it loaded; for the benchmark."
+  []
+  @frame-count)
+
+(defn ^:export frame-times
+  "The durations, in ms, of the page's last frames (up to 240, oldest
+  first): each the whole requestAnimationFrame callback, from reading the
+  input to the HUD text, everything the page does per frame; for the
+  benchmark."
+  []
+  (let [n (.-length frame-log) c @frame-count]
+    (into-array (for [k (range (max 0 (- c n)) c)] (aget frame-log (mod k n))))))
 
 (defn- loop! [canvas ctx]
   (js/requestAnimationFrame
@@ -238,7 +260,7 @@
               :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
-              :inits @inits :frames (:frame-count @scratch)
+              :inits @inits :frames @frame-count
               :mapText (state/map-text s) :edited (:edited? s)
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)

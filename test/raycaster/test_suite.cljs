@@ -10,6 +10,7 @@
             [raycaster.cast-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
+            [raycaster.fuzz-test]
             [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
@@ -30,6 +31,7 @@
     raycaster.cast-test
     raycaster.cell-test
     raycaster.exact-test
+    raycaster.fuzz-test
     raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
