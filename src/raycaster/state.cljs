@@ -50,8 +50,8 @@
     (if (js/isFinite fov) (assoc state :fov (clamp lo hi fov)) state)))
 
 (defn set-rays
-  "State with the ray count set to `n`, rounded and clamped to 16 .. the
-  number of screen columns (`:max-rays`)."
+  "State with the ray count the user asks for set to `n`, rounded and
+  clamped to 16 .. the number of screen columns (`:max-rays`) at the time."
   [state n]
   (let [[lo hi] (:rays limits)]
     (if (js/isFinite n)
@@ -59,10 +59,17 @@
       state)))
 
 (defn set-max-rays
-  "State for a view `columns` pixels wide: rays never need to exceed the
-  column count, so the ray count is clamped to it."
+  "State for a view `columns` pixels wide. Only the cast count follows the
+  view (`ray-count`); the count asked for in `:rays` stays, so narrowing
+  the window and widening it again loses nothing."
   [state columns]
-  (set-rays (assoc state :max-rays (max 16 (js/Math.floor columns))) (:rays state)))
+  (assoc state :max-rays (max 16 (js/Math.floor columns))))
+
+(defn ray-count
+  "The number of rays to cast: the count asked for (`:rays`), at most the
+  view's column count (`:max-rays`)."
+  [state]
+  (min (:rays state) (:max-rays state)))
 
 (defn march-step
   "The march step, map units, the page casts `state` with: its `:step`,
@@ -358,9 +365,8 @@
         (assoc-in [:explain :note] note))))
 
 (def speeds
-  "Movement rates: map units per second, degrees per second, FOV degrees per
-  second, rays per second."
-  {:move 3 :turn 110 :fov 40 :rays 240})
+  "Movement rates: map units per second, degrees per second."
+  {:move 3 :turn 110})
 
 (def max-dt
   "The longest time step, in seconds, that `tick` takes at once, so a stalled
@@ -369,15 +375,6 @@
 
 (defn- axis [keys plus minus]
   (- (if (keys plus) 1 0) (if (keys minus) 1 0)))
-
-(defn- change-rays
-  "State with `d` more rays (a fraction, from holding K or L): the whole part
-  goes to the ray count, the rest is kept in `:rays-acc` for later ticks."
-  [state d]
-  (let [acc (+ (:rays-acc state 0) d)
-        whole (js/Math.trunc acc)]
-    (-> (set-rays state (+ (:rays state) whole))
-        (assoc :rays-acc (- acc whole)))))
 
 (defn- finite [x] (if (and (number? x) (js/isFinite x)) x 0))
 
@@ -390,11 +387,11 @@
 
 (defn tick
   "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
-  :forward :back :left :right :strafe-left :strafe-right :fov-up :fov-down
-  :rays-up :rays-down, and the pointer intents of `raycaster.input/intents`:
-  `turn` degrees to the right, applied at once, and `move` a vector
-  `[forward strafe]` of length at most 1 (longer is shortened), a fraction
-  of walking speed added to the keys' (each axis capped at full speed)."
+  :forward :back :left :right :strafe-left :strafe-right, and the pointer
+  intents of `raycaster.input/intents`: `turn` degrees to the right, applied
+  at once, and `move` a vector `[forward strafe]` of length at most 1 (longer
+  is shortened), a fraction of walking speed added to the keys' (each axis
+  capped at full speed). FOV and rays change by key presses (`press`)."
   [state {:keys [dt keys turn move]}]
   (let [dt (clamp 0 max-dt (if (js/isFinite dt) dt 0))
         keys (or keys #{})
@@ -404,13 +401,24 @@
                        {:forward (clamp -1 1 (+ (axis keys :forward :back) mf))
                         :strafe (clamp -1 1 (+ (axis keys :strafe-right :strafe-left) ms))
                         :turn (axis keys :right :left)
-                        :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})
-        dfov (* (axis keys :fov-up :fov-down) (:fov speeds) dt)
-        drays (* (axis keys :rays-up :rays-down) (:rays speeds) dt)]
-    (cond-> (assoc state :player p)
-      (not= 0 dfov) (set-fov (+ (:fov state) dfov))
-      (not= 0 drays) (change-rays drays)
-      true (play dt))))
+                        :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})]
+    (-> (assoc state :player p)
+        (play dt))))
+
+(def presses
+  "What a key press does (the seed demo's keys; a held key repeats as the
+  keyboard repeats it): I widens the FOV by 1 degree, O narrows it, K
+  doubles the rays cast, L halves them (16 .. the column count)."
+  {:fov-wider #(set-fov % (inc (:fov %)))
+   :fov-narrower #(set-fov % (dec (:fov %)))
+   :rays-double #(set-rays % (* 2 (ray-count %)))
+   :rays-halve #(set-rays % (/ (ray-count %) 2))})
+
+(defn press
+  "State after one press of `action`, a key of `presses`; other values leave
+  the state as it is."
+  [state action]
+  (if-let [f (presses action)] (f state) state))
 
 (defn camera
   "The camera of `state`: `{:pos :angle :fov}`."
