@@ -136,4 +136,38 @@
                      (let [g (grid/parse (random-map r (+ 8 (js/Math.floor (* 24 (r))))
                                                      (+ 8 (js/Math.floor (* 24 (r))))
                                                      (between r 0.1 0.4) true) "random")]
-                       {:grid g :origin (interior-point r g) :dir (random-dir r)})))}])))
+                       {:grid g :origin (interior-point r g) :dir (random-dir r)})))}
+      {:name "ulp-diagonal"
+       :doc "from lattice points and cell centres, diagonals exact or one or two ulps off (1 and 1 - 2^-53, 1 + 2^-52, ...), any signs and scales: a near-tie at every corner"
+       :cases (cases room n
+                     #(let [[x y] (random-empty-cell r room)
+                            off (pick r [1 0.9999999999999999 1.0000000000000002 0.9999999999999998
+                                         1.0000000000000004])
+                            m (pick r [1 1 3 1e-300 1e300 5e-324])
+                            [dx dy] (if (< (r) 0.5) [1 off] [off 1])]
+                        [(pick r [[x y] [(+ x 0.5) (+ y 0.5)] [(+ x 0.5) y]])
+                         [(* (pick r [1 -1]) dx m) (* (pick r [1 -1]) dy m)]]))}
+      {:name "extreme"
+       :doc "components anywhere from 5e-324 to 1.797e308, mixed: both subnormal, both huge (hypot overflows), one huge and one subnormal or zero"
+       :cases (cases room n
+                     #(let [mag (fn [] (pick r [5e-324 1e-323 2e-310 1e-300 1 (between r 0.1 4)
+                                                1e300 1.7976931348623157e308 (between r 1e307 1.7e308)]))
+                            s (fn [] (pick r [1 -1]))
+                            [x y] (interior-point r room)]
+                        [(pick r [[x y] [(js/Math.floor x) y] [x (js/Math.floor y)]])
+                         (case (js/Math.floor (* 3 (r)))
+                           0 [(* (s) (mag)) (* (s) (mag))]
+                           1 (let [m (mag)] [(* (s) m) (* (s) m)])
+                           [(* (s) (mag)) (pick r [0 neg-zero 5e-324 -5e-324])])]))}
+      {:name "staircase"
+       :doc "a 96x96 map with a wall on every cell just above its diagonal, (x, x + 1): rays one ulp below 45 degrees pass next to every lattice corner and must never enter one of those cells (DDA's running sums used to drift into one)"
+       :cases (let [g (grid/parse (str/join "\n" (for [y (range 96)]
+                                                    (apply str (for [x (range 96)]
+                                                                 (if (or (= x 0) (= y 0) (= x 95) (= y 95) (= y (inc x)))
+                                                                   "#" ".")))))
+                                  "staircase")]
+                (cases g (max 20 (quot n 8))
+                       #(let [k (+ 1 (js/Math.floor (* 80 (r))))]
+                          [(pick r [[(+ k 0.5) (+ k 0.5)] [k k] [(+ k 0.5) (- k 0.5)]])
+                           (pick r [[1 0.9999999999999999] [1 0.9999999999999998] [0.9999999999999999 1]
+                                    [-1 -0.9999999999999999] [1 1]])])))}])))

@@ -19,6 +19,15 @@
    ["march 0.1" {:method :march :step 0.1}]
    ["march 0.01" {:method :march :step 0.01}]])
 
+(def repair-variants
+  "The seed's walk with one repair at a time (raycaster.cast/repairs), all
+  of them but one, then all of them, for the report: [label cast-options]."
+  (let [ks [:parent :zero :side :step :origin]]
+    (concat [["subcell" {:method :subcell}]]
+            (for [k ks] [(str "+" (name k)) {:method :subcell :repairs #{k}}])
+            (for [k ks] [(str "all but " (name k)) {:method :subcell :repairs (disj (set ks) k)}])
+            [["subcell-fixed" {:method :subcell-fixed}]])))
+
 (defn grazing?
   "True when the ray from `origin` along `dir` runs within rounding of a grid
   line: a unit direction component below 1e-9 in size while the origin's
@@ -95,11 +104,12 @@
      :max-rel-error (if (seq rels) (apply max rels) 0)}))
 
 (defn run
-  "Every family (of `raycaster.families/families`) against every method: a
-  vector of `{:family :method :outcomes :summary}`."
+  "Every family (of `raycaster.families/families`) against every method (of
+  `methods`, or `ms`): a vector of `{:family :method :outcomes :summary}`."
   ([] (run (fam/families)))
-  ([fams]
+  ([fams] (run fams methods))
+  ([fams ms]
    (vec (for [{:keys [name cases]} fams
-              [label opts] methods]
+              [label opts] ms]
           (let [outs (mapv #(outcome % opts) cases)]
             {:family name :method label :opts opts :outcomes outs :summary (summarize outs)})))))

@@ -57,11 +57,61 @@
            (fmt (:max-error s)) " | " (fmt (:max-rel-error clean)) " |"))
     [""])))
 
+(defn repairs-report
+  "The markdown section comparing the faithful seed walk, each repair alone
+  and all of them (`results` of `st/run` over `st/repair-variants`)."
+  [families results]
+  (let [labels (map first st/repair-variants)
+        by (into {} (for [r results] [[(:family r) (:method r)] (:summary r)]))
+        cell (fn [f l] (let [{:keys [wrong wrong-ties]} (by [f l])] (str wrong " / " wrong-ties)))]
+    (str/join
+     "\n"
+     (concat
+      ["## The seed's walk, one repair at a time"
+       ""
+       "`subcell` is the seed's walk as the article gives it; each `+` column applies one repair"
+       "of `raycaster.cast/repairs` alone (the `:repairs` option of `cast-ray`), each `all but`"
+       "column every repair but one, `subcell-fixed` all five. Each cell: wrong / wrong at a"
+       "tie, as above (ties judged by the reference's diagonal corner convention, which the"
+       "sub-cell walks share). Where no `+` column reaches 0 / 0, no single repair removes"
+       "that failure; an `all but` column above 0 / 0 names a repair that cannot be left out."
+       ""
+       "- **parent**: the parent cell tracked as integers, found first as floor(o) or ceil(o) - 1, not ceil(o - 1) of a rounded point"
+       "- **zero**: a zero component (or -0.0) is the direction it is, not a negative one"
+       "- **side**: the side test is the sign of the cross product |w| |dy| - |h| |dx|, in floats where a bound proves it, exact otherwise, instead of comparing asin angles"
+       "- **step**: no unit-step fallback when the side test asks for a zero component"
+       "- **origin**: points computed from the origin (o + t d, t from the crossed line), not by adding a rounded step to the last point"
+       ""
+       (str "| family | " (str/join " | " labels) " |")
+       (str "|---|" (str/join "" (repeat (count labels) "---:|")))]
+      (for [{:keys [name]} families]
+        (str "| " name " | " (str/join " | " (map #(cell name %) labels)) " |"))
+      (let [tot (fn [l] (let [s (st/summarize (mapcat :outcomes (filter #(= l (:method %)) results)))]
+                          (str (:wrong s) " / " (:wrong-ties s))))]
+        [(str "| all | " (str/join " | " (map tot labels)) " |")])
+      [""]))))
+
 (defn -main [& [out]]
   (let [fs (js/require "fs")
         families (fam/families)
-        text (report families (st/run families))
-        path (or out "docs/stability.md")]
+        path (or out "docs/stability.md")
+        ;; the fuzz block comes from npm run fuzz -- ... --write-doc: keep it
+        old (if (.existsSync fs path) (.readFileSync fs path "utf8") "")
+        i (.indexOf old "<!-- fuzz:start -->")
+        j (.indexOf old "<!-- fuzz:end -->")
+        fuzz-block (if (and (>= i 0) (> j i))
+                     (subs old i (+ j (count "<!-- fuzz:end -->")))
+                     "<!-- fuzz:start -->\n(not run yet: `npm run fuzz -- --rays 1000000 --seed 1 --write-doc`)\n<!-- fuzz:end -->")
+        text (str (report families (st/run families))
+                  "\n" (repairs-report families (st/run families st/repair-variants))
+                  "\n## Fuzzing\n\n"
+                  "`npm run fuzz` generates maps and rays of the awkward families (axis-aligned and -0.0,\n"
+                  "exact and one-ulp-off diagonals and rational slopes through lattice corners, origins on\n"
+                  "grid lines, corners and map edges, subnormal and huge components, corridors up to 1000\n"
+                  "cells, diagonal staircases up to 64 cells, 1xN and checkerboard maps, random rooms), checks every\n"
+                  "result for termination, finiteness and a wall at the hit, and every ray against the\n"
+                  "exact reference (dda by its y-first corner convention, the others by the diagonal one).\n\n"
+                  fuzz-block "\n")]
     (.writeFileSync fs path text)
     (println (str "stability: wrote " (.relative (js/require "path") (.cwd js/process) path)))))
 

@@ -32,7 +32,9 @@
           :when (= :march (:method opts))
           :let [step (:step opts)]
           {:keys [case exact got tie?]} outcomes
-          :when (not tie?)]
+          ;; a march sample cannot leave a grid line by a tiny component
+          ;; (2 + 5e-324 t rounds to 2): pinned, not predicted
+          :when (not (or tie? (st/grazing? (:origin case) (:dir case))))]
     (testing (str family " " method)
       (when (:hit? got)
         (is (>= (:length got) (- (:length exact) 1e-9))
@@ -48,7 +50,8 @@
                 "the first sample past the hit is outside the wall: jumped over it")))))))
 
 (def family-order
-  ["axis" "corner-45" "edge-origin" "tiny" "near-edge" "near-corner" "long" "open" "map-edge" "random"])
+  ["axis" "corner-45" "edge-origin" "tiny" "near-edge" "near-corner" "long" "open" "map-edge" "random"
+   "ulp-diagonal" "extreme" "staircase"])
 
 (defn- table [method]
   (mapv #(let [{:keys [wrong wrong-ties]} (failures method %)] [wrong wrong-ties]) family-order))
@@ -59,20 +62,22 @@
   (is (= family-order (mapv :name (fam/families 1))))
   (testing "subcell: zero components count as negative, so axis-aligned rays on a
             grid line take the cell before it and the zero-width sub cell's
-            fallback step of 1 overshoots (edge-origin, map-edge); its asin test
+            fallback step of 1 overshoots (edge-origin, map-edge, extreme); its asin test
             cannot tell a near-vertical ray from a sliver's diagonal (near-edge)
-            nor which side of a sliver near a corner it leaves by (near-corner)"
-    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0]] (table "subcell"))))
+            nor which side of a sliver near a corner it leaves by (near-corner,
+            ulp-diagonal, staircase)"
+    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0] [0 76] [27 0] [0 35]] (table "subcell"))))
   (testing "dda: exact against the reference with its own corner convention (y
             first at an exact tie), ties included; its near-corner decisions no
             longer depend on rounding"
-    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0]] (table "dda"))))
+    (is (= (vec (repeat 13 [0 0])) (table "dda"))))
   (testing "subcell-fixed: every repair applied, nothing left to pin"
-    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0] [0 0]] (table "subcell-fixed"))))
+    (is (= (vec (repeat 13 [0 0])) (table "subcell-fixed"))))
   (testing "march: the walls it jumps over, more with the longer step; near
             corners it misses the slivers a ray clips"
-    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0]] (table "march 0.1")))
-    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0]] (table "march 0.01")))))
+    ;; (extreme: on a grid line a tiny component cannot move a sample off it)
+    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0] [0 90] [28 0] [0 35]] (table "march 0.1")))
+    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0] [0 90] [26 0] [0 35]] (table "march 0.01")))))
 
 (deftest subcell-error-grows-along-long-rays
   (let [long-err (:max-error (summary "subcell" "long"))
