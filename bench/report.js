@@ -63,7 +63,7 @@ function readmeBlock(r) {
   const h = headline(r);
   const f = fullHd(r);
   const acc = (label) => r.accuracy.find((a) => a.label === label && a.projection === 'plane');
-  const rows = ['subcell', 'dda', 'march 0.1', 'march 0.01']
+  const rows = ['subcell', 'subcell-fixed', 'dda', 'march 0.1', 'march 0.01']
     .filter((l) => h.ns_per_ray[l] !== undefined)
     .map((l) => [l, num(h.ns_per_ray[l], 1), num(acc(l).max_error_right_cell), num(acc(l).max_error),
                  pct(acc(l).wrong_cell_share)]);

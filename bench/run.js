@@ -45,9 +45,10 @@ const QUICKCFG = {
 const CFG = QUICK ? QUICKCFG : FULL;
 const PROJECTIONS = ['fan', 'plane', 'fisheye'];
 
-/** The method variants: subcell, dda, then march at each step. */
+/** The method variants: subcell, subcell-fixed, dda, then march at each step. */
 function variants() {
   return [{ method: 'subcell', step: null, label: 'subcell' },
+          { method: 'subcell-fixed', step: null, label: 'subcell-fixed' },
           { method: 'dda', step: null, label: 'dda' },
           ...CFG.steps.map((s) => ({ method: 'march', step: s, label: `march ${s}` }))];
 }
