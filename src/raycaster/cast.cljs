@@ -94,6 +94,14 @@
   (and (< k 1)
        (or (not (== (* (* gx k) two-600) gx)) (not (== (* (* gy k) two-600) gy)))))
 
+(defn exact-fallback?
+  "True when direction `[dx dy]` is one the exact walks (`:dda`,
+  `:subcell-fixed`) hand whole to the rational reference: its components
+  differ by a factor beyond about 2^1000, so no power-of-two scaling keeps
+  both. Such a walk records no steps (see `cast-traced!`)."
+  [[dx dy]]
+  (scale-lossy? dx dy (dir-scale dx dy)))
+
 (defn- keep-nonzero
   "`u` (a component of a unit vector) or, when it rounded to zero although
   the given component `g` is not zero, the smallest double with g's sign."
@@ -499,7 +507,9 @@
   "Casts ray `i` of RayBuffer `b` as `cast-into!` does, through the same
   walk (see `defwalk` in raycaster/cast.clj), writing each step into
   StepBuffer `rec` (reset first). Afterwards `(step-count rec)` equals the
-  ray's `steps`, and `read-step` reads step k. Returns nil."
+  ray's `steps`, and `read-step` reads step k; except for a direction of
+  `exact-fallback?` under `:dda` or `:subcell-fixed`, cast by the rational
+  reference, which records no steps. Returns nil."
   [b i grid ox oy method step max-dist ^StepBuffer rec]
   (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
     ;; deliberate mutation: the recorder is reused from ray to ray

@@ -279,6 +279,8 @@
 (deftest recorded-steps-are-the-walk
   (doseq [method all-methods
           {:keys [grid origin dir]} trace-cases
+          ;; the rational reference walks these: nothing to record
+          :when (not (and (#{:dda :subcell-fixed} method) (cast/exact-fallback? dir)))
           :let [step (if (= method :march) 0.2 0.01)
                 [r plain steps n] (traced grid origin dir method step)
                 last-step (peek steps)]]
