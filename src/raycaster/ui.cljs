@@ -20,7 +20,7 @@
     :value :fov :show #(str (js/Math.round %) "°")
     :update #(state/set-fov %1 (js/parseFloat %2))}
    {:id "rays" :label "Rays" :kind :range :min (first (:rays state/limits)) :max :max-rays :step 1
-    :value :rays :show str
+    :value state/ray-count :show str
     :update #(state/set-rays %1 (js/parseFloat %2))}
    {:id "sensitivity" :label "Mouse/touch turn" :kind :range
     :min (first (:sensitivity state/limits)) :max (constantly (second (:sensitivity state/limits)))
@@ -173,7 +173,7 @@
   (str (str/join "  " (remove nil?
                               [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
                                (str "FOV " (js/Math.round (:fov state)) "°")
-                               (str (:rays state) " rays")
+                               (str (state/ray-count state) " rays")
                                (name (:method state))
                                (when (= :march (:method state))
                                  (let [used (state/march-step state)]
