@@ -1,6 +1,7 @@
 // `npm run screenshot:explain`: builds the page and writes docs/explain.png,
 // the README's picture of the explain mode: the courtyard, the faithful
-// subcell walk of one ray stopped at its second step.
+// subcell walk of one ray stopped at its second step, the top-down view
+// zoomed in 2.5 times.
 'use strict';
 const path = require('path');
 const { build } = require('./build');
@@ -27,11 +28,16 @@ const frames = (page, n) => page.evaluate((n) => new Promise((resolve) => {
     await page.focus('#view');
     await page.keyboard.press('KeyX');
     await frames(page, 3);
+    await page.$eval('#zoom', (e) => { e.value = '2.5'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+    await page.focus('#view');
     await page.keyboard.press('Home');
     await page.keyboard.press('Period');
     await frames(page, 5);
     const s = await page.evaluate(() => raycaster.main.debug_state());
     if (!s.explain.on || s.explain.step !== 2) throw new Error(`not at step 2: ${JSON.stringify(s.explain)}`);
+    // the HUD's timings say how busy the machine was, not what the picture shows
+    await page.$eval('#hud', (e) => { e.style.visibility = 'hidden'; });
+    await frames(page, 2);
     const box = await page.$eval('.workspace', (e) => e.getBoundingClientRect().toJSON());
     const out = path.join(__dirname, '..', 'docs', 'explain.png');
     await page.screenshot({ path: out, clip: { x: box.x, y: box.y, width: box.width, height: box.height } });

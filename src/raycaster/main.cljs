@@ -141,7 +141,7 @@
                        (let [fb (render/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
         k (state/shown-step s)
         note (get-in s [:explain :note])
-        l (topdown/layout tw th (:grid s) (explain/focus s w k))]
+        l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
     (topdown/draw! tfb l (:grid s) (explain/scene s w k))
     (.putImageData (.getContext canvas "2d") timage 0 0)
     (swap! scratch assoc :tfb tfb :timage timage :topdown l)

@@ -10,7 +10,7 @@
 (def limits
   "Ranges of the numeric settings: FOV in degrees, rays per frame, march step
   in map units, mouse and touch turning in degrees per pixel."
-  {:fov [20 170] :rays [16 4096] :step [0.001 1] :sensitivity [0.05 1]})
+  {:fov [20 170] :rays [16 4096] :step [0.001 1] :zoom [1 8] :sensitivity [0.05 1]})
 
 (defn clamp [lo hi x] (max lo (min hi x)))
 
@@ -40,7 +40,7 @@
       :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
       :textures? true :floor :textured
       :edit-tile "#" :paint nil
-      :explain? false :tool :ray :explain fresh-explain
+      :explain? false :tool :ray :zoom 1 :explain fresh-explain
       :sensitivity 0.2 :error nil})))
 
 (defn set-fov
@@ -248,6 +248,13 @@
   "State with the explain mode switched on or off."
   [state]
   (update state :explain? not))
+
+(defn set-zoom
+  "State with the top-down view's zoom `z` (times the fitted cell size),
+  clamped to the limits."
+  [state z]
+  (let [[lo hi] (:zoom limits)]
+    (if (js/isFinite z) (assoc state :zoom (clamp lo hi z)) state)))
 
 (defn set-tool
   "State with what a press on the top-down view does: `:ray` (drag an

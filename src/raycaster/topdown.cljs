@@ -16,18 +16,20 @@
   point (mx, my) at pixel (mx*scale - ox, my*scale - oy)). The whole map
   when it fits with cells of at least `min-cell` pixels (centred), else
   cells of `min-cell` pixels scrolled so `[fx fy]` (map units) is central
-  where the map allows."
-  [width height grid [fx fy]]
-  (let [gw (:width grid) gh (:height grid)
-        scale (max min-cell (min (/ width gw) (/ height gh)))
-        off (fn [size cells f]
-              (let [span (* cells scale)]
-                (if (<= span size)
-                  (/ (- span size) 2)
-                  (max 0 (min (- span size) (- (* f scale) (/ size 2)))))))]
-    {:x 0 :y 0 :w width :h height :scale scale
-     :ox (off width gw (if (js/isFinite fx) fx 0))
-     :oy (off height gh (if (js/isFinite fy) fy 0))}))
+  where the map allows; `zoom` (default 1) enlarges the cells that many
+  times, scrolling the same way."
+  ([width height grid focus] (layout width height grid focus 1))
+  ([width height grid [fx fy] zoom]
+   (let [gw (:width grid) gh (:height grid)
+         scale (* (max 1 zoom) (max min-cell (min (/ width gw) (/ height gh))))
+         off (fn [size cells f]
+               (let [span (* cells scale)]
+                 (if (<= span size)
+                   (/ (- span size) 2)
+                   (max 0 (min (- span size) (- (* f scale) (/ size 2)))))))]
+     {:x 0 :y 0 :w width :h height :scale scale
+      :ox (off width gw (if (js/isFinite fx) fx 0))
+      :oy (off height gh (if (js/isFinite fy) fy 0))})))
 
 (defn- px [{:keys [scale ox]} mx] (- (* mx scale) ox))
 (defn- py [{:keys [scale oy]} my] (- (* my scale) oy))

@@ -74,6 +74,10 @@
     :update (fn [s _] (state/explain-step s :last))}
    {:id "failing-ray" :label "Show a failing ray" :title "a ray of the stability families where this method is wrong"
     :kind :button :effect :failing-ray}
+   {:id "zoom" :label "Zoom" :kind :range :min (first (:zoom state/limits))
+    :max (constantly (second (:zoom state/limits))) :step 0.5
+    :value :zoom :show #(str % "×")
+    :update #(state/set-zoom %1 (js/parseFloat %2))}
    {:id "tool" :label "Press on the view" :kind :select :options ["ray" "walls"]
     :value (comp name :tool)
     :update #(state/set-tool %1 (keyword %2))}])

@@ -221,3 +221,10 @@
     (let [s (assoc s0 :fov 120 :projection :plane)]
       (is (<= state/fog-distance (+ 1e-9 (* (state/max-distance s) (js/Math.cos (/ js/Math.PI 3))))))))
   (is (= js/Infinity (state/max-distance (assoc s0 :fog? false))) "no fog: no limit"))
+
+(deftest zoom-is-clamped
+  (is (= 1 (:zoom s0)))
+  (is (= 3 (:zoom (state/set-zoom s0 3))))
+  (is (= 8 (:zoom (state/set-zoom s0 100))))
+  (is (= 1 (:zoom (state/set-zoom s0 0))))
+  (is (= 1 (:zoom (state/set-zoom s0 js/NaN))) "NaN leaves the value"))

@@ -19,6 +19,14 @@
       (is (delta= (- (* 100 topdown/min-cell) 140) (:ox (topdown/layout 140 140 long [100 0.5]))))
       (is (delta= 0 (:ox (topdown/layout 140 140 long [-5 0.5])))))))
 
+(deftest zoom-enlarges-cells-and-keeps-the-focus-central
+  (let [l (topdown/layout 200 200 u/box [1.5 3.5] 4)]
+    (is (= 160 (:scale l)) "5x5 fits at 40 px; zoomed 4 times")
+    (is (delta= (- (* 1.5 160) 100) (:ox l)))
+    (is (delta= (- (* 3.5 160) 100) (:oy l))))
+  (testing "edge case: a zoom below 1 is 1"
+    (is (= 40 (:scale (topdown/layout 200 200 u/box [2.5 2.5] 0.2))))))
+
 (deftest clip-segment-keeps-the-visible-part
   (is (= [10 10 20 20] (topdown/clip-segment 10 10 20 20 100 100)) "inside: unchanged")
   (is (nil? (topdown/clip-segment -50 -50 -20 -20 100 100)) "outside")
