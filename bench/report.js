@@ -101,7 +101,7 @@ function readmeBlock(r) {
     ...(t ? [`- The same, textured walls, floor and ceiling: **${ms(t.stages.total.median)} ms**, target ${TEXTURED_TARGET_MS} ms ${target(t.stages.total.median, TEXTURED_TARGET_MS, 'lower')}.`] : []),
     ...(pf ? [`- The page itself (1024×512, 512 rays, minimap, flat; the whole frame callback): **${ms(pf.ms.median)} ms**, target ${PAGE_TARGET_MS} ms ${target(pf.ms.median, PAGE_TARGET_MS, 'lower')}.`] : []),
     `- cljs DDA vs plain JavaScript DDA: **${num(h.js_ratio)}** of the JS speed (target ${JS_RATIO_TARGET}).`,
-    `- Allocation: ${num(r.allocation.stages.cast.bytes_per_ray, 1)} bytes per ray in the cast, ${Math.round(r.allocation.stages.frame.bytes_per_frame)} bytes per Full-HD frame (boxed doubles made by V8; see docs/bench.md).`,
+    `- Allocation: ${num(r.allocation.stages.cast.bytes_per_ray, 1)} bytes per ray in the cast, ${Math.round(r.allocation.stages.frame.bytes_per_frame)} bytes per Full-HD frame (boxed doubles made by V8; see docs/bench.md and docs/allocation.md).`,
     '',
     '![speed against accuracy](docs/charts/speed-accuracy.svg)',
     '',
@@ -323,7 +323,10 @@ function markdown(r) {
     'Nearly all of it is short-lived (the profiler sees none of it when objects collected by GC are left out): ' +
     'boxed doubles (HeapNumbers) made by optimised V8 code. The plain JavaScript DDA allocates at a similar rate ' +
     'per ray in the same harness, so the figure says how often the engine boxes a double, not that the cljs ' +
-    'code builds data per ray; the floor+ceiling and minimap stages allocate per frame (style maps, destructuring).');
+    'code builds data per ray; the floor+ceiling and minimap stages allocate per frame (style maps, destructuring). ' +
+    'docs/allocation.md (probes in bench/alloc/) shows that the same plain JS loop allocates nothing once optimised in ' +
+    'Node or on a blank Chromium page, and one HeapNumber per step on this page even for those rays: the boxing ' +
+    'comes from the optimised code built in this page\'s context, not from the loop\'s source.');
   return out.join('\n').replace(/\n{3,}/g, '\n\n');
 }
 
