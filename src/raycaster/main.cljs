@@ -12,7 +12,8 @@
             [raycaster.render :as render]
             [raycaster.state :as state]
             [raycaster.topdown :as topdown]
-            [raycaster.ui :as ui]))
+            [raycaster.ui :as ui]
+            [raycaster.url :as url]))
 
 (defonce app (atom nil))
 
@@ -32,8 +33,12 @@
   "KeyboardEvent.code to the action it holds down."
   {"KeyW" :forward "ArrowUp" :forward "KeyS" :back "ArrowDown" :back
    "KeyA" :left "ArrowLeft" :left "KeyD" :right "ArrowRight" :right
-   "KeyQ" :strafe-left "KeyE" :strafe-right
-   "KeyI" :fov-down "KeyO" :fov-up "KeyK" :rays-down "KeyL" :rays-up})
+   "KeyQ" :strafe-left "KeyE" :strafe-right})
+
+(def key-presses
+  "KeyboardEvent.code to the action of `raycaster.state/press` each keydown
+  (the keyboard's own repeat repeats it while the key is held)."
+  {"KeyI" :fov-wider "KeyO" :fov-narrower "KeyK" :rays-double "KeyL" :rays-halve})
 
 (def key-commands
   "KeyboardEvent.code to the updater a key press applies once (the explain
@@ -100,6 +105,28 @@
                                :error-texels (:error-texels sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
+(defonce ^:private inits (atom 0))
+
+(defn- from-url!
+  "Sets the state to the view the URL fragment names, over the defaults; a
+  bad part of it keeps its default and is named in the error line."
+  []
+  (let [{s :state :keys [problems]} (url/restore (state/initial-state) js/location.hash)]
+    (reset! app (cond-> s (seq problems) (assoc :error (url/message problems))))
+    (swap! scratch assoc :fragment (url/fragment s))))
+
+(defn- write-url!
+  "Keeps the URL fragment showing the view of `s` (at most every 250 ms of
+  frame time `ts`, only when it changed, replacing the history entry), so a
+  reload comes back to it and the address bar shares it."
+  [s ts]
+  (let [{:keys [fragment url-ts]} @scratch]
+    (when (>= (- ts (or url-ts 0)) 250)
+      (let [f (url/fragment s)]
+        (swap! scratch assoc :url-ts ts :fragment f)
+        (when (not= f fragment)
+          (js/history.replaceState nil "" (str "#" f)))))))
+
 (defn- show-explain!
   "Shows or hides the explain panel (and widens the page for it)."
   [on?]
@@ -159,7 +186,7 @@
         s (swap! app #(-> % (state/set-max-rays w)
                           (state/tick (merge {:dt dt :keys @held}
                                              (input/intents in (:sensitivity %))))))
-        {:keys [rays ref wrong cols fb image]} (buffers-for (:rays s) w h)
+        {:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
         cam (state/camera s)
         ;; with fog on, nothing past the fog is visible: rays stop there
         opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
@@ -178,11 +205,11 @@
           floor-cols (when (:textured-floor? style)
                        (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
       (render/draw-view! fb rays (assoc style :columns floor-cols))
-      (when (:overlay? s) (render/tint-columns! fb wrong (:rays s)))
+      (when (:overlay? s) (render/tint-columns! fb wrong (state/ray-count s)))
       (if (:explain? s)
         (let [w (explained-walk s rays)]
           (swap! app state/sync-trace (:count w))
-          (when-let [c (get-in w [:ray :column])] (render/mark-column! fb c (:rays s)))
+          (when-let [c (get-in w [:ray :column])] (render/mark-column! fb c (state/ray-count s)))
           (draw-topdown! @app w))
         (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
       (.putImageData ctx image 0 0)
@@ -192,6 +219,7 @@
         (accumulate! ts {:ms (:prev-ms @scratch 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
+    (write-url! s ts)
     (show-explain! (:explain? s))
     (show-error! (:error s))
     (let [^js hud (js/document.getElementById "hud")
@@ -245,9 +273,10 @@
   (render/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos])))
 
 (defn ^:export debug-state
-  "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays,
-  method, projection, map, error, textures (boolean), floor (textured or
-  flat); `mapText` (the current map as text),
+  "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
+  (cast), rays_asked, method, projection, map, error, textures (boolean),
+  floor (textured or flat); inits (how many times `init` was called), frames
+  (drawn since the page loaded); `mapText` (the current map as text),
   `edited`, `minimap` (its box on the page in CSS pixels and the size of a
   cell, see `box-on-page`; null in the explain mode, which hides it),
   `topdown` (the same for the explain mode's top-down view, else null),
@@ -259,9 +288,10 @@
         ex (:explain s)
         l (:topdown @scratch)]
     (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
-              :fov (:fov s) :rays (:rays s) :method (name (:method s))
+              :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
+              :inits @inits :frames @frame-count
               :mapText (state/map-text s) :edited (:edited? s)
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)
@@ -420,7 +450,7 @@
   leaves the view keeps steering until it lifts."
   [^js canvas]
   (let [local (fn [^js e]
-                (let [r (.getBoundingClientRect canvas)]
+                (let [^js r (.getBoundingClientRect canvas)]
                   [(- (.-clientX e) (.-left r)) (- (.-clientY e) (.-top r)) (.-width r)]))
         lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))]
     (.addEventListener canvas "pointerdown"
@@ -447,28 +477,52 @@
       (.addEventListener canvas t lift))
     (js/addEventListener "blur" (fn [_] (swap! pointers input/release-all)))))
 
-(defn ^:export init []
-  (let [^js canvas (js/document.getElementById "view")
-        ctx (.getContext canvas "2d")]
-    (when (nil? @app) (reset! app (state/initial-state)))
-    (ui/mount! (js/document.getElementById "controls") #(swap! app %) {:download download-map!})
-    (ui/mount-group! (js/document.getElementById "explain-controls") ui/explain-controls
-                     #(swap! app %) {:failing-ray show-failing-ray!})
-    (listen-editor! canvas (js/document.getElementById "topdown"))
-    (js/addEventListener "keydown"
-                         (fn [^js e]
-                           (let [typing? (#{"INPUT" "SELECT" "TEXTAREA"}
-                                          (some-> js/document.activeElement .-tagName))]
-                             (when-let [a (key-actions (.-code e))]
-                               (when-not (= "INPUT" (some-> js/document.activeElement .-tagName))
-                                 (.preventDefault e))
-                               (swap! held conj a))
-                             (when-let [{:keys [update repeat? explain?]} (key-commands (.-code e))]
-                               (when (and (not typing?) (or repeat? (not (.-repeat e)))
-                                          (or (not explain?) (:explain? @app)))
-                                 (.preventDefault e)
-                                 (swap! app update))))))
-    (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
-    (js/addEventListener "blur" (fn [_] (reset! held #{})))
-    (listen-pointers! canvas)
-    (loop! canvas ctx)))
+(defn- mount-controls! []
+  (let [^js root (js/document.getElementById "controls")
+        ^js explain-root (js/document.getElementById "explain-controls")]
+    (.replaceChildren root)
+    (.replaceChildren explain-root)
+    (ui/mount! root #(swap! app %) {:download download-map!})
+    (ui/mount-group! explain-root ui/explain-controls #(swap! app %) {:failing-ray show-failing-ray!})))
+
+(defn ^:export init
+  "Starts the page: state from the URL fragment, controls, keys, pointers,
+  the frame loop. Runs once: index.html calls it, and so does shadow-cljs's
+  `:init-fn`; later calls do nothing."
+  []
+  (when (= 1 (swap! inits inc))
+    (let [^js canvas (js/document.getElementById "view")
+          ctx (.getContext canvas "2d")]
+      (when (nil? @app) (from-url!))
+      (mount-controls!)
+      (listen-editor! canvas (js/document.getElementById "topdown"))
+      (js/addEventListener "hashchange"
+                           (fn [_] (when (not= (subs js/location.hash 1) (:fragment @scratch))
+                                     (from-url!))))
+      (js/addEventListener "keydown"
+                           (fn [^js e]
+                             (let [in-input? (= "INPUT" (some-> js/document.activeElement .-tagName))
+                                   typing? (#{"INPUT" "SELECT" "TEXTAREA"}
+                                            (some-> js/document.activeElement .-tagName))]
+                               (when-let [a (key-actions (.-code e))]
+                                 (when-not in-input? (.preventDefault e))
+                                 (swap! held conj a))
+                               (when-let [a (key-presses (.-code e))]
+                                 (when-not in-input? (.preventDefault e))
+                                 (swap! app state/press a))
+                               (when-let [{:keys [update repeat? explain?]} (key-commands (.-code e))]
+                                 (when (and (not typing?) (or repeat? (not (.-repeat e)))
+                                            (or (not explain?) (:explain? @app)))
+                                   (.preventDefault e)
+                                   (swap! app update))))))
+      (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
+      (js/addEventListener "blur" (fn [_] (reset! held #{})))
+      (listen-pointers! canvas)
+      (loop! canvas ctx))))
+
+(defn ^:dev/after-load remount!
+  "Called by shadow-cljs after a hot reload: rebuilds the controls from the
+  new code. The state atom and the frame loop are kept, so the player stays
+  where they were."
+  []
+  (mount-controls!))

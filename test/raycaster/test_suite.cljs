@@ -16,13 +16,13 @@
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
-            [raycaster.png-test]
             [raycaster.render-test]
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.texture-test]
             [raycaster.topdown-test]
-            [raycaster.ui-test]))
+            [raycaster.ui-test]
+            [raycaster.url-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -37,10 +37,10 @@
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
-    raycaster.png-test
     raycaster.render-test
     raycaster.stability-test
     raycaster.state-test
     raycaster.texture-test
     raycaster.topdown-test
-    raycaster.ui-test])
+    raycaster.ui-test
+    raycaster.url-test])
