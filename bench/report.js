@@ -6,7 +6,7 @@ const { ERROR_FLOOR, LENGTH_BINS } = require('./charts');
 const FULL_HD_TARGET_MS = 1.5;        // flat walls, floor and ceiling (today's picture)
 const TEXTURED_TARGET_MS = 4;         // textured walls, floor and ceiling
 const PAGE_TARGET_MS = 1.0;           // the page's whole frame, 1024x512, 512 rays, flat
-const JS_RATIO_TARGET = 0.7;
+const JS_RATIO_TARGET = 0.85;        // issue 8: cljs DDA at least 0.85 x the plain JS DDA
 const FRAME_STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit'];
 const STAGE_NAMES = { cast: 'cast', columns: 'columns', floor: 'floor+ceiling', walls: 'walls',
                       minimap: 'minimap', blit: 'blit' };
