@@ -13,6 +13,7 @@ const os = require('os');
 const path = require('path');
 const { spawn } = require('child_process');
 const { launch } = require('../script/chromium');
+const { hostileProblems } = require('./hostile');
 
 const root = path.join(__dirname, '..');
 const FIRST_BUILD_MS = 300000; // a cold unoptimised build on a busy machine
@@ -132,6 +133,12 @@ async function main() {
       const overlay = await page.evaluate(() => { const o = document.getElementById('dev-overlay'); return !!o && !o.hidden; });
       assert(!overlay, 'the overlay is still shown');
       await samePose();
+    });
+
+    await check('the dev server answers hostile requests with a 4xx and goes on serving', async () => {
+      const port = Number((/dev: http:\/\/localhost:(\d+)\//.exec(out) || [])[1]);
+      const p = await hostileProblems(port);
+      assert(p.length === 0, p.join('\n'));
     });
   } finally {
     if (browser) await browser.close().catch(() => {});

@@ -10,6 +10,8 @@ const os = require('os');
 const path = require('path');
 const { serve } = require('../script/serve');
 const { launch } = require('../script/chromium');
+const { hostileProblems } = require('./hostile');
+const { productChecks } = require('./product');
 
 const root = path.join(__dirname, '..');
 // main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
@@ -849,6 +851,13 @@ async function main() {
       await pressKey(page, 'KeyX');
       const s = await state(page);
       assert(!s.explain.on && s.minimap, 'X did not leave the explain mode');
+    });
+
+    await productChecks({ browser, url, check, frames, state, sleep, assert });
+
+    await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
+      const p = await hostileProblems(server.address().port);
+      assert(p.length === 0, p.join('\n'));
     });
 
     await check('no console errors or page errors during the session', async () => {

@@ -11,10 +11,9 @@
 // file makes raycaster.maps, which inlines the maps, recompile).
 'use strict';
 const fs = require('fs');
-const http = require('http');
 const path = require('path');
 const { spawn } = require('child_process');
-const { sendFile, requestPath, listen } = require('./serve');
+const { sendFile, requestPath, listen, createServer, ISOLATION } = require('./serve');
 
 const root = path.join(__dirname, '..');
 const pub = path.join(root, 'resources', 'public');
@@ -41,15 +40,16 @@ function withClient(data) {
   return data.toString('utf8').replace('</head>', `${tag}\n</head>`);
 }
 
-const server = http.createServer((req, res) => {
+// the same hardened server as `npm start` (script/serve.js): no request stops it
+const server = createServer((req, res) => {
   const url = requestPath(req);
   if (url === '/__dev/events') {
-    res.writeHead(200, { 'content-type': 'text/event-stream', 'cache-control': 'no-store', connection: 'keep-alive' });
+    res.writeHead(200, { ...ISOLATION, 'content-type': 'text/event-stream', 'cache-control': 'no-store', connection: 'keep-alive' });
     res.write(`retry: 500\nevent: status\ndata: ${JSON.stringify(status)}\n\n`);
     listeners.add(res);
     req.on('close', () => listeners.delete(res));
   } else if (url === '/__dev/client.js') {
-    res.writeHead(200, { 'content-type': 'text/javascript; charset=utf-8', 'cache-control': 'no-store' });
+    res.writeHead(200, { ...ISOLATION, 'content-type': 'text/javascript; charset=utf-8', 'cache-control': 'no-store' });
     res.end(client);
   } else if (url !== null && url.startsWith('/js/')) {
     sendFile(res, devJs, url.slice('/js'.length));

@@ -36,10 +36,26 @@
       :else nil)))
 
 (defn- split-lines
-  "Splits on \\n, strips one \\r before it, and drops one final empty line."
+  "Splits on \\n, strips one \\r before it, and drops the empty lines at
+  the end (most editors end a file with one; an empty line between rows
+  stays, and is an error)."
   [text]
-  (let [lines (mapv #(str/replace % #"\r$" "") (str/split text #"\n" -1))]
-    (if (and (> (count lines) 1) (= "" (peek lines))) (pop lines) lines)))
+  (loop [lines (mapv #(str/replace % #"\r$" "") (str/split text #"\n" -1))]
+    (if (and (> (count lines) 1) (= "" (peek lines))) (recur (pop lines)) lines)))
+
+(defn- binary-problem
+  "Nil for text, else `[line column problem]` (1-based) at the first NUL
+  byte or U+FFFD (what a decoder puts for bytes that are not UTF-8): the
+  text is not a map file at all, so that is what the message says."
+  [^string text]
+  (let [i (.search text #"[\u0000\uFFFD]")]
+    (when (>= i 0)
+      (let [before (subs text 0 i)
+            nl (.lastIndexOf before "\n")]
+        [(inc (count (re-seq #"\n" before))) (- i nl)
+         (if (= "\u0000" (.charAt text i))
+           "not a text map (binary data: a NUL byte)"
+           "not a text map (bytes that are not UTF-8 text)")]))))
 
 (defn parse
   "Parses map text into a grid (see the namespace docstring). `source` names
@@ -55,6 +71,7 @@
    (let [;; a UTF-8 byte-order mark at the very start is not part of the map
          ;; (as for a --rays-from stream); anywhere else it is not a tile
          text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
+         _ (when-let [[l c p] (binary-problem text)] (parse-error source l c p))
          lines (split-lines text)
          height (count lines)
          width (count (first lines))]

@@ -47,11 +47,24 @@
   (testing "empty row in the middle"
     (is (= "m.txt:2:1: empty row; every row must have 3 columns like line 1"
            (parse-message "#.#\n\n#.#"))))
+  (testing "empty row in the middle, even with blank lines after it"
+    (is (= "m.txt:2:1: empty row; every row must have 3 columns like line 1"
+           (parse-message "#.#\n\n#.#\n\n\n"))))
   (testing "no empty cell"
     (is (= "m.txt:1:1: the map has no empty cell" (parse-message "##\n##"))))
+  (testing "a binary file (a NUL byte, or bytes that are not UTF-8) is not a text map"
+    (is (= "m.txt:2:3: not a text map (binary data: a NUL byte)"
+           (parse-message "#.#\n#.\u0000\n###")))
+    (is (= "m.txt:1:1: not a text map (bytes that are not UTF-8 text)"
+           (parse-message "\uFFFD\uFFFDPNG\n#.#"))))
   (testing "two starts"
     (is (= "m.txt:2:3: second start @ (the first is at line 1, column 2)"
            (parse-message "#@#\n#.@\n###")))))
+
+(deftest trailing-blank-lines-are-accepted
+  (doseq [text ["#.#\n#.#\n" "#.#\n#.#\n\n" "#.#\n#.#\n\n\n\n" "#.#\r\n#.#\r\n\r\n"]]
+    (let [g (grid/parse text "t")]
+      (is (= [3 2] [(:width g) (:height g)]) (pr-str text)))))
 
 (deftest position-problems
   (let [g (grid/parse "###\n#.#\n###" "t")]
