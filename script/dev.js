@@ -10,6 +10,7 @@
 // also printed here. Changes under resources/ reload the page too (a map
 // file makes raycaster.maps, which inlines the maps, recompile).
 'use strict';
+const crypto = require('crypto');
 const fs = require('fs');
 const path = require('path');
 const { spawn } = require('child_process');
@@ -79,12 +80,39 @@ function lines(stream, f) {
   });
 }
 
+// A hash of the build's own output (the compiled namespaces and the
+// dependency list; not the unchanging Closure library), to tell a build that
+// changed the page from one that did not.
+let lastHash = null;
+function outputHash() {
+  const h = crypto.createHash('sha1');
+  const add = (p) => {
+    let st;
+    try { st = fs.statSync(p); } catch { return; }
+    if (st.isDirectory()) { for (const e of fs.readdirSync(p).sort()) add(path.join(p, e)); return; }
+    if (/\.js$/.test(p)) { h.update(p); h.update(fs.readFileSync(p)); }
+  };
+  for (const p of ['raycaster', 'cljs_deps.js', 'main.js']) add(path.join(devJs, p));
+  return h.digest('hex');
+}
+
 lines(jvm.stderr, (l) => { if (!/^SLF4J:/.test(l) && l.trim()) process.stderr.write(`  ${l}\n`); });
 lines(jvm.stdout, (l) => {
   const m = /^DEV-BUILD (ok|error) (.*)$/.exec(l);
   if (!m) { if (l.trim()) console.log(`  ${l}`); return; }
   if (m[1] === 'ok') {
     const warnings = JSON.parse(m[2]);
+    const hash = outputHash();
+    if (status.ok && hash === lastHash && warnings.length === status.warnings.length) {
+      // one save can give two builds: the compiler's watcher polls every
+      // 300 ms and rebuilds on any event, and a save is several (truncate,
+      // write, a second write or a touch). A build that wrote the same code
+      // as the page has must not reload it again: the second reload would
+      // land while the page (or a test) is using the first.
+      say(`${clock()} build ok, same output as build ${status.id}; the page is current`);
+      return;
+    }
+    lastHash = hash;
     publish({ ok: true, error: null, warnings });
     say(`${clock()} build ${status.id} ok${warnings.length ? ` with ${warnings.length} warning(s)` : ''}; reloading the page`);
   } else {

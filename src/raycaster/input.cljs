@@ -86,3 +86,25 @@
   pointers stay."
   [input]
   (assoc input :turn-px 0))
+
+;; --- keys --------------------------------------------------------------------
+
+(def control-keys
+  "KeyboardEvent.code of the keys a focused control uses itself (a slider's
+  arrows, a dropdown's arrows, a button's Space and Enter)."
+  #{"ArrowUp" "ArrowDown" "ArrowLeft" "ArrowRight" "Home" "End" "PageUp" "PageDown"
+    "Space" "Enter" "NumpadEnter" "Tab"})
+
+(defn key-goes-to
+  "Who takes key `code` (a KeyboardEvent.code): `:page` (its keys act and
+  the control's own use of the key is prevented) or `:control`. `focus`
+  says what has the keyboard focus: nil (nothing, or the view), `:pointer`
+  (a control focused by a click or touch: its use was a pointer's, so every
+  game key acts at once), `:keyboard` (a control reached with Tab: it keeps
+  the keys it uses, `control-keys`; the page's letters still act) or
+  `:text` (a field one types into: it keeps every key but Escape)."
+  [code focus]
+  (case focus
+    :keyboard (if (control-keys code) :control :page)
+    :text (if (= code "Escape") :page :control)
+    :page))

@@ -6,10 +6,13 @@
             [raycaster.cast :as cast]
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
+            [raycaster.grid :as grid]
             [raycaster.input :as input]
+            [raycaster.maps :as maps]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render :as render]
+            [raycaster.share :as share]
             [raycaster.state :as state]
             [raycaster.topdown :as topdown]
             [raycaster.ui :as ui]
@@ -107,25 +110,111 @@
 
 (defonce ^:private inits (atom 0))
 
+(defn- family-map-text
+  "The map text of a stability family's case called `label` (\"edge-origin
+  #8\", as the failing-ray search names them), or nil: links written before
+  maps travelled in the fragment name the case, not the map."
+  [label]
+  (when-let [[_ family i] (re-matches #"(\S+) #(\d+)" (str label))]
+    (when-let [f (some #(when (= family (:name %)) %) (fam/families))]
+      (when-let [c (get (:cases f) (js/parseInt i 10))]
+        (grid/to-text (:grid c))))))
+
+(defn- link-key
+  "What a link message is about: the view as the fragment spells it and the
+  map; once it changes, the message is stale."
+  [s]
+  [(url/fragment s) (:grid s)])
+
+(defn- apply-url!
+  "Sets the state to the view fragment `hash` names, over the defaults
+  (`opts` as for raycaster.url/restore); a bad part of it keeps its default
+  and is named in the error line until the view changes."
+  [hash opts]
+  (let [{s :state :keys [problems]} (url/restore (state/initial-state) hash url/fields
+                                                 (assoc opts :resolve-map family-map-text))
+        msg (url/message problems)]
+    (reset! app (cond-> s msg (assoc :error msg)))
+    (swap! scratch assoc :fragment (subs hash 1) :restoring? false
+           :link-msg (when msg {:msg msg :key (link-key s)}))))
+
 (defn- from-url!
-  "Sets the state to the view the URL fragment names, over the defaults; a
-  bad part of it keeps its default and is named in the error line."
+  "Sets the state to the view the URL fragment names. A map carried in the
+  fragment (raycaster.share) decodes asynchronously: until it is there the
+  page draws the defaults and writes no link (it would overwrite this one)."
   []
-  (let [{s :state :keys [problems]} (url/restore (state/initial-state) js/location.hash)]
-    (reset! app (cond-> s (seq problems) (assoc :error (url/message problems))))
-    (swap! scratch assoc :fragment (url/fragment s))))
+  (let [hash (str js/location.hash)
+        data (url/map-data hash)]
+    (cond
+      (nil? data) (apply-url! hash {})
+      (not (share/supported?))
+      (apply-url! hash {:map-problem "this browser cannot decompress a map (no CompressionStream)"})
+      :else
+      (do (when (nil? @app) (reset! app (state/initial-state)))
+          (swap! scratch assoc :restoring? true)
+          (-> (share/decode data)
+              (.then (fn [text] (apply-url! hash {:map-text text}))
+                     (fn [e] (apply-url! hash {:map-problem (ex-message e)}))))))))
+
+(defn- needs-map-data?
+  "True when the map of `s` is not a built-in one as it stands (uploaded,
+  edited, a stability family's): a link must carry it."
+  [s]
+  (or (:edited? s) (nil? (maps/text (:map-name s)))))
+
+(defn- encode-map!
+  "Starts encoding the map of `s` for a link (raycaster.share, off the
+  frame); when done, `:map-enc` in the scratch holds it for that grid, or
+  `:too-big` and the page says so."
+  [s]
+  (let [g (:grid s)]
+    (swap! scratch assoc :map-enc {:grid g :data :pending})
+    (-> (share/encode (state/map-text s))
+        (.then (fn [data]
+                 (let [too-big? (> (count data) share/max-link-chars)]
+                   (swap! scratch assoc :map-enc {:grid g :data (if too-big? :too-big data)})
+                   (when (and too-big? (identical? g (:grid @app)))
+                     (swap! app assoc :error
+                            (str "This map is too big for a link (" (count data) " characters compressed; a link"
+                                 " carries at most " share/max-link-chars "): the link keeps the settings, not"
+                                 " the map. Use Download map to share it."))))))
+        (.catch (fn [e]
+                  (swap! scratch assoc :map-enc {:grid g :data :too-big})
+                  (js/console.error e))))))
+
+(defn- map-data-for
+  "The map data the link of `s` carries: nil for a built-in map, the
+  encoded text, `:too-big`, or `:pending` while it is being encoded (the
+  link is then written on a later frame)."
+  [s]
+  (let [{:keys [grid data]} (:map-enc @scratch)]
+    (cond
+      (not (needs-map-data? s)) nil
+      (not (share/supported?)) :too-big
+      (identical? grid (:grid s)) data
+      (= :pending data) :pending
+      :else (do (encode-map! s) :pending))))
 
 (defn- write-url!
   "Keeps the URL fragment showing the view of `s` (at most every 250 ms of
   frame time `ts`, only when it changed, replacing the history entry), so a
-  reload comes back to it and the address bar shares it."
+  reload comes back to it and the address bar shares it; a map that is not
+  built in goes with it (compressed, see `map-data-for`). A link message
+  clears once the view it was about has changed."
   [s ts]
-  (let [{:keys [fragment url-ts]} @scratch]
-    (when (>= (- ts (or url-ts 0)) 250)
-      (let [f (url/fragment s)]
-        (swap! scratch assoc :url-ts ts :fragment f)
-        (when (not= f fragment)
-          (js/history.replaceState nil "" (str "#" f)))))))
+  (let [{:keys [fragment url-ts restoring? link-msg]} @scratch]
+    (when (and (not restoring?) (>= (- ts (or url-ts 0)) 250))
+      (swap! scratch assoc :url-ts ts)
+      (when link-msg
+        (when (or (not= (:msg link-msg) (:error s)) (not= (:key link-msg) (link-key s)))
+          (when (= (:msg link-msg) (:error s)) (swap! app state/clear-error))
+          (swap! scratch dissoc :link-msg)))
+      (let [data (map-data-for s)]
+        (when-not (= :pending data)
+          (let [f (url/fragment s url/fields {:map-data data})]
+            (when (not= f fragment)
+              (swap! scratch assoc :fragment f)
+              (js/history.replaceState nil "" (str "#" f)))))))))
 
 (defn- show-explain!
   "Shows or hides the explain panel (and widens the page for it)."
@@ -403,7 +492,10 @@
                                (.stopImmediatePropagation e)
                                (swap! app state/click-column (u-of e)))
                              (let [[x y] (pixel-at view e)]
-                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                               ;; a touch edits only in the explicit editor mode
+                               ;; (Edit walls): else it walks like the rest of its half
+                               (when-let [[cx cy] (and (or (not= "touch" (.-pointerType e)) (:edit-walls? s))
+                                                       (render/view-cell (minimap-view view s) x y))]
                                  (.stopImmediatePropagation e)
                                  (capture! view e)
                                  (swap! scratch assoc :press :minimap)
@@ -414,7 +506,10 @@
                            (cond
                              (= :minimap (:press @scratch))
                              (let [[x y] (pixel-at view e)]
-                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                               ;; a touch edits only in the explicit editor mode
+                               ;; (Edit walls): else it walks like the rest of its half
+                               (when-let [[cx cy] (and (or (not= "touch" (.-pointerType e)) (:edit-walls? s))
+                                                       (render/view-cell (minimap-view view s) x y))]
                                  (swap! app state/paint-cell cx cy)))
                              (:explain? s) (swap! app state/explain-column (u-of e) false)))))
     (.addEventListener top "pointerdown"
@@ -477,12 +572,84 @@
       (.addEventListener canvas t lift))
     (js/addEventListener "blur" (fn [_] (swap! pointers input/release-all)))))
 
+(defonce ^:private last-input (atom :keyboard))
+
+(defn- focus-kind
+  "What has the keyboard focus, for raycaster.input/key-goes-to: nil (the
+  page or the view), `:text` (a field one types into), `:pointer` (a control
+  focused by a click or touch), `:keyboard` (reached with Tab)."
+  []
+  (let [^js el js/document.activeElement
+        tag (some-> el .-tagName)]
+    (cond
+      (not (#{"INPUT" "SELECT" "TEXTAREA" "BUTTON"} tag)) nil
+      (or (= tag "TEXTAREA")
+          (and (= tag "INPUT") (#{"text" "search" "number" "email" "url" "password" "tel"} (.-type el))))
+      :text
+      :else (:focus-by @scratch :keyboard))))
+
+(defn- give-keys-back!
+  "Moves the focus from a control to the view (Esc): the game keys act again."
+  []
+  (when-let [^js el js/document.activeElement]
+    (when (not= el js/document.body) (.blur el)))
+  (.focus (js/document.getElementById "view") #js {:preventScroll true}))
+
+(defn- toggle-fullscreen!
+  "Puts the view (the stage: canvas, HUD, minimap) full screen, or leaves."
+  []
+  (if js/document.fullscreenElement
+    (.catch (js/document.exitFullscreen) (fn [_] nil))
+    (let [^js stage (js/document.querySelector ".stage")]
+      (when (.-requestFullscreen stage)
+        (.catch (.requestFullscreen stage) (fn [e] (swap! app assoc :error (str "Fullscreen refused: " (ex-message e)))))))))
+
+(defn- listen-keys!
+  "The keyboard. A key goes to the page or to the focused control as
+  raycaster.input/key-goes-to decides: after a click on a control the game
+  keys act at once (and arrows do not move it); a control reached with Tab
+  keeps its own keys; Esc gives the keys back to the view."
+  []
+  (js/addEventListener "pointerdown" (fn [_] (reset! last-input :pointer)) true)
+  (js/addEventListener "focusin"
+                       (fn [_] (swap! scratch assoc :focus-by @last-input)) true)
+  (js/addEventListener "keydown"
+                       (fn [^js e]
+                         (let [code (.-code e)
+                               focus (focus-kind)]
+                           (when-not (#{"ShiftLeft" "ShiftRight" "ControlLeft" "ControlRight" "AltLeft" "AltRight"
+                                        "MetaLeft" "MetaRight"} code)
+                             (reset! last-input :keyboard))
+                           (when (= :page (input/key-goes-to code focus))
+                             (when (and (= code "Escape") focus) (give-keys-back!))
+                             (when-not (or (.-ctrlKey e) (.-metaKey e) (.-altKey e))
+                               (when-let [a (key-actions code)]
+                                 (.preventDefault e)
+                                 (swap! held conj a))
+                               (when-let [a (key-presses code)]
+                                 (.preventDefault e)
+                                 (swap! app state/press a))
+                               (when (and (= code "KeyF") (not (.-repeat e)))
+                                 (.preventDefault e)
+                                 (toggle-fullscreen!))
+                               (when-let [{:keys [update repeat? explain?]} (key-commands code)]
+                                 (when (and (or repeat? (not (.-repeat e)))
+                                            (or (not explain?) (:explain? @app)))
+                                   (.preventDefault e)
+                                   (swap! app update))))))))
+  (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
+  (js/addEventListener "visibilitychange"
+                       (fn [_]
+                         ;; the frames of a hidden tab are not the page's speed: start counting again
+                         (when (= "visible" js/document.visibilityState)
+                           (swap! scratch assoc :frames 0 :acc {} :stats-ts (js/performance.now) :last-ts nil)))))
+
 (defn- mount-controls! []
   (let [^js root (js/document.getElementById "controls")
         ^js explain-root (js/document.getElementById "explain-controls")]
     (.replaceChildren root)
     (.replaceChildren explain-root)
-    (ui/mount! root #(swap! app %) {:download download-map!})
+    (ui/mount! root #(swap! app %) {:download download-map! :fullscreen toggle-fullscreen!})
     (ui/mount-group! explain-root ui/explain-controls #(swap! app %) {:failing-ray show-failing-ray!})))
 
 (defn ^:export init
@@ -499,23 +666,7 @@
       (js/addEventListener "hashchange"
                            (fn [_] (when (not= (subs js/location.hash 1) (:fragment @scratch))
                                      (from-url!))))
-      (js/addEventListener "keydown"
-                           (fn [^js e]
-                             (let [in-input? (= "INPUT" (some-> js/document.activeElement .-tagName))
-                                   typing? (#{"INPUT" "SELECT" "TEXTAREA"}
-                                            (some-> js/document.activeElement .-tagName))]
-                               (when-let [a (key-actions (.-code e))]
-                                 (when-not in-input? (.preventDefault e))
-                                 (swap! held conj a))
-                               (when-let [a (key-presses (.-code e))]
-                                 (when-not in-input? (.preventDefault e))
-                                 (swap! app state/press a))
-                               (when-let [{:keys [update repeat? explain?]} (key-commands (.-code e))]
-                                 (when (and (not typing?) (or repeat? (not (.-repeat e)))
-                                            (or (not explain?) (:explain? @app)))
-                                   (.preventDefault e)
-                                   (swap! app update))))))
-      (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
+      (listen-keys!)
       (js/addEventListener "blur" (fn [_] (reset! held #{})))
       (listen-pointers! canvas)
       (loop! canvas ctx))))

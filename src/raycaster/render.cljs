@@ -615,13 +615,16 @@
 (defn minimap-view
   "The minimap's `minimap-layout` on a `width` x `height` framebuffer for
   `grid` with the player at `[px py]` (map units), plus `:ox` `:oy`, the
-  pixels the map is scrolled by (a map bigger than the box scrolls with the
-  player): map point (mx, my) is drawn at (x + mx*scale - ox, y + my*scale - oy)."
+  whole pixels the map is scrolled by (a map bigger than the box scrolls
+  with the player): map point (mx, my) is drawn at (x + mx*scale - ox, y +
+  my*scale - oy)."
   [width height grid [px py]]
   (let [{:keys [w h scale] :as l} (minimap-layout width height grid)]
+    ;; whole pixels: the cells' rectangles are pixel indices (a fraction
+    ;; there drew them as stripes across the view)
     (assoc l
-           :ox (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2))))
-           :oy (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2)))))))
+           :ox (js/Math.round (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2)))))
+           :oy (js/Math.round (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2))))))))
 
 (defn view-cell
   "The map cell `[x y]` (integers) under pixel (sx, sy) of a view `v` of

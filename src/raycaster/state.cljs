@@ -39,7 +39,7 @@
       :fov 66 :rays 256 :max-rays 4096
       :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
       :textures? true :floor :textured
-      :edit-tile "#" :paint nil
+      :edit-tile "#" :paint nil :edit-walls? false
       :explain? false :tool :ray :zoom 1 :explain fresh-explain
       :sensitivity 0.2 :error nil})))
 
@@ -222,6 +222,14 @@
   (if-let [code (:paint state)]
     (put-tile state x y code)
     state))
+
+(defn toggle-edit-walls
+  "State with the touch editor on or off: while it is on, a touch on the
+  minimap draws walls; while it is off, a touch there walks or turns like
+  the rest of its half of the view (a mouse click on the minimap always
+  edits)."
+  [state]
+  (update state :edit-walls? not))
 
 (defn end-paint
   "State after the button that painted is released."

@@ -54,6 +54,10 @@
    {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
     :update (fn [s _] (state/reset-map s))}
    {:id "download-map" :label "Download map" :kind :button :effect :download}
+   {:id "edit-walls" :label "Edit walls" :title "touch the minimap to draw walls (a mouse click always does)"
+    :kind :button :pressed :edit-walls?
+    :update (fn [s _] (state/toggle-edit-walls s))}
+   {:id "fullscreen" :label "Fullscreen (F)" :kind :button :effect :fullscreen}
    {:id "explain-mode" :label "Explain (X)" :kind :button :pressed :explain?
     :update (fn [s _] (state/toggle-explain s))}])
 

@@ -33,6 +33,31 @@
   (let [k (js/Math.pow 10 (or digits 6))]
     (str (/ (js/Math.round (* x k)) k))))
 
+(defn- write-exact
+  "`x` spelled so that reading it gives back exactly `x` (negative zero
+  included: a failing ray may hang on its sign)."
+  [x]
+  (if (and (zero? x) (neg? (/ 1 x))) "-0" (str x)))
+
+(def quote-limit
+  "The most characters of any value a message quotes (as the CLI does)."
+  40)
+
+(defn quoted
+  "`s` in double quotes for a message, cut to its first `quote-limit`
+  characters (and its length said) when longer: a message stays short
+  whatever the input."
+  [s]
+  (let [s (str s) n (count s)]
+    (if (> n quote-limit)
+      (str (js/JSON.stringify (subs s 0 quote-limit)) "... (" n " characters)")
+      (js/JSON.stringify s))))
+
+(defn- clip
+  "`s` cut to `quote-limit` characters, with \"...\" when it was longer."
+  [s]
+  (let [s (str s)] (if (> (count s) quote-limit) (str (subs s 0 quote-limit) "...") s)))
+
 (def kinds
   "Per kind of field: `:write` (value, field -> text), `:read` (text, field
   -> value or nil) and `:expected` (what the text should be, for messages)."
@@ -54,6 +79,12 @@
    :choice {:write (fn [k _] (name k))
             :read (fn [s f] (some #(when (= s (name %)) %) (:choices f)))
             :expected nil}
+   :ray {:write (fn [xs _] (str/join "," (map write-exact xs)))
+         :read (fn [s _] (let [parts (str/split s #"," -1)]
+                           (when (= 4 (count parts))
+                             (let [xs (mapv read-number parts)]
+                               (when (every? some? xs) xs)))))
+         :expected "four numbers X,Y,DX,DY"}
    :text {:write (fn [s _] (str s))
           :read (fn [s _] s)
           :expected "text"}})
@@ -74,12 +105,18 @@
       (when (player/blocked? (:grid s) x y)
         (str "position " x "," y " is too close to a wall"))))
 
+(defn- builtin-problem [_ v]
+  (when-not (maps/text v)
+    (str "no built-in map called " (quoted v) " (built-in: "
+         (str/join ", " (map first maps/builtin)) ")")))
+
+(defn- explained [s f] (when (:explain? s) (f s)))
+
 (def fields
-  "Every setting the fragment carries."
+  "Every setting the fragment carries. Those whose `:get` gives nil (the
+  explain mode's, while it is off) are not written."
   [{:name "map" :kind :text :get :map-name
-    :check (fn [_ v] (when-not (maps/text v)
-                       (str "no built-in map called " (pr-str v) " (built-in: "
-                            (str/join ", " (map first maps/builtin)) ")")))
+    :check builtin-problem
     :set (fn [s v] (state/load-map s v (maps/text v)))}
    {:name "pos" :kind :pair :digits 4 :get #(get-in % [:player :pos]) :check pose-problem
     :set #(assoc-in %1 [:player :pos] %2)}
@@ -95,21 +132,54 @@
    {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}
    {:name "sensitivity" :kind :number :digits 3 :get :sensitivity :set state/set-sensitivity}
    {:name "textures" :kind :bool :get :textures? :set state/set-textures}
-   {:name "floor" :kind :choice :choices state/floor-modes :get :floor :set state/set-floor}])
+   {:name "floor" :kind :choice :choices state/floor-modes :get :floor :set state/set-floor}
+   ;; the explain mode: on, the explained ray (an exact origin and
+   ;; direction, or a pinned column), the shown step, the zoom
+   {:name "explain" :kind :bool :get #(when (:explain? %) true) :set #(assoc %1 :explain? %2)}
+   {:name "ray" :kind :ray
+    :get (fn [s] (explained s #(let [{:keys [origin dir]} (get-in % [:explain :ray])]
+                                 (when origin (into origin dir)))))
+    :set (fn [s [ox oy dx dy]] (state/explain-ray s [ox oy] [dx dy]))}
+   {:name "column" :kind :number :digits 6
+    :get (fn [s] (explained s #(when (get-in % [:explain :pinned?]) (get-in % [:explain :ray :column]))))
+    :set #(state/explain-column %1 %2 true)}
+   {:name "at" :kind :int :get (fn [s] (explained s #(get-in % [:explain :step])))
+    :set (fn [s k] (if (pos? k) (assoc-in s [:explain :step] k) s))}
+   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set state/set-zoom}])
+
+(def map-data-name
+  "The fragment's name for the map itself (raycaster.share's encoding of
+  its text), written after `map` when the map is not a built-in one as it
+  stands (uploaded, edited, a stability family's)."
+  "mapz")
 
 ;; ---------------------------------------------------------------------------
 
 (defn- write-field [s f]
-  ;; commas are fine in a fragment and keep "pos=3.5,2.5" readable
-  (str (:name f) "=" (str/replace (js/encodeURIComponent ((:write (kinds (:kind f))) ((:get f) s) f))
-                                  "%2C" ",")))
+  (when-some [v ((:get f) s)]
+    ;; commas are fine in a fragment and keep "pos=3.5,2.5" readable
+    (str (:name f) "=" (str/replace (js/encodeURIComponent ((:write (kinds (:kind f))) v f))
+                                    "%2C" ","))))
 
 (defn fragment
   "The URL fragment (without `#`) of `state`: every field of `fields`, in
-  order, `name=value` joined by `&`."
-  ([state] (fragment state fields))
-  ([state fields]
-   (str/join "&" (map #(write-field state %) fields))))
+  order, `name=value` joined by `&`. `opts`: `:map-data` the map's text as
+  raycaster.share/encode gives it, written after `map` (as `mapz`); or
+  `:map-data :too-big`, when the map cannot travel in a link: then the map
+  and the pose are left out, so the link loads the default map with the
+  other settings."
+  ([state] (fragment state fields {}))
+  ([state fields] (fragment state fields {}))
+  ([state fields {:keys [map-data]}]
+   (let [too-big? (= :too-big map-data)
+         parts (for [f fields
+                     :when (not (and too-big? (#{"map" "pos" "angle"} (:name f))))
+                     :let [p (write-field state f)]
+                     :when p]
+                 (if (and (string? map-data) (= "map" (:name f)))
+                   (str p "&" map-data-name "=" map-data)
+                   p))]
+     (str/join "&" parts))))
 
 (defn parse-fragment
   "The `name=value` pairs of fragment text `s` (a leading `#` is dropped) as
@@ -122,11 +192,11 @@
                     decoded (fn [t] (try (js/decodeURIComponent (str/replace t "+" " "))
                                          (catch :default _ nil)))]
                 (cond
-                  (neg? i) (update acc :problems conj (str (pr-str part) " is not name=value"))
+                  (neg? i) (update acc :problems conj (str (quoted part) " is not name=value"))
                   :else (let [k (decoded (subs part 0 i)) v (decoded (subs part (inc i)))]
                           (if (and k v)
                             (update acc :pairs conj [k v])
-                            (update acc :problems conj (str (pr-str part) " has a broken %-escape")))))))
+                            (update acc :problems conj (str (quoted part) " has a broken %-escape")))))))
             {:pairs [] :problems []}
             (remove str/blank? (str/split s #"&")))))
 
@@ -135,7 +205,7 @@
   [[s problems] f v]
   (let [{:keys [read write]} (kinds (:kind f))
         x (read v f)
-        label (str (:name f) "=" v)]
+        label (str (:name f) "=" (clip v))]
     (if (nil? x)
       [s (conj problems (str label ": expected " (expected f)))]
       (if-let [p (when-let [check (:check f)] (check s x))]
@@ -143,26 +213,56 @@
         (let [s' ((:set f) s x)
               got ((:get f) s')]
           (cond
-            (:error s') [s (conj problems (str label ": " (:error s')))]
-            (not= (write got f) (write x f))
-            [s' (conj problems (str label ": out of range, using " (write got f)))]
+            (:error s') [s (conj problems (str label ": " (str/replace (:error s') (str v) (clip v))))]
+            (and (some? got) (not= (write got f) (write x f)))
+            [s' (conj problems (str label ": out of range, using " (clip (write got f))))]
             :else [s' problems]))))))
+
+(defn- map-field
+  "The `map` field when the fragment carries the map's own text (`text`,
+  decoded from `mapz`) or `resolve-map` (a name -> map text or nil, for
+  names that are not built in but known, like a stability family's): a
+  built-in name with a text is that map edited (Reset goes back to the
+  built-in one); another name loads the text as that name."
+  [f text resolve-map]
+  (assoc f
+         :check (fn [s v] (when-not (or text (and resolve-map (resolve-map v))) (builtin-problem s v)))
+         :set (fn [s v]
+                (let [builtin (maps/text v)
+                      t (or text builtin (resolve-map v))
+                      s' (state/load-map s v t)]
+                  (if (and text builtin (not (:error s')))
+                    (assoc s' :map-text builtin :edited? (not= text builtin))
+                    s')))))
 
 (defn restore
   "The state `base` (normally the defaults) with the settings of fragment
   text `s` applied field by field through their updaters, as
   {:state :problems}: `:problems` lists, one string each, the parts that
   were bad (not decodable, unknown, given twice, out of range, a position
-  in a wall); those keep `base`'s value. An empty fragment gives `base`."
-  ([base s] (restore base s fields))
-  ([base s fields]
+  in a wall); those keep `base`'s value. An empty fragment gives `base`.
+  `opts`: `:map-text`, the text the fragment's `mapz` decoded to (the
+  caller decodes it, raycaster.share/decode is asynchronous), or
+  `:map-problem`, why it did not decode; `:resolve-map`, see `map-field`."
+  ([base s] (restore base s fields {}))
+  ([base s fields] (restore base s fields {}))
+  ([base s fields {:keys [map-text map-problem resolve-map]}]
    (let [{:keys [pairs problems]} (parse-fragment s)
-         known (set (map :name fields))
+         pairs (if (and map-text (not-any? #(= "map" (first %)) pairs))
+                 (into [["map" "shared map"]] pairs)
+                 pairs)
+         fields (if (or map-text resolve-map)
+                  (mapv #(if (= "map" (:name %)) (map-field % map-text resolve-map) %) fields)
+                  fields)
+         known (conj (set (map :name fields)) map-data-name)
          by-name (group-by first pairs)
          problems (-> problems
-                      (into (for [[k _] pairs :when (not (known k))] (str "unknown setting " (pr-str k))))
+                      (into (for [[k _] pairs :when (not (known k))] (str "unknown setting " (quoted k))))
                       (into (for [[k vs] by-name :when (and (known k) (> (count vs) 1))]
-                              (str k " is given " (count vs) " times; using the last"))))]
+                              (str (clip k) " is given " (count vs) " times; using the last")))
+                      (cond-> map-problem
+                        (conj (str map-data-name "=" (clip (second (last (by-name map-data-name))))
+                                   ": " map-problem))))]
      (let [[s problems] (reduce (fn [acc f]
                                   (if-let [[_ v] (last (by-name (:name f)))]
                                     (apply-field acc f v)
@@ -170,8 +270,22 @@
                                 [base problems] fields)]
        {:state s :problems problems}))))
 
+(def ^:private max-problems
+  "The most problems a message names; the rest are counted."
+  4)
+
 (defn message
-  "The one-line message for `problems` of `restore`, or nil when none."
+  "The one-line message for `problems` of `restore`, or nil when none: at
+  most `max-problems` of them named, each value quoted to at most
+  `quote-limit` characters."
   [problems]
   (when (seq problems)
-    (str "Link: " (str/join "; " problems) " (defaults used for those)")))
+    (let [n (count problems)]
+      (str "Link: " (str/join "; " (take max-problems problems))
+           (when (> n max-problems) (str "; and " (- n max-problems) " more"))
+           " (defaults used for those)"))))
+
+(defn map-data
+  "The `mapz` text of fragment text `s`, or nil when it has none."
+  [s]
+  (second (last (filter #(= map-data-name (first %)) (:pairs (parse-fragment s))))))

@@ -149,3 +149,18 @@
   (is (= 1 (:sensitivity (state/set-sensitivity s0 50))))
   (is (= 0.4 (:sensitivity (state/set-sensitivity s0 0.4))))
   (is (= (:sensitivity s0) (:sensitivity (state/set-sensitivity s0 js/NaN)))))
+
+(deftest keys-go-to-the-page-unless-a-control-was-reached-with-the-keyboard
+  (testing "nothing focused, or the view: every key is the page's"
+    (doseq [c ["ArrowRight" "KeyT" "KeyX" "Space"]] (is (= :page (input/key-goes-to c nil)) c)))
+  (testing "a control clicked or touched: arrows turn, letters act (the slider does not move)"
+    (doseq [c ["ArrowRight" "ArrowLeft" "ArrowUp" "KeyT" "KeyX" "KeyF" "Home"]]
+      (is (= :page (input/key-goes-to c :pointer)) c)))
+  (testing "a control reached with Tab keeps its own keys; the page's letters still act"
+    (doseq [c ["ArrowRight" "ArrowLeft" "Home" "End" "Space" "Enter" "Tab"]]
+      (is (= :control (input/key-goes-to c :keyboard)) c))
+    (doseq [c ["KeyI" "KeyO" "KeyK" "KeyL" "KeyT" "KeyG" "KeyX" "KeyF" "KeyW" "Escape"]]
+      (is (= :page (input/key-goes-to c :keyboard)) c)))
+  (testing "a text field keeps every key but Escape"
+    (is (= :control (input/key-goes-to "KeyT" :text)))
+    (is (= :page (input/key-goes-to "Escape" :text)))))

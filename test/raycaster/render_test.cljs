@@ -321,6 +321,36 @@
       (is (pos? ox))
       (is (= [150 30] (render/view-cell v (- (+ x (* 150.5 scale)) ox) (- (+ y (* 30.5 scale)) oy)))))))
 
+(deftest minimap-on-a-map-that-scrolls-stays-in-its-box
+  ;; a 400x400 map of vertical stripes (walls on even columns) with the
+  ;; player in the middle at a position that makes the scroll a fraction
+  ;; (scale 1: 200.5 - w/2); before the fix its walls were drawn across the
+  ;; whole view, shifted by half a row
+  (let [w 1024 h 512
+        row (apply str (for [x (range 400)] (if (and (even? x) (not= x 200)) "#" ".")))
+        big (grid/parse (apply str (interpose "\n" (repeat 400 row))) "stripes")
+        pos [200.5 200.5]
+        fb (render/framebuffer w h)
+        sentinel (render/rgb 1 2 3)
+        _ (.fill (.-pixels fb) sentinel)
+        rays (cast/ray-buffer 0)
+        v (render/minimap-view w h big pos)
+        {:keys [x y] bw :w bh :h} v]
+    (is (not (js/Number.isInteger (- (* 200.5 (:scale v)) (/ bw 2)))) "the raw scroll is a fraction")
+    (is (and (js/Number.isInteger (:ox v)) (js/Number.isInteger (:oy v))) "the view scrolls by whole pixels")
+    (render/draw-minimap! fb big rays pos)
+    (let [px (.-pixels fb)
+          outside (count (for [yy (range h) xx (range w)
+                               :when (and (not (and (<= x xx) (< xx (+ x bw)) (<= y yy) (< yy (+ y bh))))
+                                          (not= sentinel (aget px (+ (* yy w) xx))))]
+                           1))
+          wall (opaque (render/tile-rgb (code "#")))
+          walls-inside (count (for [yy (range y (+ y bh)) xx (range x (+ x bw))
+                                    :when (= wall (pixel fb xx yy))]
+                                1))]
+      (is (= 0 outside) "no minimap pixel outside its box")
+      (is (< (* 0.3 bw bh) walls-inside) "the box shows the stripes' wall colour"))))
+
 (deftest mark-column-outlines-the-ray's-columns
   (let [fb (render/framebuffer 64 8)
         mark [80 240 255 255]]

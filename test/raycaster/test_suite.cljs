@@ -17,6 +17,7 @@
             [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.render-test]
+            [raycaster.share-test]
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.texture-test]
@@ -38,6 +39,7 @@
     raycaster.input-test
     raycaster.meter-test
     raycaster.render-test
+    raycaster.share-test
     raycaster.stability-test
     raycaster.state-test
     raycaster.texture-test

@@ -51,7 +51,7 @@
 (deftest bad-fragments-fall-back-with-a-message
   (testing "each bad field keeps its default and is named"
     (let [{s :state :keys [problems]}
-          (restored "#map=nowhere&fov=wide&rays=2.5&method=teleport&fog=maybe&zoom=3&pos=1,2,3")]
+          (restored "#map=nowhere&fov=wide&rays=2.5&method=teleport&fog=maybe&flavour=3&pos=1,2,3")]
       (is (= (view s0) (view s)))
       (is (= 7 (count problems)) (pr-str problems))
       (doseq [needle ["map=nowhere: no built-in map called \"nowhere\""
@@ -59,7 +59,7 @@
                       "rays=2.5: expected a whole number"
                       "method=teleport: expected one of subcell, "
                       "fog=maybe: expected 1 or 0"
-                      "unknown setting \"zoom\""
+                      "unknown setting \"flavour\""
                       "pos=1,2,3: expected two numbers X,Y"]]
         (is (some #(str/includes? % needle) problems) needle))
       (is (str/starts-with? (url/message problems) "Link: "))
@@ -95,8 +95,98 @@
 
 (deftest a-field-is-one-line-of-data
   (testing "a caller's extra field rides along with the same codec"
-    (let [fields (conj url/fields {:name "zoom" :kind :number :get :zoom :set #(assoc %1 :zoom %2)})
-          s (assoc s0 :zoom 2.5)
+    (let [fields (conj url/fields {:name "flavour" :kind :number :get :flavour :set #(assoc %1 :flavour %2)})
+          s (assoc s0 :flavour 2.5)
           f (url/fragment s fields)]
-      (is (str/ends-with? f "&zoom=2.5"))
-      (is (= 2.5 (:zoom (:state (url/restore s0 f fields))))))))
+      (is (str/ends-with? f "&flavour=2.5"))
+      (is (= 2.5 (:flavour (:state (url/restore s0 f fields))))))))
+
+(deftest messages-quote-at-most-40-characters
+  (doseq [[what fragment] [["5,000 nines" (str "fov=" (apply str (repeat 5000 "9")))]
+                           ["a 100,000-character map name" (str "map=" (apply str (repeat 100000 "x")))]
+                           ["a long part without =" (apply str (repeat 5000 "y"))]
+                           ["a long unknown name" (str (apply str (repeat 5000 "z")) "=1")]
+                           ["a long broken escape" (str "fov=%E0" (apply str (repeat 5000 "w")))]
+                           ["1,000 unknown settings" (str/join "&" (for [i (range 1000)] (str "u" i "=1")))]]]
+    (let [m (url/message (:problems (restored fragment)))]
+      (is (string? m) what)
+      (is (< (count m) 400) (str what ": " (count m) " characters"))
+      (is (not (str/includes? m "\n")) what)
+      (is (not (re-find #"[xyzw9]{41}" m)) (str what ": a value is quoted past 40 characters")))))
+
+(deftest the-map-itself-travels-in-the-fragment
+  (let [text "#####\n#@..#\n#####"
+        s (state/load-map s0 "my upload.txt" text)
+        f (url/fragment s url/fields {:map-data "ENCODED"})]
+    (testing "mapz follows map"
+      (is (str/starts-with? f "map=my%20upload.txt&mapz=ENCODED&pos=")))
+    (testing "restored with the decoded text: the same map, name and pose"
+      (let [{s' :state :keys [problems]} (url/restore s0 f url/fields {:map-text text})]
+        (is (= [] problems))
+        (is (= "my upload.txt" (:map-name s')))
+        (is (= (state/map-text s) (state/map-text s')))
+        (is (= (get-in s [:player :pos]) (get-in s' [:player :pos])))))
+    (testing "the mapz text is read back"
+      (is (= "ENCODED" (url/map-data f)))
+      (is (nil? (url/map-data (url/fragment s0)))))
+    (testing "without the decoded text the name alone is not a built-in map: a problem, defaults kept"
+      (let [{s' :state :keys [problems]} (url/restore s0 f url/fields {:map-problem "not a compressed map"})]
+        (is (= "courtyard" (:map-name s')))
+        (is (some #(str/starts-with? % "mapz=ENCODED: not a compressed map") problems) (pr-str problems))))
+    (testing "mapz without map: a shared map"
+      (is (= "shared map" (:map-name (:state (url/restore s0 "mapz=E" url/fields {:map-text text}))))))))
+
+(deftest an-edited-built-in-map-restores-as-edited
+  (let [s (-> (state/load-map s0 "maze" (raycaster.maps/text "maze"))
+              (assoc :player {:pos [1.5 1.5] :angle 0})
+              (state/toggle-cell 5 5))
+        edited (state/map-text s)
+        {s' :state :keys [problems]} (url/restore s0 (url/fragment s url/fields {:map-data "E"}) url/fields
+                                                  {:map-text edited})]
+    (is (:edited? s) "the toggle edited the map")
+    (is (= [] problems))
+    (is (= edited (state/map-text s')))
+    (is (:edited? s'))
+    (is (= (raycaster.maps/text "maze") (:map-text s')) "Reset map goes back to the built-in maze")))
+
+(deftest a-map-too-big-for-a-link-leaves-it-out
+  (let [s (-> (state/load-map s0 "big.txt" "#####\n#@..#\n#####") (state/set-fov 90))
+        f (url/fragment s url/fields {:map-data :too-big})
+        {s' :state :keys [problems]} (restored f)]
+    (is (not (str/includes? f "map=")))
+    (is (not (str/includes? f "pos=")))
+    (is (= [] problems) "the link still loads")
+    (is (= 90 (:fov s')) "the other settings travel")
+    (is (= "courtyard" (:map-name s')))))
+
+(deftest the-explained-ray-travels-exactly
+  (let [s (-> (state/load-map s0 "maze" (raycaster.maps/text "maze"))
+              (assoc :player {:pos [1.5 1.5] :angle 0})
+              (state/toggle-explain)
+              (state/explain-ray [1 1.25] [(/ -1 js/Infinity) 5e-324] 3)
+              (state/set-zoom 2.5))
+        f (url/fragment s)
+        {s' :state :keys [problems]} (restored f)
+        [dx dy] (get-in s' [:explain :ray :dir])]
+    (is (str/includes? f "explain=1&ray=1,1.25,-0,5e-324&at=3&zoom=2.5"))
+    (is (= [] problems))
+    (is (:explain? s'))
+    (is (= [1 1.25] (get-in s' [:explain :ray :origin])))
+    (is (and (zero? dx) (neg? (/ 1 dx))) "negative zero kept")
+    (is (= 5e-324 dy))
+    (is (= 3 (get-in s' [:explain :step])))
+    (is (= 2.5 (:zoom s'))))
+  (testing "a pinned column"
+    (let [s (-> s0 state/toggle-explain (state/explain-column 0.25 true))
+          s' (:state (restored (url/fragment s)))]
+      (is (= {:column 0.25} (get-in s' [:explain :ray])))
+      (is (get-in s' [:explain :pinned?]))))
+  (testing "outside the explain mode nothing of it is written"
+    (is (not (re-find #"explain|ray=|column|at=|zoom" (url/fragment s0))))))
+
+(deftest a-known-map-that-is-not-built-in-resolves
+  (let [resolve {"edge-origin #8" "###\n#.#\n###"}
+        {s :state :keys [problems]} (url/restore s0 "map=edge-origin%20%238" url/fields {:resolve-map resolve})]
+    (is (= [] problems))
+    (is (= "edge-origin #8" (:map-name s)))
+    (is (= "###\n#.#\n###" (state/map-text s)))))

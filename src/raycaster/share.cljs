@@ -1,0 +1,78 @@
+(ns raycaster.share
+  "A map in a link: map text compressed with raw DEFLATE (the browser's
+  CompressionStream, RFC 1951) and written in base64url (RFC 4648 section
+  5, no padding), so an uploaded or edited map travels in the URL
+  fragment. Both directions are asynchronous (they return promises) and
+  run off the frame: the page asks for an encoding and writes the link
+  once it is there (raycaster.main/write-url!).")
+
+(def max-link-chars
+  "The longest encoded map a link carries, characters of base64url (about
+  24 KiB of compressed map: a few hundred thousand cells of a typical
+  map). Past it the link keeps the settings and not the map, and the page
+  says so."
+  32768)
+
+(defn bytes->base64url
+  "The base64url text (no padding) of the bytes of Uint8Array `bs`."
+  [^js bs]
+  (let [n (.-length bs)
+        ;; String.fromCharCode in chunks: one call per byte would be slow,
+        ;; one call for all of them overflows the argument stack
+        chunk 8192
+        parts (loop [i 0 acc #js []]
+                (if (< i n)
+                  (do (.push acc (.apply js/String.fromCharCode nil (.subarray bs i (min n (+ i chunk)))))
+                      (recur (+ i chunk) acc))
+                  acc))]
+    (-> (js/btoa (.join parts ""))
+        (.replace (js/RegExp. "\\+" "g") "-")
+        (.replace (js/RegExp. "/" "g") "_")
+        (.replace (js/RegExp. "=+$") ""))))
+
+(defn base64url->bytes
+  "The bytes (Uint8Array) base64url text `s` spells (padding optional), or
+  nil when it is not base64url."
+  [s]
+  (when (and (string? s) (re-matches #"[A-Za-z0-9_-]*" s) (not= 1 (mod (count s) 4)))
+    (let [b (-> s (.replace (js/RegExp. "-" "g") "+") (.replace (js/RegExp. "_" "g") "/"))
+          bin (js/atob (str b (subs "===" 0 (mod (- 4 (mod (count b) 4)) 4))))
+          out (js/Uint8Array. (.-length bin))]
+      ;; deliberate mutation: filling the fresh array
+      (dotimes [i (.-length bin)] (aset out i (.charCodeAt bin i)))
+      out)))
+
+(defn- through
+  "A promise of the bytes of Uint8Array `bs` piped through transform
+  stream `ts`."
+  [^js bs ^js ts]
+  (let [^js w (.getWriter (.-writable ts))
+        ignore (fn [_] nil)]
+    ;; a bad input fails the read side below; the write side's promises
+    ;; fail with it and are only caught here (else: unhandled rejections)
+    (.catch (.write w bs) ignore)
+    (.catch (.close w) ignore)
+    (-> (js/Response. (.-readable ts)) (.arrayBuffer) (.then #(js/Uint8Array. %)))))
+
+(defn supported?
+  "True when this browser (or Node) has CompressionStream with raw DEFLATE."
+  []
+  (and (exists? js/CompressionStream) (exists? js/DecompressionStream)))
+
+(defn encode
+  "A promise of map text `text` as base64url of its raw-DEFLATE UTF-8
+  bytes."
+  [text]
+  (-> (through (.encode (js/TextEncoder.) text) (js/CompressionStream. "deflate-raw"))
+      (.then bytes->base64url)))
+
+(defn decode
+  "A promise of the map text encoded by `encode` in `s`; it rejects with an
+  error saying what is wrong when `s` is not base64url or not raw DEFLATE
+  of UTF-8 text."
+  [s]
+  (if-let [bs (base64url->bytes s)]
+    (-> (through bs (js/DecompressionStream. "deflate-raw"))
+        (.then #(.decode (js/TextDecoder. "utf-8" #js {:fatal true}) %))
+        (.catch (fn [_] (js/Promise.reject (js/Error. "not a compressed map (the link is cut or altered)")))))
+    (js/Promise.reject (js/Error. "not base64url text (the link is cut or altered)"))))
