@@ -109,6 +109,22 @@ async function main() {
       await samePose();
     });
 
+    await check('a build that changes nothing (a second build of one save, a touch) does not reload the page', async () => {
+      // one save can make the compiler build twice (its watcher rebuilds on
+      // every batch of file events, and a save is several); a reload per
+      // build navigated the page under the previous check's feet (the flake
+      // "Execution context was destroyed")
+      await page.evaluate(() => { window.__notReloaded = true; });
+      const same = () => (out.match(/same output as build/g) || []).length;
+      const n = same();
+      const now = new Date();
+      fs.utimesSync(mainFile, now, now);
+      await until(() => same() > n, REBUILD_MS, 'the build of the touched file');
+      await sleep(1000); // a reload would have started by now
+      assert(await page.evaluate(() => window.__notReloaded === true), 'the page reloaded for a build that changed nothing');
+      await samePose();
+    });
+
     await check('a syntax error shows an overlay naming the file; the last good build keeps running', async () => {
       const failed = builds('FAILED');
       fs.writeFileSync(mainFile, `${original}\n(defn ^:export dev-probe [] 1)\n(defn broken [\n`);

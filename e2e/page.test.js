@@ -507,13 +507,13 @@ async function main() {
 
     await check('a bad fragment falls back to defaults with a visible message', async () => {
       const errs = [];
-      const p = await openPage(url + '#map=nowhere&fov=wide&pos=0.5,0.5&zoom=2&%E0%A4%A', errs);
+      const p = await openPage(url + '#map=nowhere&fov=wide&pos=0.5,0.5&flavour=2&%E0%A4%A', errs);
       try {
         const s = await state(p);
         assert(s.map === 'courtyard' && s.fov === 66 && s.pos[0] === 3.5 && s.pos[1] === 2.5, `state ${JSON.stringify(s)}`);
         assert(!(await p.$eval('#error', (e) => e.hidden)), 'no message shown');
         const text = await p.$eval('#error', (e) => e.textContent);
-        for (const part of ['map=nowhere', 'fov=wide', 'pos=0.5,0.5', '"zoom"']) {
+        for (const part of ['map=nowhere', 'fov=wide', 'pos=0.5,0.5', '"flavour"']) {
           assert(text.includes(part), `message ${JSON.stringify(text)} does not name ${part}`);
         }
         assert((await picture(p)).wallShare > 0.5, 'the default view is not drawn');

@@ -1,9 +1,343 @@
 // The page as a product (issue 14), run by e2e/page.test.js on its browser
-// and server: layout at phone, landscape, laptop and wide sizes, keys after
-// a control was used, links that restore the view, bounded messages, the
-// minimap on a map that scrolls.
+// and server: layout at phone, landscape, laptop and wide sizes (normal and
+// explain mode), keys after a control was used, links that restore the
+// view (an uploaded and edited map, a failing ray, a map too big for a
+// link), bounded messages, the minimap on a map that scrolls.
 'use strict';
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
 
-async function productChecks(/* { browser, url, check, frames, state, sleep, assert } */) {}
+/** The sizes the layout is checked at (CSS pixels). */
+const SIZES = [
+  { name: 'phone', width: 390, height: 844, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
+  { name: 'landscape phone', width: 844, height: 390, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
+  { name: 'small phone', width: 320, height: 568, deviceScaleFactor: 2, isMobile: true, hasTouch: true },
+  { name: 'laptop', width: 1280, height: 800, deviceScaleFactor: 1 },
+  { name: 'wide', width: 1920, height: 1080, deviceScaleFactor: 1 },
+];
 
-module.exports = { productChecks };
+/** Boxes (viewport CSS pixels) of the page's parts and the sizes that matter. */
+const boxes = (page) => page.evaluate(() => {
+  const box = (sel) => {
+    const e = document.querySelector(sel);
+    if (!e || e.hidden || !e.getClientRects().length) return null;
+    const r = e.getBoundingClientRect();
+    return { x: r.left, y: r.top, w: r.width, h: r.height };
+  };
+  const s = raycaster.main.debug_state();
+  const m = s.minimap;
+  return {
+    innerWidth, innerHeight, scrollWidth: document.documentElement.scrollWidth,
+    view: box('#view'), hud: box('#hud'), topdown: box('#topdown'), steps: box('#explain-controls'),
+    stepText: box('#step-text'), method: box('#method'), explainButton: box('#explain-mode'),
+    error: box('#error'), minimap: m && { x: m.x, y: m.y, w: m.width, h: m.height },
+  };
+});
+
+const inside = (a, b, slack = 0.5) => a && b && a.x >= b.x - slack && a.y >= b.y - slack &&
+  a.x + a.w <= b.x + b.w + slack && a.y + a.h <= b.y + b.h + slack;
+const disjoint = (a, b) => a.x + a.w <= b.x || b.x + b.w <= a.x || a.y + a.h <= b.y || b.y + b.h <= a.y;
+const fmt = (b) => (b ? `${b.x.toFixed(0)},${b.y.toFixed(0)} ${b.w.toFixed(0)}x${b.h.toFixed(0)}` : 'none');
+
+/** A temporary map file `name` with `text`; returns its path. */
+function mapFile(name, text) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-product-'));
+  const file = path.join(dir, name);
+  fs.writeFileSync(file, text);
+  return file;
+}
+
+async function productChecks({ browser, url, check, frames, state, sleep, assert }) {
+  const open = async (viewport, fragment = '') => {
+    const page = await browser.newPage();
+    await page.setViewport(viewport);
+    await page.goto(`${url}#${fragment}`, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
+    return page;
+  };
+  const waitState = (page, pred, arg, ms = 10000) =>
+    page.waitForFunction(pred, { timeout: ms, polling: 50 }, arg);
+
+  // --- layout -----------------------------------------------------------------
+  for (const size of SIZES) {
+    for (const explain of [false, true]) {
+      await check(`layout at ${size.width}x${size.height} (${size.name}${explain ? ', explain mode' : ''}): ` +
+                  'no sideways scroll, the view fits the screen, the HUD inside it and off the minimap', async () => {
+        const page = await open(size, explain ? 'explain=1' : '');
+        try {
+          await frames(page, 3);
+          await sleep(600); // the HUD's statistics fill in
+          const b = await boxes(page);
+          const where = JSON.stringify(Object.fromEntries(Object.entries(b).map(([k, v]) => [k, typeof v === 'object' ? fmt(v) : v])));
+          assert(b.scrollWidth <= b.innerWidth, `the page scrolls sideways: scrollWidth ${b.scrollWidth} > ${b.innerWidth}; ${where}`);
+          assert(b.view && b.view.h <= b.innerHeight, `the view is ${b.view && b.view.h} px tall in a ${b.innerHeight} px screen`);
+          assert(b.view.x >= 0 && b.view.x + b.view.w <= b.innerWidth + 0.5, `the view is off the screen: ${where}`);
+          assert(inside(b.hud, b.view), `the HUD ${fmt(b.hud)} is not inside the view ${fmt(b.view)}`);
+          if (!explain) {
+            assert(b.minimap && inside(b.minimap, b.view), `the minimap ${fmt(b.minimap)} is not inside the view`);
+            assert(disjoint(b.hud, b.minimap), `the HUD ${fmt(b.hud)} covers the minimap ${fmt(b.minimap)}`);
+          } else {
+            assert(b.topdown && b.topdown.w >= 200, `the top-down view is ${fmt(b.topdown)}`);
+            for (const k of ['topdown', 'steps', 'stepText']) {
+              assert(b[k].x >= 0 && b[k].x + b[k].w <= b.innerWidth + 0.5, `${k} ${fmt(b[k])} is off the screen sideways`);
+            }
+            if (size.width >= 1000) {
+              // a desktop: the 3D view, the top-down view, the steps and their words at once,
+              // and the main controls one scroll away at most
+              for (const k of ['view', 'topdown', 'steps', 'stepText']) {
+                assert(b[k].y >= 0 && b[k].y + b[k].h <= b.innerHeight + 0.5, `${k} ${fmt(b[k])} is not inside the screen; ${where}`);
+              }
+              assert(b.method.y + b.method.h <= 2 * b.innerHeight, `the Method control is at y=${b.method.y}`);
+              assert(b.explainButton.y + b.explainButton.h <= 2 * b.innerHeight, `the Explain button is at y=${b.explainButton.y}`);
+            }
+          }
+        } finally { await page.close(); }
+      });
+    }
+  }
+
+  // --- touch ------------------------------------------------------------------
+  await check('phone: a touch on the minimap walks (it draws walls only in the Edit walls mode)', async () => {
+    const page = await open(SIZES[0], 'map=maze&pos=1.5,1.5&angle=0');
+    try {
+      const s0 = await state(page);
+      const m = s0.minimap;
+      const x = m.x + m.width / 2, y = m.y + m.height / 2;
+      const t = await page.touchscreen.touchStart(x, y);
+      for (let k = 1; k <= 8; k++) await t.move(x, y - 8 * k);
+      await sleep(400);
+      await t.end();
+      await frames(page, 2);
+      const s1 = await state(page);
+      assert(!s1.edited && s1.mapText === s0.mapText, 'the touch edited the map');
+      assert(Math.hypot(s1.pos[0] - s0.pos[0], s1.pos[1] - s0.pos[1]) > 0.05, `the touch did not walk: ${s0.pos} -> ${s1.pos}`);
+      await page.tap('#edit-walls');
+      assert(await page.$eval('#edit-walls', (e) => e.getAttribute('aria-pressed')) === 'true', 'Edit walls is not pressed');
+      const s2 = await state(page);
+      const box = s2.minimap;
+      // a cell two to the right of the player's
+      const cx = Math.floor(s2.pos[0]) + 2, cy = Math.floor(s2.pos[1]);
+      await page.touchscreen.tap(box.x + (cx + 0.5) * box.cell - box.scrollX, box.y + (cy + 0.5) * box.cell - box.scrollY);
+      await frames(page, 2);
+      const s3 = await state(page);
+      assert(s3.edited && s3.mapText !== s2.mapText, 'a touch in the Edit walls mode did not edit');
+    } finally { await page.close(); }
+  });
+
+  // --- keys -------------------------------------------------------------------
+  await check('keys after a control: ArrowRight turns (FOV stays), T toggles textures, X opens the explain mode; ' +
+              'after the FOV slider, the method dropdown and an upload; Tab keeps a control\'s keys, Esc gives them back', async () => {
+    const page = await open({ width: 1280, height: 800 }, 'map=maze&pos=1.5,1.5&angle=0');
+    const file = mapFile('keys.txt', '########\n#@.....#\n#......#\n########\n');
+    try {
+      const turnTest = async (what) => {
+        const a = await state(page);
+        await page.keyboard.down('ArrowRight');
+        await sleep(250);
+        await page.keyboard.up('ArrowRight');
+        await frames(page, 2);
+        const b = await state(page);
+        assert(b.angle !== a.angle, `${what}: ArrowRight did not turn`);
+        assert(b.fov === a.fov, `${what}: ArrowRight moved the FOV ${a.fov} -> ${b.fov}`);
+        assert(b.method === a.method && b.map === a.map, `${what}: ArrowRight changed a control: ${a.method}/${a.map} -> ${b.method}/${b.map}`);
+        await page.keyboard.press('KeyT');
+        await frames(page, 2);
+        assert((await state(page)).textures === !b.textures, `${what}: T did not toggle textures`);
+        await page.keyboard.press('KeyX');
+        await frames(page, 2);
+        assert((await state(page)).explain.on, `${what}: X did not open the explain mode`);
+        await page.keyboard.press('KeyX');
+        await frames(page, 2);
+        assert(!(await state(page)).explain.on, `${what}: X did not close the explain mode`);
+      };
+      await page.click('#fov');
+      await frames(page, 2);
+      await turnTest('after a click on the FOV slider');
+      // a dropdown chosen with the pointer: its popup is the browser's (and
+      // takes the keys while open); once a choice closes it the focus stays
+      // on the dropdown, focused by a pointer: that is the state tested here
+      await page.evaluate(() => {
+        const e = document.getElementById('method');
+        e.dispatchEvent(new PointerEvent('pointerdown', { bubbles: true, pointerType: 'mouse' }));
+        e.focus();
+      });
+      await page.select('#method', 'march');
+      await frames(page, 2);
+      assert(await page.evaluate(() => document.activeElement.id) === 'method', 'the dropdown lost the focus');
+      await turnTest('after the method dropdown');
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => raycaster.main.debug_state().map === 'keys.txt');
+      await turnTest('after an upload');
+      // a control reached with the keyboard keeps its keys
+      await page.focus('#view');
+      await page.keyboard.press('Tab');
+      await page.evaluate(() => document.getElementById('fov').focus());
+      const a = await state(page);
+      await page.keyboard.press('ArrowRight');
+      await frames(page, 2);
+      const b = await state(page);
+      assert(b.fov === a.fov + 1 && b.angle === a.angle, `a Tab-focused slider: FOV ${a.fov} -> ${b.fov}, angle ${a.angle} -> ${b.angle}`);
+      await page.keyboard.press('Escape');
+      await frames(page, 1);
+      assert(await page.evaluate(() => document.activeElement.id) === 'view', 'Esc did not give the keys back to the view');
+      await turnTest('after Esc');
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+
+  // --- links ------------------------------------------------------------------
+  await check('links: an uploaded map, edited, survives a reload (same mapText and pose)', async () => {
+    const page = await open({ width: 1280, height: 800 });
+    const file = mapFile('my upload.txt', '##########\n#@.......#\n#........#\n#....3...#\n##########\n');
+    try {
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => raycaster.main.debug_state().map === 'my upload.txt');
+      await page.evaluate(() => raycaster.main.set_pose(2.5, 2.5, 30));
+      await frames(page, 2);
+      const s = await state(page);
+      const box = s.minimap;
+      await page.mouse.click(box.x + 7.5 * box.cell - box.scrollX, box.y + 2.5 * box.cell - box.scrollY);
+      await frames(page, 2);
+      const edited = await state(page);
+      assert(edited.edited && edited.mapText !== s.mapText, 'the click did not edit the map');
+      await sleep(700); // the link follows at most every 250 ms, the map is compressed off the frame
+      const link = await page.evaluate(() => location.hash);
+      assert(/mapz=/.test(link), `the link does not carry the map: ${link.slice(0, 120)}`);
+      await page.reload({ waitUntil: 'load' });
+      await waitState(page, (t) => window.raycaster && raycaster.main && raycaster.main.debug_state().mapText === t, edited.mapText);
+      const r = await state(page);
+      assert(r.map === 'my upload.txt' && !r.error, `after reload: map ${r.map}, error ${r.error}`);
+      assert(r.pos.join() === edited.pos.join() && Math.abs(r.angle - edited.angle) < 0.01, `pose ${r.pos} ${r.angle}, was ${edited.pos} ${edited.angle}`);
+      // the same link in a fresh page (another tab, another browser)
+      const other = await browser.newPage();
+      try {
+        await other.goto(`${url}${link}`, { waitUntil: 'load' });
+        await waitState(other, (t) => window.raycaster && raycaster.main && raycaster.main.debug_state().mapText === t, edited.mapText);
+      } finally { await other.close(); }
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+
+  await check('links: a failing ray\'s view survives a reload (map, ray, step, pose)', async () => {
+    const page = await open({ width: 1280, height: 800 }, 'method=subcell&explain=1');
+    try {
+      await page.click('#failing-ray');
+      await waitState(page, () => / #\d+$/.test(raycaster.main.debug_state().map), null, 20000);
+      await frames(page, 3);
+      const s = await state(page);
+      const t = await page.evaluate(() => raycaster.main.trace());
+      await sleep(700);
+      await page.reload({ waitUntil: 'load' });
+      await waitState(page, (m) => window.raycaster && raycaster.main && raycaster.main.debug_state().map === m, s.map);
+      await frames(page, 3);
+      const r = await state(page);
+      const t2 = await page.evaluate(() => raycaster.main.trace());
+      assert(!r.error, `error after reload: ${r.error}`);
+      assert(r.mapText === s.mapText, 'the map differs after reload');
+      assert(r.explain.on && r.explain.step === s.explain.step, `explain ${JSON.stringify(r.explain)}, was ${JSON.stringify(s.explain)}`);
+      assert(JSON.stringify(t2.origin) === JSON.stringify(t.origin) && JSON.stringify(t2.direction ?? t2.dir) === JSON.stringify(t.direction ?? t.dir),
+        `ray ${JSON.stringify([t2.origin, t2.direction ?? t2.dir])}, was ${JSON.stringify([t.origin, t.direction ?? t.dir])}`);
+      // the pose travels to 1e-4 map units (the ray itself exactly)
+      assert(Math.hypot(r.pos[0] - s.pos[0], r.pos[1] - s.pos[1]) < 2e-4, `pose ${r.pos}, was ${s.pos}`);
+    } finally { await page.close(); }
+  });
+
+  await check('links: a map too big for a link says so at once, and the link it writes still loads', async () => {
+    const page = await open({ width: 1280, height: 800 });
+    // 1000x1000 random cells: far past the link's limit once compressed
+    let seed = 7;
+    const rnd = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+    const rows = [];
+    for (let y = 0; y < 1000; y++) { let r = ''; for (let x = 0; x < 1000; x++) r += rnd() < 0.3 ? '#' : '.'; rows.push(r); }
+    const file = mapFile('big.txt', rows.join('\n') + '\n');
+    try {
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => /too big for a link/.test(raycaster.main.debug_state().error || ''), null, 10000);
+      assert(/Download/.test((await state(page)).error), 'the message does not say how to share the map');
+      await sleep(700);
+      const link = await page.evaluate(() => location.hash);
+      assert(!/map=|mapz=/.test(link), `the link names the map: ${link.slice(0, 100)}`);
+      await page.reload({ waitUntil: 'load' });
+      await waitState(page, () => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
+      const r = await state(page);
+      assert(!r.error && r.map === 'courtyard', `the link does not load cleanly: ${r.map} ${r.error}`);
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+
+  await check('links: old links keep working (a built-in map, a failing ray named by its family case)', async () => {
+    const page = await open({ width: 1280, height: 800 }, 'map=maze&pos=3.5,1.5&angle=30&fov=90');
+    try {
+      const s = await state(page);
+      assert(s.map === 'maze' && s.pos.join() === '3.5,1.5' && s.fov === 90 && !s.error, JSON.stringify(s));
+      await page.goto(`${url}#map=edge-origin%20%238`, { waitUntil: 'load' });
+      await waitState(page, () => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
+      const r = await state(page);
+      assert(r.map === 'edge-origin #8' && !r.error, `map ${r.map}, error ${r.error}`);
+    } finally { await page.close(); }
+  });
+
+  // --- messages ---------------------------------------------------------------
+  await check('messages: a long fragment gives one bounded line that wraps in the page; a link message clears when the view changes', async () => {
+    for (const [what, fragment] of [['5,000 nines', `fov=${'9'.repeat(5000)}`], ['100,000 characters of map', `map=${'x'.repeat(100000)}`]]) {
+      const page = await open({ width: 390, height: 844, deviceScaleFactor: 1 }, fragment);
+      try {
+        const text = await page.$eval('#error', (e) => e.textContent);
+        const b = await boxes(page);
+        assert(text.length > 0 && text.length < 400, `${what}: a ${text.length}-character message`);
+        assert(!/\n/.test(text), `${what}: more than one line`);
+        assert(b.error && b.error.w <= b.innerWidth && b.scrollWidth <= b.innerWidth, `${what}: the message box ${fmt(b.error)} is wider than the page`);
+        if (what === '5,000 nines') {
+          await page.focus('#view');
+          await page.keyboard.down('KeyD');
+          await sleep(300);
+          await page.keyboard.up('KeyD');
+          await waitState(page, () => document.getElementById('error').hidden, null, 3000);
+        }
+      } finally { await page.close(); }
+    }
+  });
+
+  // --- the minimap on a map that scrolls -----------------------------------------
+  await check('minimap: a 400x400 striped map, player in the middle: wall colours in its box and none outside', async () => {
+    const page = await open({ width: 1280, height: 800 }, 'textures=0&floor=flat&fog=0');
+    const rows = [];
+    for (let y = 0; y < 400; y++) {
+      let r = '';
+      for (let x = 0; x < 400; x++) r += x % 2 === 0 && !(x >= 198 && x <= 203) ? '#' : '.';
+      rows.push(r);
+    }
+    const file = mapFile('stripes.txt', rows.join('\n') + '\n');
+    try {
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => raycaster.main.debug_state().map === 'stripes.txt');
+      await page.evaluate(() => raycaster.main.set_pose(200.5, 200.5, 90));
+      await frames(page, 3);
+      const s = await state(page);
+      const counts = await page.evaluate((m) => {
+        const c = document.getElementById('view');
+        const k = c.width / c.getBoundingClientRect().width;
+        const r = c.getBoundingClientRect();
+        const bx0 = (m.x - r.left) * k, by0 = (m.y - r.top) * k, bx1 = bx0 + m.width * k, by1 = by0 + m.height * k;
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let inFloor = 0, outFloor = 0, inWall = 0;
+        for (let y = 0; y < c.height; y++) {
+          for (let x = 0; x < c.width; x++) {
+            const i = 4 * (y * c.width + x);
+            const floor = d[i] === 20 && d[i + 1] === 20 && d[i + 2] === 26; // the minimap's empty cells
+            const inBox = x >= bx0 - 1 && x < bx1 + 1 && y >= by0 - 1 && y < by1 + 1;
+            if (floor) { if (inBox) inFloor++; else outFloor++; }
+            if (inBox && !floor) inWall++;
+          }
+        }
+        return { inFloor, outFloor, inWall };
+      }, s.minimap);
+      assert(counts.outFloor === 0, `${counts.outFloor} minimap pixels outside its box`);
+      assert(counts.inFloor > 100 && counts.inWall > 100, `the box shows ${counts.inFloor} empty and ${counts.inWall} other pixels`);
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+}
+
+module.exports = { productChecks, SIZES };

@@ -90,7 +90,8 @@ function outputHash() {
     let st;
     try { st = fs.statSync(p); } catch { return; }
     if (st.isDirectory()) { for (const e of fs.readdirSync(p).sort()) add(path.join(p, e)); return; }
-    if (/\.js$/.test(p)) { h.update(p); h.update(fs.readFileSync(p)); }
+    // the source-map comment carries a cache-busting time (?rel=...): not a change
+    if (/\.js$/.test(p)) { h.update(p); h.update(fs.readFileSync(p, 'utf8').replace(/^\/\/# sourceMappingURL=.*$/gm, '')); }
   };
   for (const p of ['raycaster', 'cljs_deps.js', 'main.js']) add(path.join(devJs, p));
   return h.digest('hex');

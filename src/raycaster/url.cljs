@@ -272,7 +272,7 @@
 
 (def ^:private max-problems
   "The most problems a message names; the rest are counted."
-  4)
+  5)
 
 (defn message
   "The one-line message for `problems` of `restore`, or nil when none: at
