@@ -109,24 +109,35 @@ async function main() {
       await samePose();
     });
 
-    await check('a build that changes nothing (a second build of one save, a touch) does not reload the page', async () => {
-      // one save can make the compiler build twice (its watcher rebuilds on
-      // every batch of file events, and a save is several); a reload per
-      // build navigated the page under the previous check's feet (the flake
-      // "Execution context was destroyed")
-      await page.evaluate(() => { window.__notReloaded = true; });
-      const same = () => (out.match(/same output as build/g) || []).length;
-      const n = same();
+    await check('one save in several writes (truncate, write, touch) is one build and one reload; a touch is none', async () => {
+      // cljs.build.api/watch rebuilt on every batch of file events, and a
+      // save is several: one save could give two builds and two reloads, the
+      // second navigating the page under the previous check's feet (the
+      // flake "Execution context was destroyed")
+      const ok0 = builds('ok');
+      const fd = fs.openSync(mainFile, 'w'); // truncates: the file is empty for a moment
+      await sleep(60);
+      const text = `${original}\n(defn ^:export dev-probe [] 3)\n`;
+      fs.writeSync(fd, text.slice(0, 2000));
+      await sleep(60);
+      fs.writeSync(fd, text.slice(2000));
+      fs.closeSync(fd);
       const now = new Date();
       fs.utimesSync(mainFile, now, now);
-      await until(() => same() > n, REBUILD_MS, 'the build of the touched file');
-      await sleep(1000); // a reload would have started by now
-      assert(await page.evaluate(() => window.__notReloaded === true), 'the page reloaded for a build that changed nothing');
+      await until(async () => (await probe()) === 3, REBUILD_MS, 'the reloaded page with the edit');
+      await page.evaluate(() => { window.__notReloaded = true; });
+      await sleep(2500); // longer than a look at the sources, a settle and a rebuild
+      assert(builds('ok') === ok0 + 1 && builds('FAILED') === 0, `${builds('ok') - ok0} good and ${builds('FAILED')} failed builds for one save:\n${out}`);
+      assert(await page.evaluate(() => window.__notReloaded === true), 'the page reloaded a second time');
+      fs.utimesSync(mainFile, new Date(), new Date());
+      await sleep(1500);
+      assert(builds('ok') === ok0 + 1, 'a touch without a change rebuilt');
       await samePose();
     });
 
     await check('a syntax error shows an overlay naming the file; the last good build keeps running', async () => {
       const failed = builds('FAILED');
+      const good = await probe(); // what the last good build says
       fs.writeFileSync(mainFile, `${original}\n(defn ^:export dev-probe [] 1)\n(defn broken [\n`);
       const text = await until(() => page.evaluate(() => {
         const o = document.getElementById('dev-overlay');
@@ -139,7 +150,7 @@ async function main() {
       await sleep(500);
       const s = await state();
       assert(s.frames > f0, 'the page stopped drawing');
-      assert(await probe() === 1, 'the page lost the last good build');
+      assert(await probe() === good, 'the page lost the last good build');
       await samePose();
     });
 

@@ -186,6 +186,24 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
     } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
   });
 
+  // --- fullscreen ----------------------------------------------------------------
+  await check('F puts the view full screen (HUD inside, device pixels kept); F leaves', async () => {
+    const page = await open({ width: 1280, height: 800 });
+    try {
+      await page.focus('#view');
+      await page.keyboard.press('KeyF');
+      await waitState(page, () => document.fullscreenElement === document.querySelector('.stage'), null, 5000);
+      await frames(page, 3);
+      const b = await boxes(page);
+      const c = await page.$eval('#view', (e) => ({ w: e.width, cw: e.clientWidth, dpr: devicePixelRatio }));
+      assert(Math.abs(b.view.w - b.innerWidth) <= 1 && Math.abs(b.view.h - b.innerHeight) <= 1, `the view is ${fmt(b.view)} in ${b.innerWidth}x${b.innerHeight}`);
+      assert(c.w === Math.round(c.cw * c.dpr), `backing store ${c.w} for ${c.cw} CSS px at ratio ${c.dpr}`);
+      assert(inside(b.hud, b.view) && disjoint(b.hud, b.minimap), `HUD ${fmt(b.hud)} minimap ${fmt(b.minimap)}`);
+      await page.keyboard.press('KeyF');
+      await waitState(page, () => !document.fullscreenElement, null, 5000);
+    } finally { await page.close(); }
+  });
+
   // --- links ------------------------------------------------------------------
   await check('links: an uploaded map, edited, survives a reload (same mapText and pose)', async () => {
     const page = await open({ width: 1280, height: 800 });
@@ -222,8 +240,23 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
   await check('links: a failing ray\'s view survives a reload (map, ray, step, pose)', async () => {
     const page = await open({ width: 1280, height: 800 }, 'method=subcell&explain=1');
     try {
+      // the search runs in slices across frames: its working note shows
+      // while the page goes on drawing; the longest frame gap is printed
+      await page.evaluate(() => {
+        window.__search = { working: false, maxGap: 0 };
+        let last = performance.now();
+        const f = (t) => {
+          window.__search.maxGap = Math.max(window.__search.maxGap, t - last); last = t;
+          if (/^Working/.test(document.getElementById('step-text').textContent)) window.__search.working = true;
+          if (!/ #\d+$/.test(raycaster.main.debug_state().map)) requestAnimationFrame(f);
+        };
+        requestAnimationFrame(f);
+      });
       await page.click('#failing-ray');
       await waitState(page, () => / #\d+$/.test(raycaster.main.debug_state().map), null, 20000);
+      const search = await page.evaluate(() => window.__search);
+      console.log(`       failing-ray search: longest frame gap ${search.maxGap.toFixed(0)} ms`);
+      assert(search.working, 'no working note while searching');
       await frames(page, 3);
       const s = await state(page);
       const t = await page.evaluate(() => raycaster.main.trace());

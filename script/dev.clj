@@ -1,11 +1,20 @@
 ;; The compiler half of `npm run dev` (script/dev.js starts it): watches src/
-;; with cljs.build.api/watch, rebuilding build/dev.edn incrementally, and
-;; reports each build on stdout as one line for script/dev.js:
+;; (and resources/maps/, which raycaster.maps inlines), rebuilding
+;; build/dev.edn incrementally, and reports each build on stdout as one line
+;; for script/dev.js:
 ;;   DEV-BUILD ok <JSON array of the build's warnings>
 ;;   DEV-BUILD error <JSON string: the error, file:line:column first>
 ;; Everything else the compiler says goes to stderr. Exits when stdin closes
 ;; (the Node side is gone).
-(require '[cljs.analyzer :as ana] '[cljs.build.api :as api] '[clojure.edn :as edn]
+;;
+;; Its own watch loop, not cljs.build.api/watch: that one rebuilds on every
+;; batch of file-system events, and one save is several (truncate, write, a
+;; touch), so one save could give two builds, two reloads of the page, and a
+;; page navigating under whoever was using it after the first (the flake of
+;; e2e/dev.test.js). Here a build follows a change of the files' *content*
+;; once it has settled, so one save is one build and a touch is none.
+(require '[cljs.analyzer :as ana] '[cljs.build.api :as api] '[cljs.closure :as closure]
+         '[cljs.env :as env] '[clojure.edn :as edn] '[clojure.java.io :as io]
          '[clojure.string :as str])
 
 (def warnings
@@ -65,10 +74,68 @@
   (.setDaemon true)
   (.start))
 
-(let [opts (edn/read-string (slurp "build/dev.edn"))]
+(def ^:private poll-ms
+  "How often the sources are looked at."
+  200)
+
+(def ^:private settle-ms
+  "How long a change must stay as it is before it is built (an editor may
+  save in several writes)."
+  150)
+
+(defn- snapshot
+  "{path content-hash} of every source (.cljs .cljc .clj .js under src/)
+  and map (resources/maps/): what a build compiles."
+  []
+  (into (sorted-map)
+        (for [dir ["src" "resources/maps"]
+              ^java.io.File f (file-seq (io/file dir))
+              :let [n (.getName f)]
+              :when (and (.isFile f) (not (str/starts-with? n ".#"))
+                         (or (str/starts-with? dir "resources") (re-find #"\.(cljs|cljc|clj|js)$" n)))]
+          [(.getPath f) (hash (slurp f))])))
+
+(defn- changed
+  "The paths whose content differs between snapshots `a` and `b`."
+  [a b]
+  (filter #(not= (get a %) (get b %)) (distinct (concat (keys a) (keys b)))))
+
+(defn- prepare!
+  "Before a build of the change from `paths`: macro namespaces (.clj,
+  .cljc) are reloaded and the cljs namespaces using them marked for
+  recompiling (as cljs.closure/watch does); a changed map marks
+  raycaster.maps, whose macro inlines the maps, by touching its source."
+  [compiler-env opts paths]
+  (let [macro-files (filter #(and (str/starts-with? % "src") (re-find #"\.(clj|cljc)$" %)) paths)]
+    (when (seq macro-files)
+      (let [nses (keep #(:ns (ana/parse-ns (io/file %))) (filter #(.exists (io/file %)) macro-files))]
+        (doseq [ns nses] (require ns :reload))
+        (doseq [ns (closure/cljs-dependents-for-macro-namespaces compiler-env nses)]
+          (closure/mark-cljs-ns-for-recompile! ns (:output-dir opts)))))
+    (when (some #(str/starts-with? % "resources") paths)
+      (.setLastModified (io/file "src/raycaster/maps.cljs") (System/currentTimeMillis)))))
+
+(defn- build!
+  "One build; reports it (`built!` or `failed!`)."
+  [compiler-env opts]
+  (try
+    (api/build "src" opts compiler-env)
+    (built!)
+    (catch Throwable e (failed! e))))
+
+(let [opts (assoc (edn/read-string (slurp "build/dev.edn")) :warning-handlers [warning-handler])
+      compiler-env (env/default-compiler-env opts)]
   (binding [*out* *err*]                  ; compiler chatter to stderr
-    (api/watch "src"
-               (assoc opts
-                      :warning-handlers [warning-handler]
-                      :watch-fn built!
-                      :watch-error-fn failed!))))
+    (println "Building ...")
+    (loop [built (let [s (snapshot)] (build! compiler-env opts) s)]
+      (Thread/sleep poll-ms)
+      (let [now (snapshot)]
+        (if (= now built)
+          (recur built)
+          ;; the snapshot is taken before the build: a change made while
+          ;; it runs is seen on the next look and built then
+          (let [now (loop [a now] (Thread/sleep settle-ms) (let [b (snapshot)] (if (= a b) a (recur b))))]
+            (println "Change detected in" (str/join ", " (changed built now)) "- recompiling ...")
+            (prepare! compiler-env opts (changed built now))
+            (build! compiler-env opts)
+            (recur now)))))))

@@ -1,6 +1,7 @@
 // `npm run dev`: rebuild on save, reload the page.
 //
-// Starts the compiler (script/dev.clj: cljs.build.api/watch on src/, the
+// Starts the compiler (script/dev.clj: its own watch loop on src/ and
+// resources/maps/, building when a file's content changed and settled, the
 // unoptimised build/dev.edn, incremental) in one JVM and serves the page on
 // http://localhost:PORT/ (PORT, default 8000; 0 picks a free one) with
 // out/dev/js as /js. The page gets a small client (script/dev-client.js)
@@ -10,7 +11,6 @@
 // also printed here. Changes under resources/ reload the page too (a map
 // file makes raycaster.maps, which inlines the maps, recompile).
 'use strict';
-const crypto = require('crypto');
 const fs = require('fs');
 const path = require('path');
 const { spawn } = require('child_process');
@@ -80,40 +80,12 @@ function lines(stream, f) {
   });
 }
 
-// A hash of the build's own output (the compiled namespaces and the
-// dependency list; not the unchanging Closure library), to tell a build that
-// changed the page from one that did not.
-let lastHash = null;
-function outputHash() {
-  const h = crypto.createHash('sha1');
-  const add = (p) => {
-    let st;
-    try { st = fs.statSync(p); } catch { return; }
-    if (st.isDirectory()) { for (const e of fs.readdirSync(p).sort()) add(path.join(p, e)); return; }
-    // the source-map comment carries a cache-busting time (?rel=...): not a change
-    if (/\.js$/.test(p)) { h.update(p); h.update(fs.readFileSync(p, 'utf8').replace(/^\/\/# sourceMappingURL=.*$/gm, '')); }
-  };
-  for (const p of ['raycaster', 'cljs_deps.js', 'main.js']) add(path.join(devJs, p));
-  return h.digest('hex');
-}
-
 lines(jvm.stderr, (l) => { if (!/^SLF4J:/.test(l) && l.trim()) process.stderr.write(`  ${l}\n`); });
 lines(jvm.stdout, (l) => {
   const m = /^DEV-BUILD (ok|error) (.*)$/.exec(l);
   if (!m) { if (l.trim()) console.log(`  ${l}`); return; }
   if (m[1] === 'ok') {
     const warnings = JSON.parse(m[2]);
-    const hash = outputHash();
-    if (status.ok && hash === lastHash && warnings.length === status.warnings.length) {
-      // one save can give two builds: the compiler's watcher polls every
-      // 300 ms and rebuilds on any event, and a save is several (truncate,
-      // write, a second write or a touch). A build that wrote the same code
-      // as the page has must not reload it again: the second reload would
-      // land while the page (or a test) is using the first.
-      say(`${clock()} build ok, same output as build ${status.id}; the page is current`);
-      return;
-    }
-    lastHash = hash;
     publish({ ok: true, error: null, warnings });
     say(`${clock()} build ${status.id} ok${warnings.length ? ` with ${warnings.length} warning(s)` : ''}; reloading the page`);
   } else {
@@ -149,8 +121,7 @@ try {
     clearTimeout(pending);
     pending = setTimeout(() => {
       if (file.startsWith(`maps${path.sep}`)) {
-        const now = new Date();
-        fs.utimesSync(path.join(root, 'src', 'raycaster', 'maps.cljs'), now, now); // the compiler sees a change
+        // the compiler watches the maps itself (raycaster.maps inlines them)
       } else if (status.ok) {
         publish({});
         say(`${clock()} ${file} changed; reloading the page`);

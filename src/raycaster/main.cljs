@@ -110,13 +110,19 @@
 
 (defonce ^:private inits (atom 0))
 
+(defn- stability-families
+  "The stability families (raycaster.families/families), made once."
+  []
+  (or (:families @scratch)
+      (let [f (fam/families)] (swap! scratch assoc :families f) f)))
+
 (defn- family-map-text
   "The map text of a stability family's case called `label` (\"edge-origin
   #8\", as the failing-ray search names them), or nil: links written before
   maps travelled in the fragment name the case, not the map."
   [label]
   (when-let [[_ family i] (re-matches #"(\S+) #(\d+)" (str label))]
-    (when-let [f (some #(when (= family (:name %)) %) (fam/families))]
+    (when-let [f (some #(when (= family (:name %)) %) (stability-families))]
       (when-let [c (get (:cases f) (js/parseInt i 10))]
         (grid/to-text (:grid c))))))
 
@@ -428,35 +434,76 @@
     (.remove a)
     (js/setTimeout #(js/URL.revokeObjectURL url) 10000)))
 
+(def ^:private search-slice
+  "Cases of a family judged in one piece of the failing-ray search."
+  20)
+
+(defn- search-failures!
+  "Finds the rays of the stability families where `opts` disagree with the
+  exact reference (raycaster.explain/failures, the same judgement) in
+  slices across frames: pieces of `search-slice` cases, as many as fit in
+  8 ms, then the browser draws a frame. The explain mode's note says how
+  far it is. Calls `(done failures)` at the end."
+  [opts done]
+  (let [jobs (vec (for [{:keys [cases] :as f} (stability-families)
+                        a (range 0 (count cases) search-slice)]
+                    [f a (min (count cases) (+ a search-slice))]))
+        n (count jobs)
+        piece (fn [[f a b]]
+                (mapv #(update % :index + a)
+                      (explain/failures [(assoc f :cases (subvec (:cases f) a b))] opts)))]
+    (letfn [(run [k acc]
+              (if (< k n)
+                (let [t0 (js/performance.now)
+                      [k acc] (loop [k k acc acc]
+                                (if (and (< k n) (< (- (js/performance.now) t0) 8))
+                                  (recur (inc k) (into acc (piece (nth jobs k))))
+                                  [k acc]))]
+                  (swap! app assoc-in [:explain :note]
+                         (str "Working: searching the stability families for a failing ray ("
+                              (js/Math.round (/ (* 100 k) n)) "%)"))
+                  (js/setTimeout #(run k acc) 0))
+                (done acc)))]
+      (run 0 []))))
+
+(defn- show-failure!
+  "Sets up failing ray number `i` (mod their count) of `fails`, the
+  failures of the method `label` names with options `opts`."
+  [label opts fails]
+  (if (empty? fails)
+    (swap! app assoc-in [:explain :note]
+           (str "No failing ray: " label " agrees with the exact reference on every ray of the stability families."))
+    (let [i (get-in @scratch [:fail-next label] 0)
+          {:keys [family index case]} (nth fails (mod i (count fails)))
+          w (explain/walk (:grid case) case opts (recorder))
+          k (explain/parting-step w)
+          per (frequencies (map :family fails))
+          counts (str/join ", " (for [f (distinct (map :family fails))] (str f " " (per f))))]
+      (swap! scratch assoc-in [:fail-next label] (inc i))
+      (swap! app state/show-case
+             {:grid (:grid case) :origin (:origin case) :dir (:dir case)
+              :label (str family " #" index) :step k
+              :note (str "Failing ray " (inc (mod i (count fails))) " of " (count fails) " for " label
+                         " in the stability families (" counts "): " family " #" index ", "
+                         (if k (str "parts from the exact walk at step " k) "same walk, different end"))}))))
+
 (defn- show-failing-ray!
   "Sets up the next ray of the stability families (raycaster.families)
   where the current method disagrees with the exact reference: its map and
   pose, shown at the step where its walk parts from the exact walk. The
-  failures of a method are found once (the first press takes a moment)."
+  failures of a method are found once, in slices across frames
+  (`search-failures!`); a press while searching does nothing."
   []
   (let [s @app
         opts (cast/check-options {:method (:method s) :step (:step s)})
-        label (str (name (:method s)) (when (= :march (:method s)) (str " " (:step s))))
-        fails (or (get-in @scratch [:failures label])
-                  (let [f (explain/failures (fam/families) opts)]
-                    (swap! scratch assoc-in [:failures label] f)
-                    f))
-        i (get-in @scratch [:fail-next label] 0)]
-    (if (empty? fails)
-      (swap! app assoc-in [:explain :note]
-             (str "No failing ray: " label " agrees with the exact reference on every ray of the stability families."))
-      (let [{:keys [family index case]} (nth fails (mod i (count fails)))
-            w (explain/walk (:grid case) case opts (recorder))
-            k (explain/parting-step w)
-            per (frequencies (map :family fails))
-            counts (str/join ", " (for [f (distinct (map :family fails))] (str f " " (per f))))]
-        (swap! scratch assoc-in [:fail-next label] (inc i))
-        (swap! app state/show-case
-               {:grid (:grid case) :origin (:origin case) :dir (:dir case)
-                :label (str family " #" index) :step k
-                :note (str "Failing ray " (inc (mod i (count fails))) " of " (count fails) " for " label
-                           " in the stability families (" counts "): " family " #" index ", "
-                           (if k (str "parts from the exact walk at step " k) "same walk, different end"))})))))
+        label (str (name (:method s)) (when (= :march (:method s)) (str " " (:step s))))]
+    (if-let [fails (get-in @scratch [:failures label])]
+      (show-failure! label opts fails)
+      (when-not (:searching @scratch)
+        (swap! scratch assoc :searching label)
+        (search-failures! opts (fn [fails]
+                                 (swap! scratch #(-> % (assoc-in [:failures label] fails) (dissoc :searching)))
+                                 (show-failure! label opts fails)))))))
 
 (defn- pixel-at
   "The position of pointer event `e` on `canvas` in backing-store pixels."
