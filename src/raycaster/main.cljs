@@ -175,7 +175,7 @@
   [s]
   (let [g (:grid s)]
     (swap! scratch assoc :map-enc {:grid g :data :pending})
-    (-> (share/encode (state/map-text s))
+    (-> (share/encode (state/text-to-share s))
         (.then (fn [data]
                  (let [too-big? (> (count data) share/max-link-chars)]
                    (swap! scratch assoc :map-enc {:grid g :data (if too-big? :too-big data)})
@@ -420,11 +420,12 @@
     (str (if (seq base) base "map") ".txt")))
 
 (defn- download-map!
-  "Saves the current map, edits included, as a text file (exactly
-  `mapText` of `debug-state`)."
+  "Saves the current map, edits included, as a text file: `mapText` of
+  `debug-state` once edited, the text it was loaded from before (no work
+  on a big map; it loads as the same map)."
   []
   (let [s @app
-        blob (js/Blob. #js [(state/map-text s)] #js {:type "text/plain"})
+        blob (js/Blob. #js [(state/text-to-share s)] #js {:type "text/plain"})
         url (js/URL.createObjectURL blob)
         ^js a (js/document.createElement "a")]
     (set! (.-href a) url)

@@ -161,7 +161,7 @@
   [state name text]
   (try
     (let [g (grid/parse text name)]
-      (assoc state :grid g :map-name name :map-text text :edited? false
+      (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false
              :player (fresh-player g) :explain fresh-explain :error nil))
     (catch :default e
       (assoc state :error (ex-message e)))))
@@ -237,12 +237,14 @@
   (assoc state :paint nil))
 
 (defn reset-map
-  "State with the map restored to the text it was loaded from. The player
-  stays where they are when that is free in the restored map, else goes to
-  its start."
+  "State with the map restored to the text it was loaded from (the grid
+  parsed then, `:loaded-grid`, when there is one: grids are never changed
+  in place, so it is still that map, and a big map needs no second parse).
+  The player stays where they are when that is free in the restored map,
+  else goes to its start."
   [state]
   (if-let [text (:map-text state)]
-    (let [g (grid/parse text (:map-name state))
+    (let [g (or (:loaded-grid state) (grid/parse text (:map-name state)))
           [x y] (get-in state [:player :pos])]
       (cond-> (assoc state :grid g :edited? false :paint nil :error nil)
         (player/blocked? g x y) (assoc :player (fresh-player g))))
@@ -252,6 +254,12 @@
   "The current map (edits included) as map text, see `raycaster.grid/to-text`."
   [state]
   (grid/to-text (:grid state)))
+
+(defn text-to-share
+  "Map text that loads as the current map: the text it was loaded from
+  while it is unedited (no work on a big map), else `map-text`."
+  [state]
+  (if (or (:edited? state) (nil? (:map-text state))) (map-text state) (:map-text state)))
 
 ;; --- the explain mode --------------------------------------------------------
 
@@ -374,7 +382,7 @@
         angle (mod (* (js/Math.atan2 dy dx) (/ 180 js/Math.PI)) 360)
         pos (if (player/blocked? grid ox oy) (grid/start-position grid) [ox oy])]
     (-> state
-        (assoc :grid grid :map-name label :map-text (grid/to-text grid) :edited? false
+        (assoc :grid grid :loaded-grid grid :map-name label :map-text (grid/to-text grid) :edited? false
                :player {:pos pos :angle angle} :error nil :explain? true)
         (explain-ray origin dir step)
         (assoc-in [:explain :note] note))))

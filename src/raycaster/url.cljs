@@ -232,7 +232,8 @@
                       t (or text builtin (resolve-map v))
                       s' (state/load-map s v t)]
                   (if (and text builtin (not (:error s')))
-                    (assoc s' :map-text builtin :edited? (not= text builtin))
+                    ;; Reset goes back to the built-in map: parse its text then
+                    (assoc s' :map-text builtin :loaded-grid nil :edited? (not= text builtin))
                     s')))))
 
 (defn restore

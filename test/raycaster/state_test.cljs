@@ -256,3 +256,15 @@
   (is (= 8 (:zoom (state/set-zoom s0 100))))
   (is (= 1 (:zoom (state/set-zoom s0 0))))
   (is (= 1 (:zoom (state/set-zoom s0 js/NaN))) "NaN leaves the value"))
+
+(deftest reset-and-share-need-no-work-on-a-big-map
+  (let [text "#####\n#@..#\n#...#\n#####\n\n"
+        s (state/load-map (state/initial-state) "m.txt" text)
+        e (state/toggle-cell s 3 2)]
+    (is (:edited? e))
+    (testing "Reset gives back the grid parsed at load (grids are never changed in place)"
+      (is (identical? (:grid s) (:grid (state/reset-map e))))
+      (is (= (state/map-text s) (state/map-text (state/reset-map e)))))
+    (testing "the text to share (link, Download): the loaded text until edited, then the grid's"
+      (is (identical? text (state/text-to-share s)))
+      (is (= (state/map-text e) (state/text-to-share e))))))
