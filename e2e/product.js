@@ -299,6 +299,34 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
     } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
   });
 
+  await check('a 2048x2048 map loads in slices: a working line shows while frames go on', async () => {
+    const page = await open({ width: 1280, height: 800 });
+    let seed = 11;
+    const rnd = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+    const rows = [];
+    for (let y = 0; y < 2048; y++) { let r = ''; for (let x = 0; x < 2048; x++) r += rnd() < 0.2 ? '#' : '.'; rows.push(r); }
+    const file = mapFile('huge.txt', rows.join('\n') + '\n');
+    try {
+      await page.evaluate(() => {
+        window.__load = { working: false, maxGap: 0, done: false };
+        let last = performance.now();
+        const f = (t) => {
+          window.__load.maxGap = Math.max(window.__load.maxGap, t - last); last = t;
+          if (/^Working/.test(document.getElementById('status').textContent)) window.__load.working = true;
+          if (raycaster.main.debug_state().map === 'huge.txt') window.__load.done = true; else requestAnimationFrame(f);
+        };
+        requestAnimationFrame(f);
+      });
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => window.__load.done, null, 30000);
+      const load = await page.evaluate(() => window.__load);
+      console.log(`       2048x2048 map: longest frame gap while loading ${load.maxGap.toFixed(0)} ms (reading the file included)`);
+      assert(load.working, 'no working line while the map was read');
+      assert(await page.$eval('#status', (e) => e.hidden), 'the working line stays');
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+
   await check('links: old links keep working (a built-in map, a failing ray named by its family case)', async () => {
     const page = await open({ width: 1280, height: 800 }, 'map=maze&pos=3.5,1.5&angle=30&fov=90');
     try {

@@ -57,64 +57,97 @@
            "not a text map (binary data: a NUL byte)"
            "not a text map (bytes that are not UTF-8 text)")]))))
 
+(defn parser
+  "The start of a parse of map text `text` (called `source` in messages) in
+  steps, so a big map can be read across frames: checks what concerns the
+  whole text (a string, not binary, not empty, not larger than `max-size`)
+  and returns the job for `parse-rows`, `parse-done?` and `parse-result`.
+  Throws as `parse` does."
+  [text source]
+  (when-not (string? text)
+    (throw (ex-info (str source ": map text must be a string") {:type :map-parse})))
+  (let [;; a UTF-8 byte-order mark at the very start is not part of the map
+        ;; (as for a --rays-from stream); anywhere else it is not a tile
+        text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
+        _ (when-let [[l c p] (binary-problem text)] (parse-error source l c p))
+        lines (split-lines text)
+        height (count lines)
+        width (count (first lines))]
+    (when (or (zero? width) (and (= 1 height) (str/blank? (first lines))))
+      (parse-error source 1 1 "the map is empty"))
+    (when (> height max-size)
+      (parse-error source (inc max-size) 1 (str "the map has more than " max-size " rows")))
+    (when (> width max-size)
+      (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
+    {:source source :lines lines :width width :height height
+     :tiles (js/Uint16Array. (* width height)) :y 0 :start nil :empties 0}))
+
+(defn parse-rows
+  "The parse `job` (of `parser`) after up to `n` more rows (js/Infinity:
+  all): their cells are written into the job's tile array (deliberate
+  mutation: the array is the job's own until `parse-result`). Throws
+  `source:line:column: problem` as `parse` does."
+  [{:keys [source lines width height tiles y start empties] :as job} n]
+  (let [end (min height (+ y n))]
+    (loop [y y, start start, empties empties]
+      (if (< y end)
+        (let [line (nth lines y)
+              n (count line)]
+          (when (zero? n)
+            (parse-error source (inc y) 1 (str "empty row; every row must have "
+                                               width " columns like line 1")))
+          (let [[start empties]
+                (loop [x 0, start start, empties empties]
+                  (if (< x (min n width))
+                    (let [c (.charAt line x)]
+                      (when-let [p (char-problem c)]
+                        (parse-error source (inc y) (inc x) p))
+                      (case c
+                        ("." "0") (recur (inc x) start (inc empties))
+                        "@" (do (when start
+                                  (parse-error source (inc y) (inc x)
+                                               (str "second start @ (the first is at line "
+                                                    (inc (second start)) ", column "
+                                                    (inc (first start)) ")")))
+                                (recur (inc x) [x y] (inc empties)))
+                        (do (aset tiles (+ (* y width) x) (.charCodeAt c 0))
+                            (recur (inc x) start empties))))
+                    [start empties]))]
+            (when (not= n width)
+              (parse-error source (inc y) (inc (min n width))
+                           (str "ragged row: " n " columns, expected " width
+                                " like line 1")))
+            (recur (inc y) start empties)))
+        (assoc job :y y :start start :empties empties)))))
+
+(defn parse-done?
+  "True when every row of parse `job` has been read."
+  [job]
+  (>= (:y job) (:height job)))
+
+(defn parse-progress
+  "The share of parse `job`'s rows read, 0 to 1."
+  [job]
+  (/ (:y job) (max 1 (:height job))))
+
+(defn parse-result
+  "The grid of a finished parse `job`; throws when the map has no empty cell."
+  [{:keys [source width height tiles start empties]}]
+  (when (zero? empties)
+    (parse-error source 1 1 "the map has no empty cell"))
+  {:width width :height height :tiles tiles :start start :name source})
+
 (defn parse
   "Parses map text into a grid (see the namespace docstring). `source` names
   the text in error messages (a file name, say). Throws `ex-info` with a
   message `source:line:column: problem` (a leading byte-order mark is
-  skipped) on: an empty map, a ragged row, a
-  character that is not a tile, more than one `@`, a map larger than
-  `max-size`, or a map without an empty cell."
+  skipped) on: an empty map, a ragged row, a character that is not a tile,
+  a binary file, more than one `@`, a map larger than `max-size`, or a map
+  without an empty cell. The same steps as `parser` / `parse-rows` /
+  `parse-result`, all at once."
   ([text] (parse text "map"))
   ([text source]
-   (when-not (string? text)
-     (throw (ex-info (str source ": map text must be a string") {:type :map-parse})))
-   (let [;; a UTF-8 byte-order mark at the very start is not part of the map
-         ;; (as for a --rays-from stream); anywhere else it is not a tile
-         text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
-         _ (when-let [[l c p] (binary-problem text)] (parse-error source l c p))
-         lines (split-lines text)
-         height (count lines)
-         width (count (first lines))]
-     (when (or (zero? width) (and (= 1 height) (str/blank? (first lines))))
-       (parse-error source 1 1 "the map is empty"))
-     (when (> height max-size)
-       (parse-error source (inc max-size) 1 (str "the map has more than " max-size " rows")))
-     (when (> width max-size)
-       (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
-     (let [tiles (js/Uint16Array. (* width height))]
-       ;; Fills `tiles` in place while validating; returns the start cell or nil.
-       (loop [y 0, start nil, empties 0]
-         (if (< y height)
-           (let [line (nth lines y)
-                 n (count line)]
-             (when (zero? n)
-               (parse-error source (inc y) 1 (str "empty row; every row must have "
-                                                  width " columns like line 1")))
-             (let [[start empties]
-                   (loop [x 0, start start, empties empties]
-                     (if (< x (min n width))
-                       (let [c (.charAt line x)]
-                         (when-let [p (char-problem c)]
-                           (parse-error source (inc y) (inc x) p))
-                         (case c
-                           ("." "0") (recur (inc x) start (inc empties))
-                           "@" (do (when start
-                                     (parse-error source (inc y) (inc x)
-                                                  (str "second start @ (the first is at line "
-                                                       (inc (second start)) ", column "
-                                                       (inc (first start)) ")")))
-                                   (recur (inc x) [x y] (inc empties)))
-                           (do (aset tiles (+ (* y width) x) (.charCodeAt c 0))
-                               (recur (inc x) start empties))))
-                       [start empties]))]
-               (when (not= n width)
-                 (parse-error source (inc y) (inc (min n width))
-                              (str "ragged row: " n " columns, expected " width
-                                   " like line 1")))
-               (recur (inc y) start empties)))
-           (do (when (zero? empties)
-                 (parse-error source 1 1 "the map has no empty cell"))
-               {:width width :height height :tiles tiles :start start :name source})))))))
+   (-> (parser text source) (parse-rows js/Infinity) parse-result)))
 
 (defn in-bounds?
   "True when cell (x, y), integers, lies on the map."

@@ -692,12 +692,46 @@
                          (when (= "visible" js/document.visibilityState)
                            (swap! scratch assoc :frames 0 :acc {} :stats-ts (js/performance.now) :last-ts nil)))))
 
+(defn- show-status!
+  "Shows `text` in the working line under the view, or hides it (nil)."
+  [text]
+  (let [^js e (js/document.getElementById "status")]
+    (set! (.-textContent e) (or text ""))
+    (set! (.-hidden e) (nil? text))))
+
+(defn- load-file!
+  "Loads map text `text` of the file called `name`: parsed in slices across
+  frames (16 rows at a time, as many as fit in 8 ms, then the browser draws
+  a frame), with a working line where it takes longer than a slice, then
+  loaded as raycaster.state/load-grid; a parse error goes to the error line
+  and the current map stays."
+  [name text]
+  (let [fail (fn [e] (show-status! nil) (swap! app assoc :error (ex-message e)))]
+    (try
+      (letfn [(run [job]
+                (try
+                  (let [t0 (js/performance.now)
+                        job (loop [job job]
+                              (if (and (not (grid/parse-done? job)) (< (- (js/performance.now) t0) 8))
+                                (recur (grid/parse-rows job 16))
+                                job))]
+                    (if (grid/parse-done? job)
+                      (let [g (grid/parse-result job)]
+                        (show-status! nil)
+                        (swap! app state/load-grid name text g))
+                      (do (show-status! (str "Working: reading " (url/quoted name) " ("
+                                             (js/Math.round (* 100 (grid/parse-progress job))) "%)"))
+                          (js/setTimeout #(run job) 0))))
+                  (catch :default e (fail e))))]
+        (run (grid/parser text name)))
+      (catch :default e (fail e)))))
+
 (defn- mount-controls! []
   (let [^js root (js/document.getElementById "controls")
         ^js explain-root (js/document.getElementById "explain-controls")]
     (.replaceChildren root)
     (.replaceChildren explain-root)
-    (ui/mount! root #(swap! app %) {:download download-map! :fullscreen toggle-fullscreen!})
+    (ui/mount! root #(swap! app %) {:download download-map! :fullscreen toggle-fullscreen! :load-file load-file!})
     (ui/mount-group! explain-root ui/explain-controls #(swap! app %) {:failing-ray show-failing-ray!})))
 
 (defn ^:export init

@@ -154,15 +154,20 @@
       (/ fog-distance (js/Math.cos (camera/deg->rad (/ (:fov state) 2)))))
     js/Infinity))
 
+(defn load-grid
+  "State with grid `g`, parsed from `text` (called `name`), as the map and
+  the player at its start, the error cleared."
+  [state name text g]
+  (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false
+         :player (fresh-player g) :explain fresh-explain :error nil))
+
 (defn load-map
   "State with the map parsed from `text` (called `name` in messages) and the
   player at its start, the error cleared. A map that does not parse leaves
   the current map and sets `:error` to the parse message."
   [state name text]
   (try
-    (let [g (grid/parse text name)]
-      (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false
-             :player (fresh-player g) :explain fresh-explain :error nil))
+    (load-grid state name text (grid/parse text name))
     (catch :default e
       (assoc state :error (ex-message e)))))
 

@@ -127,7 +127,8 @@
 
 (defn mount!
   "Builds the controls inside DOM element `root` (see `mount-group!`); a map
-  file chosen with the file input is read and dispatched as a `load-map`."
+  file chosen with the file input is read and given to the `:load-file`
+  effect (name, text), or without one dispatched as a `load-map`."
   ([root dispatch!] (mount! root dispatch! {}))
   ([^js root dispatch! effects]
    (mount-group! root controls dispatch! effects)
@@ -136,7 +137,9 @@
                         (fn [_]
                           (when-let [^js f (aget (.-files file) 0)]
                             (-> (.text f)
-                                (.then (fn [text] (dispatch! #(state/load-map % (.-name f) text))))
+                                (.then (fn [text] (if-let [load (:load-file effects)]
+                                                    (load (.-name f) text)
+                                                    (dispatch! #(state/load-map % (.-name f) text)))))
                                 (.catch (fn [e] (dispatch! #(assoc % :error (str (.-name f) ": " e)))))))))
      (.append root (el "label" {:class "control"} (el "span" {} "Map file") file)))))
 

@@ -127,3 +127,21 @@
       (is (identical? g (grid/with-tile g 2 1 46)) ". is not a wall")
       (is (identical? g (grid/with-tile g 2 1 64)) "@ is not a wall")
       (is (identical? g (grid/with-tile g 2 1 32)) "space is not a tile"))))
+
+(deftest a-parse-in-steps-gives-the-same-grid-and-errors
+  (let [text "#####\n#@..#\n#.1.#\n#...#\n#####\n"
+        whole (grid/parse text "t")
+        stepped (loop [job (grid/parser text "t") k 0]
+                  (if (grid/parse-done? job)
+                    (do (is (= 5 k) "one row a step") (grid/parse-result job))
+                    (recur (grid/parse-rows job 1) (inc k))))]
+    (is (= (dissoc whole :tiles) (dissoc stepped :tiles)))
+    (is (= (vec (array-seq (:tiles whole))) (vec (array-seq (:tiles stepped))))))
+  (testing "progress"
+    (let [job (grid/parser "#.#\n#.#\n#.#\n#.#" "t")]
+      (is (= 0 (grid/parse-progress job)))
+      (is (= 0.5 (grid/parse-progress (grid/parse-rows job 2))))))
+  (testing "an error in a later step names its line"
+    (let [job (grid/parse-rows (grid/parser "#.#\n#.#\n#.\n#.#" "t") 2)]
+      (is (= "t:3:3: ragged row: 2 columns, expected 3 like line 1"
+             (try (grid/parse-rows job 1) nil (catch :default e (ex-message e))))))))
