@@ -268,3 +268,9 @@
     (testing "the text to share (link, Download): the loaded text until edited, then the grid's"
       (is (identical? text (state/text-to-share s)))
       (is (= (state/map-text e) (state/text-to-share e))))))
+
+(deftest edit-walls-is-an-explicit-mode
+  (let [s (state/initial-state)]
+    (is (false? (:edit-walls? s)) "off by default: a touch on the minimap walks")
+    (is (true? (:edit-walls? (state/toggle-edit-walls s))))
+    (is (false? (:edit-walls? (state/toggle-edit-walls (state/toggle-edit-walls s)))))))
