@@ -5,12 +5,14 @@
 process.env.CHROME_BIN = process.env.CHROME_BIN || '/usr/bin/chromium';
 
 /** Prints failures readably and one machine-readable line at the end:
- *  KARMA ran=<tests> assertions=<n> failed=<n> skipped=<n> errors=<browser errors> */
+ *  KARMA ran=<tests> assertions=<n> failed=<n> skipped=<n> errors=<browser errors>
+ *  assertions=unreported when a result carries no count: raycaster.karma-runner
+ *  (the cljs.main bundle) counts them, shadow-cljs's karma runner does not. */
 function SummaryReporter(baseReporterDecorator) {
   baseReporterDecorator(this);
-  let ran = 0, failed = 0, skipped = 0, assertions = 0, errors = 0;
+  let ran = 0, failed = 0, skipped = 0, assertions = 0, uncounted = 0, errors = 0;
   const baseRunStart = this.onRunStart.bind(this);
-  this.onRunStart = (browsers) => { baseRunStart(browsers); ran = failed = skipped = assertions = errors = 0; };
+  this.onRunStart = (browsers) => { baseRunStart(browsers); ran = failed = skipped = assertions = uncounted = errors = 0; };
   this.onBrowserError = (browser, error) => {
     errors++;
     this.write(`ERROR in ${browser.name}: ${typeof error === 'string' ? error : JSON.stringify(error)}\n`);
@@ -23,7 +25,7 @@ function SummaryReporter(baseReporterDecorator) {
   this.onSpecComplete = (browser, r) => {
     if (r.skipped) { skipped++; return; }
     ran++;
-    assertions += r.assertions || 0;
+    if (typeof r.assertions === 'number') assertions += r.assertions; else uncounted++;
     if (!r.success) {
       failed++;
       this.write(`\nFAILED ${r.suite.join(' ')} ${r.description}\n`);
@@ -31,7 +33,7 @@ function SummaryReporter(baseReporterDecorator) {
     }
   };
   this.onRunComplete = (browsers, results) => {
-    this.write(`KARMA ran=${ran} assertions=${assertions} failed=${failed} skipped=${skipped} ` +
+    this.write(`KARMA ran=${ran} assertions=${uncounted ? 'unreported' : assertions} failed=${failed} skipped=${skipped} ` +
                `errors=${errors + (results.error ? 1 : 0)}${results.disconnected ? ' disconnected' : ''}\n`);
   };
 }

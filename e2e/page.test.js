@@ -1,6 +1,8 @@
 // End-to-end checks of the page in headless Chromium (puppeteer-core).
 // Builds nothing: run `node script/build.js app` first (npm test does).
-// Serves resources/public on a free port, drives the page, prints one line per
+// Serves resources/public on a free port (E2E_PAGE_DIR=<dir> serves another
+// copy of a built page: cljs.main's app build and shadow-cljs's :app build
+// both write resources/public/js/main.js), drives the page, prints one line per
 // check and a machine-readable last line:
 //   E2E ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output.
@@ -12,6 +14,7 @@ const { serve } = require('../script/serve');
 const { launch } = require('../script/chromium');
 
 const root = path.join(__dirname, '..');
+const PAGE_DIR = path.resolve(process.env.E2E_PAGE_DIR || path.join(root, 'resources', 'public'));
 // main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
 const VIEWPORT = { width: 1280, height: 1000, deviceScaleFactor: 1 };
 const CHECK_TIMEOUT_MS = 30000;
@@ -150,7 +153,10 @@ async function touchDrag(page, x, y, dx, dy, { steps = 8, holdMs = 0 } = {}) {
 }
 
 async function main() {
-  const server = await serve(path.join(root, 'resources', 'public'), 0);
+  for (const f of ['index.html', 'js/main.js']) {
+    if (!fs.existsSync(path.join(PAGE_DIR, f))) throw new Error(`no ${f} in ${PAGE_DIR} (E2E_PAGE_DIR): build the page first`);
+  }
+  const server = await serve(PAGE_DIR, 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
   const browser = await launch();
   const problems = []; // console errors and page errors, for the whole session
@@ -519,11 +525,17 @@ async function main() {
       } finally { await p.close(); }
     });
 
-    await check('init runs once: a second call starts no second loop', async () => {
+    // "once": the page starts once however often init is called. index.html
+    // calls it (1 call with cljs.main's build); shadow-cljs's :init-fn calls it
+    // before (2 calls); a third call here must start nothing either.
+    await check('init runs once: the page starts once (index.html and :init-fn both call it), a further call starts no second loop', async () => {
       const s0 = await state(page);
-      assert(s0.inits === 1, `init called ${s0.inits} times on load`);
+      assert(s0.starts === 1, `the page started ${s0.starts} times on load`);
+      assert(s0.inits === 1 || s0.inits === 2, `init called ${s0.inits} times on load (index.html, and :init-fn with shadow-cljs)`);
       await page.evaluate(() => raycaster.main.init());
-      const a = (await state(page)).frames;
+      const s1 = await state(page);
+      assert(s1.inits === s0.inits + 1 && s1.starts === 1, `after one more call: ${s1.inits} calls, ${s1.starts} starts`);
+      const a = s1.frames;
       await frames(page, 30);
       const b = (await state(page)).frames;
       assert(b - a < 45, `${b - a} frames drawn in 30 animation frames: a second loop runs`);

@@ -8,7 +8,9 @@
 ;; Prints one line per problem and `SHADOW checks=N problems=M`; exits 1 on
 ;; any problem.
 (require '[clojure.edn :as edn] '[clojure.java.io :as io] '[clojure.string :as str]
-         '[clojure.tools.reader :as r] '[clojure.tools.reader.reader-types :as rt])
+         '[clojure.tools.reader :as r] '[clojure.tools.reader.reader-types :as rt]
+         '[cljs.analyzer :as ana] '[cljs.compiler :as comp] '[cljs.env :as env]
+         '[cljs.externs :as externs])
 
 (def problems (atom []))
 (def checks (atom 0))
@@ -76,6 +78,12 @@
                  (some #(ignored (str/join "/" (take % parts))) (range 1 (inc (count parts)))))
             (str "build " build ": output " p " is not inside a git-ignored folder"))))
 
+;; without a Clojure CLI, `npx shadow-cljs` finds bin/clojure when bin/ is on PATH
+(check! (.canExecute (io/file "bin/clojure"))
+        "bin/clojure (the `clojure` stand-in for `npx shadow-cljs` without the Clojure CLI) is missing or not executable")
+(check! (ignored ".shadow-cljs")
+        ".gitignore: shadow-cljs's cache folder .shadow-cljs/ is not ignored (a shadow build leaves it untracked)")
+
 (doseq [root (vals (:dev-http shadow))]
   (check! (.isDirectory (io/file root)) (str ":dev-http serves " root ", which does not exist")))
 
@@ -110,6 +118,59 @@
       npm (second (re-find #"\"shadow-cljs\"\s*:\s*\"([^\"]+)\"" (slurp "package.json")))]
   (check! (and jar (= jar npm))
           (str "package.json's shadow-cljs " (pr-str npm) " is not the jar's version " (pr-str jar))))
+
+;; shadow-cljs's :infer-warning, reproduced with the cljs analyzer. shadow
+;; (shadow.build.cljs-hacks/infer-externs-dot, 2.28) warns on a dot form
+;; `(.foo x)` / `(.-foo x)` when neither the form nor its target carries a
+;; tag (no ^js, no inferred type), unless the property is one the Closure
+;; externs already name (it needs no extern then) or is a cljs$ / $arity$ /
+;; prototype / constructor / getBasis internal. The cljs analyzer reports
+;; the same untagged targets as :infer-warning {:warn-type :target} when
+;; the warning is switched on; the externs filter is applied here. Only
+;; files on the source paths count (not the jars'), each site once.
+(defn- dot-property [form]
+  (let [[_ _ m] form]
+    (str/replace (str (if (seq? m) (first m) m)) #"^-" "")))
+
+(def known-properties
+  "Every name in the Closure default externs, at any depth (type, property)."
+  (letfn [(names [m] (mapcat (fn [[k v]] (cons (name k) (when (map? v) (names v)))) m))]
+    (set (names (externs/externs-map)))))
+
+(defn- needs-hint? [form]
+  (let [p (dot-property form)]
+    (not (or (known-properties p) (str/starts-with? p "cljs$") (str/includes? p "$arity$")
+             (#{"prototype" "constructor" "getBasis"} p)))))
+
+(defn infer-warnings
+  "The sites [file line column form] under `dirs` where shadow-cljs would
+  print an :infer-warning, analysing every .cljs/.cljc file there."
+  [dirs]
+  (let [found (atom [])
+        roots (map #(.getCanonicalPath (io/file %)) dirs)
+        opts {:optimizations :none :infer-externs true}
+        rel (fn [f] (let [p (.getCanonicalPath (io/file (str/replace (str f) #"^file:" "")))
+                          root (.getCanonicalPath (io/file "."))]
+                      (when (some #(str/starts-with? p (str % "/")) roots)
+                        (subs p (inc (count root))))))]
+    (binding [ana/*cljs-warnings* (assoc ana/*cljs-warnings* :infer-warning true)
+              ana/*cljs-warning-handlers*
+              [(fn [t env extra]
+                 (when (and (= t :infer-warning) (= :target (:warn-type extra)) (needs-hint? (:form extra)))
+                   (when-let [f (some-> ana/*cljs-file* rel)]
+                     (swap! found conj [f (:line env) (:column env) (:form extra)]))))]]
+      (env/with-compiler-env (env/default-compiler-env opts)
+        (comp/with-core-cljs opts
+          (fn [] (doseq [d dirs, f (sort (file-seq (io/file d)))
+                         :when (re-find #"\.clj[cs]$" (.getName f))]
+                   (ana/analyze-file f opts))))))
+    (distinct @found)))
+
+(let [dirs (filter #(.isDirectory (io/file %)) ["src" "test"])]
+  (swap! checks inc)
+  (doseq [[f line col form] (infer-warnings dirs)]
+    (swap! problems conj (str f ":" line ":" col ": shadow-cljs :infer-warning, needs a ^js hint: "
+                              (pr-str form)))))
 
 (doseq [p @problems] (println "PROBLEM:" p))
 (println (str "SHADOW checks=" @checks " problems=" (count @problems)))

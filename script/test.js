@@ -188,7 +188,7 @@ if (want('karma')) {
       note = `, but Node ran ${nodeCounts.ran}`;
     }
     if (verbose || !ok) showFailure(r.out);
-    const counts = kv ? `${kv.ran} tests/${kv.assertions} assertions` : 'no KARMA line';
+    const counts = kv ? `${kv.ran} tests/${typeof kv.assertions === 'number' ? kv.assertions : 'unreported'} assertions` : 'no KARMA line';
     const bad = kv && (kv.failed || kv.errors) ? `, ${kv.failed} failed, ${kv.errors} errors` : '';
     say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${counts}${bad}${note}`);
     record('karma', ok, `karma ${kv ? kv.ran : '?'}${ok ? ' ok' : bad || note || ` exit ${r.status}`}`, { ms: r.ms });

@@ -105,7 +105,9 @@
                                :error-texels (:error-texels sample))))
       (swap! scratch assoc :frames n :acc acc))))
 
+;; calls of `init`, and how many of them started the page (the guard keeps it at 1)
 (defonce ^:private inits (atom 0))
+(defonce ^:private starts (atom 0))
 
 (defn- from-url!
   "Sets the state to the view the URL fragment names, over the defaults; a
@@ -275,7 +277,9 @@
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
   (cast), rays_asked, method, projection, map, error, textures (boolean),
-  floor (textured or flat); inits (how many times `init` was called), frames
+  floor (textured or flat); inits (how many times `init` was called: 1 by
+  index.html, 2 when shadow-cljs's `:init-fn` called it first), starts (how
+  many of those calls started the page: 1), frames
   (drawn since the page loaded); `mapText` (the current map as text),
   `edited`, `minimap` (its box on the page in CSS pixels and the size of a
   cell, see `box-on-page`; null in the explain mode, which hides it),
@@ -291,7 +295,7 @@
               :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
-              :inits @inits :frames @frame-count
+              :inits @inits :starts @starts :frames @frame-count
               :mapText (state/map-text s) :edited (:edited? s)
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)
@@ -491,6 +495,7 @@
   `:init-fn`; later calls do nothing."
   []
   (when (= 1 (swap! inits inc))
+    (swap! starts inc)
     (let [^js canvas (js/document.getElementById "view")
           ctx (.getContext canvas "2d")]
       (when (nil? @app) (from-url!))

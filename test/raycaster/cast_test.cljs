@@ -257,7 +257,7 @@
   plain-result steps], the steps read from the recorder."
   [g [ox oy] [dx dy] method step]
   (let [b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 32768)]
-    (doseq [x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
+    (doseq [^js x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
     (cast/cast-traced! b 0 g ox oy method step js/Infinity rec)
     (cast/cast-into! b2 0 g ox oy method step js/Infinity)
     [(cast/read-ray b 0) (cast/read-ray b2 0)

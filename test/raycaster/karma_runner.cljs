@@ -92,7 +92,7 @@
                    (conj (str "suite namespaces that did not run: " (str/join " " missing))))]
     (when (seq problems)
       (.result (karma) #js {:id "test-run" :description "outside any test" :suite #js ["cljs.test"]
-                            :success false :skipped false :log (clj->js problems) :time 0}))
+                            :success false :skipped false :log (clj->js problems) :assertions 0 :time 0}))
     (js/console.log (str "TESTS ran=" test " assertions=" (+ pass fail error)
                          " fail=" fail " error=" error))
     (.complete (karma) #js {:coverage (gobj/get js/window "__coverage__")})))

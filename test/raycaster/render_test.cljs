@@ -214,7 +214,7 @@
             [w h] [[64 48] [301 97]]]
       (let [cam {:pos [2.25 1.75] :angle 40 :fov 70}
             [fb rays] (textured-frame room cam w w h projection)
-            ts @render/textures
+            ^js ts @render/textures
             texels (fn [c] (let [t (* 64 c) f (js/Math.floor t)]
                              (set (map #(bit-and % 63)
                                        (cond (< (- t f) 0.05) [f (dec f)]

@@ -30,10 +30,10 @@
       (is (.every (.-ceiling a) (fn [v i] (== v (aget (.-ceiling b) i))))))
     (testing "the renderer's set is the same"
       (is (= (map #(slice-hash (.-atlas a) %) printable)
-             (map #(slice-hash (.-atlas @render/textures) %) printable))))))
+             (map #(slice-hash (.-atlas ^js @render/textures) %) printable))))))
 
 (deftest each-character-its-own-texture
-  (let [ts @render/textures
+  (let [^js ts @render/textures
         atlas (.-atlas ts)
         hashes (map #(slice-hash atlas %) printable)]
     (is (= (count printable) (count (set hashes)))

@@ -37,7 +37,7 @@
   (testing "edge case: a vertical segment on the box's edge line"
     (is (= [0 -1 0 101] (topdown/clip-segment 0 -10 0 200 100 100)))))
 
-(defn- pixel [fb x y]
+(defn- pixel [^js fb x y]
   (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
 
 (deftest draw-shows-walls-grid-and-scene
