@@ -148,7 +148,9 @@
   [dirs]
   (let [found (atom [])
         roots (map #(.getCanonicalPath (io/file %)) dirs)
-        opts {:optimizations :none :infer-externs true}
+        ;; :cache-analysis lets cljs.core come from the compiler's AOT cache;
+        ;; the files under `dirs` are analysed afresh (their warnings are the point)
+        opts {:optimizations :none :infer-externs true :cache-analysis true :output-dir "out/check-shadow"}
         rel (fn [f] (let [p (.getCanonicalPath (io/file (str/replace (str f) #"^file:" "")))
                           root (.getCanonicalPath (io/file "."))]
                       (when (some #(str/starts-with? p (str % "/")) roots)
@@ -163,7 +165,7 @@
         (comp/with-core-cljs opts
           (fn [] (doseq [d dirs, f (sort (file-seq (io/file d)))
                          :when (re-find #"\.clj[cs]$" (.getName f))]
-                   (ana/analyze-file f opts))))))
+                   (ana/analyze-file f (assoc opts :cache-analysis false)))))))
     (distinct @found)))
 
 (let [dirs (filter #(.isDirectory (io/file %)) ["src" "test"])]
