@@ -1,40 +1,59 @@
-// Karma: the unit tests in headless Chromium. The bundle out/test-karma.js
-// (build/test-karma.edn) is its own adapter: raycaster.karma-runner sets
-// window.__karma__.start, so no framework plugin is needed.
+// Karma: the unit tests in headless Chromium and headless Firefox (firefox-esr),
+// TEST_BROWSERS=chromium (or firefox) for one of them. The bundle
+// out/test-karma.js (build/test-karma.edn) is its own adapter:
+// raycaster.karma-runner sets window.__karma__.start, so no framework plugin
+// is needed.
 'use strict';
-process.env.CHROME_BIN = process.env.CHROME_BIN || '/usr/bin/chromium';
+const { engines, ENGINES } = require('./script/browser');
 
-/** Prints failures readably and one machine-readable line at the end:
- *  KARMA ran=<tests> assertions=<n> failed=<n> skipped=<n> errors=<browser errors>
+process.env.CHROME_BIN = process.env.CHROME_BIN || ENGINES.chromium.executable;
+process.env.FIREFOX_BIN = process.env.FIREFOX_BIN || ENGINES.firefox.executable;
+
+/** The engine ('chromium' or 'firefox') of a Karma browser, from its name. */
+const engineOf = (browser) => (/firefox/i.test(browser.name) ? 'firefox' : /chrom/i.test(browser.name) ? 'chromium' : browser.name);
+
+/** Prints failures readably and one machine-readable line per browser at the end:
+ *  KARMA engine=<chromium|firefox> ran=<tests> assertions=<n> failed=<n> skipped=<n> errors=<browser errors>
  *  assertions=unreported when a result carries no count: raycaster.karma-runner
  *  (the cljs.main bundle) counts them, shadow-cljs's karma runner does not. */
 function SummaryReporter(baseReporterDecorator) {
   baseReporterDecorator(this);
-  let ran = 0, failed = 0, skipped = 0, assertions = 0, uncounted = 0, errors = 0;
+  let counts = new Map(); // browser id -> counts
+  const of = (browser) => {
+    if (!counts.has(browser.id)) {
+      counts.set(browser.id, { engine: engineOf(browser), ran: 0, failed: 0, skipped: 0, assertions: 0, uncounted: 0, errors: 0 });
+    }
+    return counts.get(browser.id);
+  };
   const baseRunStart = this.onRunStart.bind(this);
-  this.onRunStart = (browsers) => { baseRunStart(browsers); ran = failed = skipped = assertions = uncounted = errors = 0; };
+  this.onRunStart = (browsers) => { baseRunStart(browsers); counts = new Map(); };
   this.onBrowserError = (browser, error) => {
-    errors++;
+    of(browser).errors++;
     this.write(`ERROR in ${browser.name}: ${typeof error === 'string' ? error : JSON.stringify(error)}\n`);
   };
   this.onBrowserLog = (browser, log, type) => {
     // the runner's own TESTS line is redundant here; keep other console output
-    if (!/^'?TESTS ran=/.test(log)) this.write(`${type.toUpperCase()}: ${log}\n`);
+    if (!/^'?TESTS ran=/.test(log)) this.write(`${type.toUpperCase()} (${engineOf(browser)}): ${log}\n`);
   };
   this.specSuccess = this.specSkipped = this.specFailure = () => {};
   this.onSpecComplete = (browser, r) => {
-    if (r.skipped) { skipped++; return; }
-    ran++;
-    if (typeof r.assertions === 'number') assertions += r.assertions; else uncounted++;
+    const c = of(browser);
+    if (r.skipped) { c.skipped++; return; }
+    c.ran++;
+    if (typeof r.assertions === 'number') c.assertions += r.assertions; else c.uncounted++;
     if (!r.success) {
-      failed++;
-      this.write(`\nFAILED ${r.suite.join(' ')} ${r.description}\n`);
+      c.failed++;
+      this.write(`\nFAILED (${c.engine}) ${r.suite.join(' ')} ${r.description}\n`);
       for (const l of r.log) this.write('  ' + String(l).replace(/\n/g, '\n  ') + '\n');
     }
   };
   this.onRunComplete = (browsers, results) => {
-    this.write(`KARMA ran=${ran} assertions=${uncounted ? 'unreported' : assertions} failed=${failed} skipped=${skipped} ` +
-               `errors=${errors + (results.error ? 1 : 0)}${results.disconnected ? ' disconnected' : ''}\n`);
+    browsers.forEach((b) => of(b)); // a browser that reported nothing still gets its line
+    for (const c of counts.values()) {
+      this.write(`KARMA engine=${c.engine} ran=${c.ran} assertions=${c.uncounted ? 'unreported' : c.assertions} ` +
+                 `failed=${c.failed} skipped=${c.skipped} ` +
+                 `errors=${c.errors + (results.error ? 1 : 0)}${results.disconnected ? ' disconnected' : ''}\n`);
+    }
   };
 }
 SummaryReporter.$inject = ['baseReporterDecorator'];
@@ -48,10 +67,10 @@ module.exports = (config) => {
     basePath: __dirname,
     frameworks: shadowBundle ? ['cljs-test'] : [],
     files: [shadowBundle || 'out/test-karma.js'],
-    plugins: ['karma-chrome-launcher', { 'reporter:summary': ['type', SummaryReporter] },
+    plugins: ['karma-chrome-launcher', 'karma-firefox-launcher', { 'reporter:summary': ['type', SummaryReporter] },
               ...(shadowBundle ? ['karma-cljs-test'] : [])],
     reporters: ['summary'],
-    browsers: ['ChromiumHeadlessCI'],
+    browsers: engines().map((e) => ({ chromium: 'ChromiumHeadlessCI', firefox: 'FirefoxHeadless' })[e]),
     customLaunchers: {
       ChromiumHeadlessCI: {
         base: 'ChromeHeadless',
@@ -64,7 +83,8 @@ module.exports = (config) => {
               ...(shadowBundle ? { args: ['shadow.test.karma.init'] } : {}) },
     singleRun: true,
     autoWatch: false,
-    concurrency: 1,
+    // both engines at once: the suite has no timing checks, and two cores
+    concurrency: Infinity,
     port: 9876,
     listenAddress: '127.0.0.1',
     hostname: '127.0.0.1',

@@ -1,17 +1,20 @@
-// End-to-end checks of the page in headless Chromium (puppeteer-core).
+// End-to-end checks of the page in headless Chromium and headless Firefox
+// (puppeteer-core; TEST_BROWSERS=chromium or firefox runs one engine), the
+// whole list in each engine, one after the other.
 // Builds nothing: run `node script/build.js app` first (npm test does).
 // Serves resources/public on a free port (E2E_PAGE_DIR=<dir> serves another
 // copy of a built page: cljs.main's app build and shadow-cljs's :app build
 // both write resources/public/js/main.js), drives the page, prints one line per
 // check and a machine-readable last line:
-//   E2E ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
+//   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
+// a line per engine.
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output.
 'use strict';
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const { serve } = require('../script/serve');
-const { launch } = require('../script/chromium');
+const { launch, engines, downloadDir } = require('../script/browser');
 
 const root = path.join(__dirname, '..');
 const PAGE_DIR = path.resolve(process.env.E2E_PAGE_DIR || path.join(root, 'resources', 'public'));
@@ -152,13 +155,12 @@ async function touchDrag(page, x, y, dx, dy, { steps = 8, holdMs = 0 } = {}) {
   await frames(page, 2);
 }
 
-async function main() {
-  for (const f of ['index.html', 'js/main.js']) {
-    if (!fs.existsSync(path.join(PAGE_DIR, f))) throw new Error(`no ${f} in ${PAGE_DIR} (E2E_PAGE_DIR): build the page first`);
-  }
+/** Every check in `engine`; prints its E2E line, resolves to the failure count. */
+async function runEngine(engine) {
   const server = await serve(PAGE_DIR, 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
-  const browser = await launch();
+  const browser = await launch(engine);
+  console.log(`e2e in ${engine} (${await browser.version()}):`);
   const problems = []; // console errors and page errors, for the whole session
   const results = [];
   const metrics = {};
@@ -436,9 +438,16 @@ async function main() {
       await frames(page, 3);
       let s = await state(page);
       const cw = await page.$eval('#view', (c) => c.width);
-      assert(cw === 26, `canvas ${cw} px wide at a 50 px viewport`);
-      assert(s.rays === 26 && s.rays_asked === 512, `at 50 px: rays ${s.rays}, asked ${s.rays_asked}`);
-      await page.setViewport(VIEWPORT);
+      // 50 px is narrower than the page, which scrolls: Chromium's headless scrollbars
+      // overlay it (50 - 2 x 12 px padding = 26), Firefox's classic one takes its own
+      // width from the layout; either way the canvas fills what is left inside the padding
+      const inner = await page.evaluate(() => document.documentElement.clientWidth);
+      try {
+        assert(cw === inner - 24 && (engine === 'firefox' || cw === 26),
+               `canvas ${cw} px wide at a 50 px viewport (${inner} px inside the scrollbar)`);
+        // (16 rays at least, the slider's minimum, even on Firefox's 14 columns)
+        assert(s.rays === Math.max(16, cw) && s.rays_asked === 512, `at 50 px: rays ${s.rays}, asked ${s.rays_asked}`);
+      } finally { await page.setViewport(VIEWPORT); }
       await frames(page, 3);
       s = await state(page);
       assert(s.rays === 512, `after widening: rays ${s.rays}, expected 512 again`);
@@ -542,6 +551,19 @@ async function main() {
       assert(await page.$$eval('#fov', (l) => l.length) === 1, 'controls mounted twice');
     });
 
+    if (engine === 'firefox') {
+      // Under pointer lock Firefox reports movementX as the pointer's offset from the
+      // window's centre, where it warps a real mouse back after every event; synthetic
+      // WebDriver moves are not warped back, so each one reads as the whole way from the
+      // centre and no drag under the lock can be measured here. Firefox runs the mouse
+      // checks with the lock refused (the drag path, which the second check covers too);
+      // Chromium checks the lock path.
+      await page.evaluate(() => {
+        HTMLCanvasElement.prototype.requestPointerLock = function () {
+          return Promise.reject(new DOMException('refused by the test (Firefox, see e2e/page.test.js)', 'NotSupportedError'));
+        };
+      });
+    }
     await check('mouse: a drag on the view turns by pixels x sensitivity (pointer lock or drag)', async () => {
       await page.$eval('#sensitivity', (e) => { e.value = '0.4'; e.dispatchEvent(new Event('input', { bubbles: true })); });
       await frames(page, 2);
@@ -690,12 +712,10 @@ async function main() {
       const s1 = await state(page);
       const row = s1.mapText.split('\n')[3];
       assert(row.slice(9, 13) === '2222', `row 3 after the drag: ${row}`);
-      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-dl-'));
+      const dir = downloadDir(browser); // where the launcher sends this browser's downloads
+      const file = path.join(dir, 'courtyard.txt');
       try {
-        const cdp = await page.createCDPSession();
-        await cdp.send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: dir });
         await page.click('#download-map');
-        const file = path.join(dir, 'courtyard.txt');
         const t0 = Date.now();
         while (!fs.existsSync(file) && Date.now() - t0 < 10000) await sleep(100);
         assert(fs.existsSync(file), `no download in ${dir}: ${fs.readdirSync(dir)}`);
@@ -710,7 +730,7 @@ async function main() {
         await page.waitForFunction(() => raycaster.main.debug_state().map === 'courtyard.txt', { timeout: 5000 });
         const s3 = await state(page);
         assert(s3.mapText === s1.mapText, 'the downloaded map did not load back identically');
-      } finally { fs.rmSync(dir, { recursive: true, force: true }); }
+      } finally { fs.rmSync(file, { force: true }); }
       await page.select('#map', 'courtyard');
       await page.select('#edit-tile', '#');
       await frames(page, 2);
@@ -742,12 +762,16 @@ async function main() {
 
     await check('hovering a 3D column moves the explained ray, a click pins it', async () => {
       const r = await page.$eval('#view', (c) => c.getBoundingClientRect().toJSON());
-      await page.mouse.move(r.left + r.width * 0.1, r.top + r.height / 2);
+      // aim at the middle of a column: Firefox rounds a pointer position to whole CSS
+      // pixels, Chromium keeps the fraction, and 10 % of the width is a column's edge
+      const { rays } = await state(page);
+      const at = (f) => r.left + (r.width * (Math.floor(f * rays) + 0.5)) / rays;
+      await page.mouse.move(at(0.1), r.top + r.height / 2);
       await frames(page, 3);
       const s1 = await state(page);
       assert(s1.explain.column === Math.floor(0.1 * s1.rays), `hover at 10%: column ${s1.explain.column} of ${s1.rays}`);
-      await page.mouse.click(r.left + r.width * 0.8, r.top + r.height / 2);
-      await page.mouse.move(r.left + r.width * 0.3, r.top + r.height / 2);
+      await page.mouse.click(at(0.8), r.top + r.height / 2);
+      await page.mouse.move(at(0.3), r.top + r.height / 2);
       await frames(page, 3);
       const s2 = await state(page);
       assert(s2.explain.pinned && s2.explain.column === Math.floor(0.8 * s2.rays), `after a click at 80%: ${JSON.stringify(s2.explain)}`);
@@ -871,9 +895,24 @@ async function main() {
     server.close();
   }
   const failed = results.filter((r) => !r.ok).length;
-  console.log(`E2E ran=${results.length} passed=${results.length - failed} failed=${failed}` +
+  console.log(`E2E engine=${engine} ran=${results.length} passed=${results.length - failed} failed=${failed}` +
               ` fps=${(metrics.fps ?? NaN).toFixed(1)} hud_ms=${(metrics.hudMs ?? NaN).toFixed(1)}` +
               ` explain_fps=${(metrics.explainFps ?? NaN).toFixed(1)}`);
+  return failed;
+}
+
+async function main() {
+  for (const f of ['index.html', 'js/main.js']) {
+    if (!fs.existsSync(path.join(PAGE_DIR, f))) throw new Error(`no ${f} in ${PAGE_DIR} (E2E_PAGE_DIR): build the page first`);
+  }
+  let failed = 0;
+  for (const engine of engines()) {
+    try { failed += await runEngine(engine); } catch (e) {
+      console.error(`e2e (${engine}): ${e && e.stack || e}`);
+      console.log(`E2E engine=${engine} ran=0 passed=0 failed=1`);
+      failed++;
+    }
+  }
   return failed === 0 ? 0 : 1;
 }
 

@@ -1,24 +1,29 @@
 // `npm test`: checks the test suite list and shadow-cljs.edn (statically),
 // compiles the Node, Karma, page and CLI builds in one JVM, then runs the
-// Node unit tests, the Karma unit tests (headless Chromium), the end-to-end
-// page checks, the `npm run dev` check and the CLI checks. Every stage runs
+// Node unit tests, the Karma unit tests and the end-to-end page checks (each
+// in headless Chromium and headless Firefox; TEST_BROWSERS=chromium or
+// firefox for one), the `npm run dev` check and the CLI checks. Every stage runs
 // even when an earlier one failed (unless it has nothing to run), then one
 // summary line; exits non-zero on any failure.
 //
 // Quiet by default: a stage's own output is shown only when it fails.
 // TEST_VERBOSE=1 shows everything. TEST_STAGES=node,karma (any of suite,
-// shadow, build, node, karma, e2e, dev, cli) runs a subset, e.g. to skip the e2e stage.
+// shadow, build, node, karma, e2e, dev, cli) runs a subset, e.g. to skip the e2e stage;
+// TEST_BROWSERS=chromium (or firefox) runs the Karma and e2e stages in one engine.
 'use strict';
 const fs = require('fs');
 const path = require('path');
 const { spawnSync } = require('child_process');
 const { build } = require('./build');
+const { engines } = require('./browser');
 
 const root = path.join(__dirname, '..');
 const verbose = !!process.env.TEST_VERBOSE;
 const only = process.env.TEST_STAGES ? new Set(process.env.TEST_STAGES.split(',')) : null;
 const STAGE_TIMEOUT_MS = 10 * 60 * 1000;
 const t0 = Date.now();
+let browserEngines;
+try { browserEngines = engines(); } catch (e) { console.error(`npm test: ${e.message}`); process.exit(2); }
 
 const secs = (ms) => `${(ms / 1000).toFixed(1)} s`;
 const say = (s) => console.log(`npm test: ${s}`);
@@ -36,13 +41,26 @@ function run(cmd, args, env = {}) {
   return { status: r.error ? 1 : r.status, out, ms: Date.now() - start };
 }
 
+/** key=value pairs of every line of `out` starting with `tag`. */
+function machineLines(out, tag) {
+  return out.split('\n').filter((l) => l.startsWith(tag + ' ')).map((l) => {
+    const kv = {};
+    for (const [, k, v] of l.matchAll(/(\w+)=(\S+)/g)) kv[k] = Number.isNaN(Number(v)) ? v : Number(v);
+    return kv;
+  });
+}
+
 /** key=value pairs of the last line of `out` starting with `tag`, or null. */
 function machineLine(out, tag) {
-  const lines = out.split('\n').filter((l) => l.startsWith(tag + ' '));
-  if (!lines.length) return null;
-  const kv = {};
-  for (const [, k, v] of lines[lines.length - 1].matchAll(/(\w+)=(\S+)/g)) kv[k] = Number.isNaN(Number(v)) ? v : Number(v);
-  return kv;
+  const all = machineLines(out, tag);
+  return all.length ? all[all.length - 1] : null;
+}
+
+/** For stages that run in each engine: the engine's line of `out`, for each
+ *  engine TEST_BROWSERS names (null where it printed none). */
+function perEngine(out, tag) {
+  const lines = machineLines(out, tag);
+  return browserEngines.map((engine) => ({ engine, kv: lines.find((kv) => kv.engine === engine) || null }));
 }
 
 // ---------------------------------------------------------------------------
@@ -176,36 +194,43 @@ if (want('node')) {
 }
 
 if (want('karma')) {
-  stage('karma', 5, TOTAL, 'Karma unit tests (headless Chromium)');
+  stage('karma', 5, TOTAL, `Karma unit tests (headless ${browserEngines.join(' and ')})`);
   if (!built['test-karma']) record('karma', false, 'karma not run (build failed)');
   else {
     const r = run(process.execPath, [path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js']);
-    const kv = machineLine(r.out, 'KARMA');
-    let ok = r.status === 0 && kv && kv.failed === 0 && kv.errors === 0 && kv.ran > 0;
-    let note = '';
-    if (ok && nodeCounts && kv.ran !== nodeCounts.ran) {
-      ok = false;
-      note = `, but Node ran ${nodeCounts.ran}`;
-    }
-    if (verbose || !ok) showFailure(r.out);
-    const counts = kv ? `${kv.ran} tests/${typeof kv.assertions === 'number' ? kv.assertions : 'unreported'} assertions` : 'no KARMA line';
-    const bad = kv && (kv.failed || kv.errors) ? `, ${kv.failed} failed, ${kv.errors} errors` : '';
-    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${counts}${bad}${note}`);
-    record('karma', ok, `karma ${kv ? kv.ran : '?'}${ok ? ' ok' : bad || note || ` exit ${r.status}`}`, { ms: r.ms });
+    const rows = perEngine(r.out, 'KARMA');
+    let allOk = r.status === 0;
+    const parts = rows.map(({ engine, kv }) => {
+      let ok = !!kv && kv.failed === 0 && kv.errors === 0 && kv.ran > 0;
+      let note = '';
+      if (ok && nodeCounts && kv.ran !== nodeCounts.ran) { ok = false; note = `, but Node ran ${nodeCounts.ran}`; }
+      allOk = allOk && ok;
+      const counts = kv ? `${kv.ran} tests/${typeof kv.assertions === 'number' ? kv.assertions : 'unreported'} assertions` : 'no KARMA line';
+      const bad = kv && (kv.failed || kv.errors) ? `, ${kv.failed} failed, ${kv.errors} errors` : '';
+      return { engine, kv, ok, text: `${engine} ${counts}${bad}${note}` };
+    });
+    if (verbose || !allOk) showFailure(r.out);
+    say(`      ${allOk ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${parts.map((x) => x.text).join('; ')}`);
+    const ran = [...new Set(parts.map((x) => (x.kv ? x.kv.ran : '?')))].join('/');
+    record('karma', allOk, `karma ${ran}${allOk ? ' ok' : ` FAILED in ${parts.filter((x) => !x.ok).map((x) => x.engine).join(', ') || `exit ${r.status}`}`}` +
+           ` (${browserEngines.join(', ')})`, { ms: r.ms });
   }
 }
 
 if (want('e2e')) {
-  stage('e2e', 6, TOTAL, 'end-to-end page checks (e2e/page.test.js)');
+  stage('e2e', 6, TOTAL, `end-to-end page checks (e2e/page.test.js, ${browserEngines.join(' and ')})`);
   if (!built.app) record('e2e', false, 'e2e not run (build failed)');
   else {
     const r = run(process.execPath, ['e2e/page.test.js']);
-    const kv = machineLine(r.out, 'E2E');
-    const ok = r.status === 0 && kv && kv.failed === 0 && kv.ran > 0;
-    if (verbose || !ok) showFailure(r.out);
-    const perf = kv ? ` (512 rays at 1024x512: ${kv.fps} fps, HUD ${kv.hud_ms} ms/frame)` : '';
-    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}${perf}`);
-    record('e2e', ok, `e2e ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}`, { ms: r.ms });
+    const rows = perEngine(r.out, 'E2E');
+    const okOf = (kv) => !!kv && kv.failed === 0 && kv.ran > 0;
+    const allOk = r.status === 0 && rows.every(({ kv }) => okOf(kv));
+    if (verbose || !allOk) showFailure(r.out);
+    const parts = rows.map(({ engine, kv }) => `${engine} ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}` +
+      (kv ? ` (512 rays at 1024x512: ${kv.fps} fps, HUD ${kv.hud_ms} ms/frame)` : ''));
+    say(`      ${allOk ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${parts.join('; ')}`);
+    const summary = rows.map(({ engine, kv }) => `${engine} ${kv ? kv.passed : 0}${okOf(kv) ? '' : `/${kv ? kv.ran : '?'}`}`).join(', ');
+    record('e2e', allOk, `e2e ${summary}${allOk ? ' ok' : ' FAILED'}`, { ms: r.ms });
   }
 }
 
