@@ -108,6 +108,63 @@ function readmeBlock(r) {
   ].join('\n');
 }
 
+/** docs/bench.md's side-by-side section: Chromium's frame stages, page frames
+ *  and cljs/JS ratio beside `engine`'s (`e`, from bench/run.js's otherEngine). */
+function enginesSection(r, engine, e) {
+  const name = engine[0].toUpperCase() + engine.slice(1);
+  const both = (a, b, f = ms) => `${f(a)} / ${f(b)}`;
+  const ratio = (a, b) => (a && b ? num(b / a) : '–');
+  const out = [`## Chromium and ${name}`,
+    `The frame stages, the page's frame and the plain-JavaScript comparison again in ${e.browser} (headless, ` +
+    `same machine, run after the Chromium stages; ${m(r).chromium} above). Each cell: Chromium / ${name}, ms per frame, ` +
+    `medians; "${name} ÷ Chromium" compares the totals. ${name}'s performance.now resolution here: ` +
+    `${num(e.page.timer_resolution_ms, 3)} ms (Chromium's: ${num(r.page.timer_resolution_ms, 3)} ms; the bench's ` +
+    `${name} profile turns off the 1 ms clamp it puts on pages that are not cross-origin isolated).`];
+  const modes = [...new Set(e.frames.map((f) => f.mode || 'flat'))];
+  for (const mode of modes) {
+    const rows = e.frames.filter((f) => (f.mode || 'flat') === mode).map((f) => {
+      const c = r.frames.find((x) => x.width === f.width && (x.mode || 'flat') === mode);
+      return [f.width, ...[...FRAME_STAGES, 'total'].map((s) => both(c && c.stages[s] && c.stages[s].median, f.stages[s] && f.stages[s].median)),
+              ratio(c && c.stages.total.median, f.stages.total.median)];
+    });
+    out.push(`### ${mode}, Chromium / ${name}`,
+             table(['columns × 1080', ...FRAME_STAGES.map((s) => STAGE_NAMES[s]), 'total', `${name} ÷ Chromium`], rows));
+  }
+  const fhd = (fr, mode) => fr.find((f) => f.width === 1920 && (f.mode || 'flat') === mode);
+  const pfl = (pf, textured) => (pf || []).find((f) => f.textured === textured);
+  const targets = [
+    ['1920×1080 frame, flat', FULL_HD_TARGET_MS, fhd(r.frames, 'flat'), fhd(e.frames, 'flat'), (f) => f.stages.total.median],
+    ['1920×1080 frame, textured', TEXTURED_TARGET_MS, fhd(r.frames, 'textured'), fhd(e.frames, 'textured'), (f) => f.stages.total.median],
+    ['the page (1024×512, 512 rays), flat', PAGE_TARGET_MS, pfl(r.page_frames, false), pfl(e.page_frames, false), (f) => f.ms.median],
+  ].filter(([, , c, f]) => c && f);
+  out.push(`### Targets in both`,
+    table(['target', 'Chromium', name, `${name}: result`],
+          targets.map(([label, goal, c, f, v]) => [`${label}, ≤ ${goal} ms`, `${ms(v(c))} ms`, `${ms(v(f))} ms`, target(v(f), goal, 'lower')])));
+  if (e.page_frames && e.page_frames.length) {
+    out.push(`### The page, Chromium / ${name}`,
+      'The built page at 1024×512, 512 rays, DDA, fan, fog on, turning (as in *The page* below): the whole ' +
+      '`requestAnimationFrame` callback, median (q1–q3), and the frames drawn per second.',
+      table(['view', 'ms a frame, Chromium', `ms a frame, ${name}`, 'fps, Chromium', `fps, ${name}`],
+            e.page_frames.map((f) => {
+              const c = pfl(r.page_frames, f.textured);
+              return [f.label, c ? `${ms(c.ms.median)} (${ms(c.ms.q1)}–${ms(c.ms.q3)})` : '–',
+                      `${ms(f.ms.median)} (${ms(f.ms.q1)}–${ms(f.ms.q3)})`, c ? num(c.fps, 1) : '–', num(f.fps, 1)];
+            })));
+  }
+  if (e.plain_js) {
+    const pj = e.plain_js, cj = r.plain_js;
+    out.push(`### Plain JavaScript DDA, Chromium / ${name}`,
+      table(['loop', 'ns/ray, Chromium', `ns/ray, ${name}`],
+            [['plain JS', num(cj.js_ns_per_ray.median, 1), num(pj.js_ns_per_ray.median, 1)],
+             ['cljs, cast loop', num(cj.cljs_cast_ns_per_ray.median, 1), num(pj.cljs_cast_ns_per_ray.median, 1)],
+             ['cljs ÷ JS speed (cast loop)', num(cj.ratio_cast), num(pj.ratio_cast)]]),
+      `${name}: same results as the cljs DDA, max length difference ${pj.check.max_diff}, ${pj.check.cell_mismatch} cell mismatches.`);
+  }
+  return out;
+}
+
+const m = (r) => r.machine;
+
 function markdown(r) {
   const h = headline(r);
   const m = r.machine;
@@ -252,6 +309,9 @@ function markdown(r) {
     `${target(fps.stages.total.median, FULL_HD_TARGET_MS, 'lower')}` +
     (tex ? `; textured: ${ms(tex.stages.total.median)} ms against ${TEXTURED_TARGET_MS} ms, ${target(tex.stages.total.median, TEXTURED_TARGET_MS, 'lower')}.` : '.'),
     '![frame stages](charts/frame-stages.svg)');
+
+  // the same frames in the other engines
+  for (const [engine, e] of Object.entries(r.engines || {})) p(...enginesSection(r, engine, e));
 
   // the page
   if (r.page_frames && r.page_frames.length) {

@@ -1,5 +1,7 @@
 // `npm run bench`: builds the benchmark page (build/bench.edn), drives it in
-// headless Chromium and writes bench/results/latest.json, docs/charts/*.svg,
+// headless Chromium (every stage) and headless Firefox (the frame stages, the
+// page's frame and plain JS against cljs; TEST_BROWSERS=chromium leaves
+// Firefox out) and writes bench/results/latest.json, docs/charts/*.svg,
 // docs/bench.md and the README's bench block. The one source of every
 // performance and accuracy figure the project states.
 //
@@ -13,6 +15,7 @@ const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const { execSync, spawnSync } = require('child_process');
+const { engines } = require('../script/browser');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -100,14 +103,14 @@ function git(cmd) {
 async function measure() {
   const { build } = require('../script/build');
   const { serve } = require('../script/serve');
-  const { launch } = require('../script/chromium');
+  const { launch } = require('../script/browser');
 
   if (!NO_BUILD) {
     log(`stage 1/${STAGES}: compiling the bench page and the page itself (advanced, build/bench.edn, build/app.edn) ...`);
     build(['bench', 'app']);
   }
   const server = await serve(path.join(__dirname, 'page'));
-  const browser = await launch(['--disable-renderer-backgrounding', '--disable-background-timer-throttling',
+  const browser = await launch('chromium', ['--disable-renderer-backgrounding', '--disable-background-timer-throttling',
                                 '--disable-backgrounding-occluded-windows']);
   const results = { quick: QUICK };
   try {
@@ -170,17 +173,7 @@ async function measure() {
     }
 
     log(`stage 6/${STAGES}: frame stages at ${CFG.widths.join(', ')} columns x 1080, ${FRAME_MODES.join(' and ')} ...`);
-    results.frames = [];
-    for (const mode of FRAME_MODES) {
-      for (const w of CFG.widths) {
-        const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
-        const stages = {};
-        for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
-        results.frames.push({ width: w, height: r.height, rays: r.rays, mode,
-                              frames_per_sample: r.samples.map((s) => s.frames), stages });
-        log(`  ${mode} ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
-      }
-    }
+    results.frames = await frameStages(call);
 
     log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
     results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
@@ -219,7 +212,62 @@ async function measure() {
     await browser.close();
     server.close();
   }
+  results.engines = {};
+  for (const engine of engines().filter((e) => e !== 'chromium')) {
+    log(`stage 10/${STAGES} (b): ${engine}: the frame stages, plain JS against cljs, the page itself ...`);
+    results.engines[engine] = await otherEngine(engine);
+  }
   return results;
+}
+
+/** Stage 6's frame stages on the bench page (`call` runs a raycaster.bench fn there). */
+async function frameStages(call) {
+  const out = [];
+  for (const mode of FRAME_MODES) {
+    for (const w of CFG.widths) {
+      const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+      const stages = {};
+      for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
+      out.push({ width: w, height: r.height, rays: r.rays, mode,
+                 frames_per_sample: r.samples.map((s) => s.frames), stages });
+      log(`  ${mode} ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
+    }
+  }
+  return out;
+}
+
+/** The stages that compare engines, in `engine` (not Chromium): the frame
+ *  stages, plain JS against the cljs DDA, and the page's own frame. */
+async function otherEngine(engine) {
+  const { serve } = require('../script/serve');
+  const { launch } = require('../script/browser');
+  const server = await serve(path.join(__dirname, 'page'));
+  // Firefox clamps performance.now to 1 ms on a page that is not cross-origin
+  // isolated; the frame stages time sub-millisecond spans, so the bench's profile
+  // turns the clamp off (Chromium's clock here: 0.1 ms, see timer_resolution_ms)
+  const browser = await launch(engine, [], { firefoxPrefs: { 'privacy.reduceTimerPrecision': false } });
+  try {
+    const page = await browser.newPage();
+    page.setDefaultTimeout(600000);
+    page.on('pageerror', (e) => console.error(`bench page error (${engine}): ${e.message}`));
+    await page.setViewport({ width: 1280, height: 800, deviceScaleFactor: 1 });
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda);
+    const call = (fn, ...a) => page.evaluate((f, xs) => window.raycaster.bench[f](...xs), fn, a).then(snake);
+    const out = { browser: await browser.version(), page: await call('info') };
+    log(`  ${out.browser}, timer resolution ${out.page.timer_resolution_ms} ms`);
+    out.frames = await frameStages(call);
+    out.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+    out.plain_js.ratio_cast_spread = summary(out.plain_js.ratio_cast_samples);
+    log(`  cljs/JS = ${out.plain_js.ratio_cast.toFixed(2)} (cast loop), max length difference ${out.plain_js.check.max_diff}`);
+    await page.close();
+    out.page_frames = await pageFrames(browser);
+    for (const f of out.page_frames) log(`  ${f.label}: ${f.ms.median.toFixed(2)} ms/frame, ${f.fps.toFixed(1)} fps`);
+    return out;
+  } finally {
+    await browser.close();
+    server.close();
+  }
 }
 
 /** Bytes allocated per frame by each stage, from the sampling heap profiler. */

@@ -58,8 +58,9 @@ function engines(spec = process.env.TEST_BROWSERS) {
 }
 
 /** Launches headless `engine` ('chromium' or 'firefox') with a fresh profile;
- *  `extraArgs` are command-line flags for that engine. Resolves to the browser. */
-async function launch(engine = 'chromium', extraArgs = []) {
+ *  `extraArgs` are command-line flags for that engine, `firefoxPrefs` more
+ *  preferences for Firefox's profile (Chromium has none). Resolves to the browser. */
+async function launch(engine = 'chromium', extraArgs = [], { firefoxPrefs: prefs = {} } = {}) {
   const e = ENGINES[engine];
   if (!e) throw new Error(`unknown browser engine "${engine}" (known: ${Object.keys(ENGINES).join(', ')})`);
   if (!fs.existsSync(e.executable)) {
@@ -70,7 +71,7 @@ async function launch(engine = 'chromium', extraArgs = []) {
   const browser = engine === 'firefox'
     ? await puppeteer.launch({
       browser: 'firefox', executablePath: e.executable, headless: true, userDataDir: profile,
-      args: extraArgs, extraPrefsFirefox: firefoxPrefs(downloads),
+      args: extraArgs, extraPrefsFirefox: { ...firefoxPrefs(downloads), ...prefs },
     })
     : await puppeteer.launch({
       browser: 'chrome', executablePath: e.executable, headless: true, userDataDir: profile,
