@@ -1,6 +1,9 @@
 (ns raycaster.cast
-  "Macros for raycaster.cast: writing a ray's results inline, so the walks
-  call no function per ray (a call would box its float arguments)."
+  "Macros for the casting walks (raycaster.cast and the method namespaces
+  raycaster.cast.*): writing a ray's results inline, so the walks call no
+  function per ray (a call would box its float arguments), and `defwalk`,
+  which compiles a walk twice from one source, with and without its step
+  recorder."
   (:refer-clojure :exclude [cast methods])
   (:require [clojure.walk :as walk]))
 
@@ -32,38 +35,82 @@
 ;; --- the step recorder ---------------------------------------------------------
 
 (def ^:private stride
-  "Doubles per recorded step in a StepBuffer (raycaster.cast/step-stride)."
+  "Doubles per recorded step in a StepBuffer: the one definition
+  (raycaster.cast/step-stride reads it through `step-stride`)."
   16)
 
-(defmacro rec!
-  "Inside a `defwalk` body: writes the values `vs` into step `n` (1-based)
-  of StepBuffer `rec`, from slot `offset` of that step, and counts the step.
-  Steps beyond the buffer's capacity are counted, not stored. In the walk
-  without a recorder the form is removed at compile time."
-  [rec n offset & vs]
+(defmacro step-stride
+  "The number of doubles per recorded step in a StepBuffer, as a literal."
+  []
+  stride)
+
+(defmacro rec-slots!
+  "Writes value `v` into slot `j` of step `n` (1-based) of StepBuffer `rec`
+  for each pair `j v` of `slot-vals`, and counts the step. Steps beyond the
+  buffer's capacity are counted, not stored. Written by `defwalk` from the
+  body's `rec!` forms; not for direct use."
+  [rec n & slot-vals]
   (let [r (with-meta (gensym "rec") {:tag 'raycaster.cast/StepBuffer})
         k (gensym "n") base (gensym "base") d (gensym "data")]
     `(let [~r ~rec ~k ~n]
        (when (and (>= ~k 1) (<= ~k (.-capacity ~r)))
-         (let [~base (+ (* (- ~k 1) ~stride) ~offset) ~d (.-data ~r)]
-           ~@(map-indexed (fn [j v] `(aset ~d (+ ~base ~j) ~v)) vs)))
+         (let [~base (* (- ~k 1) ~stride) ~d (.-data ~r)]
+           ~@(for [[j v] (partition 2 slot-vals)] `(aset ~d (+ ~base ~j) ~v))))
        (when (> ~k (aget (.-count ~r) 0)) (aset (.-count ~r) 0 ~k))
        nil)))
 
-(defn- strip-rec
-  "`form` with every `(rec! ...)` form removed (replaced by nil)."
-  [form]
-  (walk/postwalk
-   (fn [f] (if (and (seq? f) (= 'rec! (first f))) nil f))
-   form))
+(defn- rec-form?
+  [f]
+  (and (seq? f) (= 'rec! (first f))))
+
+(defn- named-slots
+  "The `(rec! rec n :field v ...)` form `f` as a `rec-slots!` form, each
+  field replaced by its slot in `fields`; throws at compile time on a field
+  the layout does not name."
+  [walk-name fields f]
+  (let [[_ rec n & kvs] f
+        slot (zipmap fields (range))]
+    (when (odd? (count kvs))
+      (throw (ex-info (str walk-name ": rec! takes field value pairs") {:form f})))
+    `(rec-slots! ~rec ~n
+                 ~@(mapcat (fn [[field v]]
+                             (if-let [j (slot field)]
+                               [j v]
+                               (throw (ex-info (str walk-name ": rec! names " field
+                                                    ", not a field of " fields) {:form f}))))
+                           (partition 2 kvs)))))
 
 (defmacro defwalk
   "Defines a walk twice from one source: `name`, taking `args`, with every
-  `(rec! rec ...)` form of `body` removed at compile time (the renderer's
-  walk: not one instruction of recording), and `rec-name`, taking `args`
-  and one more, a StepBuffer `rec` the body's `rec!` forms write each step
-  into (the explain mode's trace). One implementation, so the trace is the
-  walk the renderer runs."
-  [name rec-name args & body]
-  `(do (defn- ~name ~args ~@(strip-rec body))
-       (defn- ~rec-name ~(conj args 'rec) ~@body)))
+  `(rec! rec n :field value ...)` form of `body` removed at compile time (the
+  renderer's walk: not one instruction of recording), and `rec-name`, taking
+  `args` and one more, a StepBuffer `rec` into whose step `n` (1-based) the
+  body's `rec!` forms write each named field (the explain mode's trace). One
+  implementation, so the trace is the walk the renderer runs.
+  `layout-name` is def'd to `fields`, the recorded step's layout: a vector
+  of keywords, field j in slot j of the step (at most `step-stride`); read
+  back by name with raycaster.cast.core/step-fields."
+  [name rec-name layout-name fields args & body]
+  (when (> (count fields) stride)
+    (throw (ex-info (str name ": " (count fields) " step fields exceed the stride " stride) {})))
+  `(do (def ~layout-name ~fields)
+       (defn- ~name ~args ~@(walk/postwalk #(if (rec-form? %) nil %) body))
+       (defn- ~rec-name ~(conj args 'rec)
+         ~@(walk/postwalk #(if (rec-form? %) (named-slots name fields %) %) body))))
+
+(defmacro cast-loop!
+  "The loop over every ray of RayBuffer `b` that each method's `cast-all!`
+  runs: binds `i` to each ray index in turn, evaluates `walk-form` (the
+  method's walk for ray i, called directly: no dispatch per ray), then sets
+  ray i's distance to its length times its `corr` factor. Returns `b`."
+  [b i walk-form]
+  (let [b' (with-meta (gensym "b") {:tag 'raycaster.cast/RayBuffer})
+        n (gensym "n") len (gensym "len") dist (gensym "dist") corr (gensym "corr")]
+    `(let [~b' ~b ~n (.-n ~b') ~len (.-len ~b') ~dist (.-dist ~b') ~corr (.-corr ~b')]
+       (loop [~i 0]
+         (when (< ~i ~n)
+           ~walk-form
+           ;; deliberate mutation: the buffer is reused frame after frame
+           (aset ~dist ~i (* (aget ~len ~i) (aget ~corr ~i)))
+           (recur (inc ~i))))
+       ~b')))

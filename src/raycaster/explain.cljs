@@ -7,6 +7,9 @@
   fails."
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
+            [raycaster.cast.march :as march]
+            [raycaster.cast.registry :as registry]
+            [raycaster.cast.words :as words :refer [fmt pt cell-str]]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]))
 
@@ -49,11 +52,12 @@
 ;; --- the walk ------------------------------------------------------------------
 
 (defn exact-options
-  "The exact reference's options that match `method`: the DDA steps y
-  first through an exact lattice corner, the others take the corner
-  diagonally (as raycaster.families/outcome compares them)."
+  "The exact reference's options that match `method`: its registry entry's
+  corner convention (the DDA steps y first through an exact lattice corner,
+  the sub-cell walks take it diagonally), as raycaster.families/outcome
+  compares them."
   [method]
-  {:corner (if (= method :dda) :y-first :diagonal)})
+  (fam/exact-options method))
 
 (defn walk
   "The ray `ray` (of `ray-of`) cast on `grid` with `opts` (`:method`,
@@ -94,21 +98,15 @@
         [(+ ox (* ux l)) (+ oy (* uy l))])))
 
 (defn- after-cell
-  "The cell the walk is in after step `s` (of `method`)."
+  "The cell the walk is in after step `s` (of `method`: its entry's `:after-cell`)."
   [method s]
-  (case method
-    (:subcell :subcell-fixed) (:new-parent s)
-    :dda (:next-cell s)
-    :march (:cell s)))
+  ((:after-cell (registry/method method)) s))
 
 (defn- start-cell
-  "The cell the walk starts in, from its first step `s`; nil for the march
-  (its samples start one step out)."
+  "The cell the walk starts in, from its first step `s`; nil when the method
+  does not say (the march: its samples start one step out)."
   [method s]
-  (case method
-    (:subcell :subcell-fixed) (:parent s)
-    :dda (:cell s)
-    nil))
+  ((:start-cell (registry/method method)) s))
 
 ;; --- where the walk and the exact walk part ----------------------------------------
 
@@ -176,87 +174,18 @@
 
 ;; --- words -----------------------------------------------------------------------
 
-(defn- fmt
-  "A number for the step text: up to 6 significant digits, tiny and huge
-  values in exponent form, -0 and infinities spelled out."
-  [x]
-  (cond (not (number? x)) (str x)
-        (zero? x) (if (neg? (/ 1 x)) "-0" "0")
-        (not (js/isFinite x)) (if (pos? x) "∞" "-∞")
-        (or (< (js/Math.abs x) 1e-4) (>= (js/Math.abs x) 1e7)) (.toExponential x 3)
-        :else (str (js/parseFloat (.toPrecision x 6)))))
-
-(defn- pt [[x y]] (str "(" (fmt x) ", " (fmt y) ")"))
-(defn- cell-str [[x y]] (str "(" x ", " y ")"))
-(defn- deg [r] (str (fmt r) " rad (" (fmt (* r (/ 180 js/Math.PI))) "°)"))
-
-(defn- solid-at? [grid [x y]]
-  (and (>= x 0) (< x (:width grid)) (>= y 0) (< y (:height grid))
-       (pos? (aget (:tiles grid) (+ (* y (:width grid)) x)))))
-
-(defn- cell-words [grid c]
-  (cond (not (and (>= (first c) 0) (< (first c) (:width grid))
-                  (>= (second c) 0) (< (second c) (:height grid)))) "off the map"
-        (solid-at? grid c) "a wall"
-        :else "empty"))
+(defn step-context
+  "What a method's `:words` and `:shapes` may need of walk `w` besides the
+  step: `:step-of`, step k of the walk by number, and `:unit`, the ray's
+  unit direction."
+  [w]
+  {:step-of #(step w %) :unit (cast/unit (get-in w [:ray :dir]))})
 
 (defn march-jump
-  "The wall cell the march jumps between sample `k - 1` (the origin for
-  k = 1) and sample `k` of walk `w`, or nil: the exact ray from the earlier
-  sample, cast no further than one step, hits a wall the later sample is not
-  in. Only samples in cells that are not the same or edge neighbours are
-  checked (a step between those cannot pass through a third cell)."
-  [{:keys [grid ray] march-step :step :as w} k]
-  (when-let [s (step w k)]
-    (let [p (if (= k 1) (:origin ray) (:new-point (step w (dec k))))
-          c0 [(js/Math.floor (first p)) (js/Math.floor (second p))]
-          c1 (:cell s)]
-      (when (and (> (+ (js/Math.abs (- (first c1) (first c0))) (js/Math.abs (- (second c1) (second c0)))) 1)
-                 (not (solid-at? grid c1)))
-        (let [e (exact/cast-exact grid p (:dir ray) {:max-distance march-step})]
-          (when (and (:hit? e) (not= (:cell e) c1)) (:cell e)))))))
-
-(defn- side-words [side s]
-  (let [[px py] (:point s) [sw sh] (:sub s)]
-    (case side
-      :x (str "the vertical side x = " (fmt (+ px sw)))
-      :y (str "the horizontal side y = " (fmt (+ py sh)))
-      :corner (str "the corner (" (fmt (+ px sw)) ", " (fmt (+ py sh)) "), both sides at once")
-      :unit-step "neither: the component it needs is zero, so the seed steps by a scale of 1"
-      (str side))))
-
-(defn- subcell-words [{:keys [method grid]} s]
-  (let [{:keys [point parent sub side ray-angle diagonal-angle cross new-point new-parent scale]} s
-        [sw sh] sub [a c] cross]
-    [(str "at " (pt point) " in parent cell " (cell-str parent))
-     (str "sub cell: width " (fmt sw) ", height " (fmt sh)
-          " (from the point to the parent's far sides)")
-     (str "diagonal: " (pt point) " to " (pt [(+ (first point) sw) (+ (second point) sh)]))
-     (if (= method :subcell)
-       (str "ray angle |asin dy| = " (deg ray-angle) (if (<= ray-angle diagonal-angle) " ≤ " " > ")
-            "diagonal angle |asin(h/√(w²+h²))| = " (deg diagonal-angle)
-            (if (<= ray-angle diagonal-angle) ": at or below the diagonal" ": above the diagonal"))
-       (str "side test |w|·|dy| = " (fmt a) (cond (< a c) " < " (> a c) " > " :else " = ")
-            "|h|·|dx| = " (fmt c)
-            (when (< (js/Math.abs (- a c)) (* 1e-14 (+ a c))) " (too close for floats: decided exactly)")))
-     (str "side chosen: " (side-words side s))
-     (str "scale: " (fmt scale) " along the ray")
-     (str "new point: " (pt new-point) ", in cell " (cell-str new-parent) ", " (cell-words grid new-parent))]))
-
-(defn- dda-words [{:keys [grid]} {:keys [t-max-x t-max-y winner exact? cell next-cell length new-point norm]}]
-  [(str "in cell " (cell-str cell))
-   (str "t-max-x = " (fmt t-max-x) " (length " (fmt (* t-max-x norm)) ") to the next vertical line")
-   (str "t-max-y = " (fmt t-max-y) " (length " (fmt (* t-max-y norm)) ") to the next horizontal line")
-   (str "winner: " (if (= winner :x) "t-max-x" "t-max-y")
-        (if exact? " (too close for floats: decided exactly)" " (smaller)")
-        ", crossing at " (pt new-point) ", length " (fmt length))
-   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))])
-
-(defn- march-words [{:keys [grid] march-step :step :as w} {:keys [k t new-point cell]}]
-  (cond-> [(str "sample " k ": t = " k " × " (fmt march-step) " = " (fmt t))
-           (str "at " (pt new-point) " in cell " (cell-str cell) ", " (cell-words grid cell))]
-    (march-jump w k) (conj (str "jumps the wall at cell " (cell-str (march-jump w k))
-                                " between the last sample and this one"))))
+  "The wall cell the march jumps between sample `k - 1` and sample `k` of
+  walk `w` (see raycaster.cast.march/march-jump), or nil."
+  [w k]
+  (march/march-jump w k #(step w %)))
 
 (defn- result-words [{:keys [hit? point cell length steps]}]
   (if hit?
@@ -279,10 +208,7 @@
         (str (name method) ": step " k " of " count
              (when (< stored count) (str " (the first " stored " recorded)")))]
        (cond
-         s (map #(str "  " %) (case method
-                               (:subcell :subcell-fixed) (subcell-words w s)
-                               :dda (dda-words w s)
-                               :march (march-words w s)))
+         s (map #(str "  " %) ((:words (registry/method method)) w s (step-context w)))
          (zero? count) ["  no steps: the ray starts in a wall or off the map"]
          :else [])
        [(str (name method) " " (result-words result))
@@ -310,47 +236,24 @@
 ;; --- the top-down view's shapes ---------------------------------------------------
 
 (def colours
-  "The top-down view's colours, [r g b]."
-  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :rest [110 100 60]
-   :parent [90 140 255] :sub [80 240 255] :diagonal [80 240 255] :step [255 255 255]
-   :cand-x [255 120 220] :cand-y [120 255 140] :exact [60 255 60] :end [255 255 255]
-   :wall-jump [255 60 60]})
-
-(defn- along
-  "The point at length `l` along `dir` from `origin`."
-  [[ox oy] dir l]
-  (let [[ux uy] (cast/unit dir)] [(+ ox (* ux l)) (+ oy (* uy l))]))
+  "The top-down view's colours, [r g b] (raycaster.cast.words/colours)."
+  words/colours)
 
 (defn- step-shapes
-  "The shapes of step `k` of walk `w`."
+  "The shapes of step `k` of walk `w`: the method's own (its entry's
+  `:shapes`: cells, sub cells, candidates), the ray so far, the points
+  reached (the last `:trail` of them, when the entry limits it) and the
+  step's new point."
   [{:keys [method ray] :as w} k]
   (when-let [s (step w k)]
-    (let [{:keys [origin dir]} ray
+    (let [m (registry/method method)
           np (:new-point s)
-          first-k (if (= method :march) (max 1 (- k 200)) 1)
+          first-k (if-let [n (:trail m)] (max 1 (- k n)) 1)
           dots (for [j (range first-k k)] {:at (:new-point (step w j)) :rgb (:step colours) :size 3})
-          so-far {:from origin :to np :rgb (:ray colours) :width 3}]
-      (case method
-        (:subcell :subcell-fixed)
-        (let [{[px py] :point [cx cy] :parent [sw sh] :sub} s]
-          {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
-                   {:x px :y py :w sw :h sh :rgb (:sub colours) :alpha 0.35}]
-           :lines [so-far {:from [px py] :to [(+ px sw) (+ py sh)] :rgb (:diagonal colours)}]
-           :points (conj (vec dots) {:at np :rgb (:step colours) :size 7})})
-        :dda
-        (let [{[cx cy] :cell [nx ny] :next-cell :keys [t-max-x t-max-y norm]} s
-              cand (fn [t c] (when (js/isFinite t) {:at (along origin dir (* t norm)) :rgb c :size 7}))]
-          {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
-                   {:x nx :y ny :w 1 :h 1 :rgb (:sub colours) :alpha 0.3}]
-           :lines [so-far]
-           :points (into (vec dots) (remove nil? [(cand t-max-x (:cand-x colours))
-                                                  (cand t-max-y (:cand-y colours))]))})
-        :march
-        (let [[cx cy] (:cell s) jump (march-jump w k)]
-          {:rects (cond-> [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.3}]
-                    jump (conj {:x (first jump) :y (second jump) :w 1 :h 1 :rgb (:wall-jump colours) :alpha 0.6}))
-           :lines [so-far]
-           :points (conj (vec dots) {:at np :rgb (:step colours) :size 7})})))))
+          own ((:shapes m) w s (step-context w))]
+      {:rects (vec (:rects own))
+       :lines (into [{:from (:origin ray) :to np :rgb (:ray colours) :width 3}] (:lines own))
+       :points (-> (vec dots) (into (:points own)) (conj {:at np :rgb (:step colours) :size 7}))})))
 
 (defn scene
   "The shapes the top-down view draws for `state`, walk `w` (of `walk`,

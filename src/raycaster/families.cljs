@@ -6,6 +6,7 @@
   reference."
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.grid :as grid]))
 
@@ -47,6 +48,19 @@
                   (str "#" (apply str (repeat n ".")) "#")
                   (apply str (repeat (+ n 2) "#"))]))
 
+(defn generated-grid
+  "A grid (as raycaster.grid/parse gives) of `w` x `h` cells built without
+  map text, so larger than raycaster.grid/max-size: cell (x, y) holds tile
+  `(tile-at x y)` (a char code, 0 empty). For the far family and the
+  benchmark's precision maps."
+  [w h source tile-at]
+  (let [tiles (js/Uint16Array. (* w h))]
+    ;; deliberate mutation: filling the new map's tiles
+    (dotimes [y h]
+      (dotimes [x w]
+        (let [t (tile-at x y)] (when (pos? t) (aset tiles (+ (* y w) x) t)))))
+    {:width w :height h :tiles tiles :start nil :name source}))
+
 (defn- random-empty-cell [r g]
   (loop [k 0]
     (let [x (js/Math.floor (* (r) (:width g))) y (js/Math.floor (* (r) (:height g)))]
@@ -63,118 +77,176 @@
 
 (def neg-zero (/ -1 js/Infinity))
 
+(defn- cases
+  "`k` cases on grid `g`, each `(f)` giving [origin dir]."
+  [g k f]
+  (vec (for [_ (range k)] (let [[o d] (f)] {:grid g :origin o :dir d}))))
+
+(defn- axis [r room n]
+  {:name "axis"
+   :doc "angles exactly 0/90/180/270, as exact unit vectors, with negative-zero components, and as cos/sin of the angle in radians (components like 6e-17)"
+   :cases (cases room n
+                 #(vector (interior-point r room)
+                          (pick r [[1 0] [-1 0] [0 1] [0 -1] [neg-zero 1] [1 neg-zero]
+                                   [neg-zero -1] [-1 neg-zero]
+                                   [(js/Math.cos (/ js/Math.PI 2)) (js/Math.sin (/ js/Math.PI 2))]
+                                   [(js/Math.cos js/Math.PI) (js/Math.sin js/Math.PI)]
+                                   [(js/Math.cos (* 1.5 js/Math.PI)) (js/Math.sin (* 1.5 js/Math.PI))]])))})
+
+(defn- corner-45 [r room n]
+  {:name "corner-45"
+   :doc "45 degree rays from integer points: every grid crossing is a lattice corner"
+   :cases (cases room n
+                 #(vector (random-empty-cell r room)
+                          (pick r [[1 1] [1 -1] [-1 1] [-1 -1]])))})
+
+(defn- edge-origin [r room n]
+  {:name "edge-origin"
+   :doc "origins exactly on a vertical or horizontal cell edge, or on a corner, random directions (axis-aligned a quarter of the time)"
+   :cases (cases room n
+                 #(let [[x y] (interior-point r room)
+                        o (pick r [[(js/Math.floor x) y] [x (js/Math.floor y)]
+                                   [(js/Math.floor x) (js/Math.floor y)]])]
+                    [o (if (< (r) 0.25) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))})
+
+(defn- tiny [r room n]
+  {:name "tiny"
+   :doc "one direction component 1e-300, 5e-324 or 1e-17 (either sign), the other +-1"
+   :cases (cases room n
+                 #(let [t (* (pick r [1e-300 5e-324 1e-17]) (pick r [1 -1]))
+                        s (pick r [1 -1])]
+                    [(interior-point r room) (if (< (r) 0.5) [t s] [s t])]))})
+
+(defn- near-edge [r room n]
+  {:name "near-edge"
+   :doc "origins within 1e-15 of a vertical or horizontal grid line, rays (nearly) parallel to it: one component 0, 1e-17 or 1e-300"
+   :cases (cases room n
+                 #(let [[x y] (random-empty-cell r room)
+                        off (* (pick r [1e-15 -1e-15 2e-15]) (pick r [1 2 4]))
+                        t (* (pick r [0 1e-17 1e-300]) (pick r [1 -1]))
+                        s (pick r [1 -1])]
+                    (if (< (r) 0.5)
+                      [[(+ x (if (neg? off) 1 0) off) (+ y (between r 0.05 0.95))] [t s]]
+                      [[(+ x (between r 0.05 0.95)) (+ y (if (neg? off) 1 0) off)] [s t]])))})
+
+(defn- near-corner [r room n]
+  {:name "near-corner"
+   :doc "origins within a few 1e-15 of a lattice corner, rays at 45 degrees give or take 1e-12: the sub cell is a sliver and its diagonal nearly the ray"
+   :cases (cases room n
+                 #(let [[x y] (random-empty-cell r room)
+                        ex (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
+                        ey (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
+                        a (+ (* (pick r [1 3 5 7]) (/ js/Math.PI 4)) (* (pick r [-1 0 1]) 1e-12))]
+                    [[(+ x ex) (+ y ey)] [(js/Math.cos a) (js/Math.sin a)]]))})
+
+(defn- long-corridor [r corridor n]
+  {:name "long"
+   :doc "a corridor 1200 cells long: rays from its first cells along slopes that reach the far wall or the side walls far away"
+   :cases (cases corridor (max 20 (quot n 8))
+                 #(vector [(between r 1 4) (between r 1.05 1.95)]
+                          [1 (* (pick r [1 -1]) (js/Math.pow 10 (between r -12 -3)))]))})
+
+(defn- open-map [r open n]
+  {:name "open"
+   :doc "a map without border walls and few pillars: most rays leave the map"
+   :cases (cases open n #(vector (interior-point r open) (random-dir r)))})
+
+(defn- map-edge [r open n]
+  {:name "map-edge"
+   :doc "origins on the open map's outer boundary (x = 0, x = W, y = 0 or y = H), rays inward, outward and along it"
+   :cases (cases open n
+                 #(let [w (:width open) h (:height open)
+                        u (between r 0 w) v (between r 0 h)]
+                    [(pick r [[0 v] [w v] [u 0] [u h] [0 0] [w h]])
+                     (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))})
+
+(defn- random-maps [r n]
+  {:name "random"
+   :doc "random walled maps (8 to 32 cells a side, 10-40% walls), random poses"
+   :cases (vec (for [_ (range n)]
+                 (let [g (grid/parse (random-map r (+ 8 (js/Math.floor (* 24 (r))))
+                                                 (+ 8 (js/Math.floor (* 24 (r))))
+                                                 (between r 0.1 0.4) true) "random")]
+                   {:grid g :origin (interior-point r g) :dir (random-dir r)})))})
+
+(defn- ulp-diagonal [r room n]
+  {:name "ulp-diagonal"
+   :doc "from lattice points and cell centres, diagonals exact or one or two ulps off (1 and 1 - 2^-53, 1 + 2^-52, ...), any signs and scales: a near-tie at every corner"
+   :cases (cases room n
+                 #(let [[x y] (random-empty-cell r room)
+                        off (pick r [1 0.9999999999999999 1.0000000000000002 0.9999999999999998
+                                     1.0000000000000004])
+                        m (pick r [1 1 3 1e-300 1e300 5e-324])
+                        [dx dy] (if (< (r) 0.5) [1 off] [off 1])]
+                    [(pick r [[x y] [(+ x 0.5) (+ y 0.5)] [(+ x 0.5) y]])
+                     [(* (pick r [1 -1]) dx m) (* (pick r [1 -1]) dy m)]]))})
+
+(defn- extreme [r room n]
+  {:name "extreme"
+   :doc "components anywhere from 5e-324 to 1.797e308, mixed: both subnormal, both huge (hypot overflows), one huge and one subnormal or zero"
+   :cases (cases room n
+                 #(let [mag (fn [] (pick r [5e-324 1e-323 2e-310 1e-300 1 (between r 0.1 4)
+                                            1e300 1.7976931348623157e308 (between r 1e307 1.7e308)]))
+                        s (fn [] (pick r [1 -1]))
+                        [x y] (interior-point r room)]
+                    [(pick r [[x y] [(js/Math.floor x) y] [x (js/Math.floor y)]])
+                     (case (js/Math.floor (* 3 (r)))
+                       0 [(* (s) (mag)) (* (s) (mag))]
+                       1 (let [m (mag)] [(* (s) m) (* (s) m)])
+                       [(* (s) (mag)) (pick r [0 neg-zero 5e-324 -5e-324])])]))})
+
+(defn- staircase [r n]
+  {:name "staircase"
+   :doc "a 96x96 map with a wall on every cell just above its diagonal, (x, x + 1): rays one ulp below 45 degrees pass next to every lattice corner and must never enter one of those cells (DDA's running sums used to drift into one)"
+   :cases (let [g (grid/parse (str/join "\n" (for [y (range 96)]
+                                                (apply str (for [x (range 96)]
+                                                             (if (or (= x 0) (= y 0) (= x 95) (= y 95) (= y (inc x)))
+                                                               "#" ".")))))
+                              "staircase")]
+            (cases g (max 20 (quot n 8))
+                   #(let [k (+ 1 (js/Math.floor (* 80 (r))))]
+                      [(pick r [[(+ k 0.5) (+ k 0.5)] [k k] [(+ k 0.5) (- k 0.5)]])
+                       (pick r [[1 0.9999999999999999] [1 0.9999999999999998] [0.9999999999999999 1]
+                                [-1 -0.9999999999999999] [1 1]])])))})
+
+(def far-size
+  "The far family's map: `[w h]` cells, as wide as 16.16 fixed point's
+  largest map allows, so every method casts it."
+  [16000 16])
+
+(defn- far [r n]
+  (let [[w h] far-size
+        g (generated-grid w h "far" (fn [x y]
+                                      (cond (or (= x 0) (= y 0) (= x (dec w)) (= y (dec h))) 35
+                                            (< (r) 0.08) (+ 49 (js/Math.floor (* 4 (r))))
+                                            :else 0)))]
+    {:name "far"
+     :doc (str "far from the origin: a " w "x" h " map with pillars, origins within 100 cells of its far end (coordinates near "
+               w "), random directions and 1-ulp diagonals: float32's spacing there is 2^-10 map units")
+     :cases (cases g (max 20 (quot n 4))
+                   #(let [x (between r (- w 100) (- w 1.5)) y (between r 1 (- h 1))
+                          [cx cy] [(js/Math.floor x) (js/Math.floor y)]
+                          o (if (grid/solid? g cx cy) [(+ (- w 50) 0.5) (+ (js/Math.floor (/ h 2)) 0.5)] [x y])]
+                      [o (if (< (r) 0.5) (random-dir r) (pick r [[-1 0.9999999999999999] [1 1] [-1 -1] [-1 1e-3]]))]))}))
+
 (defn families
   "The case families, in report order: maps of `:name`, `:doc`, and `:cases`,
   a vector of `{:grid g :origin [x y] :dir [dx dy]}`. `n` rays per family
-  (fewer for the long corridor)."
+  (fewer for the long corridor, the staircase and the far map). One
+  generator feeds them in this order, so a family's rays do not change when
+  one is added after it."
   ([] (families 400))
   ([n]
    (let [r (rng 20261212)
          room (grid/parse (random-map r 16 16 0.15 true) "room")
          open (grid/parse (random-map r 24 24 0.04 false) "open")
          corridor (grid/parse (corridor-map 1200) "corridor")
-         cases (fn [g k f] (vec (for [_ (range k)] (let [[o d] (f)] {:grid g :origin o :dir d}))))]
-     [{:name "axis"
-       :doc "angles exactly 0/90/180/270, as exact unit vectors, with negative-zero components, and as cos/sin of the angle in radians (components like 6e-17)"
-       :cases (cases room n
-                     #(vector (interior-point r room)
-                              (pick r [[1 0] [-1 0] [0 1] [0 -1] [neg-zero 1] [1 neg-zero]
-                                       [neg-zero -1] [-1 neg-zero]
-                                       [(js/Math.cos (/ js/Math.PI 2)) (js/Math.sin (/ js/Math.PI 2))]
-                                       [(js/Math.cos js/Math.PI) (js/Math.sin js/Math.PI)]
-                                       [(js/Math.cos (* 1.5 js/Math.PI)) (js/Math.sin (* 1.5 js/Math.PI))]])))}
-      {:name "corner-45"
-       :doc "45 degree rays from integer points: every grid crossing is a lattice corner"
-       :cases (cases room n
-                     #(vector (random-empty-cell r room)
-                              (pick r [[1 1] [1 -1] [-1 1] [-1 -1]])))}
-      {:name "edge-origin"
-       :doc "origins exactly on a vertical or horizontal cell edge, or on a corner, random directions (axis-aligned a quarter of the time)"
-       :cases (cases room n
-                     #(let [[x y] (interior-point r room)
-                            o (pick r [[(js/Math.floor x) y] [x (js/Math.floor y)]
-                                       [(js/Math.floor x) (js/Math.floor y)]])]
-                        [o (if (< (r) 0.25) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))}
-      {:name "tiny"
-       :doc "one direction component 1e-300, 5e-324 or 1e-17 (either sign), the other +-1"
-       :cases (cases room n
-                     #(let [t (* (pick r [1e-300 5e-324 1e-17]) (pick r [1 -1]))
-                            s (pick r [1 -1])]
-                        [(interior-point r room) (if (< (r) 0.5) [t s] [s t])]))}
-      {:name "near-edge"
-       :doc "origins within 1e-15 of a vertical or horizontal grid line, rays (nearly) parallel to it: one component 0, 1e-17 or 1e-300"
-       :cases (cases room n
-                     #(let [[x y] (random-empty-cell r room)
-                            off (* (pick r [1e-15 -1e-15 2e-15]) (pick r [1 2 4]))
-                            t (* (pick r [0 1e-17 1e-300]) (pick r [1 -1]))
-                            s (pick r [1 -1])]
-                        (if (< (r) 0.5)
-                          [[(+ x (if (neg? off) 1 0) off) (+ y (between r 0.05 0.95))] [t s]]
-                          [[(+ x (between r 0.05 0.95)) (+ y (if (neg? off) 1 0) off)] [s t]])))}
-      {:name "near-corner"
-       :doc "origins within a few 1e-15 of a lattice corner, rays at 45 degrees give or take 1e-12: the sub cell is a sliver and its diagonal nearly the ray"
-       :cases (cases room n
-                     #(let [[x y] (random-empty-cell r room)
-                            ex (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
-                            ey (pick r [1e-15 2e-15 (- 1 1e-15) (- 1 2e-15)])
-                            a (+ (* (pick r [1 3 5 7]) (/ js/Math.PI 4)) (* (pick r [-1 0 1]) 1e-12))]
-                        [[(+ x ex) (+ y ey)] [(js/Math.cos a) (js/Math.sin a)]]))}
-      {:name "long"
-       :doc "a corridor 1200 cells long: rays from its first cells along slopes that reach the far wall or the side walls far away"
-       :cases (cases corridor (max 20 (quot n 8))
-                     #(vector [(between r 1 4) (between r 1.05 1.95)]
-                              [1 (* (pick r [1 -1]) (js/Math.pow 10 (between r -12 -3)))]))}
-      {:name "open"
-       :doc "a map without border walls and few pillars: most rays leave the map"
-       :cases (cases open n #(vector (interior-point r open) (random-dir r)))}
-      {:name "map-edge"
-       :doc "origins on the open map's outer boundary (x = 0, x = W, y = 0 or y = H), rays inward, outward and along it"
-       :cases (cases open n
-                     #(let [w (:width open) h (:height open)
-                            u (between r 0 w) v (between r 0 h)]
-                        [(pick r [[0 v] [w v] [u 0] [u h] [0 0] [w h]])
-                         (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))}
-      {:name "random"
-       :doc "random walled maps (8 to 32 cells a side, 10-40% walls), random poses"
-       :cases (vec (for [_ (range n)]
-                     (let [g (grid/parse (random-map r (+ 8 (js/Math.floor (* 24 (r))))
-                                                     (+ 8 (js/Math.floor (* 24 (r))))
-                                                     (between r 0.1 0.4) true) "random")]
-                       {:grid g :origin (interior-point r g) :dir (random-dir r)})))}
-      {:name "ulp-diagonal"
-       :doc "from lattice points and cell centres, diagonals exact or one or two ulps off (1 and 1 - 2^-53, 1 + 2^-52, ...), any signs and scales: a near-tie at every corner"
-       :cases (cases room n
-                     #(let [[x y] (random-empty-cell r room)
-                            off (pick r [1 0.9999999999999999 1.0000000000000002 0.9999999999999998
-                                         1.0000000000000004])
-                            m (pick r [1 1 3 1e-300 1e300 5e-324])
-                            [dx dy] (if (< (r) 0.5) [1 off] [off 1])]
-                        [(pick r [[x y] [(+ x 0.5) (+ y 0.5)] [(+ x 0.5) y]])
-                         [(* (pick r [1 -1]) dx m) (* (pick r [1 -1]) dy m)]]))}
-      {:name "extreme"
-       :doc "components anywhere from 5e-324 to 1.797e308, mixed: both subnormal, both huge (hypot overflows), one huge and one subnormal or zero"
-       :cases (cases room n
-                     #(let [mag (fn [] (pick r [5e-324 1e-323 2e-310 1e-300 1 (between r 0.1 4)
-                                                1e300 1.7976931348623157e308 (between r 1e307 1.7e308)]))
-                            s (fn [] (pick r [1 -1]))
-                            [x y] (interior-point r room)]
-                        [(pick r [[x y] [(js/Math.floor x) y] [x (js/Math.floor y)]])
-                         (case (js/Math.floor (* 3 (r)))
-                           0 [(* (s) (mag)) (* (s) (mag))]
-                           1 (let [m (mag)] [(* (s) m) (* (s) m)])
-                           [(* (s) (mag)) (pick r [0 neg-zero 5e-324 -5e-324])])]))}
-      {:name "staircase"
-       :doc "a 96x96 map with a wall on every cell just above its diagonal, (x, x + 1): rays one ulp below 45 degrees pass next to every lattice corner and must never enter one of those cells (DDA's running sums used to drift into one)"
-       :cases (let [g (grid/parse (str/join "\n" (for [y (range 96)]
-                                                    (apply str (for [x (range 96)]
-                                                                 (if (or (= x 0) (= y 0) (= x 95) (= y 95) (= y (inc x)))
-                                                                   "#" ".")))))
-                                  "staircase")]
-                (cases g (max 20 (quot n 8))
-                       #(let [k (+ 1 (js/Math.floor (* 80 (r))))]
-                          [(pick r [[(+ k 0.5) (+ k 0.5)] [k k] [(+ k 0.5) (- k 0.5)]])
-                           (pick r [[1 0.9999999999999999] [1 0.9999999999999998] [0.9999999999999999 1]
-                                    [-1 -0.9999999999999999] [1 1]])])))}])))
+         steps [#(axis r room n) #(corner-45 r room n) #(edge-origin r room n) #(tiny r room n)
+                #(near-edge r room n) #(near-corner r room n) #(long-corridor r corridor n)
+                #(open-map r open n) #(map-edge r open n) #(random-maps r n) #(ulp-diagonal r room n)
+                #(extreme r room n) #(staircase r n) #(far r n)]]
+     ;; in order: each family draws from the one generator
+     (mapv #(%) steps))))
 
 ;; --- judging a ray --------------------------------------------------------
 
@@ -189,6 +261,13 @@
                   (< (js/Math.abs (- x (js/Math.round x))) 1e-9)
                   (< (js/Math.abs (- y (js/Math.round y))) 1e-9)))))
 
+(defn exact-options
+  "The exact reference's options that match `method`: the corner convention
+  of its registry entry (`:y-first` for the DDAs, `:diagonal` for the
+  others)."
+  [method]
+  {:corner (:corner (registry/method method))})
+
 (defn outcome
   "One case cast by the method with `opts` and by the exact reference:
   `{:case c :exact e :got g :tie? :wrong? :error}`, where `:tie?` means the
@@ -197,8 +276,7 @@
   hit or miss or a different wall cell, and `:error` is the absolute length
   difference in map units when both hit (nil otherwise)."
   [{:keys [grid origin dir] :as c} opts]
-  (let [e (exact/cast-exact grid origin dir
-                           {:corner (if (= :dda (:method opts)) :y-first :diagonal)})
+  (let [e (exact/cast-exact grid origin dir (exact-options (:method opts)))
         g (cast/cast-ray grid origin dir opts)
         both (and (:hit? e) (:hit? g))]
     {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))

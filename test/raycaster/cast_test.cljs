@@ -4,11 +4,13 @@
   (:require [cljs.test :refer [deftest is testing]]
             [clojure.string :as str]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
+            [raycaster.stability :as st]
             [raycaster.test-util :as u :refer [delta= rel=]]))
 
-(def all-methods [:subcell :subcell-fixed :dda :march])
+(def all-methods registry/ids)
 
 (defn- ray [g o d method & {:as opts}]
   (cast/cast-ray g o d (merge {:method method :step 0.001} opts)))
@@ -155,7 +157,7 @@
   "The exact reference for `method`'s corner convention (DDA steps y first
   at an exact corner tie, the sub-cell walks cross it diagonally)."
   [g o d method]
-  (exact/cast-exact g o d {:corner (if (= method :dda) :y-first :diagonal)}))
+  (exact/cast-exact g o d (fam/exact-options method)))
 
 (defn- agrees-with-exact? [g o d method]
   (let [e (exact-ref g o d method)
@@ -182,9 +184,10 @@
           r (ray u/box [2.5 2.2] d m)]
       (testing (str m " " d)
         (is (= (:cell e) (:cell r)))
-        (if (= m :march)
-          (is (<= (:length e) (:length r) (+ (:length e) 0.001 1e-9)))
-          (is (rel= (:length e) (:length r) 1e-15)))))))
+        (if (= m :subcell)
+          (is (rel= (:length e) (:length r) 1e-15))
+          (is (st/length-within? {:method m :step 0.001} {:grid u/box :origin [2.5 2.2] :dir d} e r)
+              "within what the method declares"))))))
 
 (deftest a-tiny-component-keeps-its-sign
   ;; -5e-324 / 3 rounds to -0: the ray from the grid line x = 2 then faced
@@ -280,7 +283,7 @@
   (doseq [method all-methods
           {:keys [grid origin dir]} trace-cases
           ;; the rational reference walks these: nothing to record
-          :when (not (and (#{:dda :subcell-fixed} method) (cast/exact-fallback? dir)))
+          :when (not (and (:exact-fallback? (registry/method method)) (cast/exact-fallback? dir)))
           :let [step (if (= method :march) 0.2 0.01)
                 [r plain steps n] (traced grid origin dir method step)
                 last-step (peek steps)]]
@@ -291,7 +294,7 @@
         (is (= (if (:hit? r) (:point r) (:new-point last-step)) (:new-point last-step))
             "the last step ends exactly at the result's point")
         (when (and (:hit? r) (not= method :march))
-          (is (= (:cell r) (if (= method :dda) (:next-cell last-step) (:new-parent last-step)))
+          (is (= (:cell r) ((:after-cell (registry/method method)) last-step))
               "and in its cell"))
         (when (= method :march)
           (is (= (:cell last-step) (or (:cell r) (:cell last-step))))))
@@ -347,15 +350,16 @@
 
 (deftest the-renderers-walks-carry-no-recorder
   ;; defwalk (raycaster/cast.clj) compiles each walk twice: the renderer's
-  ;; copy has its rec! forms removed, so not one recording instruction
-  (doseq [[label off on] [["subcell" (js* "raycaster.cast.cast_subcell_BANG_") (js* "raycaster.cast.cast_subcell_rec_BANG_")]
-                          ["dda" (js* "raycaster.cast.cast_dda_BANG_") (js* "raycaster.cast.cast_dda_rec_BANG_")]
-                          ["march" (js* "raycaster.cast.cast_march_BANG_") (js* "raycaster.cast.cast_march_rec_BANG_")]]]
+  ;; copy has its rec! forms removed, so not one recording instruction. Every
+  ;; method of the registry, by its entry's :walk and :walk-traced.
+  (doseq [{:keys [label walk walk-traced]} registry/methods
+          :let [off walk on walk-traced]]
     (testing label
       (is (= (inc (.-length off)) (.-length on)) "the recording copy takes the recorder as well")
       (is (str/includes? (str on) ".capacity"))
       (is (not (str/includes? (str off) ".capacity")))
       (is (not (str/includes? (str off) ".count"))))))
+
 (deftest march-work-is-bounded-up-front
   (testing "a 1e-6 step on a 4096x4096 map is refused, naming the budget
             (64 rays took about 48 s each and the Int32 step counter overflowed)"

@@ -11,16 +11,23 @@
   (:refer-clojure :exclude [methods])
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]))
 
 (def methods
-  "The methods fuzzed, as [label cast-options]."
-  [["subcell" {:method :subcell}]
-   ["subcell-fixed" {:method :subcell-fixed}]
-   ["dda" {:method :dda}]
-   ["march 0.1" {:method :march :step 0.1}]])
+  "The methods fuzzed, as [label cast-options]: every entry of the registry,
+  the march at a step of 0.1."
+  (vec (for [m registry/methods]
+         (if (contains? (:params m) :step)
+           [(str (:label m) " 0.1") {:method (:id m) :step 0.1}]
+           [(:label m) {:method (:id m)}]))))
+
+(defn- exact-method?
+  "True when the registry entry of `method` promises exact cells."
+  [method]
+  (= :exact (get-in (registry/method method) [:expect :cells])))
 
 ;; --- generators ----------------------------------------------------------------
 
@@ -221,11 +228,7 @@
 (defn- bound
   "The most steps `method` may report on grid `g` (the walk's own bound)."
   [{:keys [method step]} g]
-  (let [w (:width g) h (:height g)]
-    (case method
-      (:subcell :subcell-fixed) (cast/subcell-budget w h)
-      :dda (+ w h 4)
-      :march (+ 2 (js/Math.ceil (/ (+ 2 (js/Math.hypot w h)) step))))))
+  ((:max-steps (registry/method method)) (:width g) (:height g) step))
 
 (defn- finite? [x] (and (number? x) (js/isFinite x)))
 
@@ -304,11 +307,11 @@
                                 e-diag))]
                     (reduce
                      (fn [[acc examples] [label opts]]
-                       (let [res (check-case c opts (if (= :dda (:method opts)) e-y e-diag))
+                       (let [res (check-case c opts (if (= :y-first (:corner (registry/method (:method opts)))) e-y e-diag))
                              bad? (or (:hang? res) (:non-finite? res) (:no-wall? res) (:wrong? res))
-                             exact-method? (#{:dda :subcell-fixed} (:method opts))]
+                             exact? (exact-method? (:method opts))]
                          [(update-in acc [fam-name label] #(add (or % zero-counts) res))
-                          (if (and bad? exact-method? (< (count examples) 10))
+                          (if (and bad? exact? (< (count examples) 10))
                             (conj examples {:method label :family fam-name
                                             :origin (:origin c) :dir (:dir c)
                                             :map [(:width (:grid c)) (:height (:grid c))]
@@ -382,7 +385,8 @@
                                                 "`npm run stability` keeps this block.")
                                            ""]
                                           (rest (report-lines (assoc res :ms-per-family nil)))))))
-    (let [exact-bad (reduce + (for [label ["subcell-fixed" "dda"]
+    (let [exact-bad (reduce + (for [[label opts] methods
+                                    :when (exact-method? (:method opts))
                                     :let [c (get-in res [:per-method label])]]
                                 (+ (:hangs c) (:non-finite c) (:no-wall c) (:wrong c))))
           any-bad (reduce + (for [[label] methods

@@ -6,17 +6,16 @@
   in docs/stability.md from the same data."
   (:refer-clojure :exclude [methods])
   (:require [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.families :as fam]))
 
 ;; --- running them ----------------------------------------------------------
 
 (def methods
-  "The methods the suite tries, as [label cast-options]."
-  [["subcell" {:method :subcell}]
-   ["subcell-fixed" {:method :subcell-fixed}]
-   ["dda" {:method :dda}]
-   ["march 0.1" {:method :march :step 0.1}]
-   ["march 0.01" {:method :march :step 0.01}]])
+  "The methods the suite tries, as [label cast-options]: every entry of the
+  registry (raycaster.cast.registry/stability-variants: the march at a
+  coarse and a fine step)."
+  (vec (mapcat registry/stability-variants registry/methods)))
 
 (def repair-variants
   "The seed's walk with one repair at a time (raycaster.cast/repairs), all
@@ -53,6 +52,21 @@
         t (* k step)]
     {:k k :cell [(js/Math.floor (+ (first origin) (* ux t)))
                  (js/Math.floor (+ (second origin) (* uy t)))]}))
+
+(defn length-within?
+  "True when `got` (a cast-ray result of casting options `opts` for case
+  `c`) has a length within what its method's registry entry declares
+  against `exact` (both hits in the same cell): `:rel-length` relative,
+  `:length-error` absolute, or, for a march (`:length-beyond :step`), from
+  the exact length to one step past it. True when the entry declares no
+  bound (the faithful subcell: its errors are pinned instead)."
+  [opts c exact got]
+  (let [{:keys [rel-length length-error length-beyond]} (:expect (registry/method (:method opts)))
+        l (:length exact) g (:length got) err (js/Math.abs (- g l))]
+    (cond rel-length (<= err (* rel-length l))
+          length-error (<= err (length-error c exact got))
+          (= :step length-beyond) (<= (- l 1e-9) g (+ l (:step opts) 1e-9))
+          :else true)))
 
 (defn summarize
   "Statistics of a family's outcomes for one method: `:rays`, `:ties` (rays

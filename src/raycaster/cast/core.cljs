@@ -1,0 +1,89 @@
+(ns raycaster.cast.core
+  "What every casting method's namespace (raycaster.cast.*) shares: the side
+  codes, the direction scaling that keeps the walks' floats normal, the
+  exact fallback, and reading a recorded step by its named fields. The
+  buffers themselves (RayBuffer, StepBuffer) are raycaster.cast's; a method
+  namespace only reads and writes their fields."
+  (:require [raycaster.exact :as exact])
+  (:require-macros [raycaster.cast :refer [hit! miss! step-stride]]))
+
+(def ^:const side-x 0)    ; crossed a vertical grid line x = k
+(def ^:const side-y 1)    ; crossed a horizontal grid line y = k
+(def ^:const side-none 2) ; started inside a wall, or the seed's fallback step
+
+(def stride
+  "Doubles per recorded step in a StepBuffer's `data` (defined once, in
+  raycaster/cast.clj)."
+  (step-stride))
+
+;; --- directions as given -----------------------------------------------------
+;;
+;; A direction is walked as given, any finite non-zero components. The walks
+;; first scale it by a power of two (exact, signs kept) when its larger
+;; component lies outside [2^-500, 2^500]; inside that range every ray
+;; parameter they form (a distance below 2^32 over a component) and every
+;; square in the norm stays a normal double, so nothing overflows and the
+;; norm sqrt(dx^2 + dy^2) is accurate. Only a ratio of components beyond
+;; about 2^1000 cannot survive the scaling (the smaller component would lose
+;; bits); `scale-lossy?` detects it and the exact walks then cast that ray
+;; with the rational reference (raycaster.exact).
+
+(def ^:private ^:const two-500 3.273390607896142e+150)
+(def ^:private ^:const two-m500 3.054936363499605e-151)
+(def ^:private ^:const two-600 4.149515568880993e+180)
+(def ^:private ^:const two-m600 2.409919865102884e-181)
+
+(defn dir-scale
+  "The power of two the walks multiply direction (gx, gy) by: 1 when its
+  larger component is within [2^-500, 2^500], else 2^-600 or 2^600."
+  [gx gy]
+  (let [m (js/Math.max (js/Math.abs gx) (js/Math.abs gy))]
+    (cond (> m two-500) two-m600
+          (< m two-m500) two-600
+          :else 1)))
+
+(defn ^boolean scale-lossy?
+  "True when scaling (gx, gy) by `k` (from `dir-scale`) rounded a component
+  (only scaling down can, into the subnormal range)."
+  [gx gy k]
+  (and (< k 1)
+       (or (not (== (* (* gx k) two-600) gx)) (not (== (* (* gy k) two-600) gy)))))
+
+(defn keep-nonzero
+  "`u` (a component of a unit vector) or, when it rounded to zero although
+  the given component `g` is not zero, the smallest double with g's sign."
+  [u g]
+  (if (and (zero? u) (not (zero? g))) (if (< g 0) -5e-324 5e-324) u))
+
+(defn exact-into!
+  "Casts ray `i` of `b` with the exact reference and writes its result
+  (the fallback for directions `scale-lossy?` flags). `corner` is the tie
+  convention, :y-first (DDA) or :diagonal."
+  [b i tiles w h ox oy gx gy max-dist corner]
+  (let [e (exact/cast-exact {:width w :height h :tiles tiles} [ox oy] [gx gy]
+                            {:max-distance max-dist :corner corner})
+        [px py] (:point e)]
+    (if (:hit? e)
+      (let [[cx cy] (:cell e)]
+        (hit! b i (:length e) px py cx cy (:tile e)
+              (case (:side e) :x side-x :y side-y :corner side-x side-none) (:steps e)))
+      (miss! b i (:length e) px py (:steps e)))))
+
+;; --- recorded steps --------------------------------------------------------------
+
+(defn step-fields
+  "A function of a field name giving that field of step `k` (1-based) of
+  StepBuffer `rec`, laid out as `layout` (the vector a `defwalk` defines:
+  field j in slot j)."
+  [^raycaster.cast/StepBuffer rec layout k]
+  (let [d (.-data rec) base (* (dec k) stride)
+        slot (zipmap layout (range))]
+    (fn [field]
+      (let [j (get slot field)]
+        (assert j (str "no step field " field " in " layout))
+        (aget d (+ base j))))))
+
+(defn pair
+  "`[(f a) (f b)]`: a point or cell from two named fields of a step."
+  [f a b]
+  [(f a) (f b)])

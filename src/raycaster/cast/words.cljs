@@ -1,0 +1,45 @@
+(ns raycaster.cast.words
+  "What the explain mode's text and shapes are made of, shared by the
+  casting methods' namespaces (each tells its own steps: its `:words` and
+  `:shapes`) and raycaster.explain: numbers and points in words, what a cell
+  holds, and the top-down view's colours.")
+
+(defn fmt
+  "A number for the step text: up to 6 significant digits, tiny and huge
+  values in exponent form, -0 and infinities spelled out."
+  [x]
+  (cond (not (number? x)) (str x)
+        (zero? x) (if (neg? (/ 1 x)) "-0" "0")
+        (not (js/isFinite x)) (if (pos? x) "∞" "-∞")
+        (or (< (js/Math.abs x) 1e-4) (>= (js/Math.abs x) 1e7)) (.toExponential x 3)
+        :else (str (js/parseFloat (.toPrecision x 6)))))
+
+(defn pt "A point as text: (x, y)." [[x y]] (str "(" (fmt x) ", " (fmt y) ")"))
+(defn cell-str "A cell as text: (x, y)." [[x y]] (str "(" x ", " y ")"))
+(defn deg "An angle in radians as text, with degrees." [r] (str (fmt r) " rad (" (fmt (* r (/ 180 js/Math.PI))) "°)"))
+
+(defn solid-at?
+  "True when cell `[x y]` is on `grid` and a wall."
+  [grid [x y]]
+  (and (>= x 0) (< x (:width grid)) (>= y 0) (< y (:height grid))
+       (pos? (aget (:tiles grid) (+ (* y (:width grid)) x)))))
+
+(defn cell-words
+  "What cell `c` of `grid` is: \"off the map\", \"a wall\" or \"empty\"."
+  [grid c]
+  (cond (not (and (>= (first c) 0) (< (first c) (:width grid))
+                  (>= (second c) 0) (< (second c) (:height grid)))) "off the map"
+        (solid-at? grid c) "a wall"
+        :else "empty"))
+
+(def colours
+  "The top-down view's colours, [r g b]."
+  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :rest [110 100 60]
+   :parent [90 140 255] :sub [80 240 255] :diagonal [80 240 255] :step [255 255 255]
+   :cand-x [255 120 220] :cand-y [120 255 140] :exact [60 255 60] :end [255 255 255]
+   :wall-jump [255 60 60]})
+
+(defn along
+  "The point at length `l` along unit `[ux uy]` from `origin`."
+  [[ox oy] [ux uy] l]
+  [(+ ox (* ux l)) (+ oy (* uy l))])
