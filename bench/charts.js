@@ -166,7 +166,39 @@ function straightness(r) {
   };
 }
 
-const CHARTS = { 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
+/** How much precision a scene needs: max texel error and wrong-cell share against map size. */
+function precision(r) {
+  const rows = (r.precision || []).filter((x) => !x.refused).flatMap((x) => [
+    { kind: x.kind, size: x.size, method: x.label, measure: 'max texel error (right cell), texels',
+      value: Math.max(TEXEL_FLOOR, x.max_texel_error) },
+    { kind: x.kind, size: x.size, method: x.label, measure: 'rays in a wrong cell, share',
+      value: Math.max(1e-4, x.wrong_cell_share) },
+  ]);
+  return {
+    ...base,
+    title: { text: 'How much precision a scene needs: map size against error (camera near the far corner)',
+             subtitle: [`against the DDA (exact cell decisions); zero texel errors drawn at ${TEXEL_FLOOR}, ` +
+                        'zero wrong-cell shares at 1e-4; red: one texel; refused scenes left out'] },
+    data: { values: rows },
+    facet: { row: { field: 'measure', type: 'nominal', title: null },
+             column: { field: 'kind', type: 'nominal', title: null } },
+    spec: {
+      width: 300, height: 220,
+      layer: [
+        { mark: { type: 'line', point: true },
+          encoding: { x: { field: 'size', type: 'quantitative', scale: { type: 'log' }, title: 'map size, cells across (log)' },
+                      y: { field: 'value', type: 'quantitative', scale: { type: 'log' }, title: null },
+                      color: { field: 'method', type: 'nominal', title: 'method' } } },
+        { transform: [{ filter: "datum.measure === 'max texel error (right cell), texels'" }],
+          mark: { type: 'rule', color: 'red', strokeDash: [4, 3] },
+          encoding: { y: { datum: 1 } } },
+      ],
+    },
+    resolve: { scale: { y: 'independent' } },
+  };
+}
+
+const CHARTS = { 'precision.svg': precision, 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
                  'frame-stages.svg': frameStages, 'straightness.svg': straightness,
                  'texel-error.svg': texelError };
 

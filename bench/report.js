@@ -81,7 +81,7 @@ function readmeBlock(r) {
   const h = headline(r);
   const f = fullHd(r);
   const acc = (label) => r.accuracy.find((a) => a.label === label && a.projection === 'plane');
-  const rows = ['subcell', 'subcell-fixed', 'dda', 'march 0.1', 'march 0.01']
+  const rows = [...new Set(r.cost.map((c) => c.label))]
     .filter((l) => h.ns_per_ray[l] !== undefined)
     .map((l) => [l, num(h.ns_per_ray[l], 1), num(acc(l).max_error_right_cell), num(acc(l).max_error),
                  pct(acc(l).wrong_cell_share), num(acc(l).max_texel_error)]);
@@ -105,6 +105,44 @@ function readmeBlock(r) {
     '',
     '![speed against accuracy](docs/charts/speed-accuracy.svg)',
     '',
+    ...(r.precision ? ['### How much precision a scene needs', '', precisionParagraph(r),
+                       '', '![precision against map size](docs/charts/precision.svg)', ''] : []),
+  ].join('\n');
+}
+
+/** The first map size (cells across, either scene) at which method `label`
+ *  passes `bad` (a predicate of a precision row), or null; and the refusals. */
+function firstSize(r, label, bad) {
+  const rows = r.precision.filter((x) => x.label === label && !x.refused && bad(x)).map((x) => x.size);
+  return rows.length ? Math.min(...rows) : null;
+}
+
+/** The README paragraph: where each number representation stops being enough, from the precision runs. */
+function precisionParagraph(r) {
+  const sizes = [...new Set(r.precision.map((x) => x.size))].sort((a, b) => a - b);
+  const largest = sizes[sizes.length - 1];
+  const say = (label) => {
+    const texel = firstSize(r, label, (x) => x.max_texel_error >= 1);
+    const pixel = firstSize(r, label, (x) => x.max_column_px >= 1);
+    const cell = firstSize(r, label, (x) => x.wrong_cell_share > 0);
+    const refused = r.precision.filter((x) => x.label === label && x.refused).map((x) => x.size);
+    const at = (n) => (n === null ? `not up to ${largest}` : `from ${n}`);
+    return `\`${label}\`: a texel off ${at(texel)}, a pixel of wall height ${at(pixel)}, a wrong cell ${at(cell)}` +
+      (refused.length ? ` (refuses ${[...new Set(refused)].join(' and ')} cells across: beyond 16.16's range)` : '');
+  };
+  const labels = [...new Set(r.precision.map((x) => x.label))];
+  return [
+    `Maps ${sizes.join(', ')} cells across (open rooms and 1-cell corridors, the camera near the far corner, so`,
+    'coordinates up to the size), every method against the DDA. A double (53 bits) keeps 2^-36 map units at',
+    'coordinate 65,536, far below a texel (1/64 of a cell); float32 keeps 24 bits, so its spacing is 2^-10 at',
+    '16,384 and 2^-7 (half a texel) at 65,536, and each t = (line − o)/d adds roundings of that size; 16.16',
+    'fixed point keeps 2^-16 whatever the coordinate, but its intercepts are running sums of truncated tangents,',
+    'an error of up to 2^-16 per cell crossed, stretched by the slope on grazing rays, and its int32 holds',
+    'coordinates below 32,768 (the walk refuses maps over 16,382 cells a side). First map size, in `npm run bench`\'s',
+    'precision runs, at which each method draws a texture column a texel off (|u − u_dda| × 64 ≥ 1), a wall a pixel',
+    'too tall or short at 1080 rows, or a ray in the wrong cell:',
+    '',
+    ...labels.map((l) => `- ${say(l)}.`),
   ].join('\n');
 }
 
@@ -172,7 +210,7 @@ function markdown(r) {
 
   // cost
   const variants = [...new Set(r.cost.map((c) => c.label))];
-  const projections = ['fan', 'plane', 'fisheye'];
+  const projections = (r.page && r.page.projections) || ['fan', 'plane', 'fisheye'];
   const cost = (l, pj) => r.cost.find((c) => c.label === l && c.projection === pj);
   p('## Cost', '', 'ns per ray, median (min–max) of the samples; M rays/s and ns per grid step from the median.', '',
     table(['method', ...projections.map((pj) => `${pj} ns/ray`), 'plane M rays/s', 'plane steps/ray', 'plane ns/step'],
@@ -307,6 +345,30 @@ function markdown(r) {
                                    spread(x.renderer_ns_per_ray, (v) => num(v, 1)), spread(x.off_ns_per_ray, (v) => num(v, 1)),
                                    spread(x.on_ns_per_ray, (v) => num(v, 1)), num(x.off_over_renderer), num(x.on_over_off),
                                    x.mismatched_rays])));
+  }
+
+  // precision
+  if (r.precision) {
+    const labels = [...new Set(r.precision.map((x) => x.label))];
+    const kinds = [...new Set(r.precision.map((x) => x.kind))];
+    p('## How much precision a scene needs', '',
+      `${r.precision[0].rays || ''} rays per scene from a camera near the far corner of maps ${[...new Set(r.precision.map((x) => x.size))].join(', ')} ` +
+      'cells across: open rooms (n × min(n, 256) cells, walls all round, 1 % pillars, rays over the quarter towards the ' +
+      'origin) and corridors (n × 3, rays along them at slopes 10^-k), against the DDA (every cell decision exact, ' +
+      'lengths within 1e-15 relative: the stability suite\'s guarantee, and far cheaper than the rational walk over ' +
+      '65,536 cells). Wrong cell: a different hit, miss or cell; max length error (map units), texel error ' +
+      '(|u − u_dda| × 64) and column error (wall height at 1080 rows, pixels) over the rays in the right cell; ns per ' +
+      'ray of `cast-all!` on the same rays (best sample). A method whose limits refuse a scene says so.', '',
+      precisionParagraph(r), '');
+    for (const kind of kinds) {
+      p(`### ${kind}`, '',
+        table(['method', 'size', 'wrong cell', 'max length error', 'max texel error', 'max column px', 'ns/ray'],
+              labels.flatMap((l) => r.precision.filter((x) => x.kind === kind && x.label === l).map((x) => (x.refused
+                ? [l, x.size, `refused: ${x.refused}`, '', '', '', '']
+                : [l, x.size, pct(x.wrong_cell_share), num(x.max_length_error), num(x.max_texel_error),
+                   num(x.max_column_px), num(x.ns_per_ray, 1)])))));
+    }
+    p('![precision against map size](charts/precision.svg)');
   }
 
   // allocation

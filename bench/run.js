@@ -33,6 +33,7 @@ const FULL = {
   compareSamples: 11, compareMinMs: 25,
   longRays: 600, allocFrames: 64, allocRepeats: 2,
   bigSizes: [250, 1000, 3000], bigSamples: 7, bigMinMs: 20, pageMs: 3000,
+  precisionSizes: [16, 64, 256, 1024, 4096, 16384, 65536], precisionMinMs: 20, precisionSamples: 5,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -43,12 +44,16 @@ const QUICKCFG = {
   compareSamples: 3, compareMinMs: 8,
   longRays: 120, allocFrames: 16, allocRepeats: 1,
   bigSizes: [250, 1000], bigSamples: 3, bigMinMs: 8, pageMs: 1500,
+  precisionSizes: [16, 4096, 65536], precisionMinMs: 8, precisionSamples: 2,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
-const PROJECTIONS = ['fan', 'plane', 'fisheye'];
+// the registries' lists, read from the bench page (raycaster.cast.registry,
+// raycaster.camera/projection-registry) once it is up
+let METHODS = null;
+let PROJECTIONS = null;
 const FRAME_MODES = ['flat', 'textured'];
 const FRAME_STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit', 'total'];
-const STAGES = 11;
+const STAGES = 12;
 
 /** The grazing view rendered once per method for docs/bench.md (the CLI's `render`). */
 const GRAZING = {
@@ -62,12 +67,11 @@ const GRAZING = {
   file: (label) => require('./report').grazingFile(label),
 };
 
-/** The method variants: subcell, subcell-fixed, dda, then march at each step. */
+/** The method variants, in registry order: each method once, a stepped one (the march) at each step. */
 function variants() {
-  return [{ method: 'subcell', step: null, label: 'subcell' },
-          { method: 'subcell-fixed', step: null, label: 'subcell-fixed' },
-          { method: 'dda', step: null, label: 'dda' },
-          ...CFG.steps.map((s) => ({ method: 'march', step: s, label: `march ${s}` }))];
+  return METHODS.flatMap((m) => (m.stepped
+    ? CFG.steps.map((s) => ({ method: m.id, step: s, label: `${m.label} ${s}` }))
+    : [{ method: m.id, step: null, label: m.label }]));
 }
 
 /** Hyphenated keys (from clj->js) to snake_case, recursively. */
@@ -129,6 +133,8 @@ async function measure() {
     results.date = new Date().toISOString();
     results.git = { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') };
     results.page = await call('info');
+    METHODS = results.page.methods;
+    PROJECTIONS = results.page.projections;
     results.config = CFG;
     log(`page up: ${results.machine.chromium}, timer resolution ${results.page.timer_resolution_ms} ms, ` +
         `${results.page.views.length} views x ${results.page.rays_per_view} rays`);
@@ -189,7 +195,7 @@ async function measure() {
         `max length difference ${results.plain_js.check.max_diff}`);
 
     log(`stage 7/${STAGES} (b): the step recorder, off and on ...`);
-    results.recorder = await call('recorder_cost', ['subcell', 'subcell-fixed', 'dda', 'march'], 0.05,
+    results.recorder = await call('recorder_cost', METHODS.map((m) => m.id), 0.05,
                                   CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
     for (const r of results.recorder) {
       log(`  ${r.method}: renderer ${r.renderer_ns_per_ray.median.toFixed(1)}, off ${r.off_ns_per_ray.median.toFixed(1)}, ` +
@@ -208,7 +214,16 @@ async function measure() {
           `fog on ${r.fog_on.ms_per_frame.median.toFixed(3)} ms`);
     }
 
-    log(`stage 10/${STAGES}: the page itself (1024x512, 512 rays, whole rAF callback) ...`);
+    log(`stage 10/${STAGES}: precision, maps ${CFG.precisionSizes.join(', ')} cells across, rooms and corridors ...`);
+    results.precision = await call('precision', ['room', 'corridor'], CFG.precisionSizes,
+                                   CFG.precisionMinMs, CFG.precisionSamples);
+    for (const r of results.precision.filter((x) => x.size === CFG.precisionSizes[CFG.precisionSizes.length - 1])) {
+      log(`  ${r.kind} ${r.size} ${r.label}: ` + (r.refused ? `refused (${r.refused})`
+        : `${(100 * r.wrong_cell_share).toFixed(1)}% wrong cell, max texel error ${r.max_texel_error.toPrecision(2)}, ` +
+          `${r.ns_per_ray.toFixed(0)} ns/ray`));
+    }
+
+    log(`stage 11/${STAGES}: the page itself (1024x512, 512 rays, whole rAF callback) ...`);
     results.page_frames = await pageFrames(browser);
     for (const f of results.page_frames) log(`  ${f.label}: ${f.ms.median.toFixed(2)} ms/frame, ${f.fps.toFixed(1)} fps`);
     results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
@@ -330,7 +345,7 @@ async function main() {
   }
   const report = require('./report');
   const headline = report.headline(results);
-  log(`stage 11/${STAGES}: the grazing view once per method (npm run render) ...`);
+  log(`stage 12/${STAGES}: the grazing view once per method (npm run render) ...`);
   const grazingDir = QUICK ? fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-grazing-')) : path.join(root, 'docs', 'charts');
   for (const f of grazingPictures(grazingDir)) log(`  wrote ${path.relative(root, f)}`);
   if (QUICK) {

@@ -13,37 +13,59 @@
   - `:fisheye` the fan's angles, distance = length (no correction)"
   (:require [raycaster.cast :as cast]))
 
-(def projections
-  "The projections, in the order the UI and the benchmark list them."
-  [:fan :plane :fisheye])
-
 (defn deg->rad
   "Degrees to radians."
   [d]
   (* d (/ js/Math.PI 180)))
 
+(def projection-registry
+  "The projections, in the order the UI, the CLI and the benchmark list
+  them: `:id`, `:label`, `:doc`, `:offset` (fn [u half] the angle offset
+  in radians of screen coordinate u in (-1, 1) for half the field of view
+  `half`, radians), `:correct?` (whether a ray's length is corrected to the
+  distance drawn: times cos offset), `:code` (`aim!`'s loop variant) and
+  `:edge-correction` (fn [fov-deg] the smallest length-to-distance factor
+  over the view, at its edges: what a fog distance needs)."
+  [{:id :fan :label "fan" :doc "equal angles (the seed's), distance = length cos offset"
+    :offset (fn [u half] (* u half)) :correct? true :code 0
+    :edge-correction (fn [fov] (js/Math.cos (deg->rad (/ fov 2))))}
+   {:id :plane :label "plane" :doc "equal steps on a camera plane, distance = perpendicular distance"
+    :offset (fn [u half] (js/Math.atan (* u (js/Math.tan half)))) :correct? true :code 1
+    :edge-correction (fn [fov] (js/Math.cos (deg->rad (/ fov 2))))}
+   {:id :fisheye :label "fisheye" :doc "the fan's angles, distance = length (no correction)"
+    :offset (fn [u half] (* u half)) :correct? false :code 2
+    :edge-correction (constantly 1)}])
+
+(def projections
+  "The projections' ids, in registry order."
+  (mapv :id projection-registry))
+
+(defn projection
+  "The registry entry of projection `id`; throws a one-line error naming
+  the known ones when there is none."
+  [id]
+  (or (first (filter #(= id (:id %)) projection-registry))
+      (throw (ex-info (str "unknown projection " (pr-str id) "; expected one of "
+                           (apply str (interpose ", " (map :label projection-registry))))
+                      {:option :projection}))))
+
 (defn column-offset
   "The angle offset, in radians, of column `c` of `n` from the view direction
-  under `projection`, for a field of view of `fov` degrees."
-  [projection fov c n]
+  under projection `proj` (an id of `projections`), for a field of view of
+  `fov` degrees."
+  [proj fov c n]
   (let [u (- (/ (+ (* 2 c) 1) n) 1)
         half (deg->rad (/ fov 2))]
-    (case projection
-      (:fan :fisheye) (* u half)
-      :plane (js/Math.atan (* u (js/Math.tan half))))))
+    ((:offset (projection proj)) u half)))
 
 (defn aim!
   "Writes, for every ray of RayBuffer `b`, its unit direction and the factor
-  that turns length into distance, for `camera` under `projection`. Mutates
+  that turns length into distance, for `camera` under projection `proj`. Mutates
   `b` in place and returns it. The directions are those of `column-offset`;
   the plane's are built from the camera plane itself, without trigonometry
   per column."
-  [^cast/RayBuffer b {:keys [angle fov]} projection]
-  (let [code (case projection
-               :fan 0 :plane 1 :fisheye 2
-               (throw (ex-info (str "unknown projection " (pr-str projection)
-                                    "; expected one of fan, plane, fisheye")
-                               {:option :projection})))
+  [^cast/RayBuffer b {:keys [angle fov]} proj]
+  (let [code (:code (projection proj))
         n (.-n b)
         a (deg->rad angle)
         half (deg->rad (/ fov 2))

@@ -121,11 +121,11 @@
    (opt nil "--angle DEG" "view direction, 0 = +x, 90 = +y (default 0)" :parse-fn a-number)
    (opt nil "--fov DEG" "horizontal field of view, 0 < DEG < 180 (default 66)" :parse-fn a-number
         :validate [#(< 0 % 180) #(str % " is not between 0 and 180 (exclusive)")])
-   (opt nil "--projection P" "fan | plane | fisheye (default fan)"
+   (opt nil "--projection P" (str (str/join " | " (map name camera/projections)) " (default fan)")
         :parse-fn (one-of "projection" camera/projections))])
 
 (def ^:private casting-specs
-  [(opt nil "--method M" "subcell | subcell-fixed | dda | march (default dda)" :parse-fn (one-of "method" cast/methods))
+  [(opt nil "--method M" (str (str/join " | " (map name cast/methods)) " (default dda)") :parse-fn (one-of "method" cast/methods))
    (opt nil "--step S" "march step in map units, >= 1e-6 (default 0.01)" :parse-fn a-number)
    (opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
 
@@ -310,12 +310,14 @@ options:
 ;; cast
 
 (defn- check-march!
-  "Fails with a one-line --step error when `n` rays of the march in `copts`
-  would take more than raycaster.cast/march-budget samples on `grid`."
-  [n grid {:keys [method step max-distance]}]
-  (when (= method :march)
-    (try (cast/check-march-work n grid step max-distance)
-         (catch ExceptionInfo e (fail (str "--step: " (ex-message e)))))))
+  "Fails with a one-line error naming the option when `n` rays of `copts`
+  exceed their method's limits on `grid` (raycaster.cast/check-work): a
+  march of more than raycaster.cast/march-budget samples (--step), a map
+  too large for fixed point (--method)."
+  [n grid copts]
+  (try (cast/check-work n grid copts)
+       (catch ExceptionInfo e
+         (fail (str "--" (name (:option (ex-data e) "method")) ": " (ex-message e))))))
 
 (defn- cast-camera!
   [opts grid]

@@ -149,9 +149,7 @@
   fully fogged; infinite without fog."
   [state]
   (if (:fog? state)
-    (if (= :fisheye (:projection state))
-      fog-distance
-      (/ fog-distance (js/Math.cos (camera/deg->rad (/ (:fov state) 2)))))
+    (/ fog-distance ((:edge-correction (camera/projection (:projection state))) (:fov state)))
     js/Infinity))
 
 (defn load-map

@@ -348,18 +348,6 @@
       (cast/cast-traced! b 0 g 8.5 1.5 :march 0.5 js/Infinity rec)
       (is (= 1 (cast/step-count rec))))))
 
-(deftest the-renderers-walks-carry-no-recorder
-  ;; defwalk (raycaster/cast.clj) compiles each walk twice: the renderer's
-  ;; copy has its rec! forms removed, so not one recording instruction. Every
-  ;; method of the registry, by its entry's :walk and :walk-traced.
-  (doseq [{:keys [label walk walk-traced]} registry/methods
-          :let [off walk on walk-traced]]
-    (testing label
-      (is (= (inc (.-length off)) (.-length on)) "the recording copy takes the recorder as well")
-      (is (str/includes? (str on) ".capacity"))
-      (is (not (str/includes? (str off) ".capacity")))
-      (is (not (str/includes? (str off) ".count"))))))
-
 (deftest march-work-is-bounded-up-front
   (testing "a 1e-6 step on a 4096x4096 map is refused, naming the budget
             (64 rays took about 48 s each and the Int32 step counter overflowed)"

@@ -3,6 +3,7 @@
   family, and the known failures pinned as counts so a change in behaviour
   shows. The same data makes docs/stability.md (npm run stability)."
   (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.families :as fam]
             [raycaster.stability :as st]))
@@ -17,15 +18,18 @@
 (defn- failures [method family]
   (select-keys (summary method family) [:wrong :wrong-ties]))
 
-(deftest dda-and-subcell-fixed-are-exact
-  ;; ties included: each is judged by its own corner convention
-  (doseq [{:keys [family method outcomes]} @results
-          :when (#{"dda" "subcell-fixed"} method)
-          {:keys [exact got wrong? error]} outcomes]
+(deftest each-method-keeps-its-declaration
+  ;; the registry's :expect: exact methods (dda, subcell-fixed) get every
+  ;; cell right, ties included (each judged by its own corner convention);
+  ;; every declared length bound holds on right-cell hits
+  (doseq [{:keys [family method opts outcomes]} @results
+          :let [exact? (= :exact (get-in (registry/method (:method opts)) [:expect :cells]))]
+          {:keys [case exact got wrong? error]} outcomes]
     (testing (str method " " family)
-      (is (not wrong?) (pr-str exact got))
-      (when error
-        (is (<= error (* 1e-15 (:length exact))) (pr-str exact got))))))
+      (when exact? (is (not wrong?) (pr-str exact got)))
+      (when (and error (not wrong?))
+        (let [ok (st/length-within? opts case exact got)]
+          (is ok (pr-str (:origin case) (:dir case) (:length exact) (:length got))))))))
 
 (deftest march-error-is-below-its-step-and-its-misses-are-predicted
   (doseq [{:keys [family method opts outcomes]} @results
@@ -51,7 +55,7 @@
 
 (def family-order
   ["axis" "corner-45" "edge-origin" "tiny" "near-edge" "near-corner" "long" "open" "map-edge" "random"
-   "ulp-diagonal" "extreme" "staircase"])
+   "ulp-diagonal" "extreme" "staircase" "far"])
 
 (defn- table [method]
   (mapv #(let [{:keys [wrong wrong-ties]} (failures method %)] [wrong wrong-ties]) family-order))
@@ -66,18 +70,34 @@
             cannot tell a near-vertical ray from a sliver's diagonal (near-edge)
             nor which side of a sliver near a corner it leaves by (near-corner,
             ulp-diagonal, staircase)"
-    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0] [0 76] [27 0] [0 35]] (table "subcell"))))
+    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0] [0 76] [27 0] [0 35] [0 0]] (table "subcell"))))
   (testing "dda: exact against the reference with its own corner convention (y
             first at an exact tie), ties included; its near-corner decisions no
             longer depend on rounding"
-    (is (= (vec (repeat 13 [0 0])) (table "dda"))))
+    (is (= (vec (repeat 14 [0 0])) (table "dda"))))
   (testing "subcell-fixed: every repair applied, nothing left to pin"
-    (is (= (vec (repeat 13 [0 0])) (table "subcell-fixed"))))
+    (is (= (vec (repeat 14 [0 0])) (table "subcell-fixed"))))
   (testing "march: the walls it jumps over, more with the longer step; near
             corners it misses the slivers a ray clips"
     ;; (extreme: on a grid line a tiny component cannot move a sample off it)
-    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0] [0 90] [28 0] [0 35]] (table "march 0.1")))
-    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0] [0 90] [26 0] [0 35]] (table "march 0.01")))))
+    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0] [0 90] [28 0] [0 35] [2 0]] (table "march 0.1")))
+    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0] [0 90] [26 0] [0 35] [0 0]] (table "march 0.01")))))
+
+(deftest the-narrow-walks-failures-are-pinned
+  ;; [wrong, wrong-at-a-tie] per family, in family-order (see docs/stability.md)
+  (testing "dda-f32: the origin rounded to float32 moves an origin within 1e-15 of
+            a grid line onto it or across (near-edge); a component over 2^149 times
+            smaller than the other rounds to zero and the ray walks axis-aligned
+            (extreme); near a corner float32 parameters cannot tell the lines apart
+            (near-corner, ulp-diagonal, staircase, far: counted at ties)"
+    (is (= [[0 0] [0 0] [0 0] [0 0] [165 0] [0 134] [0 0] [0 0] [0 0] [0 0] [0 70] [23 0] [0 28] [0 1]]
+           (table "dda-f32"))))
+  (testing "dda-fixed: the origin truncated to 2^-16 (near-edge), tangents truncated or
+            clamped for components far apart (extreme), and id's tie rule at an exact
+            16.16 corner (diagonal moving +y, the vertical line first moving -y; the
+            reference crosses diagonally: corner-45, near-corner, ulp-diagonal, ...)"
+    (is (= [[0 0] [0 176] [0 5] [0 0] [19 0] [0 114] [0 0] [0 0] [0 4] [0 0] [0 92] [22 0] [0 7] [0 1]]
+           (table "dda-fixed")))))
 
 (deftest subcell-error-grows-along-long-rays
   (let [long-err (:max-error (summary "subcell" "long"))

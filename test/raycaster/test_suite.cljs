@@ -8,6 +8,7 @@
   (:require [raycaster.camera-test]
             [raycaster.cast-property-test]
             [raycaster.cast-test]
+            [raycaster.cast.registry-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
@@ -29,6 +30,7 @@
   '[raycaster.camera-test
     raycaster.cast-property-test
     raycaster.cast-test
+    raycaster.cast.registry-test
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test

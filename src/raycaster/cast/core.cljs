@@ -69,6 +69,13 @@
               (case (:side e) :x side-x :y side-y :corner side-x side-none) (:steps e)))
       (miss! b i (:length e) px py (:steps e)))))
 
+(defn unit-of
+  "The unit vector along finite non-zero `[gx gy]`, scaled first (see
+  `dir-scale`) so nothing overflows or underflows."
+  [[gx gy]]
+  (let [k (dir-scale gx gy) sx (* gx k) sy (* gy k) l (js/Math.hypot sx sy)]
+    [(keep-nonzero (/ sx l) gx) (keep-nonzero (/ sy l) gy)]))
+
 ;; --- recorded steps --------------------------------------------------------------
 
 (defn step-fields

@@ -71,7 +71,7 @@
   [a b s limit]
   (let [q (* (/ (js/Math.abs a) (js/Math.abs b)) one)]
     ;; NaN cannot occur: a direction is never zero in both components
-    (* s (if (>= q limit) limit (js/Math.floor q)))))
+    (* s (js/Math.min limit (js/Math.floor q)))))
 
 (defn- ^number fixed-mul
   "id's FixedMul: (a b + 2^15) >> 16, for int32 a and b with |a b| < 2^53."
@@ -178,20 +178,26 @@
 
 (defn length-bound
   "The largest length error, in map units, a right-cell `:dda-fixed` hit
-  taking `steps` steps may have: the origin is truncated to 2^-16 in each
-  coordinate (up to 2^-16 sqrt 2 of the length), the first intercept's
-  FixedMul rounds by up to 2^-16 (the partial distance times the truncated
-  tangent's error, plus half a unit), and each later step adds one
-  truncated tangent, up to 2^-16 more: 2^-16 (steps + 3)."
-  [steps]
-  (/ (+ steps 3) one))
+  may have after `steps` steps on side `side` (`:x` a vertical line, `:y` a
+  horizontal one) along unit direction `[ux uy]`: the length is measured
+  from the truncated origin (up to 2^-16 sqrt 2 away), the crossing lies on
+  the right line and along it the intercept is off by the origin's
+  truncation on that axis (2^-16), by the other axis' truncation stretched
+  by the ray's slope against the line (2^-16 |uy / ux| on a vertical line),
+  by the first FixedMul's rounding (2^-16) and by one truncated tangent
+  per line crossed (at most 2^-16 each, fewer than `steps`):
+  2^-16 (steps + 4 + slope)."
+  [steps side [ux uy]]
+  (let [slope (if (= side :x) (/ (js/Math.abs uy) (js/Math.abs ux)) (/ (js/Math.abs ux) (js/Math.abs uy)))]
+    (/ (+ steps 4 slope) one)))
 
 (def dda-fixed
   "Registry entry: the 16.16 fixed-point walk of Wolfenstein 3D."
   {:id :dda-fixed :label "dda-fixed"
    :doc "Wolfenstein 3D's walk in 16.16 fixed point: int32 intercepts stepped by truncated tangents"
    :corner :diagonal
-   :expect {:cells :pinned :length-error (fn [_c e g] (length-bound (:steps g)))}
+   :expect {:cells :pinned
+            :length-error (fn [c _e g] (length-bound (:steps g) (:side g) (core/unit-of (:dir c))))}
    :limits {:max-side max-side}
    :walk cast-fixed! :walk-traced cast-fixed-rec!
    :cast-all! (fn [b grid ox oy _step max-dist]
