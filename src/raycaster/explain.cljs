@@ -11,7 +11,8 @@
             [raycaster.cast.registry :as registry]
             [raycaster.cast.words :as words :refer [fmt pt cell-str]]
             [raycaster.exact :as exact]
-            [raycaster.families :as fam]))
+            [raycaster.families :as fam]
+            [raycaster.grid :as grid]))
 
 ;; --- which ray -----------------------------------------------------------------
 
@@ -163,11 +164,15 @@
   "The cases of `families` (of `raycaster.families/families`) where the
   casting options `opts` disagree with the exact reference as the stability
   suite counts them (`raycaster.families/outcome`: a different hit or miss,
-  or a different wall cell; ties included), in family order: a vector of
+  or a different wall cell; ties included), in family order, leaving out
+  maps larger than the page holds (raycaster.grid/max-size): a vector of
   `{:family name :index i :case c :outcome o}`."
   [families opts]
   (vec (for [{:keys [name cases]} families
              [i c] (map-indexed vector cases)
+             ;; the page holds maps of at most grid/max-size cells a side (the
+             ;; far family's is larger: the stability suite casts it, the page does not)
+             :when (<= (max (:width (:grid c)) (:height (:grid c))) grid/max-size)
              :let [o (fam/outcome c opts)]
              :when (:wrong? o)]
          {:family name :index i :case c :outcome o})))

@@ -1,6 +1,9 @@
 (ns raycaster.stability-report
   "Writes docs/stability.md from raycaster.stability: `npm run stability`."
   (:require [clojure.string :as str]
+            [raycaster.cast.dda-f32 :as f32]
+            [raycaster.cast.dda-fixed :as fixed]
+            [raycaster.cast.registry :as registry]
             [raycaster.families :as fam]
             [raycaster.stability :as st]))
 
@@ -58,6 +61,54 @@
            (fmt (:max-error s)) " | " (fmt (:max-rel-error clean)) " |"))
     [""])))
 
+(defn methods-report
+  "The markdown section listing the registry's methods, what each promises
+  (its entry's `:expect`), and the failure modes of the narrow
+  representations, float32 and 16.16 fixed point."
+  []
+  (str/join
+   "\n"
+   (concat
+    ["## The methods and what they promise"
+     ""
+     "From `raycaster.cast.registry` (each method's namespace declares it; the contract test"
+     "`raycaster.cast.registry-test` and `raycaster.stability-test` hold each to it):"
+     ""]
+    (for [{:keys [label doc corner expect]} registry/methods]
+      (str "- **" label "**: " doc "; compared with the reference's " (name corner) " corner convention; "
+           (case (:cells expect)
+             :exact (str "exact cells, ties included, lengths within " (:rel-length expect) " relative")
+             :pinned "wrong cells counted and pinned")
+           (cond (:length-error expect) ", lengths within a declared bound on right-cell hits"
+                 (= :step (:length-beyond expect)) ", never before the wall, at most a step past it"
+                 :else "")
+           "."))
+    [""
+     "### Where float32 and 16.16 fixed point fail"
+     ""
+     (str "- **dda-f32** (`raycaster.cast.dda-f32`): the origin rounded to float32 moves by up to 2^-24 of its"
+          " coordinate, so an origin within that of a grid line lands on it or across it and the ray starts in"
+          " the neighbouring cell (*near-edge*); far from the origin the spacing is 2^(k-23) at coordinate 2^k,"
+          " 2^-10 map units at 16,384 (*far*) and half a texel at 65,536 (docs/bench.md, precision); the"
+          " direction is divided by its larger component, so a component more than about 2^149 times smaller"
+          " rounds to zero and the ray walks axis-aligned (*extreme*); near a corner two float32 parameters"
+          " can be equal or swapped where the exact ones differ (*near-corner*, *ulp-diagonal*, *staircase*:"
+          " counted as ties). Maps over " f32/max-side " cells a side are refused (float32 stops holding every"
+          " integer). Lengths on right-cell hits stay within 8 u (|ox| + |oy| + l + 1), u = 2^-24"
+          " (`length-bound`).")
+     (str "- **dda-fixed** (`raycaster.cast.dda-fixed`, Wolfenstein 3D's walk): the origin is truncated to"
+          " 2^-16, the same *near-edge* failure as float32 but at 2^-16 whatever the coordinate; tangents are"
+          " truncated to 2^-16 and clamped (`step-limit`), so components far apart walk a slightly different"
+          " slope (*extreme*); the intercepts are running sums, one truncation per cell crossed, so lengths"
+          " drift by up to 2^-16 per cell, stretched by the slope along the crossed line (`length-bound`:"
+          " 2^-16 (steps + 4 + slope)); at an intercept exactly on a lattice corner id's checks pass the"
+          " corner diagonally moving +y and take the vertical line first moving -y, which no single"
+          " convention of the reference matches (*corner-45*, *near-corner*, *ulp-diagonal*, counted as"
+          " ties). Maps over " fixed/max-side " cells a side are refused up front, naming the method:"
+          " an int32 holds 16.16 coordinates below 32,768, and an intercept may lie one clamped step beyond"
+          " the map.")
+     ""])))
+
 (defn repairs-report
   "The markdown section comparing the faithful seed walk, each repair alone
   and all of them (`results` of `st/run` over `st/repair-variants`)."
@@ -104,6 +155,7 @@
                      (subs old i (+ j (count "<!-- fuzz:end -->")))
                      "<!-- fuzz:start -->\n(not run yet: `npm run fuzz -- --rays 1000000 --seed 1 --write-doc`)\n<!-- fuzz:end -->")
         text (str (report families (st/run families))
+                  "\n" (methods-report)
                   "\n" (repairs-report families (st/run families st/repair-variants))
                   "\n## Fuzzing\n\n"
                   "`npm run fuzz` generates maps and rays of the awkward families (axis-aligned and -0.0,\n"

@@ -9,6 +9,8 @@
             [raycaster.cast-property-test]
             [raycaster.cast-test]
             [raycaster.cast.registry-test]
+            [raycaster.cast.dda-f32-test]
+            [raycaster.cast.dda-fixed-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
@@ -31,6 +33,8 @@
     raycaster.cast-property-test
     raycaster.cast-test
     raycaster.cast.registry-test
+    raycaster.cast.dda-f32-test
+    raycaster.cast.dda-fixed-test
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test

@@ -9,17 +9,27 @@
   its larger component (which becomes +-1), so a component more than about
   2^-149 times smaller rounds to zero and the ray walks axis-aligned. A float32 has a 24-bit
   significand: at coordinate 2^k its spacing is 2^(k-23), a texel (1/64 of
-  a cell) from k = 17 and a whole cell from k = 23; `limits` and
+  a cell) from k = 17 and a whole cell from k = 23; `max-side` and
   docs/stability.md say what follows."
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda])
   (:require-macros [raycaster.cast :refer [hit! miss! defwalk cast-loop!]]))
 
-(def limits
-  "What float32 holds: coordinates are rounded to 24 significant bits, so
-  integers up to 2^24 (the largest map side a cell index survives) and a
-  spacing of 2^(k-23) map units at coordinate 2^k."
-  {:max-side 16777216})
+(def max-side
+  "The largest map width or height `:dda-f32` accepts, in cells: 2^24, the
+  last integer up to which float32 holds every integer, so every grid line
+  (and cell index) is exact; beyond it lines 2 apart would merge."
+  16777216)
+
+(defn check
+  "Throws a one-line error naming the method when `grid` is too large for
+  float32 cell indices (`max-side`); returns nil."
+  [_n grid _opts]
+  (let [w (:width grid) h (:height grid)]
+    (when (> (max w h) max-side)
+      (throw (ex-info (str "method dda-f32: a " w "x" h " map exceeds what float32 indexes exactly ("
+                           max-side " cells a side); use a smaller map or another method")
+                      {:option :method :max-side max-side})))))
 
 (defwalk cast-f32! cast-f32-rec! step-layout
   ;; the same fields as the DDA's (raycaster.cast.dda/read-step reads them)
@@ -100,6 +110,8 @@
    :doc "the DDA with every operation rounded to float32 (Math.fround): a GPU shader's walk"
    :corner :y-first
    :expect {:cells :pinned :length-error (fn [c e _got] (length-bound (:origin c) (:length e)))}
+   :limits {:max-side max-side}
+   :check check
    :walk cast-f32! :walk-traced cast-f32-rec!
    :cast-all! (fn [b grid ox oy _step max-dist]
                 (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
