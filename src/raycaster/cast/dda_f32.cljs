@@ -54,7 +54,7 @@
         ly0 (if (> sy 0) (+ cy0 1) cy0)
         tx0 (if (zero? sx) js/Infinity (js/Math.fround (/ (js/Math.fround (- lx0 ox)) dx)))
         ty0 (if (zero? sy) js/Infinity (js/Math.fround (/ (js/Math.fround (- ly0 oy)) dy)))
-        budget (dda/budget w h)]
+        budget (+ w h 4)] ; raycaster.cast.dda/budget, inline
     (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
       (miss! b i 0 ox oy 0)
       (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))

@@ -66,18 +66,6 @@
                            max-side " cells a side); use a smaller map or another method")
                       {:option :method :max-side max-side})))))
 
-(defn- tangent
-  "|a| / |b| in 16.16, truncated, with the sign `s`, at most `limit` in size."
-  [a b s limit]
-  (let [q (* (/ (js/Math.abs a) (js/Math.abs b)) one)]
-    ;; NaN cannot occur: a direction is never zero in both components
-    (* s (js/Math.min limit (js/Math.floor q)))))
-
-(defn- ^number fixed-mul
-  "id's FixedMul: (a b + 2^15) >> 16, for int32 a and b with |a b| < 2^53."
-  [a b]
-  (bit-or (js/Math.floor (/ (+ (* a b) 32768) one)) 0))
-
 (defwalk cast-fixed! cast-fixed-rec! step-layout
   ;; a step's fields: which line (0 vertical, 1 horizontal), the cell left
   ;; and the cell entered, both intercepts and tiles after the check, the
@@ -96,18 +84,27 @@
             yts (if (< gy 0) -1 1)
             cx0 (if (and (< gx 0) (zero? fx)) (dec (bit-shift-right vx 16)) (bit-shift-right vx 16))
             cy0 (if (and (< gy 0) (zero? fy)) (dec (bit-shift-right vy 16)) (bit-shift-right vy 16))
-            limit (step-limit (max w h))
-            ystep (tangent gy gx (if (< gy 0) -1 1) limit)
-            xstep (tangent gx gy (if (< gx 0) -1 1) limit)
+            ;; written inline, not as function calls, so no float is boxed per ray:
+            ;; the steps |dy| / |dx| and |dx| / |dy| in 16.16, truncated (floor of a
+            ;; non-negative q), at most step-limit (an infinite tangent for a zero
+            ;; component), with the direction's signs; q cannot be NaN (a direction
+            ;; is never zero in both components)
+            limit (- 2147483647 (* (inc (max w h)) one))
+            ystep (* (if (< gy 0) -1 1)
+                     (js/Math.min limit (js/Math.floor (* (/ (js/Math.abs gy) (js/Math.abs gx)) one))))
+            xstep (* (if (< gx 0) -1 1)
+                     (js/Math.min limit (js/Math.floor (* (/ (js/Math.abs gx) (js/Math.abs gy)) one))))
             xpartial (if (< gx 0) fx (- one fx))
             ypartial (if (< gy 0) fy (- one fy))
-            yi0 (bit-or (+ vy (fixed-mul ystep xpartial)) 0)
-            xi0 (bit-or (+ vx (fixed-mul xstep ypartial)) 0)
+            ;; id's FixedMul(a, b) = (a b + 2^15) >> 16, rounded; |a b| < 2^47, so the
+            ;; double product is exact and floor of the quotient is the shift
+            yi0 (bit-or (+ vy (js/Math.floor (/ (+ (* ystep xpartial) 32768) one))) 0)
+            xi0 (bit-or (+ vx (js/Math.floor (/ (+ (* xstep ypartial) 32768) one))) 0)
             ;; the column entered at the first vertical line, the row at the first horizontal one
             xt0 (+ (bit-shift-right vx 16) xts)
             yt0 (+ (bit-shift-right vy 16) yts)
             ox' (/ vx one) oy' (/ vy one)
-            budget (dda/budget w h)]
+            budget (+ w h 4)]
         (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
           (miss! b i 0 ox oy 0)
           (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))
