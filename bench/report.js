@@ -128,7 +128,8 @@ function precisionParagraph(r) {
     const refused = r.precision.filter((x) => x.label === label && x.refused).map((x) => x.size);
     const at = (n) => (n === null ? `not up to ${largest}` : `from ${n}`);
     return `\`${label}\`: a texel off ${at(texel)}, a pixel of wall height ${at(pixel)}, a wrong cell ${at(cell)}` +
-      (refused.length ? ` (refuses ${[...new Set(refused)].join(' and ')} cells across: beyond 16.16's range)` : '');
+      (refused.length ? ` (refused at ${[...new Set(refused)].join(' and ')} cells across by its own limit:` +
+                        ` ${r.precision.find((x) => x.label === label && x.refused).refused.split(';')[0]})` : '');
   };
   const labels = [...new Set(r.precision.map((x) => x.label))];
   return [

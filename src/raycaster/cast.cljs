@@ -11,8 +11,7 @@
     \"which line first\" decision exact for the given doubles;
   - `:march` fixed-step ray marching, the article's \"ray-miss\" problem made
     measurable;
-  - `:dda-f32` the DDA in float32, a GPU shader's walk;
-  - `:dda-fixed` Wolfenstein 3D's walk in 16.16 fixed point.
+  - and whatever else the registry lists (each entry's `:doc` says what it is).
 
   This namespace is their common surface: the buffers, the checked entry
   point `cast-ray`, and `cast-all!` / `cast-into!` / `cast-traced!` /
@@ -240,8 +239,8 @@
 (defn cast-ray
   "Casts one ray on `grid` from `origin` `[x y]` along `direction` `[dx dy]`,
   walked as given: any finite components, not both zero, from subnormal to
-  the largest double. Options: `:method` (`:subcell`, `:subcell-fixed`,
-  `:dda`, `:march`; default `:dda`), `:step` (march step, map units, default
+  the largest double. Options: `:method` (a keyword of `methods`; default
+  `:dda`), `:step` (march step, map units, default
   0.01), `:max-distance` (map units, default infinite), `:repairs` (for the
   lab: a set of keys of `repairs` applied to `:subcell`). Returns the map of
   `read-ray`, with `:length` the Euclidean length from the origin to the hit

@@ -124,7 +124,7 @@
         reps (calibrate f warm-ms min-ms)
         ms (vec (repeatedly samples #(sample f reps)))
         ns-ray (mapv #(/ (* % 1e6) rays) ms)]
-    (clj->js {:method method :step (when (= method "march") step) :projection projection
+    (clj->js {:method method :step (when (stepped? method) step) :projection projection
               :rays rays :steps steps :reps reps :ms-per-pass ms
               :ns-per-ray (stats ns-ray)
               :ns-per-step (stats (mapv #(/ (* % 1e6) steps) ms))
@@ -561,7 +561,7 @@
                   ts (vec (for [_ (range samples)]
                             [(sample f-all r-all) (sample f-off r-off) (sample f-on r-on)]))
                   nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]]
-        {:method m :step (when (= m "march") step) :rays rays :mismatched-rays mismatch
+        {:method m :step (when (stepped? m) step) :rays rays :mismatched-rays mismatch
          :renderer-ns-per-ray (nsr 0) :off-ns-per-ray (nsr 1) :on-ns-per-ray (nsr 2)
          :off-over-renderer (/ (:median (nsr 1)) (:median (nsr 0)))
          :on-over-off (/ (:median (nsr 2)) (:median (nsr 1)))})))))
