@@ -224,15 +224,15 @@
      :lines [{:from [px py] :to [(+ px sw) (+ py sh)] :rgb (:diagonal colours)}]}))
 
 (defn- entry
-  "The registry entry of the sub-cell walk with repair bits `rep`."
-  [id label rep doc expect]
+  "The registry entry of the sub-cell walk with repair bits `rep`, whose
+  frame loop is `cast-all!` (one function literal per entry, calling the walk
+  with its repair bits as a literal, as the loop did before the registry)."
+  [id label rep doc expect cast-all!]
   {:id id :label label :doc doc
    :corner :diagonal
    :expect expect
    :walk cast-subcell! :walk-traced cast-subcell-rec!
-   :cast-all! (fn [b grid ox oy _step max-dist]
-                (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-                  (cast-loop! b i (cast-subcell! b i tiles w h ox oy max-dist rep))))
+   :cast-all! cast-all!
    :cast-into! (fn [b i grid ox oy _step max-dist lab-rep]
                  (cast-subcell! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist
                                 (if (== rep 0) lab-rep rep)))
@@ -251,10 +251,16 @@
   "The seed's walk as the article gives it."
   (entry :subcell "subcell" 0
          "the seed article's walk, faithful: its asin angle test, its rounded points"
-         {:cells :pinned}))
+         {:cells :pinned}
+         (fn [b grid ox oy _step max-dist]
+           (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
+             (cast-loop! b i (cast-subcell! b i tiles w h ox oy max-dist 0))))))
 
 (def subcell-fixed
   "The seed's walk with every repair of `repairs`."
   (entry :subcell-fixed "subcell-fixed" repairs-all
          "the seed's walk with each weak spot repaired: exact cell decisions"
-         {:cells :exact :rel-length 1e-15}))
+         {:cells :exact :rel-length 1e-15}
+         (fn [b grid ox oy _step max-dist]
+           (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
+             (cast-loop! b i (cast-subcell! b i tiles w h ox oy max-dist repairs-all))))))
