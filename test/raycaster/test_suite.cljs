@@ -8,6 +8,9 @@
   (:require [raycaster.camera-test]
             [raycaster.cast-property-test]
             [raycaster.cast-test]
+            [raycaster.cast.registry-test]
+            [raycaster.cast.dda-f32-test]
+            [raycaster.cast.dda-fixed-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
@@ -30,6 +33,9 @@
   '[raycaster.camera-test
     raycaster.cast-property-test
     raycaster.cast-test
+    raycaster.cast.registry-test
+    raycaster.cast.dda-f32-test
+    raycaster.cast.dda-fixed-test
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test
