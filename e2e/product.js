@@ -104,8 +104,11 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       const s0 = await state(page);
       const m = s0.minimap;
       const x = m.x + m.width / 2, y = m.y + m.height / 2;
+      // drag up by at most 60 px (full walking speed), staying on the screen: WebDriver BiDi
+      // (Firefox) refuses a move outside the viewport
+      const dy = Math.min(60, y - 1);
       const t = await page.touchscreen.touchStart(x, y);
-      for (let k = 1; k <= 8; k++) await t.move(x, y - 8 * k);
+      for (let k = 1; k <= 8; k++) await t.move(x, y - (dy * k) / 8);
       await sleep(400);
       await t.end();
       await frames(page, 2);
@@ -113,6 +116,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       assert(!s1.edited && s1.mapText === s0.mapText, 'the touch edited the map');
       assert(Math.hypot(s1.pos[0] - s0.pos[0], s1.pos[1] - s0.pos[1]) > 0.05, `the touch did not walk: ${s0.pos} -> ${s1.pos}`);
       await page.tap('#edit-walls');
+      await frames(page, 2); // the controls show the state at the next frame (raycaster.ui/sync!)
       assert(await page.$eval('#edit-walls', (e) => e.getAttribute('aria-pressed')) === 'true', 'Edit walls is not pressed');
       const s2 = await state(page);
       const box = s2.minimap;

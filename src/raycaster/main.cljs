@@ -123,7 +123,9 @@
   #8\", as the failing-ray search names them), or nil: links written before
   maps travelled in the fragment name the case, not the map."
   [label]
-  (when-let [[_ family i] (re-matches #"(\S+) #(\d+)" (str label))]
+  ;; bounded quantifiers: on a long label an unbounded `\S+` backtracks once per
+  ;; character, and Firefox's regexp engine gives up ("too much recursion")
+  (when-let [[_ family i] (re-matches #"([A-Za-z0-9-]{1,40}) #(\d{1,9})" (str label))]
     (when-let [f (some #(when (= family (:name %)) %) (stability-families))]
       (when-let [c (get (:cases f) (js/parseInt i 10))]
         (grid/to-text (:grid c))))))
