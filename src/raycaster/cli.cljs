@@ -15,7 +15,9 @@
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
-            [raycaster.render :as render]))
+            [raycaster.render.minimap :as minimap]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]))
 
 (def ^js fs (js/require "fs"))
 (def ^js PNG
@@ -463,18 +465,18 @@ options:
             (if (> n w) (fail (str "--rays: " n " is more than --width " w)) n)
             w)
         _ (check-march! n grid copts)
-        fb (render/framebuffer w h)
+        fb (pixels/framebuffer w h)
         rays (cast/ray-buffer n)
         ;; the floor follows one direction per pixel column, as in the page
         cols (if (= n w) rays (camera/aim! (cast/ray-buffer w) camera projection))]
     (camera/cast-view! rays grid camera projection copts)
-    (render/draw-view! fb rays {:textured-walls? (not= :off (:textures opts))
+    (view/draw-view! fb rays {:textured-walls? (not= :off (:textures opts))
                                 :textured-floor? (not= :flat (:floor opts))
                                 :origin (:pos camera) :columns cols})
     (when (:minimap opts)
-      (render/draw-minimap! fb grid rays (:pos camera)))
+      (minimap/draw-minimap! fb grid rays (:pos camera)))
     (let [^js img (PNG. #js {:width w :height h})
-          _ (.set (.-data img) (.-bytes ^render/Framebuffer fb))
+          _ (.set (.-data img) (.-bytes ^pixels/Framebuffer fb))
           bytes (.write (.-sync PNG) img png-options)]
       (if (= out "-")
         (.write js/process.stdout bytes)

@@ -9,7 +9,10 @@
             [raycaster.input :as input]
             [raycaster.meter :as meter]
             [raycaster.player]
-            [raycaster.render :as render]
+            [raycaster.render.minimap :as minimap]
+            [raycaster.render.overlay :as overlay]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]
             [raycaster.state :as state]
             [raycaster.topdown :as topdown]
             [raycaster.ui :as ui]
@@ -77,7 +80,7 @@
   flags, one aimed per screen column for the floor) and framebuffer,
   reallocated only when sizes change."
   [n w h]
-  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^render/Framebuffer fb] :as s} @scratch
+  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^pixels/Framebuffer fb] :as s} @scratch
         fresh-rays? (not (and rays (= n (.-n rays))))
         fresh-cols? (not (and cols (= w (.-n cols))))
         fresh-fb? (not (and fb (= w (.-width fb)) (= h (.-height fb))))
@@ -85,7 +88,7 @@
              fresh-rays? (assoc :rays (cast/ray-buffer n) :ref (cast/ray-buffer n)
                                 :wrong (js/Uint8Array. n))
              fresh-cols? (assoc :cols (cast/ray-buffer w))
-             fresh-fb? (as-> s (let [fb (render/framebuffer w h)]
+             fresh-fb? (as-> s (let [fb (pixels/framebuffer w h)]
                                  (assoc s :fb fb :image (js/ImageData. (.-bytes fb) w h)))))]
     (when (or fresh-rays? fresh-cols? fresh-fb?) (reset! scratch s'))
     s'))
@@ -162,10 +165,10 @@
   [s w]
   (let [^js canvas (js/document.getElementById "topdown")
         [tw th] (fit-canvas! canvas)
-        {:keys [^render/Framebuffer tfb timage]} @scratch
+        {:keys [^pixels/Framebuffer tfb timage]} @scratch
         [tfb timage] (if (and tfb (= tw (.-width tfb)) (= th (.-height tfb)))
                        [tfb timage]
-                       (let [fb (render/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
+                       (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
         k (state/shown-step s)
         note (get-in s [:explain :note])
         l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
@@ -204,14 +207,14 @@
           t2 (js/performance.now)
           floor-cols (when (:textured-floor? style)
                        (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
-      (render/draw-view! fb rays (assoc style :columns floor-cols))
-      (when (:overlay? s) (render/tint-columns! fb wrong (state/ray-count s)))
+      (view/draw-view! fb rays (assoc style :columns floor-cols))
+      (when (:overlay? s) (overlay/tint-columns! fb wrong (state/ray-count s)))
       (if (:explain? s)
         (let [w (explained-walk s rays)]
           (swap! app state/sync-trace (:count w))
-          (when-let [c (get-in w [:ray :column])] (render/mark-column! fb c (state/ray-count s)))
+          (when-let [c (get-in w [:ray :column])] (overlay/mark-column! fb c (state/ray-count s)))
           (draw-topdown! @app w))
-        (render/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
+        (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
         (swap! scratch assoc :last-ts ts)
@@ -257,7 +260,7 @@
          (js/console.error e))))))
 
 (defn- box-on-page
-  "A map view `v` (`raycaster.render/minimap-view`'s shape, in backing-store
+  "A map view `v` (`raycaster.render.minimap/minimap-view`'s shape, in backing-store
   pixels of `canvas`) as CSS pixels of the page's viewport: `{:x :y :width
   :height :cell :scrollX :scrollY}`; map point (mx, my) is at
   (x + mx*cell - scrollX, y + my*cell - scrollY)."
@@ -268,9 +271,9 @@
      :cell (* k scale) :scrollX (* k ox) :scrollY (* k oy)}))
 
 (defn- minimap-view
-  "The minimap's view (raycaster.render/minimap-view) on the 3D canvas now."
+  "The minimap's view (raycaster.render.minimap/minimap-view) on the 3D canvas now."
   [^js canvas s]
-  (render/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos])))
+  (minimap/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos])))
 
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
@@ -403,7 +406,7 @@
                                (.stopImmediatePropagation e)
                                (swap! app state/click-column (u-of e)))
                              (let [[x y] (pixel-at view e)]
-                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                               (when-let [[cx cy] (minimap/view-cell (minimap-view view s) x y)]
                                  (.stopImmediatePropagation e)
                                  (capture! view e)
                                  (swap! scratch assoc :press :minimap)
@@ -414,7 +417,7 @@
                            (cond
                              (= :minimap (:press @scratch))
                              (let [[x y] (pixel-at view e)]
-                               (when-let [[cx cy] (render/view-cell (minimap-view view s) x y)]
+                               (when-let [[cx cy] (minimap/view-cell (minimap-view view s) x y)]
                                  (swap! app state/paint-cell cx cy)))
                              (:explain? s) (swap! app state/explain-column (u-of e) false)))))
     (.addEventListener top "pointerdown"

@@ -189,7 +189,7 @@
   - `floor`, `ceiling`: one row-major texture each (texel (u, v) at
     v * size + u);
   - `signed-atlas`, `signed-floor`, `signed-ceiling`: Int32Array views of
-    the same three (see `raycaster.render/framebuffer` for why).
+    the same three (see `raycaster.render.pixels/framebuffer` for why).
 
   Deterministic: the same `tile-rgb` gives the same texels."
   [tile-rgb]

@@ -3,7 +3,8 @@
   the map with its cell grid, the player, and the shapes of a scene (shaded
   rectangles, lines and points in map units) that `raycaster.explain`
   computes. Only rasterising happens here."
-  (:require [raycaster.render :as render]))
+  (:require [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels]))
 
 (def min-cell
   "The smallest size of a cell on the top-down view, pixels: a map too big to
@@ -12,7 +13,7 @@
 
 (defn layout
   "Where the map goes on a `width` x `height` pixel view: `{:x 0 :y 0 :w :h
-  :scale :ox :oy}` in the shape of `raycaster.render/minimap-view` (map
+  :scale :ox :oy}` in the shape of `raycaster.render.minimap/minimap-view` (map
   point (mx, my) at pixel (mx*scale - ox, my*scale - oy)). The whole map
   when it fits with cells of at least `min-cell` pixels (centred), else
   cells of `min-cell` pixels scrolled so `[fx fy]` (map units) is central
@@ -34,11 +35,11 @@
 (defn- px [{:keys [scale ox]} mx] (- (* mx scale) ox))
 (defn- py [{:keys [scale oy]} my] (- (* my scale) oy))
 
-(defn- colour [[r g b]] (render/rgb r g b))
+(defn- colour [[r g b]] (pixels/rgb r g b))
 
 (defn- blend-rect!
   "Mixes `[r g b]` into the pixels [x0, x1) x [y0, y1) at opacity `a`."
-  [^render/Framebuffer fb x0 y0 x1 y1 [r g b] a]
+  [^pixels/Framebuffer fb x0 y0 x1 y1 [r g b] a]
   (let [w (.-width fb) px (.-pixels fb)
         x0 (max 0 (js/Math.floor x0)) y0 (max 0 (js/Math.floor y0))
         x1 (min w (js/Math.ceil x1)) y1 (min (.-height fb) (js/Math.ceil y1))
@@ -49,7 +50,7 @@
           (when (< x x1)
             (let [i (+ (* y w) x) p (aget px i)]
               ;; deliberate mutation: the reused framebuffer
-              (aset px i (render/rgb (+ (* k (bit-and p 255)) (* a r))
+              (aset px i (pixels/rgb (+ (* k (bit-and p 255)) (* a r))
                                      (+ (* k (bit-and (unsigned-bit-shift-right p 8) 255)) (* a g))
                                      (+ (* k (bit-and (unsigned-bit-shift-right p 16) 255)) (* a b)))))
             (recur (inc x))))
@@ -83,8 +84,8 @@
       (let [d (js/Math.floor (/ width 2))]
         (doseq [k (range (- d) (inc (- width d 1)))]
           (if (>= (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)))
-            (render/draw-line! fb x0 (+ y0 k) x1 (+ y1 k) c 0 0 bw bh)
-            (render/draw-line! fb (+ x0 k) y0 (+ x1 k) y1 c 0 0 bw bh)))))))
+            (pixels/draw-line! fb x0 (+ y0 k) x1 (+ y1 k) c 0 0 bw bh)
+            (pixels/draw-line! fb (+ x0 k) y0 (+ x1 k) y1 c 0 0 bw bh)))))))
 
 (defn draw!
   "Draws the top-down view of `grid` into framebuffer `fb` with layout `l`
@@ -92,16 +93,16 @@
   `scene`'s `:rects` ({:x :y :w :h :rgb [r g b] :alpha a}, map units),
   `:lines` ({:from [x y] :to [x y] :rgb :width}) and `:points` ({:at [x y]
   :rgb :size}, size in pixels), in that order. Returns `fb`."
-  [^render/Framebuffer fb l grid scene]
+  [^pixels/Framebuffer fb l grid scene]
   (let [w (.-width fb) h (.-height fb)
         gw (:width grid) gh (:height grid) tiles (:tiles grid)
         scale (:scale l)
         c0 (max 0 (js/Math.floor (/ (:ox l) scale))) c1 (min gw (js/Math.ceil (/ (+ (:ox l) w) scale)))
         r0 (max 0 (js/Math.floor (/ (:oy l) scale))) r1 (min gh (js/Math.ceil (/ (+ (:oy l) h) scale)))
-        line-c (render/rgb 52 54 64)]
-    (render/fill-rect! fb 0 0 w h (render/rgb 10 10 14))
-    (render/fill-rect! fb (js/Math.floor (px l 0)) (js/Math.floor (py l 0))
-                       (js/Math.floor (px l gw)) (js/Math.floor (py l gh)) (render/rgb 24 24 30))
+        line-c (pixels/rgb 52 54 64)]
+    (pixels/fill-rect! fb 0 0 w h (pixels/rgb 10 10 14))
+    (pixels/fill-rect! fb (js/Math.floor (px l 0)) (js/Math.floor (py l 0))
+                       (js/Math.floor (px l gw)) (js/Math.floor (py l gh)) (pixels/rgb 24 24 30))
     ;; walls, within the visible cells only
     (loop [cy r0]
       (when (< cy r1)
@@ -109,9 +110,9 @@
           (when (< cx c1)
             (let [t (aget tiles (+ (* cy gw) cx))]
               (when (and (pos? t) (< t 128))
-                (render/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
+                (pixels/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
                                    (js/Math.floor (px l (inc cx))) (js/Math.floor (py l (inc cy)))
-                                   (render/wall-colour t))))
+                                   (palette/wall-colour t))))
             (recur (inc cx))))
         (recur (inc cy))))
     ;; grid lines
@@ -120,12 +121,12 @@
       (loop [cx c0]
         (when (<= cx c1)
           (let [x (js/Math.floor (px l cx))]
-            (render/fill-rect! fb x (js/Math.floor top) (inc x) (js/Math.ceil bottom) line-c))
+            (pixels/fill-rect! fb x (js/Math.floor top) (inc x) (js/Math.ceil bottom) line-c))
           (recur (inc cx))))
       (loop [cy r0]
         (when (<= cy r1)
           (let [y (js/Math.floor (py l cy))]
-            (render/fill-rect! fb (js/Math.floor left) y (js/Math.ceil right) (inc y) line-c))
+            (pixels/fill-rect! fb (js/Math.floor left) y (js/Math.ceil right) (inc y) line-c))
           (recur (inc cy)))))
     (doseq [{:keys [x y rgb alpha] rw :w rh :h} (:rects scene)]
       (let [xa (px l x) xb (px l (+ x rw)) ya (py l y) yb (py l (+ y rh))]
@@ -134,5 +135,5 @@
       (thick-line! fb (px l x0) (py l y0) (px l x1) (py l y1) (colour rgb) (or width 1) w h))
     (doseq [{[x y] :at :keys [rgb size]} (:points scene)]
       (let [sx (js/Math.round (px l x)) sy (js/Math.round (py l y)) r (js/Math.floor (/ (or size 5) 2))]
-        (render/fill-rect! fb (- sx r) (- sy r) (+ sx r 1) (+ sy r 1) (colour rgb))))
+        (pixels/fill-rect! fb (- sx r) (- sy r) (+ sx r 1) (+ sy r 1) (colour rgb))))
     fb))

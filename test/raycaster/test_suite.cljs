@@ -16,7 +16,10 @@
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
-            [raycaster.render-test]
+            [raycaster.render.minimap-test]
+            [raycaster.render.overlay-test]
+            [raycaster.render.pixels-test]
+            [raycaster.render.view-test]
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.texture-test]
@@ -37,7 +40,10 @@
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
-    raycaster.render-test
+    raycaster.render.minimap-test
+    raycaster.render.overlay-test
+    raycaster.render.pixels-test
+    raycaster.render.view-test
     raycaster.stability-test
     raycaster.state-test
     raycaster.texture-test

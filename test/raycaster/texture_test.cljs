@@ -5,7 +5,9 @@
   (:require [cljs.test :refer-macros [deftest is testing]]
             [raycaster.cast :as cast]
             [raycaster.camera :as camera]
-            [raycaster.render :as render]
+            [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]
             [raycaster.test-util :as tu]
             [raycaster.texture :as tex]))
 
@@ -21,8 +23,8 @@
         h))))
 
 (deftest textures-are-deterministic
-  (let [a (tex/texture-set render/tile-rgb)
-        b (tex/texture-set render/tile-rgb)]
+  (let [a (tex/texture-set palette/tile-rgb)
+        b (tex/texture-set palette/tile-rgb)]
     (testing "two generations give the same texels, walls, floor and ceiling"
       (is (= (.-length (.-atlas a)) (* 256 tex/texels)))
       (is (.every (.-atlas a) (fn [v i] (== v (aget (.-atlas b) i)))))
@@ -30,10 +32,10 @@
       (is (.every (.-ceiling a) (fn [v i] (== v (aget (.-ceiling b) i))))))
     (testing "the renderer's set is the same"
       (is (= (map #(slice-hash (.-atlas a) %) printable)
-             (map #(slice-hash (.-atlas @render/textures) %) printable))))))
+             (map #(slice-hash (.-atlas @view/textures) %) printable))))))
 
 (deftest each-character-its-own-texture
-  (let [ts @render/textures
+  (let [ts @view/textures
         atlas (.-atlas ts)
         hashes (map #(slice-hash atlas %) printable)]
     (is (= (count printable) (count (set hashes)))
@@ -47,8 +49,8 @@
     (testing "the y-side copy is darker, texel by texel"
       (let [code (.charCodeAt "1" 0)]
         (doseq [u [0 17 40 63] v [0 9 33 63]]
-          (let [[r g b] (render/channels (tex/wall-texel ts code u v false))
-                [dr dg db] (render/channels (tex/wall-texel ts code u v true))]
+          (let [[r g b] (pixels/channels (tex/wall-texel ts code u v false))
+                [dr dg db] (pixels/channels (tex/wall-texel ts code u v true))]
             (is (and (<= dr r) (<= dg g) (<= db b) (< (+ dr dg db) (+ r g b 1))))))))
     (testing "the same pattern for the same character, of four kinds"
       (is (= (tex/tile-pattern 35) (tex/tile-pattern 35)))

@@ -2,7 +2,8 @@
   "The explain mode's top-down view: its layout, segment clipping, and the
   pixels it draws."
   (:require [cljs.test :refer [deftest is testing]]
-            [raycaster.render :as render]
+            [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels]
             [raycaster.test-util :as u :refer [delta=]]
             [raycaster.topdown :as topdown]))
 
@@ -38,17 +39,17 @@
     (is (= [0 -1 0 101] (topdown/clip-segment 0 -10 0 200 100 100)))))
 
 (defn- pixel [fb x y]
-  (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
+  (pixels/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
 
 (deftest draw-shows-walls-grid-and-scene
-  (let [fb (render/framebuffer 100 100)
+  (let [fb (pixels/framebuffer 100 100)
         l (topdown/layout 100 100 u/box [2.5 2.5])
         scene {:rects [{:x 1 :y 1 :w 1 :h 1 :rgb [255 0 0] :alpha 1}]
                :lines [{:from [1.5 3.5] :to [3.5 3.5] :rgb [0 255 0]}]
                :points [{:at [3 2] :rgb [0 0 255] :size 3}]}]
     (topdown/draw! fb l u/box scene)
     (is (= 20 (:scale l)))
-    (is (= (render/channels (render/wall-colour (.charCodeAt "3" 0))) (pixel fb 50 10)) "north wall, tile 3")
+    (is (= (pixels/channels (palette/wall-colour (.charCodeAt "3" 0))) (pixel fb 50 10)) "north wall, tile 3")
     (is (= [24 24 30 255] (pixel fb 50 50)) "an empty cell's floor")
     (is (= [52 54 64 255] (pixel fb 40 50)) "a grid line at x = 2")
     (is (= [255 0 0 255] (pixel fb 30 30)) "the opaque rect over cell (1, 1)")

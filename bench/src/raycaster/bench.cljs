@@ -3,7 +3,7 @@
   function per measurement. bench/run.js drives these from headless
   Chromium and turns their JSON into bench/results, docs/bench.md and the
   charts. Every timed loop runs the library's real hot paths
-  (`raycaster.camera/cast-view!`, `raycaster.render/draw-*!`) on buffers
+  (`raycaster.camera/cast-view!`, `raycaster.render.view/draw-*!`) on buffers
   allocated once, outside the timing."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
@@ -12,7 +12,9 @@
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
-            [raycaster.render :as render]
+            [raycaster.render.minimap :as minimap]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]
             [raycaster.state :as state]
             [raycaster.texture :as tex]
             [clojure.string :as str]))
@@ -324,14 +326,14 @@
 (def ^:private frame-opts (method-opts "dda" 0))
 
 (defn- frame-setup [w]
-  (let [fb (render/framebuffer w frame-height)
+  (let [fb (pixels/framebuffer w frame-height)
         ^js canvas (.createElement js/document "canvas")]
     (set! (.-width canvas) w)
     (set! (.-height canvas) frame-height)
     (.appendChild (.-body js/document) canvas)
     {:fb fb :rays (cast/ray-buffer w) :canvas canvas
      :ctx (.getContext canvas "2d")
-     :image (js/ImageData. (.-bytes ^render/Framebuffer fb) w frame-height)}))
+     :image (js/ImageData. (.-bytes ^pixels/Framebuffer fb) w frame-height)}))
 
 (defn- frame-teardown [{:keys [^js canvas]}]
   (.remove canvas))
@@ -363,20 +365,20 @@
         nv (count vs)
         base-style (or (frame-styles mode) (throw (ex-info (str "unknown frame mode " mode) {})))
         ;; the styles are built outside the timing (one per view: the origin)
-        styles (mapv #(render/full-style (assoc base-style :origin (:pos (:cam %)) :columns rays)) vs)
+        styles (mapv #(view/full-style (assoc base-style :origin (:pos (:cam %)) :columns rays)) vs)
         acc (js/Float64Array. 7)
         one! (fn [k]
                (let [v (nth vs k) style (nth styles k)
                      t0 (now)
                      _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
                      t1 (now)
-                     _ (render/prepare-columns! fb rays style)
+                     _ (view/prepare-columns! fb rays style)
                      t2 (now)
-                     _ (render/draw-floor! fb style)
+                     _ (view/draw-floor! fb style)
                      t3 (now)
-                     _ (render/draw-walls! fb style)
+                     _ (view/draw-walls! fb style)
                      t4 (now)
-                     _ (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+                     _ (minimap/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
                      t5 (now)
                      _ (.putImageData ctx image 0 0)
                      _ (.getImageData ctx 0 0 1 1)
@@ -581,17 +583,17 @@
         (case stage
           "none" nil
           "cast" (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-          "background" (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
-          "walls" (render/draw-walls! fb flat)
+          "background" (do (view/prepare-columns! fb rays flat) (view/draw-floor! fb flat))
+          "walls" (view/draw-walls! fb flat)
           "textured" (let [st (assoc tex-style :origin (:pos (:cam v)) :columns rays)]
-                       (render/prepare-columns! fb rays st)
-                       (render/draw-floor! fb st)
-                       (render/draw-walls! fb st))
-          "minimap" (render/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
+                       (view/prepare-columns! fb rays st)
+                       (view/draw-floor! fb st)
+                       (view/draw-walls! fb st))
+          "minimap" (minimap/draw-minimap! fb (:grid v) rays (:pos (:cam v)))
           "frame" (do (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
-                      (do (render/prepare-columns! fb rays flat) (render/draw-floor! fb flat))
-                      (render/draw-walls! fb flat)
-                      (render/draw-minimap! fb (:grid v) rays (:pos (:cam v))))
+                      (do (view/prepare-columns! fb rays flat) (view/draw-floor! fb flat))
+                      (view/draw-walls! fb flat)
+                      (minimap/draw-minimap! fb (:grid v) rays (:pos (:cam v))))
           "js" (let [[av ^cast/RayBuffer b] (nth avs (mod k nv)) g (:grid av) [x y] (:pos (:cam av))]
                  (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
                               rays-per-view js/Infinity out-len out-cell)))))

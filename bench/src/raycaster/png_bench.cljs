@@ -10,7 +10,9 @@
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.png :as png]
-            [raycaster.render :as render]))
+            [raycaster.render.minimap :as minimap]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]))
 
 (def ^js PNG (.-PNG (js/require "pngjs")))
 (def ^js zlib (js/require "zlib"))
@@ -22,13 +24,13 @@
   [map-name w h minimap?]
   (let [g (grid/parse (maps/text map-name) map-name)
         pos (grid/start-position g)
-        fb (render/framebuffer w h)
+        fb (pixels/framebuffer w h)
         rays (cast/ray-buffer w)]
     (camera/cast-view! rays g {:pos pos :angle 30 :fov 66} :fan
                        (cast/check-options {:method :dda :step 0.01 :max-distance js/Infinity}))
-    (render/draw-view! fb rays)
-    (when minimap? (render/draw-minimap! fb g rays pos))
-    (.-bytes ^render/Framebuffer fb)))
+    (view/draw-view! fb rays)
+    (when minimap? (minimap/draw-minimap! fb g rays pos))
+    (.-bytes ^pixels/Framebuffer fb)))
 
 (def frames
   "The frames measured: the CLI's default size, a Full-HD one, one with the minimap."

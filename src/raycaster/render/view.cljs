@@ -1,13 +1,13 @@
-(ns raycaster.render
-  "Drawing into a framebuffer: a `Uint32Array` of RGBA pixels that the page
-  wraps in an `ImageData` and the CLI encodes as PNG. Nothing here touches a
-  canvas, so frames render under Node and in tests.
+(ns raycaster.render.view
+  "The 3D view: floor, ceiling and wall passes into a framebuffer
+  (`raycaster.render.pixels`).
 
-  The renderer only consumes a cast `RayBuffer`: screen column x shows ray
+  The view only consumes a cast `RayBuffer`: screen column x shows ray
   floor(x * rays / width), a wall column `height / distance` pixels tall
   centred on the horizon (the seed's projection). Walls are flat colours
   or textures (`raycaster.texture`); floor and ceiling flat gradients or
-  textures cast per pixel.
+  textures cast per pixel. Nothing here reads the map: a framebuffer and
+  the ray data are all a pass needs.
 
   Every pass runs over rows, top and bottom half together: a wall column
   covers rows [top, height - top), symmetric about the centre, so the
@@ -15,89 +15,15 @@
   same floor distance. Writing whole rows keeps the memory access sequential
   (a column of a 1920-pixel-wide frame touches a new cache line per pixel)."
   (:require [raycaster.cast :as cast]
+            [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels :refer [rgb]]
             [raycaster.texture :as tex]))
 
-(deftype Framebuffer [width height pixels bytes all
-                      ;; per-frame scratch, written by prepare-columns! (one slot per
-                      ;; screen column or row): deliberate mutation, reused every frame
-                      top v0 vstep texel alpha colour kx ky line
-                      head next row-bg row-dist])
-
-(defn framebuffer
-  "A `width` x `height` pixel framebuffer, all pixels transparent black.
-  `pixels` is a Uint32Array, `bytes` a Uint8ClampedArray over the same
-  memory (RGBA order, as `ImageData` wants); the rest is scratch the
-  passes reuse (two spare rows after the image, per-column and per-row
-  arrays). The passes write pixels through `all`, an Int32Array over the
-  image and the spare rows: an opaque pixel read as a signed 32-bit
-  integer is a small negative number, which V8 keeps unboxed (a Uint32
-  above 2^31 is a double)."
-  [width height]
-  (let [n (* width height)
-        buf (js/ArrayBuffer. (* 4 (+ n (* 2 width))))
-        row-dist (js/Float64Array. height)]
-    ;; the floor distance of each row below the horizon (see `row-distance`)
-    (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
-    (Framebuffer. width height (js/Uint32Array. buf 0 n) (js/Uint8ClampedArray. buf 0 (* 4 n))
-                  (js/Int32Array. buf)
-                  (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
-                  (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
-                  (js/Float64Array. width) (js/Float64Array. width) (js/Float64Array. 5)
-                  (js/Int32Array. (inc height)) (js/Int32Array. width)
-                  (js/Int32Array. height) row-dist)))
-
-(defn rgb
-  "An opaque pixel value from 0-255 channels, for a little-endian
-  Uint32Array over RGBA bytes (every platform this runs on)."
-  [r g b]
-  (unsigned-bit-shift-right
-   (bit-or (bit-shift-left 255 24) (bit-shift-left b 16) (bit-shift-left g 8) r) 0))
-
-(defn channels
-  "The [r g b a] channels (0-255) of pixel value `p`."
-  [p]
-  [(bit-and p 255) (bit-and (unsigned-bit-shift-right p 8) 255)
-   (bit-and (unsigned-bit-shift-right p 16) 255) (unsigned-bit-shift-right p 24)])
-
-(def ^:private named-colours
-  {"1" [196 64 56] "2" [64 160 80] "3" [64 96 200] "4" [216 184 64]
-   "5" [160 88 192] "6" [64 176 176] "#" [150 150 156] "B" [168 96 64]
-   "W" [220 220 210] "G" [96 120 72]})
-
-(defn- hue->rgb
-  "A saturated colour for hue `h` in [0, 1), as [r g b] 0-255."
-  [h]
-  (let [f (fn [n] (let [k (mod (+ n (* h 6)) 6)]
-                    (js/Math.round (* 255 (- 0.85 (* 0.6 (max 0 (min k (- 4 k) 1))))))))]
-    [(f 5) (f 3) (f 1)]))
-
-(defn tile-rgb
-  "The base [r g b] colour (0-255) of tile code `code` (a char code): a few
-  characters have named colours, the others a hue hashed from the code."
-  [code]
-  (or (named-colours (js/String.fromCharCode code))
-      (hue->rgb (mod (* code 0.618033988749895) 1))))
-
-(def ^:private palette
-  "Pixel values by tile code: index 2*code for a wall facing x, 2*code + 1
-  for the darker y-facing side."
-  (let [p (js/Uint32Array. 256)]
-    (doseq [code (range 128)
-            :let [[r g b] (tile-rgb code)]]
-      (aset p (* 2 code) (rgb r g b))
-      (aset p (inc (* 2 code)) (rgb (* r 0.7) (* g 0.7) (* b 0.7))))
-    p))
-
 (def textures
-  "The wall, floor and ceiling textures of the tile colours (`tile-rgb`), a
-  `raycaster.texture/TextureSet`, generated on first use."
-  (delay (tex/texture-set tile-rgb)))
-
-(defn wall-colour
-  "The pixel value of tile code `code` (1-127) as the minimap draws it: the
-  x-facing side's colour."
-  [code]
-  (aget palette (* 2 code)))
+  "The wall, floor and ceiling textures of the tile colours
+  (`raycaster.render.palette/tile-rgb`), a `raycaster.texture/TextureSet`,
+  generated on first use."
+  (delay (tex/texture-set palette/tile-rgb)))
 
 (def default-style
   "Colours and fog of the 3D view: `:ceiling` and `:floor` as [r g b] pairs
@@ -194,7 +120,7 @@
   or texture column, texture step and fog; per row the flat background
   colour; and, for a textured floor, the floor direction of each column.
   The passes below read these. Returns `fb`."
-  [^Framebuffer fb ^cast/RayBuffer rays style]
+  [^pixels/Framebuffer fb ^cast/RayBuffer rays style]
   (let [style (full-style style)
         {:keys [fog fog-distance ceiling floor textured-walls? textured-floor? columns]} style
         w (.-width fb) h (.-height fb)
@@ -223,7 +149,7 @@
                   step (/ tex/size col-h)
                   s (aget side r)
                   a (fog-alpha d fog-k)
-                  base (aget palette (+ (* 2 t) (if (== 1 s) 1 0)))]
+                  base (aget palette/wall-pixels (+ (* 2 t) (if (== 1 s) 1 0)))]
               (aset top x tp)
               (aset v0 x (* (- 0.5 yt) step))
               (aset vstep x step)
@@ -300,7 +226,7 @@
   updated as the pairs move outward from the centre (a column drops out
   at its top row, the background changes colour every few rows), and are
   copied into place with `copyWithin`."
-  [^Framebuffer fb]
+  [^pixels/Framebuffer fb]
   (let [w (.-width fb) h (.-height fb) all (.-all fb)
         top (.-top fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb) row-bg (.-row-bg fb)
         half (js/Math.floor (/ h 2))
@@ -348,7 +274,7 @@
 
 (defn- fill-background-rows!
   "Every row filled with its flat background colour."
-  [^Framebuffer fb]
+  [^pixels/Framebuffer fb]
   (let [w (.-width fb) px (.-pixels fb) row-bg (.-row-bg fb)]
     (dotimes [y (.-height fb)]
       (.fill px (aget row-bg y) (* y w) (* (inc y) w)))
@@ -372,7 +298,7 @@
   row steps along it in 16.16 fixed point, wrapping modulo 2^32 like the
   texture (at most 0.03 texel off at 3840 columns); otherwise the point is
   computed per pixel."
-  [^Framebuffer fb ^tex/TextureSet ts [ox oy] style]
+  [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb)
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         row-dist (.-row-dist fb) row-bg (.-row-bg fb)
@@ -457,7 +383,7 @@
   band of `band` rows at a time: a whole column of a wide frame touches
   over a thousand cache lines, a band's columns share a few, so the cost
   per pixel does not grow with the width."
-  [^Framebuffer fb ^tex/TextureSet ts style]
+  [^pixels/Framebuffer fb ^tex/TextureSet ts style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
         alpha (.-alpha fb)
@@ -497,7 +423,7 @@
 
 (defn- draw-flat-walls!
   "Flat wall colours on every pixel a wall covers (over a textured floor)."
-  [^Framebuffer fb]
+  [^pixels/Framebuffer fb]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) top (.-top fb) colour (.-colour fb)]
     ;; deliberate mutation: the framebuffer
     (loop [y 0]
@@ -546,139 +472,3 @@
      (prepare-columns! fb rays style)
      (draw-floor! fb style)
      (draw-walls! fb style))))
-(defn tint-columns!
-  "Tints red the screen columns of every ray `i` with `(aget flags i)` = 1,
-  for the accuracy overlay; `n` is the ray count. Returns `fb`."
-  [^Framebuffer fb flags n]
-  (let [w (.-width fb) h (.-height fb) px (.-pixels fb)]
-    (loop [x 0]
-      (when (< x w)
-        (when (= 1 (aget flags (js/Math.floor (/ (* x n) w))))
-          (loop [y 0]
-            (when (< y h)
-              (let [i (+ (* y w) x) p (aget px i)]
-                ;; halfway to pure red: red channel (r + 255) / 2, green and blue halved
-                (aset px i (unsigned-bit-shift-right
-                            (bit-or (bit-shift-left 255 24)
-                                    (bit-shift-left (bit-shift-right (bit-and p 0xff0000) 17) 16)
-                                    (bit-shift-left (bit-shift-right (bit-and p 0xff00) 9) 8)
-                                    (+ 128 (bit-shift-right (bit-and p 0xff) 1)))
-                            0)))
-              (recur (inc y)))))
-        (recur (inc x))))
-    fb))
-
-(defn fill-rect!
-  "Fills the pixels [x0, x1) x [y0, y1) (integers, clipped to the
-  framebuffer) with `colour`. Returns nil."
-  [^Framebuffer fb x0 y0 x1 y1 colour]
-  (let [w (.-width fb) px (.-pixels fb)
-        x0 (max 0 x0) y0 (max 0 y0) x1 (min w x1) y1 (min (.-height fb) y1)]
-    (when (< x0 x1)
-      (loop [y y0]
-        (when (< y y1)
-          (.fill px colour (+ (* y w) x0) (+ (* y w) x1))
-          (recur (inc y)))))))
-
-(defn draw-line!
-  "A one-pixel line from (x0, y0) to (x1, y1), pixels, clipped to the box
-  [bx0, bx1) x [by0, by1)."
-  [^Framebuffer fb x0 y0 x1 y1 colour bx0 by0 bx1 by1]
-  (let [w (.-width fb) px (.-pixels fb)
-        ;; a line from inside the box is outside it after box-width +
-        ;; box-height pixels: shorten longer ones (a missed ray's end point can
-        ;; be very far away) so the loop stays bounded by the box
-        far (+ (- bx1 bx0) (- by1 by0))
-        len (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)))
-        k (if (> len far) (/ far len) 1)
-        x1 (+ x0 (* k (- x1 x0))) y1 (+ y0 (* k (- y1 y0)))
-        n (js/Math.ceil (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)) 1))
-        sx (/ (- x1 x0) n) sy (/ (- y1 y0) n)]
-    (loop [k 0]
-      (when (<= k n)
-        (let [x (js/Math.floor (+ x0 (* k sx))) y (js/Math.floor (+ y0 (* k sy)))]
-          (when (and (>= x bx0) (< x bx1) (>= y by0) (< y by1))
-            (aset px (+ (* y w) x) colour))
-          (recur (inc k)))))))
-
-(defn minimap-layout
-  "Where the minimap goes on a `width` x `height` framebuffer for `grid`:
-  `{:x :y :w :h :scale}` in pixels (scale = pixels per map cell), at most a
-  quarter of the width and a third of the height, 8 px from the top left."
-  [width height grid]
-  (let [gw (:width grid) gh (:height grid)
-        scale (max 1 (js/Math.floor (min (/ (* width 0.25) gw) (/ (* height 0.34) gh))))]
-    {:x 8 :y 8 :scale scale
-     :w (min (* scale gw) (js/Math.floor (* width 0.25)))
-     :h (min (* scale gh) (js/Math.floor (* height 0.34)))}))
-
-(defn minimap-view
-  "The minimap's `minimap-layout` on a `width` x `height` framebuffer for
-  `grid` with the player at `[px py]` (map units), plus `:ox` `:oy`, the
-  pixels the map is scrolled by (a map bigger than the box scrolls with the
-  player): map point (mx, my) is drawn at (x + mx*scale - ox, y + my*scale - oy)."
-  [width height grid [px py]]
-  (let [{:keys [w h scale] :as l} (minimap-layout width height grid)]
-    (assoc l
-           :ox (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2))))
-           :oy (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2)))))))
-
-(defn view-cell
-  "The map cell `[x y]` (integers) under pixel (sx, sy) of a view `v` of
-  `minimap-view`'s shape, or nil outside its box."
-  [{:keys [x y w h scale ox oy]} sx sy]
-  (when (and (>= sx x) (< sx (+ x w)) (>= sy y) (< sy (+ y h)))
-    [(js/Math.floor (/ (+ (- sx x) ox) scale)) (js/Math.floor (/ (+ (- sy y) oy) scale))]))
-
-(defn mark-column!
-  "Outlines the screen columns of ray `i` of `n` (the chosen ray of the
-  explain mode) with two bright vertical lines, at least 3 pixels apart.
-  Returns `fb`."
-  [^Framebuffer fb i n]
-  (let [w (.-width fb) h (.-height fb)
-        x0 (js/Math.ceil (/ (* i w) n)) x1 (js/Math.ceil (/ (* (inc i) w) n))
-        x0 (js/Math.min x0 (- x1 1)) c (js/Math.floor (/ (+ x0 x1) 2))
-        l (js/Math.min (- x0 1) (- c 2)) r (js/Math.max x1 (+ c 2))
-        colour (rgb 80 240 255)]
-    (fill-rect! fb l 0 (inc l) h colour)
-    (fill-rect! fb r 0 (inc r) h colour)
-    fb))
-
-(defn draw-minimap!
-  "Draws a top-down map in the top left corner: walls in their colours, the
-  rays of `rays` from `pos` (map units) to their hit points, and the player.
-  Draws at most `max-lines` rays (evenly picked). Returns `fb`."
-  ([fb grid rays pos] (draw-minimap! fb grid rays pos 128))
-  ([^Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines]
-   (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos)
-         gw (:width grid) tiles (:tiles grid)
-         floor-c (rgb 20 20 26)
-         ray-c (rgb 250 230 120)
-         x1 (+ x w) y1 (+ y h)]
-     (fill-rect! fb x y x1 y1 floor-c)
-     (let [c0 (js/Math.floor (/ ox scale)) c1 (min gw (js/Math.ceil (/ (+ ox w) scale)))
-           r0 (js/Math.floor (/ oy scale)) r1 (min (:height grid) (js/Math.ceil (/ (+ oy h) scale)))]
-       (loop [cy r0]
-         (when (< cy r1)
-           (loop [cx c0]
-             (when (< cx c1)
-               (let [t (aget tiles (+ (* cy gw) cx))]
-                 (when (and (pos? t) (< t 128))
-                   (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
-                     (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
-                                 (aget palette (* 2 t))))))
-               (recur (inc cx))))
-           (recur (inc cy)))))
-     (let [n (.-n rays)
-           every (max 1 (js/Math.ceil (/ n max-lines)))
-           sx (- (+ x (* px scale)) ox) sy (- (+ y (* py scale)) oy)
-           hx (.-hit-x rays) hy (.-hit-y rays)]
-       (loop [i 0]
-         (when (< i n)
-           (draw-line! fb sx sy
-                       (- (+ x (* (aget hx i) scale)) ox) (- (+ y (* (aget hy i) scale)) oy)
-                       ray-c x y x1 y1)
-           (recur (+ i every))))
-       (fill-rect! fb (- (js/Math.round sx) 2) (- (js/Math.round sy) 2)
-                   (+ (js/Math.round sx) 2) (+ (js/Math.round sy) 2) (rgb 255 80 80)))
-     fb)))

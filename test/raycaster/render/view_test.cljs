@@ -1,68 +1,18 @@
-(ns raycaster.render-test
-  "Frames drawn into a framebuffer, checked pixel by pixel: wall slice height
-  and colour, ceiling and floor, side shading, misses, rays shared by
-  neighbouring columns, and the minimap. Runs under Node and in the browser."
+(ns raycaster.render.view-test
+  "Frames of the 3D view drawn into a framebuffer, checked pixel by pixel:
+  wall slice height and colour, ceiling and floor, side shading, fog,
+  misses, rays shared by neighbouring columns, textured walls and floor.
+  Runs under Node and in the browser."
   (:require [cljs.test :refer-macros [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
-            [raycaster.render :as render]
+            [raycaster.render.frames :as f :refer [room open-field no-fog frame pixel column opaque wall-rows ceiling? floor? code wall-colour tile-3]]
+            [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]
             [raycaster.test-util :as tu]
             [raycaster.texture :as tex]))
-
-(def ^:private room
-  ;; @ at cell (1, 2): the player stands at (1.5, 2.5). Looking along +x the
-  ;; centre ray meets tile 3 at x = 5 (distance 3.5, an x side); looking
-  ;; along +y it meets tile 3 at y = 4 (distance 1.5, a y side).
-  (grid/parse (str "#######\n"
-                   "#.....#\n"
-                   "#@...3#\n"
-                   "#.....#\n"
-                   "#3#####\n")
-              "room"))
-
-(def ^:private open-field
-  (grid/parse (str ".....\n" "..@..\n" ".....\n") "open"))
-
-(def ^:private no-fog {:fog-distance nil})
-
-(defn- frame
-  "Casts `n` rays from `camera` on `g` and draws them into a `w` x `h`
-  framebuffer; returns [framebuffer rays]."
-  ([g camera n w h] (frame g camera n w h {}))
-  ([g camera n w h {:keys [method projection style] :or {method :dda projection :fan style no-fog}}]
-   (let [rays (cast/ray-buffer n)
-         fb (render/framebuffer w h)]
-     (camera/cast-view! rays g camera projection (cast/check-options {:method method}))
-     (render/draw-view! fb rays style)
-     [fb rays])))
-
-(defn- pixel [^render/Framebuffer fb x y]
-  (render/channels (aget (.-pixels fb) (+ (* y (.-width fb)) x))))
-
-(defn- column [^render/Framebuffer fb x]
-  (mapv #(pixel fb x %) (range (.-height fb))))
-
-(defn- opaque [[r g b]] [r g b 255])
-
-(defn- wall-rows
-  "The rows of column `x` whose pixel is `rgba`."
-  [^render/Framebuffer fb x rgba]
-  (filterv #(= rgba (pixel fb x %)) (range (.-height fb))))
-
-(defn- ceiling? [[r _ b a]] (and (= 255 a) (> b r)))
-(defn- floor? [[r _ b a]] (and (= 255 a) (> r b)))
-
-(defn- code [^string c] (.charCodeAt c 0))
-
-(defn- wall-colour
-  "The unfogged pixel of tile `t` on side `side` (0 x, 1 y: 70%, truncated)."
-  [t side]
-  (let [[r g b] (render/tile-rgb t)
-        k (if (= 1 side) 0.7 1)]
-    [(js/Math.trunc (* k r)) (js/Math.trunc (* k g)) (js/Math.trunc (* k b)) 255]))
-
-(def ^:private tile-3 (opaque (render/tile-rgb (code "3"))))
 
 (deftest centre-column-wall-slice
   (doseq [method [:dda :subcell :march]]
@@ -81,7 +31,7 @@
         (testing "ceiling above the slice, floor below it"
           (is (every? ceiling? (map #(pixel fb centre %) (range 0 (first rows)))))
           (is (every? floor? (map #(pixel fb centre %) (range (inc (peek rows)) h))))
-          (is (= (opaque (second (:ceiling render/default-style))) (pixel fb centre 0))
+          (is (= (opaque (second (:ceiling view/default-style))) (pixel fb centre 0))
               "the top row has the ceiling's edge colour"))))))
 
 (deftest closer-walls-are-taller
@@ -110,7 +60,7 @@
 (deftest fog-blends-towards-the-fog-colour
   (let [[fb] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} 33 33 120 {:style {}})
         [r g b] (pixel fb 16 60)
-        [fr fg fbl] (:fog render/default-style)
+        [fr fg fbl] (:fog view/default-style)
         [tr tg tb] tile-3]
     (testing "with the default fog the wall colour lies between the tile and fog colours"
       (is (not= tile-3 (pixel fb 16 60)))
@@ -142,27 +92,6 @@
           (is (<= (js/Math.abs (- walls (min h (/ h d)))) 2)
               (str "ray " r " distance " d ": " walls " wall rows")))))))
 
-(deftest minimap-draws-walls-and-player
-  (let [w 256, h 128, pos [1.5 2.5]
-        [fb ^cast/RayBuffer rays] (frame room {:pos pos :angle 0 :fov 66} 33 w h)
-        _ (render/draw-minimap! fb room rays pos)
-        {:keys [x y scale] :as layout} (render/minimap-layout w h room)
-        px (js/Math.round (+ x (* 1.5 scale)))
-        py (js/Math.round (+ y (* 2.5 scale)))
-        marker [255 80 80 255]]
-    (is (= 8 scale) (str layout))
-    (testing "the player marker, a small red square at the player's cell"
-      (is (= marker (pixel fb px py)))
-      (is (= marker (pixel fb (- px 2) (- py 2))))
-      (is (not= marker (pixel fb (+ px 3) py)))
-      (is (= 16 (count (for [xx (range w) yy (range (quot h 2)) :when (= marker (pixel fb xx yy))] 1)))))
-    (testing "wall cells in their tile colours, empty cells dark"
-      (is (= (opaque (render/tile-rgb (code "#"))) (pixel fb (+ x 2) (+ y 2))))
-      (is (= tile-3 (pixel fb (+ x (* 5 scale) 3) (+ y (* 2 scale) 3))))
-      (is (= [20 20 26 255] (pixel fb (+ x (* 3 scale) 1) (+ y (* 1 scale) 1)))))
-    (testing "rays are drawn from the player"
-      (is (= [250 230 120 255] (pixel fb (+ px 6) py)) "the centre ray, along +x"))))
-
 ;; --- textures ------------------------------------------------------------------
 
 (def ^:private textured {:fog-distance nil :textured-walls? true :textured-floor? true})
@@ -177,8 +106,8 @@
 (deftest v-clipping-at-columns-taller-than-the-screen
   (testing "a wall at d = 1/4 is 4 screens tall: the screen shows its middle half"
     (let [h 80
-          [top bottom v0 vstep] (render/wall-span h 0.25)
-          rows (render/column-texels h 0.25)]
+          [top bottom v0 vstep] (view/wall-span h 0.25)
+          rows (view/column-texels h 0.25)]
       (is (= [0 80 24.1 0.2] [top bottom v0 vstep]) "the top edge is 120 px above the screen: (0.5 + 120) x 0.2")
       (is (= 80 (count rows)))
       (is (= 24 (first rows)) "row 0's centre is 120.5 px below the top edge: 24.1 texels")
@@ -186,7 +115,7 @@
       (is (= [31 32] [(nth rows 39) (nth rows 40)]) "the centre reaches texel 32")
       (is (apply <= rows) "v only grows down the column")))
   (testing "an unclipped column starts at texel 0 and ends at 63"
-    (let [rows (render/column-texels 80 2)]
+    (let [rows (view/column-texels 80 2)]
       (is (= 40 (count rows)))
       (is (= [0 63] [(first rows) (peek rows)]))
       (is (every? #{1 2} (map - (rest rows) rows))
@@ -198,15 +127,15 @@
           [fb rays] (textured-frame room cam n n h :plane)
           d (aget (.-dist rays) c)
           u (js/Math.floor (* 64 (- (aget (.-hit-y rays) c) 2)))
-          want (mapv #(tex/wall-texel @render/textures (.charCodeAt "3" 0) u % false)
-                     (render/column-texels h d))]
+          want (mapv #(tex/wall-texel @view/textures (.charCodeAt "3" 0) u % false)
+                     (view/column-texels h d))]
       (is (= 0.25 d))
       (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range h)))))))
 
 (deftest floor-distance-per-row
   (testing "row y of a view h tall sees the floor at h / (2y + 1 - h)"
     (doseq [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
-      (is (= d (render/row-distance h y)) (str "h " h " row " y))))
+      (is (= d (view/row-distance h y)) (str "h " h " row " y))))
   (testing "the floor pixel at (x, y) is the floor texel under origin + D dir / corr"
     ;; (the plane's rows are stepped in fixed point, a few hundredths of a
     ;; texel off at most: near a texel's edge either neighbour may show)
@@ -214,7 +143,7 @@
             [w h] [[64 48] [301 97]]]
       (let [cam {:pos [2.25 1.75] :angle 40 :fov 70}
             [fb rays] (textured-frame room cam w w h projection)
-            ts @render/textures
+            ts @view/textures
             texels (fn [c] (let [t (* 64 c) f (js/Math.floor t)]
                              (set (map #(bit-and % 63)
                                        (cond (< (- t f) 0.05) [f (dec f)]
@@ -223,7 +152,7 @@
             checked (atom 0)]
         (doseq [x (distinct [0 7 31 50 (dec w) (quot w 3)]) y (distinct [(dec h) (- h 4) (- h 8) (quot (* 2 h) 3)])
                 :let [r x
-                      dd (render/row-distance h y)
+                      dd (view/row-distance h y)
                       k (/ dd (aget (.-corr rays) r))
                       fx (+ 2.25 (* k (aget (.-dir-x rays) r)))
                       fy (+ 1.75 (* k (aget (.-dir-y rays) r)))
@@ -289,15 +218,15 @@
           u (js/Math.floor (* 64 (tex/face-u 1 (aget (.-dir-x rays) 16) (aget (.-dir-y rays) 16)
                                              (aget (.-hit-x rays) 16) (aget (.-hit-y rays) 16)
                                              (aget (.-cell-x rays) 16) (aget (.-cell-y rays) 16))))
-          v (nth (render/column-texels 60 d) (- 30 (first (render/wall-span 60 d))))
+          v (nth (view/column-texels 60 d) (- 30 (first (view/wall-span 60 d))))
           p (aget (.-pixels fb) (+ (* 30 33) 16))
           q (aget (.-pixels fogged) (+ (* 30 33) 16))
-          [fr fg fbl] (:fog render/default-style)]
+          [fr fg fbl] (:fog view/default-style)]
       (is (= 1 (aget (.-side rays) 16)))
-      (is (= (tex/wall-texel @render/textures (.charCodeAt "3" 0) u v true) p))
+      (is (= (tex/wall-texel @view/textures (.charCodeAt "3" 0) u v true) p))
       (is (not= p q))
       (is (every? (fn [[c t f]] (<= (min t f) c (max t f)))
-                  (map vector (render/channels q) (render/channels p) [fr fg fbl]))))))
+                  (map vector (pixels/channels q) (pixels/channels p) [fr fg fbl]))))))
 
 (deftest flat-is-the-default-and-textures-change-the-picture
   (let [cam {:pos [1.5 2.5] :angle 20 :fov 66}
@@ -306,32 +235,3 @@
     (is (not= (vec (js/Array.from (.-pixels flat))) (vec (js/Array.from (.-pixels tex)))))
     (is (< (count (set (js/Array.from (.-pixels flat)))) (count (set (js/Array.from (.-pixels tex))))))))
 
-(deftest minimap-view-maps-pixels-to-cells
-  (let [v (render/minimap-view 256 128 room [1.5 2.5])
-        {:keys [x y scale]} v]
-    (is (= [0 0] [(:ox v) (:oy v)]) "a small map does not scroll")
-    (is (= [1 2] (render/view-cell v (+ x (* 1.5 scale)) (+ y (* 2.5 scale)))))
-    (is (= [0 0] (render/view-cell v x y)))
-    (is (nil? (render/view-cell v (dec x) y)) "edge case: just outside the box")
-    (is (nil? (render/view-cell v (+ x (:w v)) y))))
-  (testing "a map bigger than the box scrolls with the player, and cells follow"
-    (let [big (grid/parse (apply str (interpose "\n" (repeat 40 (apply str (repeat 200 ".")))) ) "big")
-          v (render/minimap-view 256 128 big [150.5 30.5])
-          {:keys [x y scale ox oy]} v]
-      (is (pos? ox))
-      (is (= [150 30] (render/view-cell v (- (+ x (* 150.5 scale)) ox) (- (+ y (* 30.5 scale)) oy)))))))
-
-(deftest mark-column-outlines-the-ray's-columns
-  (let [fb (render/framebuffer 64 8)
-        mark [80 240 255 255]]
-    (render/mark-column! fb 2 8)
-    ;; ray 2 of 8 covers columns 16..23: lines at 15 and 24
-    (is (= mark (pixel fb 15 0)))
-    (is (= mark (pixel fb 24 7)))
-    (is (= 16 (count (for [x (range 64) y (range 8) :when (= mark (pixel fb x y))] 1))))
-    (testing "edge case: one ray per column still leaves a gap between the lines"
-      (let [fb (render/framebuffer 64 8)]
-        (render/mark-column! fb 10 64)
-        (is (= mark (pixel fb 8 0)))
-        (is (= mark (pixel fb 12 0)))
-        (is (not= mark (pixel fb 10 0)))))))

@@ -1,0 +1,74 @@
+(ns raycaster.render.minimap
+  "The minimap in the top left corner of the 3D view: where it goes, which
+  map cell a pixel of it shows (the page's map editor), and drawing it."
+  (:require [raycaster.cast :as cast]
+            [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :as pixels :refer [rgb fill-rect! draw-line!]]))
+
+(defn minimap-layout
+  "Where the minimap goes on a `width` x `height` framebuffer for `grid`:
+  `{:x :y :w :h :scale}` in pixels (scale = pixels per map cell), at most a
+  quarter of the width and a third of the height, 8 px from the top left."
+  [width height grid]
+  (let [gw (:width grid) gh (:height grid)
+        scale (max 1 (js/Math.floor (min (/ (* width 0.25) gw) (/ (* height 0.34) gh))))]
+    {:x 8 :y 8 :scale scale
+     :w (min (* scale gw) (js/Math.floor (* width 0.25)))
+     :h (min (* scale gh) (js/Math.floor (* height 0.34)))}))
+
+(defn minimap-view
+  "The minimap's `minimap-layout` on a `width` x `height` framebuffer for
+  `grid` with the player at `[px py]` (map units), plus `:ox` `:oy`, the
+  pixels the map is scrolled by (a map bigger than the box scrolls with the
+  player): map point (mx, my) is drawn at (x + mx*scale - ox, y + my*scale - oy)."
+  [width height grid [px py]]
+  (let [{:keys [w h scale] :as l} (minimap-layout width height grid)]
+    (assoc l
+           :ox (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2))))
+           :oy (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2)))))))
+
+(defn view-cell
+  "The map cell `[x y]` (integers) under pixel (sx, sy) of a view `v` of
+  `minimap-view`'s shape, or nil outside its box."
+  [{:keys [x y w h scale ox oy]} sx sy]
+  (when (and (>= sx x) (< sx (+ x w)) (>= sy y) (< sy (+ y h)))
+    [(js/Math.floor (/ (+ (- sx x) ox) scale)) (js/Math.floor (/ (+ (- sy y) oy) scale))]))
+
+(defn draw-minimap!
+  "Draws a top-down map in the top left corner: walls in their colours, the
+  rays of `rays` from `pos` (map units) to their hit points, and the player.
+  Draws at most `max-lines` rays (evenly picked). Returns `fb`."
+  ([fb grid rays pos] (draw-minimap! fb grid rays pos 128))
+  ([^pixels/Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines]
+   (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos)
+         gw (:width grid) tiles (:tiles grid)
+         floor-c (rgb 20 20 26)
+         ray-c (rgb 250 230 120)
+         x1 (+ x w) y1 (+ y h)]
+     (fill-rect! fb x y x1 y1 floor-c)
+     (let [c0 (js/Math.floor (/ ox scale)) c1 (min gw (js/Math.ceil (/ (+ ox w) scale)))
+           r0 (js/Math.floor (/ oy scale)) r1 (min (:height grid) (js/Math.ceil (/ (+ oy h) scale)))]
+       (loop [cy r0]
+         (when (< cy r1)
+           (loop [cx c0]
+             (when (< cx c1)
+               (let [t (aget tiles (+ (* cy gw) cx))]
+                 (when (and (pos? t) (< t 128))
+                   (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
+                     (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
+                                 (aget palette/wall-pixels (* 2 t))))))
+               (recur (inc cx))))
+           (recur (inc cy)))))
+     (let [n (.-n rays)
+           every (max 1 (js/Math.ceil (/ n max-lines)))
+           sx (- (+ x (* px scale)) ox) sy (- (+ y (* py scale)) oy)
+           hx (.-hit-x rays) hy (.-hit-y rays)]
+       (loop [i 0]
+         (when (< i n)
+           (draw-line! fb sx sy
+                       (- (+ x (* (aget hx i) scale)) ox) (- (+ y (* (aget hy i) scale)) oy)
+                       ray-c x y x1 y1)
+           (recur (+ i every))))
+       (fill-rect! fb (- (js/Math.round sx) 2) (- (js/Math.round sy) 2)
+                   (+ (js/Math.round sx) 2) (+ (js/Math.round sy) 2) (rgb 255 80 80)))
+     fb)))

@@ -1,0 +1,82 @@
+(ns raycaster.render.pixels
+  "The framebuffer and its pixel primitives: a `Uint32Array` of RGBA pixels
+  that the page wraps in an `ImageData` and the CLI encodes as PNG. Nothing
+  here touches a canvas, so frames render under Node and in tests. The 3D
+  view (`raycaster.render.view`), the overlays, the minimap and the explain
+  mode's top-down view all draw through these.")
+
+(deftype Framebuffer [width height pixels bytes all
+                      ;; per-frame scratch of the 3D view, written by
+                      ;; raycaster.render.view/prepare-columns! (one slot per screen column or row): deliberate mutation, reused every frame
+                      top v0 vstep texel alpha colour kx ky line
+                      head next row-bg row-dist])
+
+(defn framebuffer
+  "A `width` x `height` pixel framebuffer, all pixels transparent black.
+  `pixels` is a Uint32Array, `bytes` a Uint8ClampedArray over the same
+  memory (RGBA order, as `ImageData` wants); the rest is scratch the
+  passes reuse (two spare rows after the image, per-column and per-row
+  arrays). The passes write pixels through `all`, an Int32Array over the
+  image and the spare rows: an opaque pixel read as a signed 32-bit
+  integer is a small negative number, which V8 keeps unboxed (a Uint32
+  above 2^31 is a double)."
+  [width height]
+  (let [n (* width height)
+        buf (js/ArrayBuffer. (* 4 (+ n (* 2 width))))
+        row-dist (js/Float64Array. height)]
+    ;; the floor distance of each row below the horizon (raycaster.render.view/row-distance)
+    (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
+    (Framebuffer. width height (js/Uint32Array. buf 0 n) (js/Uint8ClampedArray. buf 0 (* 4 n))
+                  (js/Int32Array. buf)
+                  (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
+                  (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
+                  (js/Float64Array. width) (js/Float64Array. width) (js/Float64Array. 5)
+                  (js/Int32Array. (inc height)) (js/Int32Array. width)
+                  (js/Int32Array. height) row-dist)))
+
+(defn rgb
+  "An opaque pixel value from 0-255 channels, for a little-endian
+  Uint32Array over RGBA bytes (every platform this runs on)."
+  [r g b]
+  (unsigned-bit-shift-right
+   (bit-or (bit-shift-left 255 24) (bit-shift-left b 16) (bit-shift-left g 8) r) 0))
+
+(defn channels
+  "The [r g b a] channels (0-255) of pixel value `p`."
+  [p]
+  [(bit-and p 255) (bit-and (unsigned-bit-shift-right p 8) 255)
+   (bit-and (unsigned-bit-shift-right p 16) 255) (unsigned-bit-shift-right p 24)])
+
+(defn fill-rect!
+  "Fills the pixels [x0, x1) x [y0, y1) (integers, clipped to the
+  framebuffer) with `colour`. Returns nil."
+  [^Framebuffer fb x0 y0 x1 y1 colour]
+  (let [w (.-width fb) px (.-pixels fb)
+        x0 (max 0 x0) y0 (max 0 y0) x1 (min w x1) y1 (min (.-height fb) y1)]
+    (when (< x0 x1)
+      (loop [y y0]
+        (when (< y y1)
+          (.fill px colour (+ (* y w) x0) (+ (* y w) x1))
+          (recur (inc y)))))))
+
+(defn draw-line!
+  "A one-pixel line from (x0, y0) to (x1, y1), pixels, clipped to the box
+  [bx0, bx1) x [by0, by1)."
+  [^Framebuffer fb x0 y0 x1 y1 colour bx0 by0 bx1 by1]
+  (let [w (.-width fb) px (.-pixels fb)
+        ;; a line from inside the box is outside it after box-width +
+        ;; box-height pixels: shorten longer ones (a missed ray's end point can
+        ;; be very far away) so the loop stays bounded by the box
+        far (+ (- bx1 bx0) (- by1 by0))
+        len (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)))
+        k (if (> len far) (/ far len) 1)
+        x1 (+ x0 (* k (- x1 x0))) y1 (+ y0 (* k (- y1 y0)))
+        n (js/Math.ceil (js/Math.max (js/Math.abs (- x1 x0)) (js/Math.abs (- y1 y0)) 1))
+        sx (/ (- x1 x0) n) sy (/ (- y1 y0) n)]
+    (loop [k 0]
+      (when (<= k n)
+        (let [x (js/Math.floor (+ x0 (* k sx))) y (js/Math.floor (+ y0 (* k sy)))]
+          (when (and (>= x bx0) (< x bx1) (>= y by0) (< y by1))
+            (aset px (+ (* y w) x) colour))
+          (recur (inc k)))))))
+

@@ -1,0 +1,46 @@
+(ns raycaster.render.minimap-test
+  "The minimap: its walls, rays and player marker, and which map cell a
+  pixel of it shows."
+  (:require [cljs.test :refer-macros [deftest is testing]]
+            [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
+            [raycaster.render.frames :as f :refer [room open-field no-fog frame pixel column opaque wall-rows ceiling? floor? code wall-colour tile-3]]
+            [raycaster.render.minimap :as minimap]
+            [raycaster.render.palette :as palette]))
+
+(deftest minimap-draws-walls-and-player
+  (let [w 256, h 128, pos [1.5 2.5]
+        [fb ^cast/RayBuffer rays] (frame room {:pos pos :angle 0 :fov 66} 33 w h)
+        _ (minimap/draw-minimap! fb room rays pos)
+        {:keys [x y scale] :as layout} (minimap/minimap-layout w h room)
+        px (js/Math.round (+ x (* 1.5 scale)))
+        py (js/Math.round (+ y (* 2.5 scale)))
+        marker [255 80 80 255]]
+    (is (= 8 scale) (str layout))
+    (testing "the player marker, a small red square at the player's cell"
+      (is (= marker (pixel fb px py)))
+      (is (= marker (pixel fb (- px 2) (- py 2))))
+      (is (not= marker (pixel fb (+ px 3) py)))
+      (is (= 16 (count (for [xx (range w) yy (range (quot h 2)) :when (= marker (pixel fb xx yy))] 1)))))
+    (testing "wall cells in their tile colours, empty cells dark"
+      (is (= (opaque (palette/tile-rgb (code "#"))) (pixel fb (+ x 2) (+ y 2))))
+      (is (= tile-3 (pixel fb (+ x (* 5 scale) 3) (+ y (* 2 scale) 3))))
+      (is (= [20 20 26 255] (pixel fb (+ x (* 3 scale) 1) (+ y (* 1 scale) 1)))))
+    (testing "rays are drawn from the player"
+      (is (= [250 230 120 255] (pixel fb (+ px 6) py)) "the centre ray, along +x"))))
+
+(deftest minimap-view-maps-pixels-to-cells
+  (let [v (minimap/minimap-view 256 128 room [1.5 2.5])
+        {:keys [x y scale]} v]
+    (is (= [0 0] [(:ox v) (:oy v)]) "a small map does not scroll")
+    (is (= [1 2] (minimap/view-cell v (+ x (* 1.5 scale)) (+ y (* 2.5 scale)))))
+    (is (= [0 0] (minimap/view-cell v x y)))
+    (is (nil? (minimap/view-cell v (dec x) y)) "edge case: just outside the box")
+    (is (nil? (minimap/view-cell v (+ x (:w v)) y))))
+  (testing "a map bigger than the box scrolls with the player, and cells follow"
+    (let [big (grid/parse (apply str (interpose "\n" (repeat 40 (apply str (repeat 200 ".")))) ) "big")
+          v (minimap/minimap-view 256 128 big [150.5 30.5])
+          {:keys [x y scale ox oy]} v]
+      (is (pos? ox))
+      (is (= [150 30] (minimap/view-cell v (- (+ x (* 150.5 scale)) ox) (- (+ y (* 30.5 scale)) oy)))))))
+
