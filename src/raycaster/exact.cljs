@@ -12,9 +12,10 @@
   Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint16Array) of
   length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code).
 
-  Depends on no other project namespace. `raycaster.cast` uses
+  Of the project it uses only `raycaster.grid` (what is a wall). `raycaster.cast` uses
   `compare-crossings` as the exact fallback of its float decisions, and
-  `cast-exact` for the rare direction its float walk cannot represent.")
+  `cast-exact` for the rare direction its float walk cannot represent."
+  (:require [raycaster.grid :as grid]))
 
 ;; ---------------------------------------------------------------------------
 ;; BigInt primitives. js* keeps these plain JS operators on BigInt values; cljs
@@ -195,15 +196,6 @@
 
 ;; ---------------------------------------------------------------------------
 ;; Grid
-
-(defn solid?
-  "True iff (x, y) (integer Numbers) is inside the grid and its tile is non-zero."
-  [{:keys [width height tiles]} x y]
-  (and (<= 0 x) (< x width) (<= 0 y) (< y height)
-       (not (zero? (aget ^js tiles (+ (* y width) x))))))
-
-(defn- tile-at [{:keys [width tiles]} x y]
-  (aget ^js tiles (+ (* y width) x)))
 
 ;; ---------------------------------------------------------------------------
 ;; The caster
@@ -438,7 +430,7 @@
            (cond
              (not inside0?) [false B0 B1 nil nil 0 start-corner? ties0]
 
-             (solid? grid (bnum cx0) (bnum cy0))
+             (grid/solid? grid (bnum cx0) (bnum cy0))
              [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]
 
              :else
@@ -466,13 +458,13 @@
                    (case which
                      :x (let [ncx (+ cx sx)]
                           (cond (not (in-x? ncx)) [false nx avx nil nil steps corner? ties]
-                                (solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
+                                (grid/solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
                                 :else (recur ncx cy (b+ nx dxn) ny
                                              (if both? (b+ cax inc-ax) cax) cay
                                              steps corner? ties)))
                      :y (let [ncy (+ cy sy)]
                           (cond (not (in-y? ncy)) [false ny avy nil nil steps corner? ties]
-                                (solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
+                                (grid/solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
                                 :else (recur cx ncy nx (b+ ny dyn)
                                              cax (if both? (b+ cay inc-ay) cay)
                                              steps corner? ties)))
@@ -483,7 +475,7 @@
                                   ties)]
                        (cond (not (and (in-x? ncx) (in-y? ncy)))
                              [false nx avx nil nil steps true ties]
-                             (solid? grid ncx ncy)
+                             (grid/solid? grid ncx ncy)
                              [true nx avx [ncx ncy] :corner steps true ties]
                              :else (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
                                           (b+ cax inc-ax) (b+ cay inc-ay)
@@ -524,5 +516,5 @@
                    :length (sqrt-rational->double len-p len-q)
                    :point [(coord ax) (coord ay)]
                    :cell cell
-                   :tile (when hit? (tile-at grid (nth cell 0) (nth cell 1)))
+                   :tile (when hit? (grid/tile grid (nth cell 0) (nth cell 1)))
                    :side (when hit? side)})))))))

@@ -8,7 +8,8 @@
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
             [raycaster.exact :as exact]
-            [raycaster.families :as fam]))
+            [raycaster.families :as fam]
+            [raycaster.grid :as grid]))
 
 ;; --- which ray -----------------------------------------------------------------
 
@@ -190,9 +191,7 @@
 (defn- cell-str [[x y]] (str "(" x ", " y ")"))
 (defn- deg [r] (str (fmt r) " rad (" (fmt (* r (/ 180 js/Math.PI))) "°)"))
 
-(defn- solid-at? [grid [x y]]
-  (and (>= x 0) (< x (:width grid)) (>= y 0) (< y (:height grid))
-       (pos? (aget (:tiles grid) (+ (* y (:width grid)) x)))))
+(defn- solid-at? [grid [x y]] (grid/solid? grid x y))
 
 (defn- cell-words [grid c]
   (cond (not (and (>= (first c) 0) (< (first c) (:width grid))

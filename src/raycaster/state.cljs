@@ -5,7 +5,8 @@
             [raycaster.cast :as cast]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
-            [raycaster.player :as player]))
+            [raycaster.player :as player]
+            [raycaster.render.palette :as wall-palette]))
 
 (def limits
   "Ranges of the numeric settings: FOV in degrees, rays per frame, march step
@@ -172,8 +173,8 @@
 
 (def palette
   "The wall characters the map editor offers: those the renderer gives a
-  named colour (raycaster.render)."
-  ["#" "1" "2" "3" "4" "5" "6" "B" "W" "G"])
+  named colour (raycaster.render.palette)."
+  wall-palette/characters)
 
 (defn set-edit-tile
   "State with `ch` (a string of `palette`) as the editor's wall character;

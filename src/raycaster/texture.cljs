@@ -7,7 +7,9 @@
   framebuffer's format: little-endian RGBA). Four patterns (brick, stone,
   wood planks, metal panels), each wall character tinted by its own colour,
   so the same character always gets the same texture and different
-  characters differ. Pure: nothing here touches the DOM.")
+  characters differ. Pure: nothing here touches the DOM."
+  (:require [raycaster.render.palette :as palette]
+            [raycaster.render.pixels :refer [rgb]]))
 
 (def ^:const size "Texels along each side of a texture." 64)
 (def ^:const bits "log2 of `size`." 6)
@@ -15,14 +17,6 @@
 (def ^:const texels "Texels in one texture." 4096)
 
 (def seed "The seed every texture is generated from." 0x5eed7)
-
-(defn rgb
-  "An opaque pixel value from 0-255 channels (clamped, truncated), for a
-  little-endian Uint32Array over RGBA bytes."
-  [r g b]
-  (let [c (fn [v] (js/Math.max 0 (js/Math.min 255 (js/Math.floor v))))]
-    (unsigned-bit-shift-right
-     (bit-or (bit-shift-left 255 24) (bit-shift-left (c b) 16) (bit-shift-left (c g) 8) (c r)) 0)))
 
 ;; ---------------------------------------------------------------------------
 ;; Deterministic noise
@@ -131,15 +125,12 @@
 
 (def ^:private pattern-fns {:brick brick :stone stone :wood wood :metal metal})
 
-(def ^:private named-patterns
-  {"#" :stone "1" :brick "2" :wood "3" :metal "4" :wood "5" :brick "6" :metal
-   "B" :brick "W" :stone "G" :wood})
-
 (defn tile-pattern
   "The pattern keyword of wall tile code `code` (a char code): a few
-  characters are named, the others cycle through `patterns` by code."
+  characters are named (`raycaster.render.palette/named`), the others
+  cycle through `patterns` by code."
   [code]
-  (or (named-patterns (js/String.fromCharCode code))
+  (or (palette/named-patterns (js/String.fromCharCode code))
       (nth patterns (mod code (count patterns)))))
 
 (defn generate

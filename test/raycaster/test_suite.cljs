@@ -18,6 +18,7 @@
             [raycaster.meter-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
+            [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
             [raycaster.render.view-test]
             [raycaster.stability-test]
@@ -42,6 +43,7 @@
     raycaster.meter-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
+    raycaster.render.palette-test
     raycaster.render.pixels-test
     raycaster.render.view-test
     raycaster.stability-test

@@ -1,14 +1,35 @@
 (ns raycaster.render.palette
-  "The colours of the wall characters: a few characters have named colours,
-  the others a hue hashed from their code; the pixel value of each tile's
+  "The wall characters' looks, defined once: the named characters (the map
+  editor's choices) with their colour and texture pattern, the hashed
+  colour of every other character, and the pixel value of each tile's
   x-facing and darker y-facing side, as the 3D view and the minimap draw
   them."
   (:require [raycaster.render.pixels :refer [rgb]]))
 
-(def ^:private named-colours
-  {"1" [196 64 56] "2" [64 160 80] "3" [64 96 200] "4" [216 184 64]
-   "5" [160 88 192] "6" [64 176 176] "#" [150 150 156] "B" [168 96 64]
-   "W" [220 220 210] "G" [96 120 72]})
+(def named
+  "The wall characters with a name, in the map editor's order: each
+  `[character [r g b] pattern]`, the colour 0-255, the pattern a keyword of
+  `raycaster.texture/patterns`."
+  [["#" [150 150 156] :stone]
+   ["1" [196 64 56] :brick]
+   ["2" [64 160 80] :wood]
+   ["3" [64 96 200] :metal]
+   ["4" [216 184 64] :wood]
+   ["5" [160 88 192] :brick]
+   ["6" [64 176 176] :metal]
+   ["B" [168 96 64] :brick]
+   ["W" [220 220 210] :stone]
+   ["G" [96 120 72] :wood]])
+
+(def characters
+  "The named wall characters (strings), in `named`'s order."
+  (mapv first named))
+
+(def ^:private named-colours (into {} (map (fn [[c rgb _]] [c rgb])) named))
+
+(def named-patterns
+  "The texture pattern keyword of each named character (string)."
+  (into {} (map (fn [[c _ pattern]] [c pattern])) named))
 
 (defn- hue->rgb
   "A saturated colour for hue `h` in [0, 1), as [r g b] 0-255."

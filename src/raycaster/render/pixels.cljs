@@ -34,12 +34,22 @@
                   (js/Int32Array. (inc height)) (js/Int32Array. width)
                   (js/Int32Array. height) row-dist)))
 
+(defn- ^number channel
+  "Channel value `v` floored and clamped into 0..255."
+  [v]
+  (js/Math.max 0 (js/Math.min 255 (js/Math.floor v))))
+
 (defn rgb
-  "An opaque pixel value from 0-255 channels, for a little-endian
-  Uint32Array over RGBA bytes (every platform this runs on)."
+  "An opaque pixel value (a Uint32 number) from channels `r` `g` `b`, each
+  floored and clamped into 0..255, for a little-endian Uint32Array over
+  RGBA bytes (every platform this runs on). The one definition: the
+  textures, the 3D view, the minimap and the top-down view all pack
+  colours with it."
   [r g b]
   (unsigned-bit-shift-right
-   (bit-or (bit-shift-left 255 24) (bit-shift-left b 16) (bit-shift-left g 8) r) 0))
+   (bit-or (bit-shift-left 255 24) (bit-shift-left (channel b) 16)
+           (bit-shift-left (channel g) 8) (channel r))
+   0))
 
 (defn channels
   "The [r g b a] channels (0-255) of pixel value `p`."

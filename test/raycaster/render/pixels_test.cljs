@@ -13,6 +13,9 @@
 (deftest rgb-packs-channels-little-endian
   (is (= [1 2 3 255] (pixels/channels (pixels/rgb 1 2 3))))
   (is (= [255 255 255 255] (pixels/channels (pixels/rgb 255 255 255))))
+  (testing "edge case: channels are floored and clamped into 0..255"
+    (is (= [0 255 7 255] (pixels/channels (pixels/rgb -3 300 7.9))))
+    (is (= [0 0 0 255] (pixels/channels (pixels/rgb ##NaN -0.5 0)))))
   (testing "the bytes view reads the channels in RGBA order"
     (let [fb (pixels/framebuffer 1 1)]
       (aset (.-pixels fb) 0 (pixels/rgb 10 20 30))
