@@ -340,6 +340,165 @@
 (defn- integer-coord? [{:keys [on den]}]
   (bzero? (brem on den)))
 
+(defn- check-ray!
+  "Throws a one-line ex-info unless the origin (ox, oy) and direction
+  (dx, dy) are finite, the direction is non-zero and `max-d` is nil or a
+  number >= 0."
+  [ox oy dx dy max-d]
+  (check-input! "ox" ox) (check-input! "oy" oy)
+  (check-input! "dx" dx) (check-input! "dy" dy)
+  (when (and (zero? dx) (zero? dy))
+    (throw (ex-info "cast-exact: direction must be non-zero" {:direction [dx dy]})))
+  (when (and (some? max-d)
+             (not (and (number? max-d) (>= max-d 0))))
+    (throw (ex-info (str "cast-exact: :max-distance must be a number >= 0, got " max-d)
+                    {:max-distance max-d}))))
+
+(defn- bsign [v] (cond (bneg? v) -1 (bzero? v) 0 :else 1))
+
+(defn- ray-start
+  "The exact start of the ray from (ox, oy) along (dx, dy): `{:ax :ay}` the
+  per-axis rationals (`axis`), `:sx` `:sy` the step signs (-1, 0, 1),
+  `:cx0` `:cy0` the start cell (BigInts), `:x-int?` `:y-int?` whether each
+  origin coordinate lies on a grid line, `:start-corner?` whether the
+  origin is a lattice point the ray leaves diagonally, and `:ties0` the two
+  side cells that corner skips (else [])."
+  [ox oy dx dy]
+  (let [ax (axis ox dx) ay (axis oy dy)
+        sx (bsign (:dn ax)) sy (bsign (:dn ay))
+        cx0 (start-cell ax) cy0 (start-cell ay)
+        x-int? (integer-coord? ax) y-int? (integer-coord? ay)
+        start-corner? (and x-int? y-int? (not= 0 sx) (not= 0 sy))]
+    {:ax ax :ay ay :sx sx :sy sy :cx0 cx0 :cy0 cy0 :x-int? x-int? :y-int? y-int?
+     :start-corner? start-corner?
+     :ties0 (if start-corner?
+              (let [cx (bnum cx0) cy (bnum cy0)]
+                [[(- cx sx) cy] [cx (- cy sy)]])
+              [])}))
+
+(defn- walk-lines
+  "The grid walk from the start cell (inside the map, not a wall) of `ray`
+  (`ray-start`), crossing one grid line (or one lattice corner) per step:
+  the event `[hit? tn td cell side steps corner? ties]` of the first wall
+  entered or of leaving the map, t = tn/td. At an exact corner tie the ray
+  moves diagonally, or with `y-first?` crosses the horizontal line first.
+  Bounded: more than W + H + 4 steps throws (an internal error)."
+  [{:keys [width height] :as grid} {:keys [ax ay sx sy cx0 cy0 start-corner? ties0]} y-first? o d]
+  (let [dxn (:den ax) dyn (:den ay)
+        avx (babs (:dn ax)) avy (babs (:dn ay))
+        in-x? (fn [c] (and (<= 0 c) (< c width)))
+        in-y? (fn [c] (and (<= 0 c) (< c height)))
+        limit (+ width height 4)
+        both? (and (not= 0 sx) (not= 0 sy))
+        ;; t_x = nx/|vx|, t_y = ny/|vy|; compared as ax = nx*|vy| vs
+        ;; ay = ny*|vx| (common denominator |vx||vy|), so each step
+        ;; only adds the per-line increments.
+        nx0 (first-crossing ax cx0) ny0 (first-crossing ay cy0)
+        inc-ax (b* dxn avy) inc-ay (b* dyn avx)]
+    (loop [cx (bnum cx0) cy (bnum cy0)
+           nx nx0 ny ny0
+           cax (b* nx0 avy) cay (b* ny0 avx)
+           steps 0 corner? start-corner? ties ties0]
+      (when (> steps limit)
+        (throw (ex-info "cast-exact: walk did not terminate (internal)"
+                        {:origin o :direction d})))
+      (let [which (cond (zero? sy) :x
+                        (zero? sx) :y
+                        (b< cax cay) :x
+                        (b< cay cax) :y
+                        y-first? :y
+                        :else :corner)
+            steps (inc steps)]
+        (case which
+          :x (let [ncx (+ cx sx)]
+               (cond (not (in-x? ncx)) [false nx avx nil nil steps corner? ties]
+                     (grid/solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
+                     :else (recur ncx cy (b+ nx dxn) ny
+                                  (if both? (b+ cax inc-ax) cax) cay
+                                  steps corner? ties)))
+          :y (let [ncy (+ cy sy)]
+               (cond (not (in-y? ncy)) [false ny avy nil nil steps corner? ties]
+                     (grid/solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
+                     :else (recur cx ncy nx (b+ ny dyn)
+                                  cax (if both? (b+ cay inc-ay) cay)
+                                  steps corner? ties)))
+          :corner
+          (let [ncx (+ cx sx) ncy (+ cy sy)
+                ties (if (< (count ties) max-tie-cells)
+                       (conj ties [ncx cy] [cx ncy])
+                       ties)]
+            (cond (not (and (in-x? ncx) (in-y? ncy)))
+                  [false nx avx nil nil steps true ties]
+                  (grid/solid? grid ncx ncy)
+                  [true nx avx [ncx ncy] :corner steps true ties]
+                  :else (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
+                               (b+ cax inc-ax) (b+ cay inc-ay)
+                               steps true ties))))))))
+
+(defn- walk
+  "The event `[hit? tn td cell side steps corner? ties]` of `ray`
+  (`ray-start`) on `grid`: a miss at t = 0 from outside the map, a hit at
+  t = 0 inside a wall, else `walk-lines`."
+  [{:keys [width height] :as grid} {:keys [cx0 cy0 start-corner? ties0] :as ray} y-first? o d]
+  (cond
+    (not (and (b<= B0 cx0) (b< cx0 (big width)) (b<= B0 cy0) (b< cy0 (big height))))
+    [false B0 B1 nil nil 0 start-corner? ties0]
+
+    (grid/solid? grid (bnum cx0) (bnum cy0))
+    [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]
+
+    :else (walk-lines grid ray y-first? o d)))
+
+(defn- squared-length
+  "The ray's length at t = tn/td, squared, as the exact fraction
+  [len-p len-q] (BigInts)."
+  [{:keys [ax ay]} tn td]
+  ;; |d|^2 = (vx/dxn)^2 + (vy/dyn)^2 = n2 / g^2 over g = max(dxn, dyn)
+  (let [dxn (:den ax) dyn (:den ay)
+        g (bmax dxn dyn)
+        vxg (b* (:dn ax) (bquot g dxn)) vyg (b* (:dn ay) (bquot g dyn))
+        n2 (b+ (b* vxg vxg) (b* vyg vyg))]
+    ;; length^2 = tn^2 n2 / (td g)^2
+    [(b* (b* tn tn) n2) (let [q (b* td g)] (b* q q))]))
+
+(defn- beyond?
+  "True when the exact squared length len-p / len-q exceeds `max-d`
+  squared (nil or ##Inf: never)."
+  [max-d len-p len-q]
+  (and (some? max-d) (js/isFinite max-d)
+       (let [[mn md] (double->rational max-d)]
+         ;; length > D  <=>  len-p * md^2 > mn^2 * len-q
+         (b< (b* (b* mn mn) len-q) (b* len-p (b* md md))))))
+
+(defn- max-distance-result
+  "The result fields of a ray from (ox, oy) along (dx, dy) cut at length
+  `max-d`: a miss, t and the point approximate (see `cast-exact`)."
+  [ox oy dx dy max-d]
+  (let [tmax (/ max-d (js/Math.hypot dx dy))
+        [mn md] (double->rational tmax)]
+    {:hit? false :reason :max-distance
+     :t-num mn :t-den md
+     :length max-d
+     :point [(+ ox (* tmax dx)) (+ oy (* tmax dy))]
+     :cell nil :tile nil :side nil}))
+
+(defn- crossing-result
+  "The result fields of the walk's event: its t, the correctly rounded
+  length (from the exact len-p / len-q) and point, and for a hit its cell,
+  tile and side."
+  [grid {:keys [ax ay]} [hit? tn td cell side] len-p len-q]
+  (let [;; p(t) = on/den + (tn/td)(vn/den) = (on td + tn vn) / (den td)
+        coord (fn [{:keys [on dn den]}]
+                (rational->double (b+ (b* on td) (b* tn dn)) (b* den td)))]
+    {:hit? hit?
+     :reason (if hit? :hit :left-map)
+     :t-num tn :t-den td
+     :length (sqrt-rational->double len-p len-q)
+     :point [(coord ax) (coord ay)]
+     :cell cell
+     :tile (when hit? (grid/tile grid (nth cell 0) (nth cell 1)))
+     :side (when hit? side)}))
+
 (defn cast-exact
   "Cast one ray exactly through grid {:width W :height H :tiles t} (see ns doc).
 
@@ -397,124 +556,17 @@
   ([grid o d] (cast-exact grid o d nil))
   ([grid o d opts]
    (let [ox (nth o 0) oy (nth o 1) dx (nth d 0) dy (nth d 1)
-         max-d (get opts :max-distance)
-         y-first? (= :y-first (get opts :corner))]
-     (check-input! "ox" ox) (check-input! "oy" oy)
-     (check-input! "dx" dx) (check-input! "dy" dy)
-     (when (and (zero? dx) (zero? dy))
-       (throw (ex-info "cast-exact: direction must be non-zero" {:direction [dx dy]})))
-     (when (and (some? max-d)
-                (not (and (number? max-d) (>= max-d 0))))
-       (throw (ex-info (str "cast-exact: :max-distance must be a number >= 0, got " max-d)
-                       {:max-distance max-d})))
-     (let [{:keys [width height]} grid
-           ax (axis ox dx) ay (axis oy dy)
-           vx (:dn ax) vy (:dn ay)
-           dxn (:den ax) dyn (:den ay)
-           avx (babs vx) avy (babs vy)
-           sx (cond (bneg? vx) -1 (bzero? vx) 0 :else 1)
-           sy (cond (bneg? vy) -1 (bzero? vy) 0 :else 1)
-           cx0 (start-cell ax) cy0 (start-cell ay)
-           in-x? (fn [c] (and (<= 0 c) (< c width)))
-           in-y? (fn [c] (and (<= 0 c) (< c height)))
-           inside0? (and (b<= B0 cx0) (b< cx0 (big width))
-                         (b<= B0 cy0) (b< cy0 (big height)))
-           x-int? (integer-coord? ax) y-int? (integer-coord? ay)
-           start-corner? (and x-int? y-int? (not= 0 sx) (not= 0 sy))
-           ties0 (if start-corner?
-                   (let [cx (bnum cx0) cy (bnum cy0)]
-                     [[(- cx sx) cy] [cx (- cy sy)]])
-                   [])
-           ;; Walk. An event is [hit? tn td cell side steps corner? ties].
-           event
-           (cond
-             (not inside0?) [false B0 B1 nil nil 0 start-corner? ties0]
-
-             (grid/solid? grid (bnum cx0) (bnum cy0))
-             [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]
-
-             :else
-             (let [limit (+ width height 4)
-                   both? (and (not= 0 sx) (not= 0 sy))
-                   ;; t_x = nx/|vx|, t_y = ny/|vy|; compared as ax = nx*|vy| vs
-                   ;; ay = ny*|vx| (common denominator |vx||vy|), so each step
-                   ;; only adds the per-line increments.
-                   nx0 (first-crossing ax cx0) ny0 (first-crossing ay cy0)
-                   inc-ax (b* dxn avy) inc-ay (b* dyn avx)]
-               (loop [cx (bnum cx0) cy (bnum cy0)
-                      nx nx0 ny ny0
-                      cax (b* nx0 avy) cay (b* ny0 avx)
-                      steps 0 corner? start-corner? ties ties0]
-                 (when (> steps limit)
-                   (throw (ex-info "cast-exact: walk did not terminate (internal)"
-                                   {:origin [ox oy] :direction [dx dy]})))
-                 (let [which (cond (zero? sy) :x
-                                   (zero? sx) :y
-                                   (b< cax cay) :x
-                                   (b< cay cax) :y
-                                   y-first? :y
-                                   :else :corner)
-                       steps (inc steps)]
-                   (case which
-                     :x (let [ncx (+ cx sx)]
-                          (cond (not (in-x? ncx)) [false nx avx nil nil steps corner? ties]
-                                (grid/solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
-                                :else (recur ncx cy (b+ nx dxn) ny
-                                             (if both? (b+ cax inc-ax) cax) cay
-                                             steps corner? ties)))
-                     :y (let [ncy (+ cy sy)]
-                          (cond (not (in-y? ncy)) [false ny avy nil nil steps corner? ties]
-                                (grid/solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
-                                :else (recur cx ncy nx (b+ ny dyn)
-                                             cax (if both? (b+ cay inc-ay) cay)
-                                             steps corner? ties)))
-                     :corner
-                     (let [ncx (+ cx sx) ncy (+ cy sy)
-                           ties (if (< (count ties) max-tie-cells)
-                                  (conj ties [ncx cy] [cx ncy])
-                                  ties)]
-                       (cond (not (and (in-x? ncx) (in-y? ncy)))
-                             [false nx avx nil nil steps true ties]
-                             (grid/solid? grid ncx ncy)
-                             [true nx avx [ncx ncy] :corner steps true ties]
-                             :else (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
-                                          (b+ cax inc-ax) (b+ cay inc-ay)
-                                          steps true ties))))))))
-           [hit? tn td cell side steps corner? ties] event
-           ;; |d|^2 = (vx/dxn)^2 + (vy/dyn)^2 = n2 / g^2 over g = max(dxn, dyn)
-           g (bmax dxn dyn)
-           vxg (b* vx (bquot g dxn)) vyg (b* vy (bquot g dyn))
-           n2 (b+ (b* vxg vxg) (b* vyg vyg))
-           ;; length^2 = tn^2 n2 / (td g)^2
-           len-p (b* (b* tn tn) n2)
-           len-q (let [q (b* td g)] (b* q q))
-           beyond? (and (some? max-d) (js/isFinite max-d)
-                        (let [[mn md] (double->rational max-d)]
-                          ;; length > D  <=>  len-p * md^2 > mn^2 * len-q
-                          (b< (b* (b* mn mn) len-q) (b* len-p (b* md md)))))
-           common {:steps steps
-                   :corner-tie? (boolean corner?)
-                   :tie-cells ties
-                   :grazing? (or (and (zero? sx) x-int?) (and (zero? sy) y-int?))
-                   :start-on-edge? (or x-int? y-int?)}]
-       (if beyond?
-         (let [tmax (/ max-d (js/Math.hypot dx dy))
-               [mn md] (double->rational tmax)]
-           (merge common
-                  {:hit? false :reason :max-distance
-                   :t-num mn :t-den md
-                   :length max-d
-                   :point [(+ ox (* tmax dx)) (+ oy (* tmax dy))]
-                   :cell nil :tile nil :side nil}))
-         (let [;; p(t) = on/den + (tn/td)(vn/den) = (on td + tn vn) / (den td)
-               coord (fn [{:keys [on dn den]}]
-                       (rational->double (b+ (b* on td) (b* tn dn)) (b* den td)))]
-           (merge common
-                  {:hit? hit?
-                   :reason (if hit? :hit :left-map)
-                   :t-num tn :t-den td
-                   :length (sqrt-rational->double len-p len-q)
-                   :point [(coord ax) (coord ay)]
-                   :cell cell
-                   :tile (when hit? (grid/tile grid (nth cell 0) (nth cell 1)))
-                   :side (when hit? side)})))))))
+         max-d (get opts :max-distance)]
+     (check-ray! ox oy dx dy max-d)
+     (let [{:keys [sx sy x-int? y-int?] :as ray} (ray-start ox oy dx dy)
+           [_ tn td _ _ steps corner? ties :as event]
+           (walk grid ray (= :y-first (get opts :corner)) [ox oy] [dx dy])
+           [len-p len-q] (squared-length ray tn td)]
+       (merge {:steps steps
+               :corner-tie? (boolean corner?)
+               :tie-cells ties
+               :grazing? (or (and (zero? sx) x-int?) (and (zero? sy) y-int?))
+               :start-on-edge? (or x-int? y-int?)}
+              (if (beyond? max-d len-p len-q)
+                (max-distance-result ox oy dx dy max-d)
+                (crossing-result grid ray event len-p len-q)))))))
