@@ -17,7 +17,8 @@
   (:require [raycaster.cast :as cast]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb]]
-            [raycaster.texture :as tex]))
+            [raycaster.texture :as tex])
+  (:require-macros [raycaster.render.view :refer [put-pair!]]))
 
 (def textures
   "The wall, floor and ceiling textures of the tile colours
@@ -114,35 +115,35 @@
   (let [[top bottom v0 vstep] (wall-span h d)]
     (mapv (fn [y] (clamp-texel (wall-v y v0 vstep))) (range top bottom))))
 
-(defn prepare-columns!
-  "Per screen column of `fb`, from the cast RayBuffer `rays` and `style`
-  (merged into `default-style`): the rows its wall covers, its flat colour
-  or texture column, texture step and fog; per row the flat background
-  colour; and, for a textured floor, the floor direction of each column.
-  The passes below read these. Returns `fb`."
-  [^pixels/Framebuffer fb ^cast/RayBuffer rays style]
-  (let [style (full-style style)
-        {:keys [fog fog-distance ceiling floor textured-walls? textured-floor? columns]} style
-        w (.-width fb) h (.-height fb)
+(defn- fog-parts
+  "The fog colour of `style` as [red-blue green] lanes (see `blend`)."
+  [{[fr fg fb] :fog}]
+  [(bit-or fr (bit-shift-left fb 16)) (bit-shift-left fg 8)])
+
+(defn- prepare-wall-columns!
+  "Per screen column x of `fb`, from ray floor(x * n / w) of `rays`: the
+  first row `top` its wall covers (h for a miss), the texture row `v0` at
+  row 0 and `vstep` per row (`wall-span`), the fog weight `alpha`, the
+  fogged flat colour, with `textured-walls?` the atlas offset of its
+  texel column; and the columns linked by `top` (`head`, `next`) for the
+  flat walls pass. `fog-k` is 1 / fog distance (0: none), `frb` `fgg` the
+  fog's lanes (`fog-parts`)."
+  [^pixels/Framebuffer fb ^cast/RayBuffer rays fog-k frb fgg textured-walls?]
+  (let [w (.-width fb) h (.-height fb)
         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
         hit-x (.-hit-x rays) hit-y (.-hit-y rays) cell-x (.-cell-x rays) cell-y (.-cell-y rays)
         dir-x (.-dir-x rays) dir-y (.-dir-y rays)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
-        alpha (.-alpha fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb)
-        row-bg (.-row-bg fb) row-dist (.-row-dist fb)
-        [fr fg fb'] fog
-        fog-k (if fog-distance (/ 1 fog-distance) 0)
-        half (js/Math.floor (/ h 2))
-        [[cr0 cg0 cb0] [cr1 cg1 cb1]] ceiling
-        [[lr0 lg0 lb0] [lr1 lg1 lb1]] floor]
+        alpha (.-alpha fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb)]
     (.fill head -1)
-    ;; deliberate mutation from here on: the scratch arrays are reused every frame
+    ;; deliberate mutation: the scratch arrays are reused every frame
     (loop [x 0]
       (when (< x w)
         (let [r (js/Math.floor (/ (* x n) w))
               t (aget tile r)]
           (if (and (>= t 0) (< t 128))
             (let [d (aget dist r)
+                  ;; wall-span, inlined: no vector per column
                   col-h (/ h d)
                   yt (/ (- h col-h) 2)
                   tp (js/Math.max 0 (js/Math.floor yt))
@@ -154,9 +155,7 @@
               (aset v0 x (* (- 0.5 yt) step))
               (aset vstep x step)
               (aset alpha x a)
-              (aset colour x (if (> a 0)
-                               (blend base a (* a (bit-or fr (bit-shift-left fb' 16))) (* a (bit-shift-left fg 8)))
-                               base))
+              (aset colour x (if (> a 0) (blend base a (* a frb) (* a fgg)) base))
               (when textured-walls?
                 (let [u (tex/face-u s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
                                     (aget cell-x r) (aget cell-y r))]
@@ -167,8 +166,18 @@
                 (aset nxt x (aget head tp))
                 (aset head tp x)))
             (aset top x h))
-          (recur (inc x)))))
-    ;; flat background: the gradients, fogged by each row's floor distance
+          (recur (inc x)))))))
+
+(defn- prepare-background-rows!
+  "Per row of `fb`, its flat background colour `row-bg`: the ceiling
+  gradient (pairs of [r g b], horizon then edge) over the top half, the
+  floor's over the bottom half, fogged by the row's floor distance."
+  [^pixels/Framebuffer fb ceiling floor fog-k frb fgg]
+  (let [h (.-height fb) row-bg (.-row-bg fb) row-dist (.-row-dist fb)
+        half (js/Math.floor (/ h 2))
+        [[cr0 cg0 cb0] [cr1 cg1 cb1]] ceiling
+        [[lr0 lg0 lb0] [lr1 lg1 lb1]] floor]
+    ;; deliberate mutation: the scratch row array
     (loop [y 0]
       (when (< y h)
         (let [floor? (>= y half)
@@ -180,45 +189,68 @@
                   (let [f (/ y (js/Math.max 1 half))]
                     (rgb (lerp cr1 cr0 f) (lerp cg1 cg0 f) (lerp cb1 cb0 f))))
               a (if (> fog-k 0) (fog-alpha (aget row-dist (if floor? y (- h 1 y))) fog-k) 0)]
-          (aset row-bg y (if (> a 0)
-                           (blend c a (* a (bit-or fr (bit-shift-left fb' 16))) (* a (bit-shift-left fg 8)))
-                           c))
-          (recur (inc y)))))
-    (when textured-floor?
-      (let [^cast/RayBuffer cb (or columns rays)
-            cn (.-n cb) cdx (.-dir-x cb) cdy (.-dir-y cb) corr (.-corr cb)
-            kx (.-kx fb) ky (.-ky fb)]
-        ;; a floor point at drawn distance D along column x's ray lies at
-        ;; length D / corr: the same correction that turned its wall's length
-        ;; into the distance its height is drawn from
-        (loop [x 0]
-          (when (< x w)
-            (let [r (js/Math.floor (/ (* x cn) w))
-                  dx (aget cdx r) dy (aget cdy r)
-                  ;; the direction may have any length: per unit of length
-                  c (* (aget corr r) (js/Math.hypot dx dy))]
-              (aset kx x (/ dx c))
-              (aset ky x (/ dy c))
-              (recur (inc x)))))
-        ;; the camera plane's directions lie on a line (the plane projection):
-        ;; then the floor pass steps along it instead of multiplying per pixel
-        (let [line (.-line fb)
-              kx0 (aget kx 0) ky0 (aget ky 0)
-              dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
-              dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
-              linear (loop [x 0]
-                       (cond (>= x w) true
-                             (or (> (js/Math.abs (- (aget kx x) (+ kx0 (* x dkx)))) 1e-9)
-                                 (> (js/Math.abs (- (aget ky x) (+ ky0 (* x dky)))) 1e-9)) false
-                             :else (recur (inc x))))]
-          (aset line 0 (if linear 1 0))
-          (aset line 1 kx0) (aset line 2 dkx) (aset line 3 ky0) (aset line 4 dky))))
-    fb))
+          (aset row-bg y (if (> a 0) (blend c a (* a frb) (* a fgg)) c))
+          (recur (inc y)))))))
 
-(defn- fog-parts
-  "The fog colour of `style` as [red-blue green] lanes (see `blend`)."
-  [{[fr fg fb] :fog}]
-  [(bit-or fr (bit-shift-left fb 16)) (bit-shift-left fg 8)])
+(defn- prepare-floor-directions!
+  "Per screen column x of `fb`, the floor direction (kx, ky) of column ray
+  floor(x * n / w) of RayBuffer `cb`: a floor point at drawn distance D
+  lies at origin + D (kx, ky)."
+  [^pixels/Framebuffer fb ^cast/RayBuffer cb]
+  (let [w (.-width fb)
+        cn (.-n cb) cdx (.-dir-x cb) cdy (.-dir-y cb) corr (.-corr cb)
+        kx (.-kx fb) ky (.-ky fb)]
+    ;; a floor point at drawn distance D along column x's ray lies at
+    ;; length D / corr: the same correction that turned its wall's length
+    ;; into the distance its height is drawn from
+    (loop [x 0]
+      (when (< x w)
+        (let [r (js/Math.floor (/ (* x cn) w))
+              dx (aget cdx r) dy (aget cdy r)
+              ;; the direction may have any length: per unit of length
+              c (* (aget corr r) (js/Math.hypot dx dy))]
+          ;; deliberate mutation: the scratch column arrays
+          (aset kx x (/ dx c))
+          (aset ky x (/ dy c))
+          (recur (inc x)))))))
+
+(defn- prepare-floor-line!
+  "Whether the columns' floor directions lie on a line (the plane
+  projection), so that the floor pass can step along it instead of
+  multiplying per pixel: `line` = [1 or 0, kx0, dkx, ky0, dky], the
+  direction of column x being (kx0 + x dkx, ky0 + x dky) within 1e-9."
+  [^pixels/Framebuffer fb]
+  (let [w (.-width fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
+        kx0 (aget kx 0) ky0 (aget ky 0)
+        dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
+        dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
+        linear (loop [x 0]
+                 (cond (>= x w) true
+                       (or (> (js/Math.abs (- (aget kx x) (+ kx0 (* x dkx)))) 1e-9)
+                           (> (js/Math.abs (- (aget ky x) (+ ky0 (* x dky)))) 1e-9)) false
+                       :else (recur (inc x))))]
+    ;; deliberate mutation: the scratch line
+    (aset line 0 (if linear 1 0))
+    (aset line 1 kx0) (aset line 2 dkx) (aset line 3 ky0) (aset line 4 dky)))
+
+(defn prepare-columns!
+  "Per screen column of `fb`, from the cast RayBuffer `rays` and `style`
+  (merged into `default-style`): the rows its wall covers, its flat colour
+  or texture column, texture step and fog; per row the flat background
+  colour; and, for a textured floor, the floor direction of each column
+  and whether they lie on a line. The passes below read these. Returns
+  `fb`."
+  [fb rays style]
+  (let [{:keys [fog-distance ceiling floor textured-walls? textured-floor? columns] :as style}
+        (full-style style)
+        [frb fgg] (fog-parts style)
+        fog-k (if fog-distance (/ 1 fog-distance) 0)]
+    (prepare-wall-columns! fb rays fog-k frb fgg textured-walls?)
+    (prepare-background-rows! fb ceiling floor fog-k frb fgg)
+    (when textured-floor?
+      (prepare-floor-directions! fb (or columns rays))
+      (prepare-floor-line! fb))
+    fb))
 
 (defn- draw-flat-rows!
   "Flat walls over the flat background, a whole row at a time: two spare
@@ -290,18 +322,40 @@
   "1 in the 16.16 fixed point of the floor's stepped texel coordinates."
   65536)
 
+(defn- ^number texel-index
+  "The index in a row-major texture of integer texel coordinates (ix, iy),
+  wrapped into the texture."
+  [ix iy]
+  (bit-or (bit-shift-left (bit-and iy tex/mask) tex/bits) (bit-and ix tex/mask)))
+
+(defn- draw-centre-row!
+  "The centre row of an odd-height `fb` (infinitely far): its background
+  colour on every column no wall covers."
+  [^pixels/Framebuffer fb]
+  (let [w (.-width fb) all (.-all fb) top (.-top fb)
+        half (js/Math.floor (/ (.-height fb) 2))
+        o (* half w) c (aget (.-row-bg fb) half)]
+    ;; deliberate mutation: the framebuffer
+    (loop [x 0]
+      (when (< x w)
+        (when (> (aget top x) half) (aset all (+ o x) c))
+        (recur (inc x))))))
+
 (defn- draw-textured-floor!
   "The floor and ceiling textures on every pixel no wall covers: row pair
   (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
   the point origin + D (kx, ky) of the floor and of the ceiling, fogged by
-  D. When the columns' (kx, ky) lie on a line (the plane projection), each
-  row steps along it in 16.16 fixed point, wrapping modulo 2^32 like the
-  texture (at most 0.03 texel off at 3840 columns); otherwise the point is
-  computed per pixel."
+  D. Per row pair one of three loops: where the fog is total, the fog
+  colour (no texel read); when the columns' (kx, ky) lie on a line (the
+  plane projection, `prepare-floor-line!`), the point stepped along the row
+  in 16.16 fixed point, wrapping modulo 2^32 like the texture (at most
+  0.03 texel off at 3840 columns); otherwise the point computed per pixel.
+  (The loops stay in this one function: split into a function per row
+  they ran up to 10 % slower, bench/frame_compare.js.)"
   [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb)
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
-        row-dist (.-row-dist fb) row-bg (.-row-bg fb)
+        row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
         {:keys [fog-distance]} style
         [frb fgg] (fog-parts style)
@@ -312,61 +366,45 @@
         kx0 (aget line 1) dkx (aget line 2) ky0 (aget line 3) dky (aget line 4)
         ;; origin in texels, offset so truncation floors
         tox (+ texel-offset (* ox tex/size)) toy (+ texel-offset (* oy tex/size))]
+    (when (odd? h) (draw-centre-row! fb))
     ;; deliberate mutation: the framebuffer
-    (when (odd? h)
-      (let [o (* half w) c (aget row-bg half)]
-        (loop [x 0]
-          (when (< x w)
-            (when (> (aget top x) half) (aset all (+ o x) c))
-            (recur (inc x))))))
     (loop [y 0]
       (when (< y half)
         (let [yd (- h 1 y)
               d (aget row-dist yd)
               a (if (> fog-k 0) (fog-alpha d fog-k) 0)
               ou (* y w) od (* yd w)
-              ts (* d tex/size)
+              scale (* d tex/size)
               arb (* a frb) ag (* a fgg)]
           (cond
             (>= a 256)
             (loop [x 0]
               (when (< x w)
                 (when (> (aget top x) y)
-                  (aset all (+ ou x) fog-c)
-                  (aset all (+ od x) fog-c))
+                  (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
                 (recur (inc x))))
 
             linear
-            (let [sx (bit-or (js/Math.round (* ts dkx fixed-one)) 0)
-                  sy (bit-or (js/Math.round (* ts dky fixed-one)) 0)]
+            (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
+                  sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)]
               (loop [x 0
-                     fx (bit-or (* (+ tox (* ts kx0)) fixed-one) 0)
-                     fy (bit-or (* (+ toy (* ts ky0)) fixed-one) 0)]
+                     fx (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
+                     fy (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)]
                 (when (< x w)
                   (when (> (aget top x) y)
-                    (let [i (bit-or (bit-shift-left (bit-and (bit-shift-right fy 16) tex/mask) tex/bits)
-                                    (bit-and (bit-shift-right fx 16) tex/mask))
+                    (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
                           pf (aget floor-t i) pc (aget ceil-t i)]
-                      (if (> a 0)
-                        (do (aset all (+ od x) (blend pf a arb ag))
-                            (aset all (+ ou x) (blend pc a arb ag)))
-                        (do (aset all (+ od x) pf)
-                            (aset all (+ ou x) pc)))))
+                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
                   (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
 
             :else
             (loop [x 0]
               (when (< x w)
                 (when (> (aget top x) y)
-                  (let [i (bit-or (bit-shift-left (bit-and (bit-or (+ toy (* ts (aget ky x))) 0) tex/mask)
-                                                  tex/bits)
-                                  (bit-and (bit-or (+ tox (* ts (aget kx x))) 0) tex/mask))
+                  (let [i (texel-index (bit-or (+ tox (* scale (aget kx x))) 0)
+                                       (bit-or (+ toy (* scale (aget ky x))) 0))
                         pf (aget floor-t i) pc (aget ceil-t i)]
-                    (if (> a 0)
-                      (do (aset all (+ od x) (blend pf a arb ag))
-                          (aset all (+ ou x) (blend pc a arb ag)))
-                      (do (aset all (+ od x) pf)
-                          (aset all (+ ou x) pc)))))
+                    (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
                 (recur (inc x))))))
         (recur (inc y))))
     fb))
