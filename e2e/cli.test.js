@@ -262,6 +262,53 @@ check('--rays-from - reads stdin', () => {
   for (const r of m) { checkRay(r, false); assert.equal(r.hit, false); }
 });
 
+// A --rays-from batch is bounded ray by ray, not as a whole: 60,000 march
+// rays at step 0.1 down a 1200-cell corridor each take at most about 12,000
+// samples (the batch 7e8, more than the 2e8 budget of one request).
+const corridor = path.join(tmp, 'corridor.txt');
+fs.writeFileSync(corridor, `${'#'.repeat(1202)}\n#${'.'.repeat(1200)}#\n${'#'.repeat(1202)}\n`);
+
+check('--rays-from: each ray is bounded alone, so a 60,000-ray march batch runs', () => {
+  const n = 60000;
+  const input = Array.from({ length: n }, (_, i) => `1.5 1.5 1 ${((i % 200) - 100) * 1e-5}\n`).join('');
+  const r = cli(['cast', '--map', corridor, '--method', 'march', '--step', '0.1', '--rays-from', '-'], { input });
+  assert.equal(r.status, 0, `exit ${r.status}: ${r.stderr}`);
+  assert.equal(r.stderr, '');
+  const lines = ndjson(r.stdout);
+  assert.equal(lines.length, n);
+  for (const i of [0, 100, 59999]) { checkRay(lines[i], false); assert.ok(lines[i].hit, `ray ${i} hits`); }
+  assert.ok(lines[100].length > 1000, `the straight ray runs the corridor: ${lines[100].length}`);
+  // one ray alone over the budget is still refused up front
+  const wide4096 = path.join(tmp, 'wide4096.txt');
+  fs.writeFileSync(wide4096, `${'.'.repeat(4096)}\n${'.'.repeat(4096)}\n`);
+  const wideRay = cli(['cast', '--map', wide4096, '--method', 'march', '--step', '1e-6', '--rays-from', '-'],
+                      { input: '0.5 0.5 1 0\n' });
+  assert.equal(wideRay.status, 2);
+  assert.match(wideRay.stderr, /^cast: --step: march step 0\.000001 on a 4096x2 map: 1 ray x 4\.1e\+9 samples exceed the budget/);
+  assert.equal(wideRay.stdout, '');
+});
+
+check('--rays-from - streams: rays come out before the input ends', async () => {
+  const { spawn } = require('node:child_process');
+  const child = spawn(process.execPath, [cliScript, 'cast', '--map', courtyard, '--rays-from', '-'],
+                      { cwd: root, stdio: ['pipe', 'pipe', 'pipe'] });
+  let out = '';
+  let err = '';
+  child.stderr.on('data', (d) => { err += d; });
+  const firstOutput = new Promise((resolve) => child.stdout.once('data', resolve));
+  child.stdout.on('data', (d) => { out += d; });
+  const line = '3.5 2.5 1 0.25\n';
+  child.stdin.write(line.repeat(20000));
+  // stdin stays open: the rays cast so far must arrive anyway
+  const got = await Promise.race([firstOutput.then(() => 'output'),
+                                  new Promise((resolve) => setTimeout(() => resolve('timeout'), 60000))]);
+  assert.equal(got, 'output', `no output within 60 s while stdin is open (stderr: ${err})`);
+  child.stdin.end(line);
+  const code = await new Promise((resolve) => child.on('close', resolve));
+  assert.equal(code, 0, err);
+  assert.equal(out.split('\n').length - 1, 20001);
+});
+
 // ---------------------------------------------------------------------------
 // PNG decoding with pngjs, the library the CLI encodes with (it checks every
 // chunk's CRC and the zlib stream).

@@ -8,7 +8,8 @@
   The same pure namespaces as the page (grid, cast, camera, render); options
   are parsed by clojure.tools.cli, PNGs written by pngjs. Everything that
   touches Node (files, streams, the exit code) lives here. Bad input exits
-  with code 2 and one line on stderr, nothing on stdout."
+  with code 2 and one line on stderr, nothing on stdout (for --rays-from,
+  which streams, nothing after the chunk before the bad line)."
   (:require [clojure.string :as str]
             [clojure.tools.cli :as cli]
             [raycaster.camera :as camera]
@@ -210,7 +211,9 @@ Casts one ray per column of the camera and prints one JSON object:
 {\"map\":{\"width\",\"height\"},\"camera\":{\"pos\",\"angle\",\"fov\"},\"method\",\"projection\",
  \"rays\":[{\"column\",\"dir\",\"hit\",\"length\",\"distance\",\"point\",\"cell\",\"tile\",\"side\",\"steps\"}]}
 With --rays-from, reads one ray per line, \"x y dx dy\" (blank lines and lines
-starting with # skipped; - is stdin) and prints one JSON object per ray (NDJSON).
+starting with # skipped; - is stdin) and prints one JSON object per ray (NDJSON),
+as a stream: memory does not grow with the batch, and each march ray is bounded
+alone. A bad line stops the batch (rays of earlier lines may already be out).
 
 options:
 " summary tail)
@@ -335,81 +338,133 @@ options:
                      "rays" (into-array (map-indexed (fn [i r] (ray-json r i)) rays))})
                "\n"))))
 
-(defn parse-rays
-  "The rays of `text` (one `x y dx dy` a line; blank lines and # comments
-  skipped) on `grid`, as {:n :ox :oy :dx :dy} with Float64Arrays of
-  origins and directions (as given). Checks every line before returning; throws a
-  bad-input error `source:line: problem` on the first bad one."
-  [text source grid]
-  (let [;; a byte-order mark is skipped at the very start, as raycaster.grid/parse
-        ;; does for a map; anywhere else it is an error
-        text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
-        lines (.split text #"\r?\n")
-        n-lines (.-length lines)
-        ox (js/Float64Array. n-lines) oy (js/Float64Array. n-lines)
-        dx (js/Float64Array. n-lines) dy (js/Float64Array. n-lines)
-        bad (fn [i msg] (fail (str source ":" (inc i) ": " msg)))]
-    (loop [i 0, n 0]
-      (if (< i n-lines)
-        (let [raw (aget lines i)
-              _ (when (str/includes? raw "\uFEFF")
-                  (bad i (str "byte-order mark U+FEFF at column " (inc (.indexOf raw "\uFEFF"))
-                              " (one is allowed only at the start of the stream)")))
-              line (.trim raw)]
-          (if (or (= "" line) (str/starts-with? line "#"))
-            (recur (inc i) n)
-            (let [fields (.split line #"\s+")
-                  _ (when-not (= 4 (.-length fields))
-                      (bad i (str "expected 4 numbers \"x y dx dy\", got "
-                                  (.-length fields) " field" (when (not= 1 (.-length fields)) "s")
-                                  " in " (quoted line))))
-                  nums (mapv (fn [f] (or (parse-number f)
-                                         (bad i (str "expected a number, got " (quoted f)))))
-                             fields)
-                  [x y ddx ddy] nums
-                  _ (when-let [p (grid/position-problem grid x y)] (bad i p))
-                  [ux uy] (try (cast/check-direction [ddx ddy])
-                               (catch ExceptionInfo e (bad i (ex-message e))))]
-              (aset ox n x) (aset oy n y) (aset dx n ux) (aset dy n uy)
-              (recur (inc i) (inc n)))))
-        {:n n :ox ox :oy oy :dx dx :dy dy}))))
+(defn- parse-ray-line
+  "The ray of line `raw` (its 1-based number `line`) of `source` on `grid`:
+  a JS array [x y dx dy] (the direction as given), or nil for a blank line
+  or a # comment. Throws a bad-input error `source:line: problem`."
+  [raw source line grid]
+  (let [bad (fn [msg] (fail (str source ":" line ": " msg)))
+        _ (when (str/includes? raw "\uFEFF")
+            (bad (str "byte-order mark U+FEFF at column " (inc (.indexOf raw "\uFEFF"))
+                      " (one is allowed only at the start of the stream)")))
+        trimmed (.trim raw)]
+    (when-not (or (= "" trimmed) (str/starts-with? trimmed "#"))
+      (let [fields (.split trimmed #"\s+")
+            _ (when-not (= 4 (.-length fields))
+                (bad (str "expected 4 numbers \"x y dx dy\", got "
+                          (.-length fields) " field" (when (not= 1 (.-length fields)) "s")
+                          " in " (quoted trimmed))))
+            [x y ddx ddy] (mapv (fn [f] (or (parse-number f)
+                                            (bad (str "expected a number, got " (quoted f)))))
+                                fields)
+            _ (when-let [p (grid/position-problem grid x y)] (bad p))
+            [ux uy] (try (cast/check-direction [ddx ddy])
+                         (catch ExceptionInfo e (bad (ex-message e))))]
+        #js [x y ux uy]))))
 
-(defn- cast-rays!
-  "Casts the rays of `text` and streams one JSON line per ray."
-  [text source grid copts]
-  (let [{:keys [n ox oy dx dy]} (parse-rays text source grid)
-        _ (check-march! n grid copts)
-        {:keys [method step max-distance]} copts
-        ^cast/RayBuffer b (cast/ray-buffer n)
-        chunk 2048]
-    (.set (.-dir-x b) (.subarray dx 0 n))
-    (.set (.-dir-y b) (.subarray dy 0 n))
-    (loop [start 0]
-      (when (< start n)
-        (let [end (min n (+ start chunk))
-              lines (array)]
-          (loop [i start]
-            (when (< i end)
-              (cast/cast-into! b i grid (aget ox i) (aget oy i) method step max-distance)
-              (aset (.-dist b) i (aget (.-len b) i))
-              (.push lines (js/JSON.stringify (ray-json (cast/read-ray b i) nil)))
-              (recur (inc i))))
-          (out! (str (.join lines "\n") "\n"))
-          (recur end))))))
+(def ^:private ray-chunk
+  "Rays of a --rays-from batch read, checked, cast and written together:
+  the memory a batch holds, whatever its length."
+  4096)
 
-(defn- read-stdin
-  "Calls `k` with the whole of stdin as a string (read until EOF)."
-  [k on-error]
-  (let [^js in js/process.stdin
-        acc (array)]
+(defn- ray-caster
+  "A --rays-from batch on `grid` with checked casting options `copts`, one
+  chunk of `ray-chunk` rays at a time: returns {:add! :flush!}. `add!`
+  takes a ray (a JS array [x y dx dy]) and, when the chunk is full, casts
+  it and returns its NDJSON text (a line a ray); `flush!` does the same
+  for the rays left (nil when none)."
+  [grid {:keys [method step max-distance]}]
+  (let [^cast/RayBuffer b (cast/ray-buffer ray-chunk)
+        ox (js/Float64Array. ray-chunk) oy (js/Float64Array. ray-chunk)
+        n (volatile! 0)
+        flush! (fn []
+                 (let [k @n lines (array)]
+                   (when (pos? k)
+                     ;; deliberate mutation: the chunk's buffers, reused
+                     (dotimes [i k]
+                       (cast/cast-into! b i grid (aget ox i) (aget oy i) method step max-distance)
+                       (aset (.-dist b) i (aget (.-len b) i))
+                       (.push lines (js/JSON.stringify (ray-json (cast/read-ray b i) nil))))
+                     (vreset! n 0)
+                     (str (.join lines "\n") "\n"))))]
+    {:add! (fn [^js ray]
+             (let [i @n]
+               (aset ox i (aget ray 0)) (aset oy i (aget ray 1))
+               (aset (.-dir-x b) i (aget ray 2)) (aset (.-dir-y b) i (aget ray 3))
+               (vreset! n (inc i))
+               (when (== (inc i) ray-chunk) (flush!))))
+     :flush! flush!}))
+
+(defn- stream-rays!
+  "Casts the rays read from the readable stream `in` (text; named `source`
+  in errors) on `grid` and writes one NDJSON line per ray to stdout, as a
+  stream: lines are checked as they come, cast and written a chunk
+  (`ray-chunk` rays) at a time, and reading pauses while stdout is
+  backed up, so a batch takes time in proportion to its length and memory
+  that does not grow with it. Each march ray is bounded alone (a batch is
+  not one request). A bad line stops the batch with `source:line: problem`
+  (rays of earlier chunks are already out). Calls `k` once: with nil at the
+  end, else with the error."
+  [^js in source grid copts k]
+  (check-march! 1 grid copts)
+  (let [{:keys [add! flush!]} (ray-caster grid copts)
+        ^js stdout js/process.stdout
+        line (volatile! 0)
+        parts (array)                  ; the pieces of the line not yet ended
+        start? (volatile! true)
+        done? (volatile! false)
+        finish (fn [e]
+                 (when-not @done?
+                   (vreset! done? true)
+                   (when e (.destroy in))
+                   (k e)))
+        emit! (fn [text]
+                (when (and text (not (.write stdout text)))
+                  ;; stdout is backed up: read on when it has drained
+                  (.pause in)
+                  (.once stdout "drain" #(when-not @done? (.resume in)))))
+        take-line! (fn [raw]
+                     (when-let [ray (parse-ray-line raw source (vswap! line inc) grid)]
+                       (emit! (add! ray))))]
     (.setEncoding in "utf8")
-    (.on in "data" (fn [s] (.push acc s)))
-    (.on in "error" on-error)
-    (.on in "end" (fn [] (k (.join acc ""))))))
+    (.on in "data"
+         (fn [^string piece]
+           (when-not @done?
+             (try
+               (let [;; a byte-order mark is skipped at the very start, as
+                     ;; raycaster.grid/parse does for a map; anywhere else it is an error
+                     piece (if (and @start? (str/starts-with? piece "\uFEFF")) (subs piece 1) piece)]
+                 (vreset! start? false)
+                 (if (neg? (.indexOf piece "\n"))
+                   (.push parts piece)
+                   (let [lines (.split piece "\n")
+                         last-i (dec (.-length lines))]
+                     (.push parts (aget lines 0))
+                     (take-line! (.join parts ""))
+                     (set! (.-length parts) 0)
+                     (loop [i 1]
+                       (when (< i last-i)
+                         (take-line! (aget lines i))
+                         (recur (inc i))))
+                     (when (pos? last-i) (.push parts (aget lines last-i))))))
+               (catch :default e (finish e))))))
+    (.on in "error"
+         (fn [^js e]
+           (finish (ex-info (str "--rays-from: cannot read " (if (= source "<stdin>") "stdin" (quoted source))
+                                 " (" (one-line (.-message e)) ")")
+                            {::bad-input true}))))
+    (.on in "end"
+         (fn []
+           (when-not @done?
+             (try
+               (take-line! (.join parts ""))
+               (emit! (flush!))
+               (finish nil)
+               (catch :default e (finish e))))))))
 
 (defn- run-cast
   "Runs `cast`; calls `k` with nothing when done (maybe asynchronously, when
-  reading stdin) or with the error that stopped it."
+  reading rays) or with the error that stopped it."
   [opts k]
   (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
                                                        builtin-names ")"))))]
@@ -419,18 +474,8 @@ options:
                        " (each line gives a ray's origin and direction)")))
           (let [copts (casting opts)]
             (if (= from "-")
-              (read-stdin (fn [text]
-                            (k (try (cast-rays! text "<stdin>" grid copts) nil
-                                    (catch :default e e))))
-                          (fn [e] (k (ex-info (str "--rays-from: cannot read stdin ("
-                                                   (one-line (.-message ^js e)) ")")
-                                              {::bad-input true}))))
-              (let [text (try (.readFileSync fs from "utf8")
-                              (catch :default e
-                                (fail (str "--rays-from: cannot read " (quoted from) " ("
-                                           (one-line (.-message ^js e)) ")"))))]
-                (cast-rays! text from grid copts)
-                (k nil)))))
+              (stream-rays! js/process.stdin "<stdin>" grid copts k)
+              (stream-rays! (.createReadStream fs from) from grid copts k))))
       (do (cast-camera! opts grid)
           (k nil)))))
 
