@@ -19,7 +19,11 @@
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
-            [raycaster.render-test]
+            [raycaster.render.minimap-test]
+            [raycaster.render.overlay-test]
+            [raycaster.render.palette-test]
+            [raycaster.render.pixels-test]
+            [raycaster.render.view-test]
             [raycaster.share-test]
             [raycaster.stability-test]
             [raycaster.state-test]
@@ -44,7 +48,11 @@
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
-    raycaster.render-test
+    raycaster.render.minimap-test
+    raycaster.render.overlay-test
+    raycaster.render.palette-test
+    raycaster.render.pixels-test
+    raycaster.render.view-test
     raycaster.share-test
     raycaster.stability-test
     raycaster.state-test

@@ -2,7 +2,8 @@
   "What the explain mode's text and shapes are made of, shared by the
   casting methods' namespaces (each tells its own steps: its `:words` and
   `:shapes`) and raycaster.explain: numbers and points in words, what a cell
-  holds, and the top-down view's colours.")
+  holds, and the top-down view's colours."
+  (:require [raycaster.grid :as grid]))
 
 (defn fmt
   "A number for the step text: up to 6 significant digits, tiny and huge
@@ -21,8 +22,7 @@
 (defn solid-at?
   "True when cell `[x y]` is on `grid` and a wall."
   [grid [x y]]
-  (and (>= x 0) (< x (:width grid)) (>= y 0) (< y (:height grid))
-       (pos? (aget (:tiles grid) (+ (* y (:width grid)) x)))))
+  (grid/solid? grid x y))
 
 (defn cell-words
   "What cell `c` of `grid` is: \"off the map\", \"a wall\" or \"empty\"."
