@@ -15,7 +15,7 @@
 
 (def cam {:pos [1.5 2.5] :angle 10 :fov 70})
 
-(defn- cast-with [method step]
+(defn- ^cast/RayBuffer cast-with [method step]
   (camera/cast-view! (cast/ray-buffer 48) room cam :fan {:method method :step step :max-distance js/Infinity}))
 
 (deftest column-height-is-the-seeds-projection

@@ -74,7 +74,7 @@
   [{:keys [grid origin dir]} method step]
   (let [[ox oy] origin [dx dy] dir
         b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 4096)]
-    (doseq [x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy) (aset (.-corr x) 0 1))
+    (doseq [^cast/RayBuffer x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy) (aset (.-corr x) 0 1))
     (cast/cast-traced! b 0 grid ox oy method step js/Infinity rec)
     (aset (.-dist b) 0 (aget (.-len b) 0))
     (cast/cast-all! b2 grid ox oy method step js/Infinity)
