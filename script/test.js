@@ -206,6 +206,14 @@ if (want('e2e')) {
     const perf = kv ? ` (512 rays at 1024x512: ${kv.fps} fps, HUD ${kv.hud_ms} ms/frame)` : '';
     say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}${perf}`);
     record('e2e', ok, `e2e ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}`, { ms: r.ms });
+    // the Lab panel (e2e/lab.test.js): its own line and record
+    const l = run(process.execPath, ['e2e/lab.test.js']);
+    const lk = machineLine(l.out, 'LAB');
+    const lok = l.status === 0 && lk && lk.failed === 0 && lk.ran > 0;
+    if (verbose || !lok) showFailure(l.out);
+    say(`      lab ${lok ? 'ok' : 'FAILED'} in ${secs(l.ms)}: ${lk ? `${lk.passed}/${lk.ran} checks` : 'no LAB line'}` +
+        (lk ? ` (quick form ${lk.quick_s} s, largest frame gap ${lk.max_gap_ms} ms)` : ''));
+    record('e2e', lok, `lab ${lk ? lk.passed : 0}${lok ? ' ok' : `/${lk ? lk.ran : '?'}, ${lk ? lk.failed : '?'} failed`}`, { ms: l.ms });
   }
 }
 

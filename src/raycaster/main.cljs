@@ -7,6 +7,7 @@
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
             [raycaster.input :as input]
+            [raycaster.lab.loader :as lab]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render :as render]
@@ -309,6 +310,12 @@
     (when (:explain? @app)
       (explain/trace-data w))))
 
+(defn ^:export lab-results
+  "The Lab's last finished run as plain data (the bench's schema, as its
+  Download JSON gives it), or null until a run is done."
+  []
+  (lab/results))
+
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
   (the screenshot, the benchmark). Ignored when the position is not free."
@@ -514,10 +521,15 @@
                                  (when (and (not typing?) (or repeat? (not (.-repeat e)))
                                             (or (not explain?) (:explain? @app)))
                                    (.preventDefault e)
-                                   (swap! app update))))))
+                                   (swap! app update)))
+                               ;; B opens and closes the Lab (raycaster.lab.loader)
+                               (when (and (= "KeyB" (.-code e)) (not typing?) (not (.-repeat e)))
+                                 (.preventDefault e)
+                                 (lab/toggle!)))))
       (js/addEventListener "keyup" (fn [^js e] (when-let [a (key-actions (.-code e))] (swap! held disj a))))
       (js/addEventListener "blur" (fn [_] (reset! held #{})))
       (listen-pointers! canvas)
+      (some-> (js/document.getElementById "lab-button") (.addEventListener "click" (fn [_] (lab/toggle!))))
       (loop! canvas ctx))))
 
 (defn ^:dev/after-load remount!

@@ -18,6 +18,8 @@
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
+            [raycaster.lab.measure-test]
+            [raycaster.lab.run-test]
             [raycaster.meter-test]
             [raycaster.render-test]
             [raycaster.stability-test]
@@ -42,6 +44,8 @@
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
+    raycaster.lab.measure-test
+    raycaster.lab.run-test
     raycaster.meter-test
     raycaster.render-test
     raycaster.stability-test

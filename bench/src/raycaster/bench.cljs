@@ -11,207 +11,57 @@
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
-            [raycaster.maps :as maps]
+            [raycaster.lab.measure :as measure]
             [raycaster.meter :as meter]
             [raycaster.render :as render]
             [raycaster.state :as state]
             [raycaster.texture :as tex]
             [clojure.string :as str]))
 
-;; --- fixed scenes ------------------------------------------------------------
+;; --- the scenes and the measurement: raycaster.lab.measure ---------------------
 
-(def fov
-  "Field of view of the cost and accuracy scenes and of the frames (the
-  page's default), degrees."
-  66)
-(def rays-per-view "Rays per camera pose in the cost and accuracy runs." 640)
-(def poses-per-scene 4)
-(def view-height "Rows of the screen the accuracy figures assume." 1080)
-(def pose-seed 20240601)
-(def map-seed 32)
-
-(defn- now [] (js/performance.now))
-
-(defn- random-pose
-  "A camera in an empty cell (away from its edges) of `g`, random angle."
-  [r g]
-  (loop [k 0]
-    (let [x (js/Math.floor (* (r) (:width g))) y (js/Math.floor (* (r) (:height g)))]
-      (if (or (grid/solid? g x y) (> k 100000))
-        (recur (inc k))
-        {:pos [(+ x 0.1 (* 0.8 (r))) (+ y 0.1 (* 0.8 (r)))]
-         :angle (* 360 (r)) :fov fov}))))
-
-(defn- make-views []
-  (let [r (fam/rng pose-seed)
-        grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
-                    (grid/parse (fam/random-map (fam/rng map-seed) 32 32 0.2 true) "random-32"))]
-    (vec (for [g grids, _ (range poses-per-scene)]
-           {:grid g :cam (random-pose r g)}))))
-
-(def ^:private views (delay (make-views)))
-
-(defn- stepped?
-  "True when method `method` (a name) takes a step parameter (the march)."
-  [method]
-  (contains? (:params (registry/method (keyword method))) :step))
-
-(defn- method-opts [method step]
-  {:method (keyword method) :step (if (stepped? method) step 0.01) :max-distance js/Infinity})
-
-;; --- statistics --------------------------------------------------------------
-
-(defn- quantile [sorted q]
-  (let [n (count sorted) p (* q (dec n)) lo (js/Math.floor p) hi (js/Math.ceil p)]
-    (+ (nth sorted lo) (* (- p lo) (- (nth sorted hi) (nth sorted lo))))))
-
-(defn- stats
-  "Median, quartiles, min and max of a collection of numbers."
-  [xs]
-  (let [s (vec (sort xs))]
-    {:median (quantile s 0.5) :q1 (quantile s 0.25) :q3 (quantile s 0.75)
-     :min (first s) :max (peek s) :n (count s)}))
-
-(defn- calibrate
-  "Warms `f` up for `warm-ms` (at least 3 calls), then returns how many calls
-  make one sample of at least `min-ms`."
-  [f warm-ms min-ms]
-  (let [t0 (now)]
-    (loop [i 0] (f) (when (or (< i 3) (< (- (now) t0) warm-ms)) (recur (inc i)))))
-  (let [t0 (now)]
-    (loop [i 1]
-      (f)
-      (let [dt (- (now) t0)]
-        (if (< dt (max 2 (/ min-ms 4)))
-          (recur (inc i))
-          (max 1 (js/Math.ceil (/ (* 1.1 min-ms) (/ dt i)))))))))
-
-(defn- sample
-  "ms per call of `f`, one sample of `reps` calls."
-  [f reps]
-  (let [t0 (now)]
-    (dotimes [_ reps] (f))
-    (/ (- (now) t0) reps)))
-
-;; --- cost ----------------------------------------------------------------------
-
-(defn- cast-all-views!
-  [buf vs projection opts]
-  (let [n (count vs)]
-    (loop [k 0]
-      (when (< k n)
-        (let [v (nth vs k)]
-          (camera/cast-view! buf (:grid v) (:cam v) projection opts))
-        (recur (inc k))))))
+(def fov measure/fov)
+(def rays-per-view measure/rays-per-view)
+(def poses-per-scene measure/poses-per-scene)
+(def view-height measure/view-height)
+(def ^:private views measure/views)
+(def ^:private now measure/now)
+(def ^:private stats measure/stats)
+(def ^:private calibrate measure/calibrate)
+(def ^:private sample measure/sample)
+(def ^:private method-opts measure/method-opts)
 
 (defn- sum-steps [^cast/RayBuffer buf]
   (let [s (.-steps buf)] (areduce s i acc 0 (+ acc (aget s i)))))
 
+;; --- cost ----------------------------------------------------------------------
+
 (defn ^:export cost
-  "Times `cast-view!` of every fixed view with `method` (\"subcell\", \"dda\",
-  \"march\"; `step` for march) under `projection`. Each sample casts all the
-  views `reps` times and lasts at least `min-ms`."
+  "Times `cast-view!` of every fixed view with `method` (a registry name;
+  `step` for march) under `projection` (`raycaster.lab.measure/cost-task`
+  run to the end, the Lab's measurement). Each sample casts all the views
+  `reps` times and lasts at least `min-ms`."
   [method step projection min-ms samples warm-ms]
-  (let [vs @views
-        opts (method-opts method step)
-        proj (keyword projection)
-        buf (cast/ray-buffer rays-per-view)
-        rays (* rays-per-view (count vs))
-        steps (reduce + (map (fn [v] (camera/cast-view! buf (:grid v) (:cam v) proj opts)
-                                (sum-steps buf))
-                             vs))
-        f #(cast-all-views! buf vs proj opts)
-        reps (calibrate f warm-ms min-ms)
-        ms (vec (repeatedly samples #(sample f reps)))
-        ns-ray (mapv #(/ (* % 1e6) rays) ms)]
-    (clj->js {:method method :step (when (= method "march") step) :projection projection
-              :rays rays :steps steps :reps reps :ms-per-pass ms
-              :ns-per-ray (stats ns-ray)
-              :ns-per-step (stats (mapv #(/ (* % 1e6) steps) ms))
-              :rays-per-s (/ 1e9 (:median (stats ns-ray)))})))
+  (clj->js (measure/run-to-end! (measure/cost-task @views {:method method :step step
+                                                    :projection (keyword projection)
+                                                    :rays rays-per-view :min-ms min-ms
+                                                    :samples samples :warm-ms warm-ms}))))
 
 ;; --- accuracy ------------------------------------------------------------------
-
-(def ^:private exact-cache (atom {}))
-
-(defn- exact-rays
-  "The exact reference for every ray of every view under `proj`: a vector,
-  per view, of JS arrays [length cell-x cell-y hit?] per ray."
-  [proj]
-  (or (@exact-cache proj)
-      (let [buf (cast/ray-buffer rays-per-view)
-            res (mapv (fn [{:keys [grid cam]}]
-                        (camera/aim! buf cam proj)
-                        (let [o (:pos cam) dx (.-dir-x buf) dy (.-dir-y buf)]
-                          (vec (for [i (range rays-per-view)]
-                                 (let [e (exact/cast-exact grid o [(aget dx i) (aget dy i)])]
-                                   {:length (:length e) :cell (:cell e) :hit? (:hit? e)
-                                    :point (:point e)
-                                    ;; a corner entry counts as an x side, as the casts do
-                                    :side (case (:side e) :x cast/side-x :y cast/side-y
-                                                :corner cast/side-x cast/side-none)})))))
-                      @views)]
-        (swap! exact-cache assoc proj res)
-        res)))
 
 (defn ^:export prepare-exact
   "Computes (and caches) the exact reference for `projection`; returns the ms taken."
   [projection]
-  (let [t0 (now)] (exact-rays (keyword projection)) (- (now) t0)))
+  (:ms (measure/run-to-end! (measure/exact-task @views :bench (keyword projection) rays-per-view))))
 
 (defn ^:export accuracy
   "Every fixed view cast with `method` under `projection`, against the exact
-  reference on the same directions: distance error (corrected, map units),
-  share of rays in the wrong cell (different hit/miss or cell), the
-  worst column-height error in pixels at 1080 rows (rays both hit), and the
-  texture-coordinate error |u - u_exact| x 64 in texels
-  (`raycaster.texture/face-u`, over the rays that hit the right cell)."
+  reference (`raycaster.lab.measure/accuracy-task` run to the end, the
+  Lab's measurement)."
   [method step projection]
-  (let [proj (keyword projection)
-        opts (method-opts method step)
-        ex (exact-rays proj)
-        buf (cast/ray-buffer rays-per-view)
-        acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
-                        :texel 0 :sum-texel 0 :right 0})]
-    (doseq [[v es] (map vector @views ex)]
-      (camera/cast-view! buf (:grid v) (:cam v) proj opts)
-      (dotimes [i rays-per-view]
-        (let [e (nth es i)
-              corr (aget (.-corr buf) i)
-              d (aget (.-dist buf) i)
-              de (* (:length e) corr)
-              err (js/Math.abs (- d de))
-              hit (>= (aget (.-tile buf) i) 0)
-              wrong (or (not= hit (:hit? e))
-                        (and hit (not= (:cell e) [(aget (.-cell-x buf) i) (aget (.-cell-y buf) i)])))
-              col (if (and hit (:hit? e))
-                    (js/Math.abs (- (meter/column-height view-height d)
-                                    (meter/column-height view-height de)))
-                    0)
-              right (and hit (not wrong))
-              dx (aget (.-dir-x buf) i) dy (aget (.-dir-y buf) i)
-              texel (if right
-                      (let [[px py] (:point e) [cx cy] (:cell e)]
-                        (* tex/size
-                           (js/Math.abs
-                            (- (tex/face-u (aget (.-side buf) i) dx dy (aget (.-hit-x buf) i)
-                                           (aget (.-hit-y buf) i) (aget (.-cell-x buf) i)
-                                           (aget (.-cell-y buf) i))
-                               (tex/face-u (:side e) dx dy px py cx cy)))))
-                      0)]
-          (vswap! acc (fn [a] (-> a (update :n inc) (update :sum + err) (update :max max err)
-                                  (update :max-same max (if wrong 0 err))
-                                  (update :wrong + (if wrong 1 0))
-                                  (update :col max col) (update :sum-col + col)
-                                  (update :both + (if (and hit (:hit? e)) 1 0))
-                                  (update :texel max texel) (update :sum-texel + texel)
-                                  (update :right + (if right 1 0))))))))
-    (let [{:keys [n sum max max-same wrong col sum-col both texel sum-texel right]} @acc]
-      (clj->js {:method method :step (when (stepped? method) step) :projection projection
-                :rays n :max-error max :mean-error (/ sum n) :max-error-right-cell max-same
-                :wrong-cell-share (/ wrong n) :wrong-cell-rays wrong
-                :max-column-px col :mean-column-px (/ sum-col (js/Math.max 1 both))
-                :max-texel-error texel :mean-texel-error (/ sum-texel (js/Math.max 1 right))}))))
+  (clj->js (measure/run-to-end! (measure/accuracy-task @views :bench {:method method :step step
+                                                               :projection (keyword projection)
+                                                               :rays rays-per-view}))))
 
 ;; --- error against length --------------------------------------------------------
 

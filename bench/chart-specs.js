@@ -1,0 +1,100 @@
+// The speed-against-accuracy charts' definitions (Vega-Lite specs), one
+// source for the two places that draw them: bench/charts.js under Node
+// (docs/charts/speed-accuracy.svg, texel-error.svg) and the page's Lab panel
+// in the browser (raycaster.lab.panel; the build copies this file to
+// resources/public/js/lab/). Plain ES5-compatible script: a CommonJS module
+// under Node, `window.raycasterChartSpecs` in a page.
+(function (root, factory) {
+  if (typeof module === 'object' && module.exports) module.exports = factory();
+  else root.raycasterChartSpecs = factory();
+}(typeof self !== 'undefined' ? self : this, function () {
+'use strict';
+
+/** The floor that zero errors are drawn at on the log axes. */
+const ERROR_FLOOR = 1e-17;
+/** The floor that zero texel errors are drawn at (log axis). */
+const TEXEL_FLOOR = 1e-12;
+
+const base = { $schema: 'https://vega.github.io/schema/vega-lite/v5.json', background: 'white',
+               config: { font: 'sans-serif', view: { stroke: '#ddd' } } };
+
+function speedAccuracy(r) {
+  // one point per method: plane projection cost and accuracy
+  const rows = r.cost.filter((c) => c.projection === 'plane').map((c) => {
+    const a = r.accuracy.find((x) => x.label === c.label && x.projection === 'plane');
+    // the march's worst rays jumped a wall (an error of cells, whatever the
+    // step): plot the error of the rays that hit the right cell, which shows
+    // the step trade-off, and give the share of wrong-cell rays in the label
+    const wrong = a.wrong_cell_share > 0 ? ` (${(100 * a.wrong_cell_share).toFixed(1)}% wrong cell)` : '';
+    return { label: c.label + wrong, method: c.method, step: c.step, ns: c.ns_per_ray.median,
+             err: Math.max(ERROR_FLOOR, a.max_error_right_cell), zero: a.max_error_right_cell === 0 };
+  });
+  return {
+    ...base,
+    title: { text: 'Speed against accuracy (plane projection, fixed scenes)',
+             subtitle: [`ns per ray (median) vs max distance error of the rays that hit the right cell;`,
+                        `zero errors drawn at ${ERROR_FLOOR}`] },
+    width: 560, height: 360, data: { values: rows },
+    layer: [
+      { transform: [{ filter: "datum.method === 'march'" }],
+        mark: { type: 'line', color: '#999', strokeDash: [4, 3] },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'err', type: 'quantitative' },
+                    order: { field: 'step', type: 'quantitative' } } },
+      { mark: { type: 'point', filled: true, size: 70 },
+        encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
+                    y: { field: 'err', type: 'quantitative', scale: { type: 'log' },
+                         title: 'max distance error (right cell), map units (log)' },
+                    color: { field: 'method', type: 'nominal', title: 'method' } } },
+      { mark: { type: 'text', align: 'left', dx: 6, dy: -6, fontSize: 10 },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'err', type: 'quantitative' },
+                    text: { field: 'label' } } },
+    ],
+  };
+}
+
+function texelError(r) {
+  // one point per method: plane cost against the worst texel error of the
+  // rays that hit the right cell
+  const rows = r.cost.filter((c) => c.projection === 'plane').map((c) => {
+    const a = r.accuracy.find((x) => x.label === c.label && x.projection === 'plane');
+    const t = a.max_texel_error;
+    return { label: c.label, method: c.method, step: c.step, ns: c.ns_per_ray.median,
+             texels: Math.max(TEXEL_FLOOR, t === undefined ? NaN : t) };
+  }).filter((x) => Number.isFinite(x.texels));
+  return {
+    ...base,
+    title: { text: 'Texture error against speed (plane projection, fixed scenes)',
+             subtitle: [`ns per ray (median) vs max |u - u_exact| x 64 texels over the rays that hit the right cell;`,
+                        `zero drawn at ${TEXEL_FLOOR}`] },
+    width: 560, height: 360, data: { values: rows },
+    layer: [
+      { transform: [{ filter: "datum.method === 'march'" }],
+        mark: { type: 'line', color: '#999', strokeDash: [4, 3] },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'texels', type: 'quantitative' },
+                    order: { field: 'step', type: 'quantitative' } } },
+      { mark: { type: 'point', filled: true, size: 70 },
+        encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
+                    y: { field: 'texels', type: 'quantitative', scale: { type: 'log' },
+                         title: 'max texel error (right cell), texels (log)' },
+                    color: { field: 'method', type: 'nominal', title: 'method' } } },
+      { mark: { type: 'text', align: 'left', dx: 6, dy: -6, fontSize: 10 },
+        encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'texels', type: 'quantitative' },
+                    text: { field: 'label' } } },
+      { data: { values: [{ y: 1 }] }, mark: { type: 'rule', color: 'red', strokeDash: [4, 3] },
+        encoding: { y: { field: 'y', type: 'quantitative' } } },
+    ],
+  };
+}
+
+/** The SVG text of Vega-Lite `spec`, rendered by `vega` and `vegaLite` (the
+ *  libraries' modules, Node's or the page's globals); resolves to a string. */
+async function toSVG(vega, vegaLite, spec) {
+  const compiled = vegaLite.compile(spec).spec;
+  const view = new vega.View(vega.parse(compiled), { renderer: 'none' });
+  const out = await view.toSVG();
+  view.finalize();
+  return out;
+}
+
+return { ERROR_FLOOR, TEXEL_FLOOR, base, speedAccuracy, texelError, toSVG };
+}));

@@ -1,0 +1,393 @@
+(ns raycaster.lab.measure
+  "The benchmark's speed and accuracy measurement, one implementation for
+  its two drivers: `npm run bench` (bench/src/raycaster/bench.cljs, which
+  runs each task to the end in one call) and the page's Lab panel
+  (raycaster.lab.panel, which runs the same tasks a slice per frame so the
+  game keeps running).
+
+  A task is a map of functions over its own scratch (deliberately mutable:
+  the timing loops must not allocate): `:advance!` `(fn [deadline])` does
+  work until `deadline` (a `performance.now` time, ms; `##Inf` runs it to
+  the end) and returns true once the task is done; `:fraction` `(fn [])`
+  how far it is, 0 to 1; `:result` `(fn [])` its figures (a map) once
+  done. Work is done in units (one camera view cast, or a chunk of exact
+  rays), never cut: a slice ends at the first unit boundary past its
+  deadline, so the longest unit bounds a slice's overrun.
+
+  Every timed loop runs the library's real hot path
+  (`raycaster.camera/cast-view!`) on buffers allocated once, outside the
+  timing."
+  (:require [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
+            [raycaster.exact :as exact]
+            [raycaster.families :as fam]
+            [raycaster.grid :as grid]
+            [raycaster.maps :as maps]
+            [raycaster.meter :as meter]
+            [raycaster.texture :as tex]))
+
+;; --- fixed scenes ------------------------------------------------------------
+
+(def fov
+  "Field of view of the cost and accuracy scenes and of the frames (the
+  page's default), degrees."
+  66)
+(def rays-per-view "Rays per camera pose in the bench's cost and accuracy runs." 640)
+(def poses-per-scene "Camera poses per map of the fixed scenes." 4)
+(def view-height "Rows of the screen the accuracy figures assume." 1080)
+(def pose-seed 20240601)
+(def map-seed 32)
+
+(defn now
+  "The high-resolution clock, ms."
+  []
+  (js/performance.now))
+
+(defn- random-pose
+  "A camera in an empty cell (away from its edges) of `g`, random angle."
+  [r g]
+  (loop [k 0]
+    (let [x (js/Math.floor (* (r) (:width g))) y (js/Math.floor (* (r) (:height g)))]
+      (if (or (grid/solid? g x y) (> k 100000))
+        (recur (inc k))
+        {:pos [(+ x 0.1 (* 0.8 (r))) (+ y 0.1 (* 0.8 (r)))]
+         :angle (* 360 (r)) :fov fov}))))
+
+(defn- make-views []
+  (let [r (fam/rng pose-seed)
+        grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
+                    (grid/parse (fam/random-map (fam/rng map-seed) 32 32 0.2 true) "random-32"))]
+    (vec (for [g grids, _ (range poses-per-scene)]
+           {:grid g :cam (random-pose r g)}))))
+
+(def views
+  "The bench's fixed scenes (a delay): every built-in map and a random
+  32x32 one, `poses-per-scene` seeded poses each, as `{:grid :cam}`."
+  (delay (make-views)))
+
+(defn view-summary
+  "The scenes `vs` as plain data: map name, size, pose."
+  [vs]
+  (mapv (fn [{:keys [grid cam]}]
+          {:map (:name grid) :width (:width grid) :height (:height grid)
+           :pos (:pos cam) :angle (:angle cam) :fov (:fov cam)})
+        vs))
+
+;; --- methods -------------------------------------------------------------------
+
+(defn stepped?
+  "True when method `method` (a name or keyword) takes a step parameter (the march)."
+  [method]
+  (contains? (:params (registry/method (keyword method))) :step))
+
+(defn method-opts
+  "Cast options of `method` (a name) at `step` (used by stepped methods
+  only), no distance limit."
+  [method step]
+  {:method (keyword method) :step (if (stepped? method) step 0.01) :max-distance js/Infinity})
+
+(defn variants
+  "Every registry method, in registry order, as `{:label :method :step}`
+  (method a name, step nil when it takes none); a stepped one (the march)
+  once per step of `steps`, labelled \"march 0.1\" as the bench labels it."
+  [steps]
+  (vec (mapcat (fn [m]
+                 (if (contains? (:params m) :step)
+                   (for [s steps] {:label (str (:label m) " " s) :method (name (:id m)) :step s})
+                   [{:label (:label m) :method (name (:id m)) :step nil}]))
+               registry/methods)))
+
+;; --- statistics ----------------------------------------------------------------
+
+(defn quantile
+  "Quantile `q` (0..1) of the sorted vector `sorted`, linear between ranks;
+  a one-element vector gives its element."
+  [sorted q]
+  (let [n (count sorted) p (* q (dec n)) lo (js/Math.floor p) hi (js/Math.ceil p)]
+    (+ (nth sorted lo) (* (- p lo) (- (nth sorted hi) (nth sorted lo))))))
+
+(defn stats
+  "Median, quartiles, min and max of a non-empty collection of numbers,
+  and their count `:n`."
+  [xs]
+  (let [s (vec (sort xs))]
+    {:median (quantile s 0.5) :q1 (quantile s 0.25) :q3 (quantile s 0.75)
+     :min (first s) :max (peek s) :n (count s)}))
+
+(defn calibrate
+  "Warms `f` up for `warm-ms` (at least 4 calls), then returns how many calls
+  make one sample of at least `min-ms`."
+  [f warm-ms min-ms]
+  (let [t0 (now)]
+    (loop [i 0] (f) (when (or (< i 3) (< (- (now) t0) warm-ms)) (recur (inc i)))))
+  (let [t0 (now)]
+    (loop [i 1]
+      (f)
+      (let [dt (- (now) t0)]
+        (if (< dt (max 2 (/ min-ms 4)))
+          (recur (inc i))
+          (max 1 (js/Math.ceil (/ (* 1.1 min-ms) (/ dt i)))))))))
+
+(defn sample
+  "ms per call of `f`, one sample of `reps` calls."
+  [f reps]
+  (let [t0 (now)]
+    (dotimes [_ reps] (f))
+    (/ (- (now) t0) reps)))
+
+(defn- reps-for
+  "Calls of a `per-call-ms` function that make a sample of at least `min-ms`
+  (`calibrate`'s rule)."
+  [per-call-ms min-ms]
+  (max 1 (js/Math.ceil (/ (* 1.1 min-ms) per-call-ms))))
+
+;; --- tasks -----------------------------------------------------------------------
+
+(defn run-to-end!
+  "Runs `task` to the end in this call; returns its result."
+  [task]
+  ((:advance! task) ##Inf)
+  ((:result task)))
+
+(defn- sum-steps [^cast/RayBuffer buf]
+  (let [s (.-steps buf)] (areduce s i acc 0 (+ acc (aget s i)))))
+
+(defn cost-task
+  "A task timing `cast-view!` of every view of `vs` ({:grid :cam}) with
+  `method` (a name; `step` for the march) under `projection` (keyword),
+  `rays` rays a view: a count pass (steps), a warm-up of `warm-ms` (at
+  least 4 passes), a calibration (passes making a sample of at least
+  `min-ms`, `calibrate`'s rule) and `samples` samples of that many passes.
+  A slice may cut a pass or a sample between views; a sample's time is the
+  sum of its timed chunks (one chunk when run to the end, as the bench
+  does). Result: `{:method :step :projection :rays :steps :reps
+  :ms-per-pass :ns-per-ray :ns-per-step :rays-per-s}`, ms and ns, the
+  `ns-` figures `stats` of the samples."
+  [vs {:keys [method step projection rays min-ms samples warm-ms]}]
+  (let [nv (count vs)
+        opts (method-opts method step)
+        buf (cast/ray-buffer rays)
+        total-rays (* rays nv)
+        ;; the scratch, mutated as the task goes (see the ns doc)
+        ;; (keys as the fields `.-warm-ms` etc. are munged: warm_ms)
+        st #js {:phase 0 :k 0 :steps 0 :warm_ms 0 :cal_ms 0 :reps 0
+                :sample_k 0 :sample_ms 0 :unit_ms 0 :done false}
+        ms-per-pass #js []
+        unit! (fn [k]
+                (let [v (nth vs (mod k nv))]
+                  (camera/cast-view! buf (:grid v) (:cam v) projection opts)))
+        ;; n views from the current one, timed as one chunk; ms
+        chunk! (fn [n]
+                 (let [k0 (.-k st) t0 (now)]
+                   (loop [j 0] (when (< j n) (unit! (+ k0 j)) (recur (inc j))))
+                   (let [dt (- (now) t0)]
+                     (set! (.-k st) (+ k0 n))
+                     ;; a chunk too quick for the clock (0 ms) still sizes the next one
+                     (set! (.-unit-ms st) (/ (max dt 0.005) n))
+                     dt)))
+        ;; units to run now: up to `left` (the phase's next boundary), as
+        ;; many as the time to `deadline` fits at the last unit's pace
+        fit (fn [left deadline]
+              (let [u (.-unit-ms st)]
+                (cond (== deadline ##Inf) left
+                      (== u 0) 1
+                      :else (max 1 (min left (js/Math.floor (/ (- deadline (now)) u)))))))
+        pass-left (fn [] (- nv (mod (.-k st) nv)))
+        step! (fn [deadline]
+                (case (.-phase st)
+                  ;; 0: one pass counting the steps
+                  0 (let [t0 (now)]
+                        (unit! (.-k st))
+                        (set! (.-unit-ms st) (max 0.005 (- (now) t0)))
+                        (set! (.-steps st) (+ (.-steps st) (sum-steps buf)))
+                        (set! (.-k st) (inc (.-k st)))
+                        (when (== (.-k st) nv) (set! (.-k st) 0) (set! (.-phase st) 1)))
+                  ;; 1: warm-up, a pass at a time when run to the end
+                  1 (do (set! (.-warm-ms st) (+ (.-warm-ms st) (chunk! (fit (pass-left) deadline))))
+                        (when (and (zero? (mod (.-k st) nv)) (>= (.-k st) (* 4 nv))
+                                   (>= (.-warm-ms st) warm-ms))
+                          (set! (.-k st) 0) (set! (.-phase st) 2)))
+                  ;; 2: calibration over whole passes
+                  2 (do (set! (.-cal-ms st) (+ (.-cal-ms st) (chunk! (fit (pass-left) deadline))))
+                        (when (zero? (mod (.-k st) nv))
+                          (when (>= (.-cal-ms st) (max 2 (/ min-ms 4)))
+                            (set! (.-reps st) (reps-for (/ (.-cal-ms st) (/ (.-k st) nv)) min-ms))
+                            (set! (.-k st) 0) (set! (.-phase st) 3))))
+                  ;; 3: samples of reps passes each
+                  3 (let [len (* (.-reps st) nv)
+                          left (- len (.-sample-k st))
+                          n (fit left deadline)
+                          dt (chunk! n)]
+                      (set! (.-sample-ms st) (+ (.-sample-ms st) dt))
+                      (set! (.-sample-k st) (+ (.-sample-k st) n))
+                      (when (== (.-sample-k st) len)
+                        (.push ms-per-pass (/ (.-sample-ms st) (.-reps st)))
+                        (set! (.-sample-k st) 0) (set! (.-sample-ms st) 0)
+                        (when (>= (.-length ms-per-pass) samples)
+                          (set! (.-done st) true))))))]
+    {:advance! (fn [deadline]
+                 ;; at least one step a call, however late: every slice progresses
+                 (loop []
+                   (when-not (.-done st)
+                     (step! deadline)
+                     (when (< (now) deadline) (recur))))
+                 (.-done st))
+     :fraction (fn []
+                 (if (.-done st)
+                   1
+                   (case (.-phase st)
+                     0 (* 0.1 (/ (.-k st) nv))
+                     1 (+ 0.1 (* 0.3 (min 1 (/ (.-warm-ms st) (max 1 warm-ms)))))
+                     2 0.4
+                     3 (+ 0.45 (* 0.55 (/ (+ (.-length ms-per-pass)
+                                              (/ (.-sample-k st) (max 1 (* (.-reps st) nv))))
+                                           samples))))))
+     :result (fn []
+               (let [ms (vec ms-per-pass)
+                     steps (.-steps st)
+                     ns-ray (mapv #(/ (* % 1e6) total-rays) ms)]
+                 {:method method :step (when (stepped? method) step) :projection (name projection)
+                  :rays total-rays :steps steps :reps (.-reps st) :ms-per-pass ms
+                  :ns-per-ray (stats ns-ray)
+                  :ns-per-step (stats (mapv #(/ (* % 1e6) steps) ms))
+                  :rays-per-s (/ 1e9 (:median (stats ns-ray)))}))}))
+
+;; --- the exact reference ---------------------------------------------------------
+
+(def ^:private exact-chunk "Exact rays per unit of work." 32)
+
+(defonce ^:private exact-cache
+  ;; scene key -> the reference of `exact-task`; the bench's scenes are kept,
+  ;; of other scenes only the latest
+  (atom {}))
+
+(defn exact-task
+  "A task computing (and caching under `scene-key` with `projection` and
+  `rays`) the exact reference (`raycaster.exact/cast-exact`) of every ray
+  of every view of `vs`: per view a vector, per ray, of `{:length :cell
+  :hit? :point :side}` (a corner entry counts as an x side, as the casts
+  do). Result: `{:ms, :reference}`; ms spent computing (0 when cached).
+  Also `:done?` `(fn [])`, true once the reference is there."
+  [vs scene-key projection rays]
+  (let [k [scene-key projection rays]
+        cached (get @exact-cache k)
+        nv (count vs)
+        per-view (js/Math.ceil (/ rays exact-chunk))
+        buf (cast/ray-buffer rays)
+        out (volatile! [])
+        cur (volatile! [])
+        st #js {:u 0 :ms 0 :done (some? cached)}]
+    {:advance! (fn [deadline]
+                 (loop []
+                   (when-not (.-done st)
+                     (let [t0 (now)
+                           u (.-u st)
+                           vi (quot u per-view)
+                           c (mod u per-view)
+                           {:keys [grid cam]} (nth vs vi)
+                           o (:pos cam)]
+                       (when (zero? c) (camera/aim! buf cam projection) (vreset! cur []))
+                       (let [dx (.-dir-x buf) dy (.-dir-y buf)]
+                         (doseq [i (range (* c exact-chunk) (min rays (* (inc c) exact-chunk)))]
+                           (let [e (exact/cast-exact grid o [(aget dx i) (aget dy i)])]
+                             (vswap! cur conj {:length (:length e) :cell (:cell e) :hit? (:hit? e)
+                                               :point (:point e)
+                                               :side (case (:side e) :x cast/side-x :y cast/side-y
+                                                           :corner cast/side-x cast/side-none)}))))
+                       (when (== c (dec per-view)) (vswap! out conj @cur))
+                       (set! (.-u st) (inc u))
+                       (set! (.-ms st) (+ (.-ms st) (- (now) t0)))
+                       (when (== (.-u st) (* nv per-view))
+                         (set! (.-done st) true)
+                         (swap! exact-cache (fn [c] (assoc (if (= scene-key :bench)
+                                                             c
+                                                             (into {} (filter #(= :bench (ffirst %))) c))
+                                                           k @out)))))
+                     (when (< (now) deadline) (recur))))
+                 (.-done st))
+     :done? (fn [] (.-done st))
+     :fraction (fn [] (if (.-done st) 1 (/ (.-u st) (* nv per-view))))
+     :result (fn [] {:ms (.-ms st) :reference (get @exact-cache k)})}))
+
+;; --- accuracy ----------------------------------------------------------------------
+
+(defn- view-accuracy!
+  "Adds to the sums `acc` (a volatile map) every ray of `buf` (cast) against
+  its exact reference `es`."
+  [acc ^cast/RayBuffer buf es rays]
+  (dotimes [i rays]
+    (let [e (nth es i)
+          corr (aget (.-corr buf) i)
+          d (aget (.-dist buf) i)
+          de (* (:length e) corr)
+          err (js/Math.abs (- d de))
+          hit (>= (aget (.-tile buf) i) 0)
+          wrong (or (not= hit (:hit? e))
+                    (and hit (not= (:cell e) [(aget (.-cell-x buf) i) (aget (.-cell-y buf) i)])))
+          col (if (and hit (:hit? e))
+                (js/Math.abs (- (meter/column-height view-height d)
+                                (meter/column-height view-height de)))
+                0)
+          right (and hit (not wrong))
+          dx (aget (.-dir-x buf) i) dy (aget (.-dir-y buf) i)
+          texel (if right
+                  (let [[px py] (:point e) [cx cy] (:cell e)]
+                    (* tex/size
+                       (js/Math.abs
+                        (- (tex/face-u (aget (.-side buf) i) dx dy (aget (.-hit-x buf) i)
+                                       (aget (.-hit-y buf) i) (aget (.-cell-x buf) i)
+                                       (aget (.-cell-y buf) i))
+                           (tex/face-u (:side e) dx dy px py cx cy)))))
+                  0)]
+      (vswap! acc (fn [a] (-> a (update :n inc) (update :sum + err) (update :max max err)
+                              (update :max-same max (if wrong 0 err))
+                              (update :wrong + (if wrong 1 0))
+                              (update :col max col) (update :sum-col + col)
+                              (update :both + (if (and hit (:hit? e)) 1 0))
+                              (update :texel max texel) (update :sum-texel + texel)
+                              (update :right + (if right 1 0))))))))
+
+(defn accuracy-task
+  "A task casting every view of `vs` with `method` (`step` for the march)
+  under `projection`, `rays` rays a view, against the exact reference on
+  the same directions (computed first unless cached under `scene-key`),
+  a view per unit: distance error (corrected, map units), share of rays in
+  the wrong cell (a different hit, miss or cell), the worst column-height
+  error in pixels at 1080 rows (rays both hit), and the texture-coordinate
+  error |u - u_exact| x 64 in texels (`raycaster.texture/face-u`, over the
+  rays that hit the right cell). Result: `{:method :step :projection :rays
+  :max-error :mean-error :max-error-right-cell :wrong-cell-share
+  :wrong-cell-rays :max-column-px :mean-column-px :max-texel-error
+  :mean-texel-error}`."
+  [vs scene-key {:keys [method step projection rays]}]
+  (let [ex (exact-task vs scene-key projection rays)
+        opts (method-opts method step)
+        buf (cast/ray-buffer rays)
+        nv (count vs)
+        acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
+                        :texel 0 :sum-texel 0 :right 0})
+        st #js {:k 0 :done false}]
+    {:advance! (fn [deadline]
+                 (let [had-ref? ((:done? ex))]
+                   ;; the reference first (a unit at least); then views, one at least
+                   ;; when the reference was already there
+                   (when (or had-ref? ((:advance! ex) deadline))
+                     (let [reference (:reference ((:result ex)))]
+                       (loop [first? had-ref?]
+                         (when (and (not (.-done st)) (or first? (< (now) deadline)))
+                           (let [k (.-k st) v (nth vs k)]
+                             (camera/cast-view! buf (:grid v) (:cam v) projection opts)
+                             (view-accuracy! acc buf (nth reference k) rays)
+                             (set! (.-k st) (inc k))
+                             (when (== (inc k) nv) (set! (.-done st) true)))
+                           (recur false))))))
+                 (.-done st))
+     :fraction (fn [] (if (.-done st) 1 (+ (* 0.8 ((:fraction ex))) (* 0.2 (/ (.-k st) nv)))))
+     :result (fn []
+               (let [{:keys [n sum max max-same wrong col sum-col both texel sum-texel right]} @acc]
+                 {:method method :step (when (stepped? method) step) :projection (name projection)
+                  :rays n :max-error max :mean-error (/ sum n) :max-error-right-cell max-same
+                  :wrong-cell-share (/ wrong n) :wrong-cell-rays wrong
+                  :max-column-px col :mean-column-px (/ sum-col (js/Math.max 1 both))
+                  :max-texel-error texel :mean-texel-error (/ sum-texel (js/Math.max 1 right))}))}))

@@ -1,0 +1,396 @@
+(ns raycaster.lab.panel
+  "The Lab panel: the benchmark's measurement (raycaster.lab.measure, the
+  code `npm run bench` runs) in the visitor's browser, a slice per
+  animation frame so the game keeps running; the speed-against-accuracy
+  charts drawn by Vega-Lite from the bench's own chart definition
+  (js/lab/chart-specs.js, a copy of bench/chart-specs.js), beside the
+  repo's reference run (js/lab/reference.json, reduced from
+  bench/results/latest.json by the build); a table per method; download
+  and load of results. Its own advanced build (js/lab/lab.js), loaded by
+  raycaster.lab.loader when the Lab is first opened, so the page's first
+  load does not carry it. The page's state is read through
+  `raycaster.main.debug_state()` (map text and pose), never written."
+  (:require [clojure.string :as str]
+            [raycaster.grid :as grid]
+            [raycaster.lab.measure :as measure]
+            [raycaster.lab.plan :as plan]
+            [raycaster.lab.run :as run]))
+
+(def slice-ms
+  "Measurement time per animation frame, ms."
+  10)
+
+;; The panel's effects-side scratch (the page's state atom stays in
+;; raycaster.main): the run under way, the last results, what is shown.
+(defonce lab (atom {:run nil :results nil :shown nil :reference nil :libs nil
+                    :status "Idle" :fraction 0 :svg nil :gap 0 :cancelled false}))
+
+(defn- by-id ^js [id] (js/document.getElementById id))
+
+(defn- el
+  "A new element `tag` with attributes `attrs` (a map; :text sets the text)
+  and children."
+  ^js [tag attrs & children]
+  (let [^js e (js/document.createElement tag)]
+    (doseq [[k v] attrs]
+      (case k
+        :text (set! (.-textContent e) v)
+        :class (set! (.-className e) v)
+        (.setAttribute e (name k) v)))
+    (doseq [c children :when c] (.append e c))
+    e))
+
+(defn- show-error! [msg]
+  (let [^js e (by-id "lab-error")]
+    (set! (.-textContent e) (or msg ""))
+    (set! (.-hidden e) (nil? msg))))
+
+(defn- load-script
+  "A promise of script `src` loaded (appended to the document head)."
+  [src]
+  (js/Promise.
+   (fn [ok fail]
+     (let [^js s (el "script" {:src src})]
+       (set! (.-onload s) (fn [_] (ok src)))
+       (set! (.-onerror s) (fn [_] (fail (js/Error. (str "could not load " src)))))
+       (.append (.-head js/document) s)))))
+
+(defn- libs
+  "A promise of the chart libraries (vega, then vega-lite, then the bench's
+  chart definitions), loaded once."
+  []
+  (or (:libs @lab)
+      (let [p (-> (load-script "js/lab/vega.min.js")
+                  (.then #(load-script "js/lab/vega-lite.min.js"))
+                  (.then #(load-script "js/lab/chart-specs.js"))
+                  (.then (fn [_] #js {:vega js/vega :vegaLite js/vegaLite
+                                      :specs js/raycasterChartSpecs})))]
+        (swap! lab assoc :libs p)
+        p)))
+
+(defn- chart-svg
+  "A promise of the SVG text of chart `kind` (\"speedAccuracy\" or
+  \"texelError\") of `results` (JS, the bench's schema)."
+  [kind ^js results]
+  (.then (libs)
+         (fn [^js l]
+           (let [^js specs (.-specs l)
+                 spec ((unchecked-get specs kind) results)]
+             (.toSVG specs (.-vega l) (.-vegaLite l) spec)))))
+
+;; --- the table and the machines ---------------------------------------------
+
+(defn- fmt [x digits]
+  (cond (not (number? x)) "–"
+        (zero? x) "0"
+        (< (js/Math.abs x) 1e-3) (.toExponential x 1)
+        :else (.toFixed x digits)))
+
+(defn- find-by [^js arr label]
+  (when arr (.find arr (fn [^js x] (and (= label (.-label x)) (= "plane" (.-projection x)))))))
+
+(defn- table
+  "The table of `r` (JS results): a row per method with its cost and
+  accuracy on the bench scenes, the reference's cost (`ref`), and the
+  current view's figures when measured."
+  [^js r ^js ref]
+  (let [^js cur (.-current r)
+        cell (fn [t] (el "td" {:text t}))]
+    (el "table" {:class "lab-table" :id "lab-results-table"}
+        (el "thead" {}
+            (el "tr" {}
+                (el "th" {:text "method"})
+                (el "th" {:text "ns/ray (yours)"})
+                (el "th" {:text "ns/ray (reference)"})
+                (el "th" {:text "max error, right cell"})
+                (el "th" {:text "wrong cell"})
+                (el "th" {:text "max texel error"})
+                (when cur (el "th" {:text "current view: ns/ray"}))
+                (when cur (el "th" {:text "current view: max error"}))
+                (when cur (el "th" {:text "current view: wrong cell"}))))
+        (apply el "tbody" {}
+               (for [^js c (array-seq (.-cost r)) :when (= "plane" (.-projection c))
+                     :let [l (.-label c)
+                           ^js a (find-by (.-accuracy r) l)
+                           ^js rc (when ref (find-by (.-cost ref) l))
+                           ^js cc (when cur (find-by (.-cost cur) l))
+                           ^js ca (when cur (find-by (.-accuracy cur) l))]]
+                 (el "tr" {:data-method l}
+                     (cell l)
+                     (cell (fmt (.. c -ns_per_ray -median) 1))
+                     (cell (if rc (fmt (.. rc -ns_per_ray -median) 1) "–"))
+                     (cell (fmt (some-> a .-max_error_right_cell) 2))
+                     (cell (if a (str (fmt (* 100 (.-wrong_cell_share a)) 1) " %") "–"))
+                     (cell (fmt (some-> a .-max_texel_error) 2))
+                     (when cur (cell (if cc (fmt (.. cc -ns_per_ray -median) 1) "–")))
+                     (when cur (cell (fmt (some-> ca .-max_error_right_cell) 2)))
+                     (when cur (cell (if ca (str (fmt (* 100 (.-wrong_cell_share ca)) 1) " %") "–")))))))))
+
+(defn- machine-text
+  "One paragraph on the machine of results `r` (JS)."
+  [title ^js r]
+  (let [^js m (.-machine r)
+        ^js lab-info (.-lab r)]
+    (el "div" {:class "lab-machine"}
+        (el "h3" {:text title})
+        (el "p" {:text (if m
+                         (str/join " · " (remove nil?
+                                                 [(or (.-user_agent m) (.-chromium m))
+                                                  (when (.-cpu m) (.-cpu m))
+                                                  (str (.-cores m) " cores")
+                                                  (when (.-os m) (.-os m))
+                                                  (when (.-date r) (str "run " (.-date r)))
+                                                  (when lab-info
+                                                    (str (.-form lab-info) " form in "
+                                                         (fmt (/ (.-duration_ms lab-info) 1000) 1)
+                                                         " s, largest frame gap "
+                                                         (fmt (.-max_frame_gap_ms lab-info) 0) " ms"))]))
+                         "–")}))))
+
+;; --- showing results -----------------------------------------------------------
+
+(defn- draw-into!
+  "Draws both charts of `r` (JS results) into the element `id`; resolves
+  to the speed-against-accuracy SVG text."
+  [id ^js r]
+  (let [^js box (by-id id)]
+    (set! (.-textContent box) "Drawing the chart …")
+    (-> (js/Promise.all #js [(chart-svg "speedAccuracy" r) (chart-svg "texelError" r)])
+        (.then (fn [^js svgs]
+                 (set! (.-innerHTML box) (str (aget svgs 0) (aget svgs 1)))
+                 (aget svgs 0)))
+        (.catch (fn [e]
+                  (set! (.-textContent box) "")
+                  (show-error! (str "The chart could not be drawn: " (ex-message e)))
+                  nil)))))
+
+(defn- show!
+  "Shows results `r` (JS): machine, charts, table. `source` says where
+  they come from."
+  [^js r source]
+  (swap! lab assoc :shown r :svg nil)
+  (let [^js ref (:reference @lab)]
+    (.replaceChildren (by-id "lab-machines")
+                      (machine-text source r)
+                      (if ref (machine-text "Reference run (bench/results/latest.json)" ref)
+                          (el "div" {:class "lab-machine" :text "Reference run: loading …"})))
+    (.replaceChildren (by-id "lab-table-box") (table r ref))
+    (set! (.-disabled (by-id "lab-svg")) true)
+    (-> (draw-into! "lab-chart-yours" r)
+        (.then (fn [svg]
+                 (when (identical? r (:shown @lab))
+                   (swap! lab assoc :svg svg)
+                   (set! (.-disabled (by-id "lab-svg")) (nil? svg))))))))
+
+(defn- show-reference!
+  "Loads the reference run once and draws its charts."
+  []
+  (when-not (:reference @lab)
+    (-> (js/fetch "js/lab/reference.json")
+        (.then (fn [^js res] (if (.-ok res) (.json res)
+                                 (throw (js/Error. (str "js/lab/reference.json: HTTP " (.-status res)))))))
+        (.then (fn [^js ref]
+                 (swap! lab assoc :reference ref)
+                 (draw-into! "lab-chart-ref" ref)
+                 (when-let [r (:shown @lab)] (show! r (.-textContent (.querySelector (by-id "lab-machines") "h3"))))))
+        (.catch (fn [e] (show-error! (str "The reference run could not be loaded: " (ex-message e))))))))
+
+;; --- running -------------------------------------------------------------------
+
+(defn- set-progress! [fraction text]
+  (let [^js p (by-id "lab-progress")]
+    (set! (.-value p) fraction)
+    (let [^js s (by-id "lab-stage")]
+      (when (not= text (.-textContent s)) (set! (.-textContent s) text)))))
+
+(defn- set-running! [on?]
+  (set! (.-disabled (by-id "lab-quick")) on?)
+  (set! (.-disabled (by-id "lab-full")) on?)
+  (set! (.-disabled (by-id "lab-cancel")) (not on?)))
+
+(defn- page-view
+  "The current map and pose from the page (`raycaster.main.debug_state()`):
+  `{:grid :cam :info}`, or nil when the page does not answer."
+  []
+  (when-let [^js m (some-> js/window (unchecked-get "raycaster") (unchecked-get "main"))]
+    (let [^js s (.debug_state m)
+          g (grid/parse (.-mapText s) (str (.-map s)))
+          pos (vec (array-seq (.-pos s)))]
+      {:grid g :cam {:pos pos :angle (.-angle s) :fov (.-fov s)}
+       :info {:map (.-map s) :edited (.-edited s) :pos pos :angle (.-angle s) :fov (.-fov s)
+              :projection (name plan/projection)}})))
+
+(defn- finish!
+  "Turns the finished run into the results and shows them."
+  []
+  (let [{:keys [run config started current gap frames]} (:run @lab)
+        info {:machine {:user-agent (.-userAgent js/navigator)
+                        :cores (.-hardwareConcurrency js/navigator)
+                        :device-pixel-ratio (.-devicePixelRatio js/window)}
+              :date (.toISOString (js/Date.))
+              :lab {:form (name (:form config)) :duration-ms (- (measure/now) started)
+                    :max-frame-gap-ms gap :frames frames :slice-ms slice-ms}
+              :page {:fov measure/fov :rays-per-view (:rays config)
+                     :poses-per-scene measure/poses-per-scene
+                     :views (measure/view-summary @measure/views)
+                     :methods (plan/method-names)
+                     :projections [(name plan/projection)]
+                     :cross-origin-isolated (boolean (.-crossOriginIsolated js/window))
+                     :user-agent (.-userAgent js/navigator)}}
+        r (plan/->js (plan/result config (:done run) info (:info current)))]
+    (swap! lab assoc :run nil :results r)
+    (set-running! false)
+    (set-progress! 1 (str "Done: " (name (:form config)) " form in "
+                          (fmt (/ (.. r -lab -duration_ms) 1000) 1) " s, largest frame gap "
+                          (fmt gap 0) " ms"))
+    (set! (.-disabled (by-id "lab-json")) false)
+    (show! r "Your browser")))
+
+(defn- frame!
+  "One animation frame of a run: notes the gap since the last, measures
+  for `slice-ms`, shows the progress; asks for the next frame."
+  [ts]
+  (when-let [{:keys [run last-ts]} (:run @lab)]
+    (let [gap (if last-ts (- ts last-ts) 0)
+          r (run/slice run (+ (measure/now) slice-ms))]
+      ;; a run's runs are values whose tasks carry scratch: keep only the new one
+      (swap! lab update :run #(-> % (assoc :run r :last-ts ts) (update :gap max gap) (update :frames inc)))
+      (if (run/finished? r)
+        (finish!)
+        (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
+                                                 (inc (:i r)) " of " (count (:stages r)) ")"))
+            (js/requestAnimationFrame frame!))))))
+
+(defn- start!
+  "Starts a run of form `form` (:quick or :full)."
+  [form]
+  (when-not (:run @lab)
+    (show-error! nil)
+    (let [rays (js/parseInt (.-value (by-id "lab-rays")) 10)
+          config (plan/form-config form (when-not (js/isNaN rays) (max 16 (min 4096 rays))))
+          cur (page-view)
+          k (when cur (str "current " (hash (:grid cur)) " " (:cam cur)))
+          stages (plan/stages config @measure/views
+                              (when cur (plan/current-scene (:grid cur) (:cam cur))) k)]
+      (swap! lab assoc :cancelled false
+             :run {:run (run/start stages) :config config :started (measure/now) :current cur
+                   :gap 0 :frames 0 :last-ts nil})
+      (set-running! true)
+      (set-progress! 0 "Starting …")
+      (js/requestAnimationFrame frame!))))
+
+(defn- cancel! []
+  (when-let [{:keys [run]} (:run @lab)]
+    (swap! lab assoc :run nil :cancelled true)
+    (set-running! false)
+    (set-progress! (run/fraction run) (str "Cancelled during " (or (run/stage-name run) "the last stage")))))
+
+;; --- files -----------------------------------------------------------------------
+
+(defn- download! [text type file-name]
+  (let [blob (js/Blob. #js [text] #js {:type type})
+        url (js/URL.createObjectURL blob)
+        ^js a (el "a" {:href url :download file-name})]
+    (.append (.-body js/document) a)
+    (.click a)
+    (.remove a)
+    (js/setTimeout #(js/URL.revokeObjectURL url) 10000)))
+
+(defn- stamp [] (-> (.toISOString (js/Date.)) (subs 0 19) (str/replace #"[:T]" "-")))
+
+(defn- load-file!
+  "Reads a results file chosen in the file input and shows its chart; a
+  file that is not results says so in the panel."
+  [^js input]
+  (when-let [^js f (aget (.-files input) 0)]
+    (-> (.text f)
+        (.then (fn [text]
+                 (let [^js r (try (js/JSON.parse text)
+                                  (catch :default e
+                                    (throw (js/Error. (str (.-name f) ": not JSON (" (ex-message e) ")")))))]
+                   (when-not (and r (js/Array.isArray (.-cost r)) (js/Array.isArray (.-accuracy r)))
+                     (throw (js/Error. (str (.-name f) ": not a results file (no cost and accuracy lists)"))))
+                   (show-error! nil)
+                   (show! r (str "Loaded: " (.-name f))))))
+        (.catch (fn [e] (show-error! (ex-message e))))
+        (.finally (fn [] (set! (.-value input) ""))))))
+
+;; --- the panel ---------------------------------------------------------------------
+
+(defn- button [id text f]
+  (let [^js b (el "button" {:id id :type "button" :text text})]
+    (.addEventListener b "click" (fn [_] (f)))
+    b))
+
+(defn- build!
+  "Fills the #lab container once."
+  [^js root]
+  (let [^js load (el "input" {:id "lab-load" :type "file" :accept ".json,application/json"})]
+    (.addEventListener load "change" (fn [_] (load-file! load)))
+    (.replaceChildren
+     root
+     (el "h2" {:text "Lab: speed against accuracy, measured in this browser"})
+     (el "p" {:class "lab-help"
+              :text (str "Runs the benchmark's measurement (npm run bench's own code) here, every casting method "
+                         "on the bench's fixed scenes and on your current map and pose, a slice per frame: "
+                         "the game keeps running. Quick: a few seconds; full: the bench's configuration.")})
+     (el "div" {:class "lab-actions"}
+         (button "lab-quick" "Quick run" #(start! :quick))
+         (button "lab-full" "Full run" #(start! :full))
+         (button "lab-cancel" "Cancel" cancel!)
+         (el "label" {:class "lab-rays"} "Rays a view "
+             (el "input" {:id "lab-rays" :type "number" :min "16" :max "4096" :step "16"
+                          :placeholder "160 / 640"}))
+         (button "lab-json" "Download results (JSON)"
+                 #(when-let [r (:results @lab)]
+                    (download! (js/JSON.stringify r nil 1) "application/json"
+                               (str "raycaster-lab-" (stamp) ".json"))))
+         (button "lab-svg" "Download chart (SVG)"
+                 #(when-let [svg (:svg @lab)]
+                    (download! svg "image/svg+xml" (str "raycaster-lab-speed-accuracy-" (stamp) ".svg"))))
+         (el "label" {:class "lab-file"} "Load results " load)
+         (button "lab-close" "Close (B)" #(set! (.-hidden root) true)))
+     (el "div" {:class "lab-progress"}
+         (el "progress" {:id "lab-progress" :max "1" :value "0"})
+         (el "span" {:id "lab-stage" :aria-live "polite" :text "Idle"}))
+     (el "p" {:id "lab-error" :role "alert" :hidden ""})
+     (el "div" {:id "lab-machines" :class "lab-machines"})
+     (el "div" {:class "lab-charts"}
+         (el "figure" {:id "lab-chart-yours" :class "lab-chart" :text "Your chart appears here after a run."})
+         (el "figure" {:id "lab-chart-ref" :class "lab-chart" :text "Loading the reference run …"}))
+     (el "div" {:id "lab-table-box"}))
+    (set-running! false)
+    (set! (.-disabled (by-id "lab-json")) true)
+    (set! (.-disabled (by-id "lab-svg")) true)
+    (.replaceChildren (by-id "lab-machines")
+                      (machine-text "Your browser" (plan/->js {:machine {:user-agent (.-userAgent js/navigator)
+                                                                         :cores (.-hardwareConcurrency js/navigator)}})))
+    (.setAttribute root "data-built" "1")))
+
+(defn ^:export toggle
+  "Opens the Lab panel (building it the first time, then loading the chart
+  libraries and the reference run), or closes it."
+  []
+  (let [^js root (by-id "lab")]
+    (when-not (.getAttribute root "data-built") (build! root))
+    (set! (.-hidden root) (not (.-hidden root)))
+    (when-not (.-hidden root)
+      (-> (libs) (.then show-reference!)
+          (.catch (fn [e] (show-error! (str "The chart library could not be loaded: " (ex-message e))))))
+      (.scrollIntoView root #js {:block "nearest"}))))
+
+(defn ^:export results
+  "The last finished run's results as plain JS data (the downloaded JSON's
+  content), or null before one finishes."
+  []
+  (some-> (:results @lab) js/JSON.stringify js/JSON.parse))
+
+(defn ^:export status
+  "The run's state for scripts: running, cancelled, the stage, the
+  fraction done, the largest frame gap so far (ms)."
+  []
+  (let [{:keys [run cancelled]} @lab]
+    #js {:running (some? run) :cancelled cancelled
+         :stage (.-textContent (by-id "lab-stage"))
+         :fraction (if run (run/fraction (:run run)) (.-value (by-id "lab-progress")))
+         :max_frame_gap_ms (:gap run 0)}))

@@ -1,0 +1,86 @@
+(ns raycaster.lab.plan
+  "What a Lab run measures, as data: its forms (quick and full) and the
+  stages of a run, each a thunk making a `raycaster.lab.measure` task; and
+  how the stages' figures become one result, in the bench's schema
+  (bench/results/latest.json: `cost` and `accuracy` entries with a
+  `label`) plus the current map and pose's figures under `current`."
+  (:require [clojure.string :as str]
+            [raycaster.cast.registry :as registry]
+            [raycaster.lab.measure :as measure]))
+
+(def forms
+  "The Lab's forms: march steps, rays a view, samples, ms a sample, warm-up
+  ms (the full form is `npm run bench`'s configuration)."
+  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm-ms 20}
+   :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
+          :samples 9 :min-ms 20 :warm-ms 150}})
+
+(def projection
+  "The projection of every Lab measurement (the chart's)."
+  :plane)
+
+(defn form-config
+  "The configuration of form `form` (:quick or :full) with `rays` rays a view
+  when given (a positive integer), else the form's own."
+  [form rays]
+  (let [c (or (forms form) (throw (ex-info (str "unknown Lab form " (pr-str form)) {})))]
+    (cond-> (assoc c :form form)
+      (and (number? rays) (pos? rays)) (assoc :rays (js/Math.round rays)))))
+
+(defn current-scene
+  "The current map `grid` and camera `cam` ({:pos :angle :fov}) as a scene
+  of one view."
+  [grid cam]
+  [{:grid grid :cam cam}])
+
+(defn stages
+  "The stages of a run of config `c` over the bench's `bench-views` and the
+  `current` scene (one view, or nil to leave it out), in order: per
+  scene, every variant's cost, then every variant's accuracy. Each is
+  `{:scene (:bench or :current) :kind (:cost or :accuracy) :label :name
+  :make}`; `:make` a thunk giving the task."
+  [c bench-views current current-key]
+  (let [vs (measure/variants (:steps c))
+        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm-ms])
+                            :method (:method v) :step (or (:step v) 0) :projection projection))]
+    (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
+                                 current (conj [:current current current-key]))
+               kind [:cost :accuracy]
+               v vs]
+           {:scene scene :kind kind :label (:label v)
+            :name (str (if (= scene :bench) "bench scenes" "current view") ": "
+                       (name kind) " of " (:label v))
+            :make (if (= kind :cost)
+                    #(measure/cost-task views (opts v))
+                    #(measure/accuracy-task views k (opts v)))}))))
+
+(defn- with-label [stage result] (assoc result :label (:label stage)))
+
+(defn result
+  "The results of a run: `done` the [stage figures] pairs in stage order,
+  `c` its config, `info` a map merged in (machine, date, page, lab). The
+  bench scenes' figures go to `:cost` and `:accuracy`, the current view's
+  to `:current` (with `current-info`)."
+  [c done info current-info]
+  (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))]
+                                     (with-label s r))))]
+    (merge info
+           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm-ms])
+            :cost (pick :bench :cost)
+            :accuracy (pick :bench :accuracy)}
+           (when current-info
+             {:current (assoc current-info :cost (pick :current :cost)
+                              :accuracy (pick :current :accuracy))}))))
+
+(defn- snake [k] (str/replace (name k) "-" "_"))
+
+(defn ->js
+  "`x` as plain JS data, keys snake_case as in bench/results/latest.json."
+  [x]
+  (clj->js x :keyword-fn snake))
+
+(defn method-names
+  "The registry's methods as plain data, for the results' `page`."
+  []
+  (mapv (fn [m] {:id (name (:id m)) :label (:label m) :stepped (contains? (:params m) :step)})
+        registry/methods))

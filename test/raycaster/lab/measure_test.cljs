@@ -1,0 +1,94 @@
+(ns raycaster.lab.measure-test
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.cast.registry :as registry]
+            [raycaster.lab.measure :as m]))
+
+(defn- finite? [x] (and (number? x) (js/isFinite x)))
+
+(def ^:private few-views
+  "Two of the bench's fixed views (a built-in map and the random one)."
+  (delay [(first @m/views) (peek @m/views)]))
+
+(defn- sliced
+  "Runs `task` with deadlines already past (the worst a frame can give):
+  `[result calls fractions]`; throws past 100000 calls."
+  [task]
+  (loop [calls 1 fs []]
+    (let [done? ((:advance! task) (- (m/now) 1))
+          fs (conj fs ((:fraction task)))]
+      (cond done? [((:result task)) calls fs]
+            (> calls 100000) (throw (ex-info "task does not finish" {}))
+            :else (recur (inc calls) fs)))))
+
+(deftest statistics
+  (testing "one value: every statistic is it"
+    (is (= {:median 7 :q1 7 :q3 7 :min 7 :max 7 :n 1} (m/stats [7]))))
+  (testing "even count: the median between the middle two; quartiles linear between ranks"
+    (is (= 2.5 (:median (m/stats [4 1 3 2]))))
+    (is (= 2 (:q1 (m/stats [5 4 3 2 1]))))
+    (is (= 4 (:q3 (m/stats [5 4 3 2 1]))))))
+
+(deftest variants-cover-the-registry
+  (let [vs (m/variants [1 0.1])]
+    (is (= (set (map name registry/ids)) (set (map :method vs))) "every registry method")
+    (is (= ["march 1" "march 0.1"] (mapv :label (filter #(= "march" (:method %)) vs))) "the march once per step")
+    (is (every? #(nil? (:step %)) (remove #(= "march" (:method %)) vs)) "no step for the others")
+    (is (= (count (set (map :label vs))) (count vs)) "labels unique")))
+
+(def ^:private cost-opts {:method "dda" :step 0 :projection :plane :rays 16 :min-ms 1 :samples 3 :warm-ms 0})
+
+(deftest cost-run-to-the-end
+  (let [r (m/run-to-end! (m/cost-task @few-views cost-opts))]
+    (is (= 32 (:rays r)) "rays a view times views")
+    (is (pos? (:steps r)))
+    (is (= 3 (count (:ms-per-pass r))) "one figure per sample")
+    (is (pos? (:reps r)))
+    (is (every? finite? (vals (:ns-per-ray r))))
+    (is (nil? (:step r)) "no step for the DDA")
+    (is (= "plane" (:projection r)))))
+
+(deftest cost-in-slices
+  (testing "deadlines already past: every call still progresses, the fraction never goes back, the task ends"
+    (let [[r calls fs] (sliced (m/cost-task @few-views cost-opts))
+          whole (m/run-to-end! (m/cost-task @few-views cost-opts))]
+      (is (> calls 4) "cut into many slices")
+      (is (= fs (sort fs)) "fraction monotone")
+      (is (= 1 (peek fs)))
+      (is (= (:steps whole) (:steps r)) "the same work as run to the end")
+      (is (= (:rays whole) (:rays r)))
+      (is (= 3 (count (:ms-per-pass r))))
+      (is (every? finite? (vals (:ns-per-ray r)))))))
+
+(deftest march-step-is-kept
+  (let [r (m/run-to-end! (m/cost-task @few-views (assoc cost-opts :method "march" :step 0.25 :samples 1)))]
+    (is (= 0.25 (:step r)))))
+
+(deftest accuracy-of-dda-and-march
+  (let [opts {:method "dda" :step 0 :projection :plane :rays 16}
+        whole (m/run-to-end! (m/accuracy-task @few-views :test-a opts))]
+    (testing "DDA against the exact walk: no wrong cell, tiny length errors"
+      (is (= 32 (:rays whole)))
+      (is (zero? (:wrong-cell-rays whole)))
+      (is (< (:max-error whole) 1e-9)))
+    (testing "sliced from scratch (a new scene key: the reference too): the same figures"
+      (let [[r calls] (sliced (m/accuracy-task @few-views :test-b opts))]
+        (is (> calls 2))
+        (is (= whole r))))
+    (testing "a coarse march: rays in wrong cells, errors up to a step"
+      (let [r (m/run-to-end! (m/accuracy-task @few-views :test-b (assoc opts :method "march" :step 1)))]
+        (is (= 1 (:step r)))
+        (is (< 0 (:max-error-right-cell r) 1.0001))
+        (is (every? finite? (vals (dissoc r :method :projection))))))))
+
+(deftest exact-reference-is-cached
+  (let [vs @few-views
+        a (m/run-to-end! (m/exact-task vs :test-c :plane 16))
+        t (m/exact-task vs :test-c :plane 16)]
+    (is ((:done? t)) "the second task finds it done")
+    (is (= 1 ((:fraction t))))
+    (is (= (:reference a) (:reference ((:result t)))))
+    (is (= 2 (count (:reference a))) "one vector per view")
+    (is (= 16 (count (first (:reference a)))) "one entry per ray")
+    (testing "the exact chunk (32 rays) does not divide the ray count: every ray still there"
+      (is (= 40 (count (first (:reference (m/run-to-end! (m/exact-task vs :test-d :plane 40)))))))))
+)

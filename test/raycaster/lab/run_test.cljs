@@ -1,0 +1,67 @@
+(ns raycaster.lab.run-test
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.cast.registry :as registry]
+            [raycaster.lab.measure :as measure]
+            [raycaster.lab.plan :as plan]
+            [raycaster.lab.run :as run]))
+
+(defn- counting-task
+  "A task done after `n` calls of :advance!, whatever the deadline."
+  [n label]
+  (let [k (atom 0)]
+    {:advance! (fn [_] (>= (swap! k inc) n))
+     :fraction (fn [] (/ @k n))
+     :result (fn [] {:label label :calls @k})}))
+
+(defn- fake-stages [ns]
+  (vec (for [[i n] (map-indexed vector ns)]
+         {:name (str "stage " i) :label (str i) :scene :bench :kind :cost
+          :make #(counting-task n (str i))})))
+
+(deftest slices-progress-with-past-deadlines
+  (let [r0 (run/start (fake-stages [3 1 2]))]
+    (is (= 0 (run/fraction r0)))
+    (is (= "stage 0" (run/stage-name r0)))
+    (let [rs (take-while some? (iterate #(when-not (run/finished? %) (run/slice % 0)) r0))
+          end (last rs)]
+      (is (run/finished? end))
+      (is (= 6 (dec (count rs))) "one task call a slice when no time is left")
+      (is (= (sort (map run/fraction rs)) (map run/fraction rs)) "fraction monotone")
+      (is (= 1 (run/fraction end)))
+      (is (nil? (run/stage-name end)))
+      (is (= [{:label "0" :calls 3} {:label "1" :calls 1} {:label "2" :calls 2}] (map second (:done end)))))))
+
+(deftest no-stages
+  (is (run/finished? (run/start [])))
+  (is (= 1 (run/fraction (run/start [])))))
+
+(deftest a-small-quick-run
+  (let [c (assoc (plan/form-config :quick 16) :min-ms 1 :warm-ms 0 :samples 2)
+        bench-views (vec (take 2 @measure/views))
+        cur (plan/current-scene (:grid (peek @measure/views)) {:pos [2.5 2.5] :angle 30 :fov 66})
+        stages (plan/stages c bench-views cur "current test")
+        end (loop [r (run/start stages) k 0]
+              (if (or (run/finished? r) (> k 100000)) r (recur (run/slice r (+ (measure/now) 2)) (inc k))))
+        res (plan/result c (:done end) {:date "d"} {:map "random-32"})
+        labels (set (map :label (measure/variants (:steps c))))]
+    (is (run/finished? end))
+    (is (= 16 (:rays c)) "the rays asked for")
+    (testing "every registry method on both scenes, cost and accuracy"
+      (is (= (set (map name registry/ids)) (set (map :method (:cost res)))))
+      (doseq [k [:cost :accuracy]]
+        (is (= labels (set (map :label (k res)))) (str "bench " k))
+        (is (= labels (set (map :label (get-in res [:current k])))) (str "current " k))))
+    (testing "finite figures"
+      (is (every? #(js/isFinite (get-in % [:ns-per-ray :median])) (:cost res)))
+      (is (every? #(js/isFinite (:max-error %)) (:accuracy res))))
+    (testing "the bench's schema, keys snake_case"
+      (let [^js j (plan/->js res)]
+        (is (number? (.. j -cost (at 0) -ns_per_ray -median)))
+        (is (number? (.. j -accuracy (at 0) -max_error_right_cell)))
+        (is (= "plane" (.. j -cost (at 0) -projection)))
+        (is (= "random-32" (.. j -current -map)))))))
+
+(deftest form-config-names-bad-forms
+  (is (thrown-with-msg? js/Error #"unknown Lab form :medium" (plan/form-config :medium nil)))
+  (is (= 640 (:rays (plan/form-config :full nil))))
+  (is (= 64 (:rays (plan/form-config :full 64)))))
