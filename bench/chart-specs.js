@@ -2,8 +2,8 @@
 // source for the two places that draw them: bench/charts.js under Node
 // (docs/charts/speed-accuracy.svg, texel-error.svg) and the page's Lab panel
 // in the browser (raycaster.lab.panel; the build copies this file to
-// resources/public/js/lab/). Plain ES5-compatible script: a CommonJS module
-// under Node, `window.raycasterChartSpecs` in a page.
+// resources/public/js/lab/). A CommonJS module under Node, a Web Worker
+// drawing the charts in a page (below).
 (function (root, factory) {
   if (typeof module === 'object' && module.exports) module.exports = factory();
   else root.raycasterChartSpecs = factory();
@@ -98,3 +98,18 @@ async function toSVG(vega, vegaLite, spec) {
 
 return { ERROR_FLOOR, TEXEL_FLOOR, base, speedAccuracy, texelError, toSVG };
 }));
+
+// Started as a Web Worker (the Lab panel does, so that compiling and drawing
+// a chart never holds the page's frames back): loads the libraries' browser
+// builds beside this file and answers {id, kind, results} with {id, svg} or
+// {id, error}, `kind` naming one of the charts above.
+if (typeof importScripts === 'function' && typeof window === 'undefined' && typeof module === 'undefined') {
+  importScripts('vega.min.js', 'vega-lite.min.js');
+  self.onmessage = function (e) {
+    const { id, kind, results } = e.data;
+    const specs = self.raycasterChartSpecs;
+    Promise.resolve().then(() => specs.toSVG(self.vega, self.vegaLite, specs[kind](results)))
+      .then((svg) => self.postMessage({ id, svg }),
+            (err) => self.postMessage({ id, error: String(err && err.message || err) }));
+  };
+}

@@ -34,10 +34,15 @@ async function download(dir, before, ms = 15000) {
 
 /** Starts recording the gaps between animation frames in the page. */
 const recordGaps = (page) => page.evaluate(() => {
-  window.__gaps = { max: 0, frames: 0, last: null, on: true };
+  window.__gaps = { max: 0, frames: 0, last: null, on: true, where: '' };
   const step = (ts) => {
     const g = window.__gaps;
-    if (g.last !== null) g.max = Math.max(g.max, ts - g.last);
+    if (g.last !== null && ts - g.last > g.max) {
+      // where the largest gap fell: the Lab's stage line when it ended
+      const s = document.getElementById('lab-stage');
+      g.max = ts - g.last;
+      g.where = s ? s.textContent : '';
+    }
     g.last = ts; g.frames++;
     if (g.on) requestAnimationFrame(step);
   };
@@ -83,8 +88,8 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       await page.keyboard.press('KeyB');
       await page.waitForFunction(() => !document.getElementById('lab').hidden && window.raycaster.lab
                                  && document.querySelector('#lab-chart-ref svg'), { timeout: 30000 });
-      for (const f of ['/js/lab/lab.js', '/js/lab/vega.min.js', '/js/lab/vega-lite.min.js',
-                       '/js/lab/chart-specs.js', '/js/lab/reference.json']) {
+      // (vega and vega-lite load inside the chart worker: the drawn chart shows them)
+      for (const f of ['/js/lab/lab.js', '/js/lab/chart-specs.js', '/js/lab/reference.json']) {
         assert(requested.includes(f), `${f} not fetched`);
       }
       const ref = await page.$eval('#lab-machines', (e) => e.textContent);
@@ -108,7 +113,9 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       figures.lab_gap_ms = quick.lab.max_frame_gap_ms;
       console.log(`     quick form: ${figures.quick_s.toFixed(1)} s in the test (${(quick.lab.duration_ms / 1000).toFixed(1)} s by the Lab), ` +
                   `${framesAfter - framesBefore} frames drawn, largest rAF gap ${gaps.max.toFixed(1)} ms ` +
-                  `(the Lab's own count ${quick.lab.max_frame_gap_ms.toFixed(1)} ms)`);
+                  `(the Lab's own count ${quick.lab.max_frame_gap_ms.toFixed(1)} ms), ending at "${gaps.where}"; ` +
+                  `the Lab's longest slice ${quick.lab.longest_slice_ms.toFixed(1)} ms (${quick.lab.longest_slice_stage}), ` +
+                  `its largest gap before "${quick.lab.max_frame_gap_stage}"`);
       assert(quick.config.rays === RAYS, `rays a view ${quick.config.rays}`);
       const methods = quick.page.methods;
       const steps = quick.config.steps;

@@ -171,7 +171,7 @@
         total-rays (* rays nv)
         ;; the scratch, mutated as the task goes (see the ns doc)
         ;; (keys as the fields `.-warm-ms` etc. are munged: warm_ms)
-        st #js {:phase 0 :k 0 :steps 0 :warm_ms 0 :cal_ms 0 :reps 0
+        ^js st #js {:phase 0 :k 0 :steps 0 :warm_ms 0 :cal_ms 0 :reps 0
                 :sample_k 0 :sample_ms 0 :unit_ms 0 :done false}
         ms-per-pass #js []
         unit! (fn [k]
@@ -277,7 +277,7 @@
         buf (cast/ray-buffer rays)
         out (volatile! [])
         cur (volatile! [])
-        st #js {:u 0 :ms 0 :done (some? cached)}]
+        ^js st #js {:u 0 :ms 0 :done (some? cached)}]
     {:advance! (fn [deadline]
                  (loop []
                    (when-not (.-done st)
@@ -367,7 +367,7 @@
         nv (count vs)
         acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
                         :texel 0 :sum-texel 0 :right 0})
-        st #js {:k 0 :done false}]
+        ^js st #js {:k 0 :done false}]
     {:advance! (fn [deadline]
                  (let [had-ref? ((:done? ex))]
                    ;; the reference first (a unit at least); then views, one at least

@@ -3,7 +3,8 @@
   code `npm run bench` runs) in the visitor's browser, a slice per
   animation frame so the game keeps running; the speed-against-accuracy
   charts drawn by Vega-Lite from the bench's own chart definition
-  (js/lab/chart-specs.js, a copy of bench/chart-specs.js), beside the
+  (js/lab/chart-specs.js, a copy of bench/chart-specs.js, run as a Web
+  Worker so drawing never holds a frame back), beside the
   repo's reference run (js/lab/reference.json, reduced from
   bench/results/latest.json by the build); a table per method; download
   and load of results. Its own advanced build (js/lab/lab.js), loaded by
@@ -22,7 +23,7 @@
 
 ;; The panel's effects-side scratch (the page's state atom stays in
 ;; raycaster.main): the run under way, the last results, what is shown.
-(defonce lab (atom {:run nil :results nil :shown nil :reference nil :libs nil
+(defonce lab (atom {:run nil :results nil :shown nil :reference nil :worker nil :pending {}
                     :status "Idle" :fraction 0 :svg nil :gap 0 :cancelled false}))
 
 (defn- by-id ^js [id] (js/document.getElementById id))
@@ -45,38 +46,38 @@
     (set! (.-textContent e) (or msg ""))
     (set! (.-hidden e) (nil? msg))))
 
-(defn- load-script
-  "A promise of script `src` loaded (appended to the document head)."
-  [src]
-  (js/Promise.
-   (fn [ok fail]
-     (let [^js s (el "script" {:src src})]
-       (set! (.-onload s) (fn [_] (ok src)))
-       (set! (.-onerror s) (fn [_] (fail (js/Error. (str "could not load " src)))))
-       (.append (.-head js/document) s)))))
-
-(defn- libs
-  "A promise of the chart libraries (vega, then vega-lite, then the bench's
-  chart definitions), loaded once."
-  []
-  (or (:libs @lab)
-      (let [p (-> (load-script "js/lab/vega.min.js")
-                  (.then #(load-script "js/lab/vega-lite.min.js"))
-                  (.then #(load-script "js/lab/chart-specs.js"))
-                  (.then (fn [_] #js {:vega js/vega :vegaLite js/vegaLite
-                                      :specs js/raycasterChartSpecs})))]
-        (swap! lab assoc :libs p)
-        p)))
+(defn- worker
+  "The chart worker (js/lab/chart-specs.js run as a Web Worker: Vega-Lite
+  and the bench's chart definitions off the page's thread), started once."
+  ^js []
+  (or (:worker @lab)
+      (let [^js w (js/Worker. "js/lab/chart-specs.js")]
+        (set! (.-onmessage w)
+              (fn [^js e]
+                (let [^js d (.-data e)
+                      [ok fail] (get-in @lab [:pending (.-id d)])]
+                  (swap! lab update :pending dissoc (.-id d))
+                  (when ok
+                    (if (.-error d) (fail (js/Error. (.-error d))) (ok (.-svg d)))))))
+        (set! (.-onerror w)
+              (fn [^js e]
+                (.preventDefault e)
+                (doseq [[_ [_ fail]] (:pending @lab)]
+                  (fail (js/Error. (str "the chart worker failed: " (or (.-message e) "js/lab/chart-specs.js")))))
+                (swap! lab assoc :pending {})))
+        (swap! lab assoc :worker w)
+        w)))
 
 (defn- chart-svg
   "A promise of the SVG text of chart `kind` (\"speedAccuracy\" or
-  \"texelError\") of `results` (JS, the bench's schema)."
+  \"texelError\") of `results` (JS, the bench's schema), drawn by the
+  chart worker."
   [kind ^js results]
-  (.then (libs)
-         (fn [^js l]
-           (let [^js specs (.-specs l)
-                 spec ((unchecked-get specs kind) results)]
-             (.toSVG specs (.-vega l) (.-vegaLite l) spec)))))
+  (let [id (:next-id (swap! lab update :next-id (fnil inc 0)))]
+    (js/Promise.
+     (fn [ok fail]
+       (swap! lab assoc-in [:pending id] [ok fail])
+       (.postMessage (worker) #js {:id id :kind kind :results results})))))
 
 ;; --- the table and the machines ---------------------------------------------
 
@@ -168,7 +169,7 @@
   "Shows results `r` (JS): machine, charts, table. `source` says where
   they come from."
   [^js r source]
-  (swap! lab assoc :shown r :svg nil)
+  (swap! lab assoc :shown r :source source :svg nil)
   (let [^js ref (:reference @lab)]
     (.replaceChildren (by-id "lab-machines")
                       (machine-text source r)
@@ -192,7 +193,10 @@
         (.then (fn [^js ref]
                  (swap! lab assoc :reference ref)
                  (draw-into! "lab-chart-ref" ref)
-                 (when-let [r (:shown @lab)] (show! r (.-textContent (.querySelector (by-id "lab-machines") "h3"))))))
+                 (if-let [r (:shown @lab)]
+                   (show! r (:source @lab))
+                   (.append (by-id "lab-machines")
+                            (machine-text "Reference run (bench/results/latest.json)" ref)))))
         (.catch (fn [e] (show-error! (str "The reference run could not be loaded: " (ex-message e))))))))
 
 ;; --- running -------------------------------------------------------------------
@@ -223,13 +227,15 @@
 (defn- finish!
   "Turns the finished run into the results and shows them."
   []
-  (let [{:keys [run config started current gap frames]} (:run @lab)
+  (let [{:keys [run config started current gap frames gap-stage slice slice-stage]} (:run @lab)
         info {:machine {:user-agent (.-userAgent js/navigator)
                         :cores (.-hardwareConcurrency js/navigator)
                         :device-pixel-ratio (.-devicePixelRatio js/window)}
               :date (.toISOString (js/Date.))
               :lab {:form (name (:form config)) :duration-ms (- (measure/now) started)
-                    :max-frame-gap-ms gap :frames frames :slice-ms slice-ms}
+                    :max-frame-gap-ms gap :max-frame-gap-stage gap-stage
+                    :longest-slice-ms slice :longest-slice-stage slice-stage
+                    :frames frames :slice-ms slice-ms}
               :page {:fov measure/fov :rays-per-view (:rays config)
                      :poses-per-scene measure/poses-per-scene
                      :views (measure/view-summary @measure/views)
@@ -252,9 +258,15 @@
   [ts]
   (when-let [{:keys [run last-ts]} (:run @lab)]
     (let [gap (if last-ts (- ts last-ts) 0)
-          r (run/slice run (+ (measure/now) slice-ms))]
+          stage (run/stage-name run)
+          t0 (measure/now)
+          r (run/slice run (+ t0 slice-ms))
+          took (- (measure/now) t0)]
       ;; a run's runs are values whose tasks carry scratch: keep only the new one
-      (swap! lab update :run #(-> % (assoc :run r :last-ts ts) (update :gap max gap) (update :frames inc)))
+      (swap! lab update :run
+             #(cond-> (-> % (assoc :run r :last-ts ts) (update :frames inc))
+                (> gap (:gap %)) (assoc :gap gap :gap-stage stage)
+                (> took (:slice %)) (assoc :slice took :slice-stage stage)))
       (if (run/finished? r)
         (finish!)
         (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
@@ -274,7 +286,7 @@
                               (when cur (plan/current-scene (:grid cur) (:cam cur))) k)]
       (swap! lab assoc :cancelled false
              :run {:run (run/start stages) :config config :started (measure/now) :current cur
-                   :gap 0 :frames 0 :last-ts nil})
+                   :gap 0 :slice 0 :frames 0 :last-ts nil})
       (set-running! true)
       (set-progress! 0 "Starting …")
       (js/requestAnimationFrame frame!))))
@@ -375,8 +387,7 @@
     (when-not (.getAttribute root "data-built") (build! root))
     (set! (.-hidden root) (not (.-hidden root)))
     (when-not (.-hidden root)
-      (-> (libs) (.then show-reference!)
-          (.catch (fn [e] (show-error! (str "The chart library could not be loaded: " (ex-message e))))))
+      (show-reference!)
       (.scrollIntoView root #js {:block "nearest"}))))
 
 (defn ^:export results
