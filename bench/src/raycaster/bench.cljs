@@ -30,6 +30,7 @@
 (def ^:private calibrate measure/calibrate)
 (def ^:private sample measure/sample)
 (def ^:private method-opts measure/method-opts)
+(def ^:private stepped? measure/stepped?)
 
 (defn- sum-steps [^cast/RayBuffer buf]
   (let [s (.-steps buf)] (areduce s i acc 0 (+ acc (aget s i)))))
@@ -411,7 +412,7 @@
                   ts (vec (for [_ (range samples)]
                             [(sample f-all r-all) (sample f-off r-off) (sample f-on r-on)]))
                   nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]]
-        {:method m :step (when (= m "march") step) :rays rays :mismatched-rays mismatch
+        {:method m :step (when (stepped? m) step) :rays rays :mismatched-rays mismatch
          :renderer-ns-per-ray (nsr 0) :off-ns-per-ray (nsr 1) :on-ns-per-ray (nsr 2)
          :off-over-renderer (/ (:median (nsr 1)) (:median (nsr 0)))
          :on-over-off (/ (:median (nsr 2)) (:median (nsr 1)))})))))
