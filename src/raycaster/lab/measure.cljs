@@ -153,69 +153,116 @@
 (defn- sum-steps [^cast/RayBuffer buf]
   (let [s (.-steps buf)] (areduce s i acc 0 (+ acc (aget s i)))))
 
+(defn- part-buffers
+  "`buf` cut into `parts` RayBuffers over consecutive ranges of its rays,
+  sharing its arrays (subarray views): casting them one after the other is
+  casting `buf`."
+  [^cast/RayBuffer buf parts]
+  (let [n (.-n buf) size (js/Math.ceil (/ n (max 1 parts)))]
+    (vec (for [j (range parts)
+               :let [a (* j size) b (min n (* (inc j) size))]
+               :when (< a b)]
+           (let [sub (fn [^js arr] (.subarray arr a b))]
+             (cast/RayBuffer. (- b a) (sub (.-dir-x buf)) (sub (.-dir-y buf)) (sub (.-corr buf))
+                              (sub (.-len buf)) (sub (.-dist buf)) (sub (.-hit-x buf)) (sub (.-hit-y buf))
+                              (sub (.-cell-x buf)) (sub (.-cell-y buf)) (sub (.-tile buf))
+                              (sub (.-side buf)) (sub (.-steps buf))))))))
+
+(defn- view-caster
+  "A function `(fn [v j])` casting part `j` of view `v` ({:grid :cam}) into
+  `buf` with `opts` under `projection`, the view's rays cut into parts of
+  at most `ray-chunk` rays (nil: one part, `camera/cast-view!` itself);
+  part 0 aims the whole view. Returns [the function, the part count, the
+  part buffers]."
+  [^cast/RayBuffer buf ray-chunk projection {:keys [method step max-distance] :as opts}]
+  (let [subs (if ray-chunk (part-buffers buf (js/Math.ceil (/ (.-n buf) ray-chunk))) [buf])
+        np (count subs)]
+    [(if (== np 1)
+       (fn [v _] (camera/cast-view! buf (:grid v) (:cam v) projection opts))
+       (fn [v j]
+         (let [cam (:cam v) [x y] (:pos cam)]
+           (when (zero? j) (camera/aim! buf cam projection))
+           (cast/cast-all! (nth subs j) (:grid v) x y method step max-distance))))
+     np subs]))
+
 (defn cost-task
   "A task timing `cast-view!` of every view of `vs` ({:grid :cam}) with
   `method` (a name; `step` for the march) under `projection` (keyword),
   `rays` rays a view: a count pass (steps), a warm-up of `warm-ms` (at
   least 4 passes), a calibration (passes making a sample of at least
   `min-ms`, `calibrate`'s rule) and `samples` samples of that many passes.
-  A slice may cut a pass or a sample between views; a sample's time is the
+  A slice may cut a pass or a sample between views, or within a view cut
+  into parts of `ray-chunk` rays (optional; the parts share one aim and
+  one buffer, so they cast what `cast-view!` casts); a sample's time is the
   sum of its timed chunks (one chunk when run to the end, as the bench
   does). Result: `{:method :step :projection :rays :steps :reps
   :ms-per-pass :ns-per-ray :ns-per-step :rays-per-s}`, ms and ns, the
   `ns-` figures `stats` of the samples."
-  [vs {:keys [method step projection rays min-ms samples warm-ms]}]
+  [vs {:keys [method step projection rays min-ms samples warm-ms ray-chunk]}]
   (let [nv (count vs)
         opts (method-opts method step)
         buf (cast/ray-buffer rays)
+        [cast-part! np subs] (view-caster buf ray-chunk projection opts)
+        ;; units: parts of views, `nu` a pass
+        nu (* nv np)
         total-rays (* rays nv)
         ;; the scratch, mutated as the task goes (see the ns doc)
         ;; (keys as the fields `.-warm-ms` etc. are munged: warm_ms)
         ^js st #js {:phase 0 :k 0 :steps 0 :warm_ms 0 :cal_ms 0 :reps 0
-                :sample_k 0 :sample_ms 0 :unit_ms 0 :done false}
+                :sample_k 0 :sample_ms 0 :done false}
         ms-per-pass #js []
+        ;; each view's time, ms, as last seen: views differ by orders of
+        ;; magnitude (a fine march down a long corridor), so a slice is
+        ;; sized by the views it will cast, not by an average
+        est (js/Float64Array. nu)
         unit! (fn [k]
-                (let [v (nth vs (mod k nv))]
-                  (camera/cast-view! buf (:grid v) (:cam v) projection opts)))
+                (let [u (mod k nu)]
+                  (cast-part! (nth vs (quot u np)) (mod u np))))
         ;; n views from the current one, timed as one chunk; ms
         chunk! (fn [n]
                  (let [k0 (.-k st) t0 (now)]
                    (loop [j 0] (when (< j n) (unit! (+ k0 j)) (recur (inc j))))
-                   (let [dt (- (now) t0)]
+                   (let [dt (- (now) t0)
+                         ;; the chunk's views scaled to its time (a chunk too quick
+                         ;; for the clock, 0 ms, counts as 5 us)
+                         sum (loop [j 0 acc 0] (if (< j n) (recur (inc j) (+ acc (aget est (mod (+ k0 j) nu)))) acc))
+                         f (if (pos? sum) (/ (max dt 0.005) sum) 1)]
+                     (loop [j 0] (when (< j n) (let [i (mod (+ k0 j) nu)] (aset est i (* f (aget est i)))) (recur (inc j))))
                      (set! (.-k st) (+ k0 n))
-                     ;; a chunk too quick for the clock (0 ms) still sizes the next one
-                     (set! (.-unit-ms st) (/ (max dt 0.005) n))
                      dt)))
-        ;; units to run now: up to `left` (the phase's next boundary), as
-        ;; many as the time to `deadline` fits at the last unit's pace
+        ;; views to cast now: up to `left` (the phase's next boundary), as
+        ;; many as fit before `deadline` by their last times (one at least)
         fit (fn [left deadline]
-              (let [u (.-unit-ms st)]
-                (cond (== deadline ##Inf) left
-                      (== u 0) 1
-                      :else (max 1 (min left (js/Math.floor (/ (- deadline (now)) u)))))))
-        pass-left (fn [] (- nv (mod (.-k st) nv)))
+              (if (== deadline ##Inf)
+                left
+                (let [room (- deadline (now)) k0 (.-k st)]
+                  (loop [n 1 acc (aget est (mod k0 nu))]
+                    (if (and (< n left) (<= (+ acc (aget est (mod (+ k0 n) nu))) room))
+                      (recur (inc n) (+ acc (aget est (mod (+ k0 n) nu))))
+                      n)))))
+        pass-left (fn [] (- nu (mod (.-k st) nu)))
         step! (fn [deadline]
                 (case (.-phase st)
                   ;; 0: one pass counting the steps
                   0 (let [t0 (now)]
                         (unit! (.-k st))
-                        (set! (.-unit-ms st) (max 0.005 (- (now) t0)))
-                        (set! (.-steps st) (+ (.-steps st) (sum-steps buf)))
+                        (aset est (.-k st) (max 0.005 (- (now) t0)))
+                        (set! (.-steps st) (+ (.-steps st) (sum-steps (nth subs (mod (.-k st) np)))))
                         (set! (.-k st) (inc (.-k st)))
-                        (when (== (.-k st) nv) (set! (.-k st) 0) (set! (.-phase st) 1)))
+                        (when (== (.-k st) nu) (set! (.-k st) 0) (set! (.-phase st) 1)))
                   ;; 1: warm-up, a pass at a time when run to the end
                   1 (do (set! (.-warm-ms st) (+ (.-warm-ms st) (chunk! (fit (pass-left) deadline))))
-                        (when (and (zero? (mod (.-k st) nv)) (>= (.-k st) (* 4 nv))
+                        (when (and (zero? (mod (.-k st) nu)) (>= (.-k st) (* 4 nu))
                                    (>= (.-warm-ms st) warm-ms))
                           (set! (.-k st) 0) (set! (.-phase st) 2)))
                   ;; 2: calibration over whole passes
                   2 (do (set! (.-cal-ms st) (+ (.-cal-ms st) (chunk! (fit (pass-left) deadline))))
-                        (when (zero? (mod (.-k st) nv))
+                        (when (zero? (mod (.-k st) nu))
                           (when (>= (.-cal-ms st) (max 2 (/ min-ms 4)))
-                            (set! (.-reps st) (reps-for (/ (.-cal-ms st) (/ (.-k st) nv)) min-ms))
+                            (set! (.-reps st) (reps-for (/ (.-cal-ms st) (/ (.-k st) nu)) min-ms))
                             (set! (.-k st) 0) (set! (.-phase st) 3))))
                   ;; 3: samples of reps passes each
-                  3 (let [len (* (.-reps st) nv)
+                  3 (let [len (* (.-reps st) nu)
                           left (- len (.-sample-k st))
                           n (fit left deadline)
                           dt (chunk! n)]
@@ -237,11 +284,11 @@
                  (if (.-done st)
                    1
                    (case (.-phase st)
-                     0 (* 0.1 (/ (.-k st) nv))
+                     0 (* 0.1 (/ (.-k st) nu))
                      1 (+ 0.1 (* 0.3 (min 1 (/ (.-warm-ms st) (max 1 warm-ms)))))
                      2 0.4
                      3 (+ 0.45 (* 0.55 (/ (+ (.-length ms-per-pass)
-                                              (/ (.-sample-k st) (max 1 (* (.-reps st) nv))))
+                                              (/ (.-sample-k st) (max 1 (* (.-reps st) nu))))
                                            samples))))))
      :result (fn []
                (let [ms (vec ms-per-pass)
@@ -360,11 +407,13 @@
   :max-error :mean-error :max-error-right-cell :wrong-cell-share
   :wrong-cell-rays :max-column-px :mean-column-px :max-texel-error
   :mean-texel-error}`."
-  [vs scene-key {:keys [method step projection rays]}]
+  [vs scene-key {:keys [method step projection rays ray-chunk]}]
   (let [ex (exact-task vs scene-key projection rays)
         opts (method-opts method step)
         buf (cast/ray-buffer rays)
+        [cast-part! np] (view-caster buf ray-chunk projection opts)
         nv (count vs)
+        nu (* nv np)
         acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
                         :texel 0 :sum-texel 0 :right 0})
         ^js st #js {:k 0 :done false}]
@@ -376,14 +425,15 @@
                      (let [reference (:reference ((:result ex)))]
                        (loop [first? had-ref?]
                          (when (and (not (.-done st)) (or first? (< (now) deadline)))
-                           (let [k (.-k st) v (nth vs k)]
-                             (camera/cast-view! buf (:grid v) (:cam v) projection opts)
-                             (view-accuracy! acc buf (nth reference k) rays)
+                           (let [k (.-k st) vi (quot k np) j (mod k np)]
+                             (cast-part! (nth vs vi) j)
+                             (when (== j (dec np))
+                               (view-accuracy! acc buf (nth reference vi) rays))
                              (set! (.-k st) (inc k))
-                             (when (== (inc k) nv) (set! (.-done st) true)))
+                             (when (== (inc k) nu) (set! (.-done st) true)))
                            (recur false))))))
                  (.-done st))
-     :fraction (fn [] (if (.-done st) 1 (+ (* 0.8 ((:fraction ex))) (* 0.2 (/ (.-k st) nv)))))
+     :fraction (fn [] (if (.-done st) 1 (+ (* 0.8 ((:fraction ex))) (* 0.2 (/ (.-k st) nu)))))
      :result (fn []
                (let [{:keys [n sum max max-same wrong col sum-col both texel sum-texel right]} @acc]
                  {:method method :step (when (stepped? method) step) :projection (name projection)

@@ -10,10 +10,12 @@
 
 (def forms
   "The Lab's forms: march steps, rays a view, samples, ms a sample, warm-up
-  ms (the full form is `npm run bench`'s configuration)."
-  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm-ms 20}
+  ms (the full form is `npm run bench`'s configuration), and the rays a
+  unit of work casts (a view is cast in parts of `:ray-chunk` rays, so that
+  a fine march's long view does not hold a frame back)."
+  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm-ms 20 :ray-chunk 64}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
-          :samples 9 :min-ms 20 :warm-ms 150}})
+          :samples 9 :min-ms 20 :warm-ms 150 :ray-chunk 64}})
 
 (def projection
   "The projection of every Lab measurement (the chart's)."
@@ -41,7 +43,7 @@
   :make}`; `:make` a thunk giving the task."
   [c bench-views current current-key]
   (let [vs (measure/variants (:steps c))
-        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm-ms])
+        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm-ms :ray-chunk])
                             :method (:method v) :step (or (:step v) 0) :projection projection))]
     (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
                                  current (conj [:current current current-key]))
@@ -65,7 +67,7 @@
   (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))]
                                      (with-label s r))))]
     (merge info
-           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm-ms])
+           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm-ms :ray-chunk])
             :cost (pick :bench :cost)
             :accuracy (pick :bench :accuracy)}
            (when current-info

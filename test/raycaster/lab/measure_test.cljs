@@ -92,3 +92,15 @@
     (testing "the exact chunk (32 rays) does not divide the ray count: every ray still there"
       (is (= 40 (count (first (:reference (m/run-to-end! (m/exact-task vs :test-d :plane 40)))))))))
 )
+
+(deftest views-in-parts-cast-what-whole-views-cast
+  (testing "16 rays in parts of 5 (the last part short): the same steps, the same accuracy figures"
+    (let [c (m/run-to-end! (m/cost-task @few-views (assoc cost-opts :ray-chunk 5)))
+          whole (m/run-to-end! (m/cost-task @few-views cost-opts))
+          [sliced-c] (sliced (m/cost-task @few-views (assoc cost-opts :ray-chunk 5)))
+          opts {:method "march" :step 0.25 :projection :plane :rays 16}
+          a (m/run-to-end! (m/accuracy-task @few-views :test-a opts))
+          [ap] (sliced (m/accuracy-task @few-views :test-a (assoc opts :ray-chunk 5)))]
+      (is (= (:steps whole) (:steps c) (:steps sliced-c)))
+      (is (= 3 (count (:ms-per-pass sliced-c))))
+      (is (= a ap)))))
