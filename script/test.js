@@ -231,6 +231,14 @@ if (want('e2e')) {
     say(`      ${allOk ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${parts.join('; ')}`);
     const summary = rows.map(({ engine, kv }) => `${engine} ${kv ? kv.passed : 0}${okOf(kv) ? '' : `/${kv ? kv.ran : '?'}`}`).join(', ');
     record('e2e', allOk, `e2e ${summary}${allOk ? ' ok' : ' FAILED'}`, { ms: r.ms });
+    // the Lab panel (e2e/lab.test.js): its own line and record
+    const l = run(process.execPath, ['e2e/lab.test.js']);
+    const lk = machineLine(l.out, 'LAB');
+    const lok = l.status === 0 && lk && lk.failed === 0 && lk.ran > 0;
+    if (verbose || !lok) showFailure(l.out);
+    say(`      lab ${lok ? 'ok' : 'FAILED'} in ${secs(l.ms)}: ${lk ? `${lk.passed}/${lk.ran} checks` : 'no LAB line'}` +
+        (lk ? ` (quick form ${lk.quick_s} s, largest frame gap ${lk.max_gap_ms} ms)` : ''));
+    record('e2e', lok, `lab ${lk ? lk.passed : 0}${lok ? ' ok' : `/${lk ? lk.ran : '?'}, ${lk ? lk.failed : '?'} failed`}`, { ms: l.ms });
   }
 }
 

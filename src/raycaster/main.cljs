@@ -9,6 +9,7 @@
             [raycaster.grid :as grid]
             [raycaster.input :as input]
             [raycaster.maps :as maps]
+            [raycaster.lab.loader :as lab]
             [raycaster.meter :as meter]
             [raycaster.player]
             [raycaster.render.minimap :as minimap]
@@ -413,6 +414,12 @@
     (when (:explain? @app)
       (explain/trace-data w))))
 
+(defn ^:export lab-results
+  "The Lab's last finished run as plain data (the bench's schema, as its
+  Download JSON gives it), or null until a run is done."
+  []
+  (lab/results))
+
 (defn ^:export set-pose
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
   (the screenshot, the benchmark). Ignored when the position is not free."
@@ -689,6 +696,10 @@
                                (when (and (= code "KeyF") (not (.-repeat e)))
                                  (.preventDefault e)
                                  (toggle-fullscreen!))
+                               ;; B opens and closes the Lab (raycaster.lab.loader)
+                               (when (and (= code "KeyB") (not (.-repeat e)))
+                                 (.preventDefault e)
+                                 (lab/toggle!))
                                (when-let [{:keys [update repeat? explain?]} (key-commands code)]
                                  (when (and (or repeat? (not (.-repeat e)))
                                             (or (not explain?) (:explain? @app)))
@@ -761,6 +772,7 @@
       (listen-keys!)
       (js/addEventListener "blur" (fn [_] (reset! held #{})))
       (listen-pointers! canvas)
+      (some-> (js/document.getElementById "lab-button") (.addEventListener "click" (fn [_] (lab/toggle!))))
       (loop! canvas ctx))))
 
 (defn ^:dev/after-load remount!

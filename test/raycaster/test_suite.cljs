@@ -18,6 +18,8 @@
             [raycaster.families-test]
             [raycaster.grid-test]
             [raycaster.input-test]
+            [raycaster.lab.measure-test]
+            [raycaster.lab.run-test]
             [raycaster.meter-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
@@ -47,6 +49,8 @@
     raycaster.families-test
     raycaster.grid-test
     raycaster.input-test
+    raycaster.lab.measure-test
+    raycaster.lab.run-test
     raycaster.meter-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
