@@ -126,6 +126,17 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       await frames(page, 2);
       const s3 = await state(page);
       assert(s3.edited && s3.mapText !== s2.mapText, 'a touch in the Edit walls mode did not edit');
+      // the mode zooms the minimap: cells a finger can hit, around the player
+      assert(box.cell >= 28 && box.cell >= s0.minimap.cell, `Edit walls cells are ${box.cell} CSS px (want >= 28)`);
+      const px = box.x + s2.pos[0] * box.cell - box.scrollX, py = box.y + s2.pos[1] * box.cell - box.scrollY;
+      assert(px > box.x && px < box.x + box.width && py > box.y && py < box.y + box.height,
+             `the player (${px}, ${py}) is outside the zoomed minimap ${JSON.stringify(box)}`);
+      // exactly the tapped cell changed
+      const rows2 = s2.mapText.split('\n'), rows3 = s3.mapText.split('\n');
+      const changed = [];
+      rows2.forEach((r, y) => { for (let x = 0; x < r.length; x++) if (r[x] !== rows3[y][x]) changed.push([x, y]); });
+      assert(changed.length === 1 && changed[0][0] === cx && changed[0][1] === cy,
+             `the tap at cell ${cx},${cy} changed ${JSON.stringify(changed)}`);
     } finally { await page.close(); }
   });
 
@@ -259,8 +270,10 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       await page.click('#failing-ray');
       await waitState(page, () => / #\d+$/.test(raycaster.main.debug_state().map), null, 20000);
       const search = await page.evaluate(() => window.__search);
-      console.log(`       failing-ray search: longest frame gap ${search.maxGap.toFixed(0)} ms`);
+      console.log(`       first failing-ray search (the families built too): longest frame gap ${search.maxGap.toFixed(0)} ms; ` +
+                  `the page's work, longest piece, ms: ${JSON.stringify(await page.evaluate(() => raycaster.main.debug_state().work))}`);
       assert(search.working, 'no working note while searching');
+      assert(search.maxGap < 100, `the failing-ray search left a frame gap of ${search.maxGap.toFixed(0)} ms`);
       await frames(page, 3);
       const s = await state(page);
       const t = await page.evaluate(() => raycaster.main.trace());
@@ -328,6 +341,62 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       console.log(`       2048x2048 map: longest frame gap while loading ${load.maxGap.toFixed(0)} ms (reading the file included)`);
       assert(load.working, 'no working line while the map was read');
       assert(await page.$eval('#status', (e) => e.hidden), 'the working line stays');
+    } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
+  });
+
+  await check('a 4096x4096 map: upload, an edit, Download and Reset each leave no frame gap over 100 ms', async () => {
+    const page = await open({ width: 1280, height: 800 });
+    let seed = 13;
+    const rnd = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+    const rows = [];
+    for (let y = 0; y < 4096; y++) {
+      const r = new Array(4096);
+      for (let x = 0; x < 4096; x++) r[x] = (x === 0 || y === 0 || x === 4095 || y === 4095 || rnd() < 0.1) ? '#' : '.';
+      rows.push(r.join(''));
+    }
+    const file = mapFile('huge4096.txt', rows.join('\n') + '\n');
+    rows.length = 0;
+    // the longest gap between two animation frames from now until `stop`,
+    // and how long the page's own frames took then (raycaster.main/frame-times)
+    const watch = () => page.evaluate(() => {
+      window.__gaps = { max: 0, on: true };
+      let last = performance.now();
+      const f = (t) => { window.__gaps.max = Math.max(window.__gaps.max, t - last); last = t; if (window.__gaps.on) requestAnimationFrame(f); };
+      requestAnimationFrame(f);
+    });
+    const stop = () => page.evaluate(() => { window.__gaps.on = false;
+      return { gap: window.__gaps.max, frame: Math.max(...raycaster.main.frame_times().slice(-60)) }; });
+    const gaps = {};
+    try {
+      await watch();
+      const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await chooser.accept([file]);
+      await waitState(page, () => raycaster.main.debug_state().map === 'huge4096.txt', null, 60000);
+      await frames(page, 5);
+      gaps.upload = await stop();
+      const s0 = await state(page);
+      // a mouse click on the minimap edits a cell
+      await watch();
+      const m = s0.minimap;
+      await page.mouse.click(m.x + m.width / 2 + m.cell * 2, m.y + m.height / 2);
+      await waitState(page, () => raycaster.main.debug_state().edited, null, 10000);
+      await sleep(1500); // the link of an edited map is written (encoded) in the next frames
+      gaps.edit = await stop();
+      await watch();
+      await page.click('#download-map');
+      await sleep(1500);
+      gaps.download = await stop();
+      await watch();
+      await page.click('#reset-map');
+      await waitState(page, () => !raycaster.main.debug_state().edited, null, 10000);
+      await sleep(1000);
+      gaps.reset = await stop();
+      const work = await page.evaluate(() => raycaster.main.debug_state().work);
+      console.log(`       the page's own work, longest piece of each, ms: ${JSON.stringify(work, (k, v) => (typeof v === 'number' ? +v.toFixed(1) : v))}`);
+      for (const [k, v] of Object.entries(gaps)) {
+        console.log(`       4096x4096 ${k}: longest frame gap ${v.gap.toFixed(0)} ms (longest page frame then ${v.frame.toFixed(0)} ms)`);
+      }
+      for (const [k, v] of Object.entries(gaps)) assert(v.gap < 100, `4096x4096 ${k}: a frame gap of ${v.gap.toFixed(0)} ms`);
     } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
   });
 

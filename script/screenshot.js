@@ -1,7 +1,8 @@
 // `npm run screenshot`: builds the page and writes the README's pictures:
 // docs/screenshot.png (the 3D view of the courtyard at a fixed pose) and
 // the whole page as a user sees it at each size of SIZES:
-// docs/page-<size>.png (what fits the screen, no scrolling).
+// docs/page-<size>.png (what fits the screen, no scrolling; -edit: with
+// Edit walls pressed).
 // `-- --no-build` uses the build already in resources/public/js.
 'use strict';
 const path = require('path');
@@ -15,7 +16,9 @@ const SIZES = [
   { name: 'phone', width: 390, height: 844, deviceScaleFactor: 2, isMobile: true, hasTouch: true },
   { name: 'phone-landscape', width: 844, height: 390, deviceScaleFactor: 2, isMobile: true, hasTouch: true },
   { name: 'phone-explain', width: 390, height: 844, deviceScaleFactor: 2, isMobile: true, hasTouch: true, explain: true },
+  { name: 'phone-edit', width: 390, height: 844, deviceScaleFactor: 2, isMobile: true, hasTouch: true, edit: true },
   { name: 'desktop', width: 1280, height: 800, deviceScaleFactor: 1 },
+  { name: 'desktop-edit', width: 1280, height: 800, deviceScaleFactor: 1, edit: true },
   { name: 'desktop-explain', width: 1280, height: 800, deviceScaleFactor: 1, explain: true },
   { name: 'wide', width: 1920, height: 1080, deviceScaleFactor: 1 },
 ];
@@ -45,8 +48,13 @@ const VIEW = 'map=courtyard&pos=13.5,11.2&angle=215&rays=512';
       console.log(`screenshot: wrote ${path.relative(process.cwd(), out)}`);
       await page.close();
     }
-    for (const { name, explain, ...viewport } of SIZES) {
+    for (const { name, explain, edit, ...viewport } of SIZES) {
       const page = await open(viewport, VIEW + (explain ? '&explain=1' : ''));
+      if (edit) { // the Edit walls mode: the minimap zoomed to finger-sized cells
+        await page.click('#edit-walls');
+        await page.evaluate(() => window.scrollTo(0, 0));
+        await new Promise((r) => setTimeout(r, 300));
+      }
       const out = path.join(docs, `page-${name}.png`);
       await page.screenshot({ path: out });
       console.log(`screenshot: wrote ${path.relative(process.cwd(), out)} (${viewport.width}x${viewport.height} CSS px)`);

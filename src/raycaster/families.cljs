@@ -160,10 +160,13 @@
                     [(pick r [[0 v] [w v] [u 0] [u h] [0 0] [w h]])
                      (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))]))})
 
-(defn- random-maps [r n]
+(defn- random-maps
+  "The random family, or `k` of its cases (a piece of it, see
+  `family-steps`)."
+  [r k]
   {:name "random"
    :doc "random walled maps (8 to 32 cells a side, 10-40% walls), random poses"
-   :cases (vec (for [_ (range n)]
+   :cases (vec (for [_ (range k)]
                  (let [g (grid/parse (random-map r (+ 8 (js/Math.floor (* 24 (r))))
                                                  (+ 8 (js/Math.floor (* 24 (r))))
                                                  (between r 0.1 0.4) true) "random")]
@@ -229,24 +232,44 @@
                           o (if (grid/solid? g cx cy) [(+ (- w 50) 0.5) (+ (js/Math.floor (/ h 2)) 0.5)] [x y])]
                       [o (if (< (r) 0.5) (random-dir r) (pick r [[-1 0.9999999999999999] [1 1] [-1 -1] [-1 1e-3]]))]))}))
 
+(defn family-steps
+  "The construction of `families` in steps: a vector of functions of no
+  arguments, in report order, each returning the next family or, for the
+  random family (a map parsed per case), the next 50 of its cases; join
+  what they give with `add-piece`. They share one generator: call each
+  once, in order (the page calls one a task, so no frame waits for all of
+  them)."
+  [n]
+  (let [r (rng 20261212)
+        room (grid/parse (random-map r 16 16 0.15 true) "room")
+        open (grid/parse (random-map r 24 24 0.04 false) "open")
+        corridor (grid/parse (corridor-map 1200) "corridor")]
+    (-> [#(axis r room n) #(corner-45 r room n) #(edge-origin r room n) #(tiny r room n)
+         #(near-edge r room n) #(near-corner r room n) #(long-corridor r corridor n)
+         #(open-map r open n) #(map-edge r open n)]
+        (into (map (fn [a] #(random-maps r (- (min n (+ a 50)) a)))) (range 0 n 50))
+        (into [#(ulp-diagonal r room n) #(extreme r room n) #(staircase r n) #(far r n)]))))
+
+(defn add-piece
+  "`families` (a vector) with `piece`, what a step of `family-steps` gave:
+  the next family, or more cases of the last one (the same `:name`)."
+  [families piece]
+  (let [last-family (peek families)]
+    (if (and last-family (= (:name last-family) (:name piece)))
+      (conj (pop families) (update last-family :cases into (:cases piece)))
+      (conj families piece))))
+
 (defn families
   "The case families, in report order: maps of `:name`, `:doc`, and `:cases`,
   a vector of `{:grid g :origin [x y] :dir [dx dy]}`. `n` rays per family
   (fewer for the long corridor, the staircase and the far map). One
   generator feeds them in this order, so a family's rays do not change when
-  one is added after it."
+  one is added after it (see `family-steps`, the same construction a family
+  at a time)."
   ([] (families 400))
   ([n]
-   (let [r (rng 20261212)
-         room (grid/parse (random-map r 16 16 0.15 true) "room")
-         open (grid/parse (random-map r 24 24 0.04 false) "open")
-         corridor (grid/parse (corridor-map 1200) "corridor")
-         steps [#(axis r room n) #(corner-45 r room n) #(edge-origin r room n) #(tiny r room n)
-                #(near-edge r room n) #(near-corner r room n) #(long-corridor r corridor n)
-                #(open-map r open n) #(map-edge r open n) #(random-maps r n) #(ulp-diagonal r room n)
-                #(extreme r room n) #(staircase r n) #(far r n)]]
-     ;; in order: each family draws from the one generator
-     (mapv #(%) steps))))
+   ;; in order: each family draws from the one generator
+   (reduce (fn [acc step] (add-piece acc (step))) [] (family-steps n))))
 
 ;; --- judging a ray --------------------------------------------------------
 

@@ -35,51 +35,72 @@
                         " is not a tile (use printable ASCII)")
       :else nil)))
 
-(defn- split-lines
-  "Splits on \\n, strips one \\r before it, and drops the empty lines at
-  the end (most editors end a file with one; an empty line between rows
-  stays, and is an error)."
-  [text]
-  (loop [lines (mapv #(str/replace % #"\r$" "") (str/split text #"\n" -1))]
-    (if (and (> (count lines) 1) (= "" (peek lines))) (recur (pop lines)) lines)))
+(defn- rows-end
+  "The index in `text` where its rows end: before the empty lines at the
+  end (most editors end a file with one; a line holding only \\r is empty
+  too). Lines are split on \\n; an empty line between rows stays, and is an
+  error. Bounded: one step per trailing line."
+  [^string text]
+  (loop [end (.-length text)]
+    (if (zero? end)
+      0
+      (let [nl (.lastIndexOf text "\n" (dec end))
+            start (inc nl)
+            empty-line? (or (== start end) (and (== (inc start) end) (= "\r" (.charAt text start))))]
+        (if (and empty-line? (>= nl 0)) (recur nl) end)))))
+
+(defn- line-at
+  "The line of `text` starting at index `pos`, ending at the next \\n or at
+  `end`, one \\r before it stripped: `[line next-pos]`."
+  [^string text pos end]
+  (let [nl (.indexOf text "\n" pos)
+        stop (if (or (neg? nl) (> nl end)) end nl)
+        line (.substring text pos stop)]
+    [(if (str/ends-with? line "\r") (.substring line 0 (dec (.-length line))) line) (inc stop)]))
 
 (defn- binary-problem
-  "Nil for text, else `[line column problem]` (1-based) at the first NUL
-  byte or U+FFFD (what a decoder puts for bytes that are not UTF-8): the
-  text is not a map file at all, so that is what the message says."
-  [^string text]
-  (let [i (.search text #"[\u0000\uFFFD]")]
+  "Nil for a line of text, else `[column problem]` (1-based) at the first
+  NUL byte or U+FFFD (what a decoder puts for bytes that are not UTF-8) of
+  `line`: the text is not a map file at all, so that is what the message
+  says."
+  [^string line]
+  (let [i (.search line #"[\u0000\uFFFD]")]
     (when (>= i 0)
-      (let [before (subs text 0 i)
-            nl (.lastIndexOf before "\n")]
-        [(inc (count (re-seq #"\n" before))) (- i nl)
-         (if (= "\u0000" (.charAt text i))
-           "not a text map (binary data: a NUL byte)"
-           "not a text map (bytes that are not UTF-8 text)")]))))
+      [(inc i)
+       (if (= "\u0000" (.charAt line i))
+         "not a text map (binary data: a NUL byte)"
+         "not a text map (bytes that are not UTF-8 text)")])))
 
 (defn parser
   "The start of a parse of map text `text` (called `source` in messages) in
   steps, so a big map can be read across frames: checks what concerns the
-  whole text (a string, not binary, not empty, not larger than `max-size`)
-  and returns the job for `parse-rows`, `parse-done?` and `parse-result`.
-  Throws as `parse` does."
+  whole text (a string, not empty, not larger than `max-size`; the first
+  row not binary) without reading its rows, and returns the job for
+  `parse-rows`, `parse-done?` and `parse-result`. Throws as `parse` does."
   [text source]
   (when-not (string? text)
     (throw (ex-info (str source ": map text must be a string") {:type :map-parse})))
   (let [;; a UTF-8 byte-order mark at the very start is not part of the map
         ;; (as for a --rays-from stream); anywhere else it is not a tile
-        text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
-        _ (when-let [[l c p] (binary-problem text)] (parse-error source l c p))
-        lines (split-lines text)
-        height (count lines)
-        width (count (first lines))]
-    (when (or (zero? width) (and (= 1 height) (str/blank? (first lines))))
+        ^string text (if (str/starts-with? text "\uFEFF") (subs text 1) text)
+        end (rows-end text)
+        [first-line] (line-at text 0 end)
+        _ (when-let [[c p] (binary-problem first-line)] (parse-error source 1 c p))
+        ;; rows: one more than the newlines before `end`, counted no further
+        ;; than one past the limit
+        height (loop [pos 0 rows 1]
+                 (let [nl (.indexOf text "\n" pos)]
+                   (if (and (>= nl 0) (< nl end) (<= rows max-size))
+                     (recur (inc nl) (inc rows))
+                     rows)))
+        width (count first-line)]
+    (when (or (zero? width) (and (= 1 height) (str/blank? first-line)))
       (parse-error source 1 1 "the map is empty"))
     (when (> height max-size)
       (parse-error source (inc max-size) 1 (str "the map has more than " max-size " rows")))
     (when (> width max-size)
       (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
-    {:source source :lines lines :width width :height height
+    {:source source :text text :end end :pos 0 :width width :height height
      :tiles (js/Uint16Array. (* width height)) :y 0 :start nil :empties 0}))
 
 (defn parse-rows
@@ -87,12 +108,13 @@
   all): their cells are written into the job's tile array (deliberate
   mutation: the array is the job's own until `parse-result`). Throws
   `source:line:column: problem` as `parse` does."
-  [{:keys [source lines width height tiles y start empties] :as job} n]
-  (let [end (min height (+ y n))]
-    (loop [y y, start start, empties empties]
-      (if (< y end)
-        (let [line (nth lines y)
+  [{:keys [source text end pos width height tiles y start empties] :as job} n]
+  (let [last-row (min height (+ y n))]
+    (loop [y y, pos pos, start start, empties empties]
+      (if (< y last-row)
+        (let [[line next-pos] (line-at text pos end)
               n (count line)]
+          (when-let [[c p] (binary-problem line)] (parse-error source (inc y) c p))
           (when (zero? n)
             (parse-error source (inc y) 1 (str "empty row; every row must have "
                                                width " columns like line 1")))
@@ -117,8 +139,8 @@
               (parse-error source (inc y) (inc (min n width))
                            (str "ragged row: " n " columns, expected " width
                                 " like line 1")))
-            (recur (inc y) start empties)))
-        (assoc job :y y :start start :empties empties)))))
+            (recur (inc y) next-pos start empties)))
+        (assoc job :y y :pos pos :start start :empties empties)))))
 
 (defn parse-done?
   "True when every row of parse `job` has been read."
@@ -202,29 +224,52 @@
     (str "position " x "," y " is inside a wall")
     :else nil))
 
+(defn text-bytes
+  "A Uint8Array the size of `grid`'s map text ((width + 1) * height - 1
+  bytes), to be filled by `write-rows!`."
+  [grid]
+  (js/Uint8Array. (dec (* (inc (:width grid)) (:height grid)))))
+
+(defn write-rows!
+  "Writes rows `y0` to `y1` (exclusive) of `grid`'s map text (see `to-text`)
+  into `out` (of `text-bytes`) as ASCII, each with the newline after it but
+  the last; returns `out`. Rows at a time, so a big map can be written
+  across frames."
+  [^js out grid y0 y1]
+  (let [w (:width grid) h (:height grid) tiles (:tiles grid)
+        [sx sy] (:start grid)
+        sx (if (some? sx) sx -1) sy (if (some? sy) sy -1)
+        y1 (min h y1)]
+    ;; deliberate mutation: filling the caller's byte array
+    (loop [y (max 0 y0)]
+      (when (< y y1)
+        (let [row (* y w) at (* y (inc w))]
+          (loop [x 0]
+            (when (< x w)
+              (let [t (aget tiles (+ row x))]
+                (aset out (+ at x) (cond (pos? t) t
+                                         (and (== x sx) (== y sy)) 64 ; @
+                                         :else 46))) ; .
+              (recur (inc x))))
+          (when (< (inc y) h) (aset out (+ at w) 10)))
+        (recur (inc y))))
+    out))
+
+(defn to-bytes
+  "The map text of `grid` (see `to-text`) as ASCII bytes, a Uint8Array of
+  (width + 1) * height - 1 bytes: one pass over the tiles, no string per
+  cell (a 4096x4096 map is 16 M cells)."
+  [grid]
+  (write-rows! (text-bytes grid) grid 0 (:height grid)))
+
 (defn to-text
   "The map text of `grid` in the format `parse` reads: `.` for an empty
   cell, `@` for the start cell (when the grid has one and it is empty), the
   tile character of every wall; rows joined by newlines, no final newline.
-  `(parse (to-text g))` gives back the same tiles and start."
+  `(parse (to-text g))` gives back the same tiles and start. Made from
+  `to-bytes` (every tile is printable ASCII)."
   [grid]
-  (let [w (:width grid) h (:height grid) tiles (:tiles grid)
-        [sx sy] (:start grid)
-        rows (js/Array. h)]
-    (loop [y 0]
-      (when (< y h)
-        (let [row (js/Array. w)]
-          (loop [x 0]
-            (when (< x w)
-              (let [t (aget tiles (+ (* y w) x))]
-                ;; deliberate mutation: a scratch row of characters
-                (aset row x (cond (pos? t) (js/String.fromCharCode t)
-                                  (and (== x sx) (== y sy)) "@"
-                                  :else ".")))
-              (recur (inc x))))
-          (aset rows y (.join row "")))
-        (recur (inc y))))
-    (.join rows "\n")))
+  (.decode (js/TextDecoder.) (to-bytes grid)))
 
 (defn with-tile
   "A new grid like `grid` with cell (x, y) set to tile `code` (a char code

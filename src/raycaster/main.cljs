@@ -4,9 +4,11 @@
   (:require [clojure.string :as str]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
+            [raycaster.hud :as hud]
             [raycaster.input :as input]
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
@@ -17,23 +19,56 @@
             [raycaster.render.view :as view]
             [raycaster.share :as share]
             [raycaster.state :as state]
+            [raycaster.state.editor :as editor]
+            [raycaster.state.explain :as explain-state]
             [raycaster.topdown :as topdown]
             [raycaster.ui :as ui]
             [raycaster.url :as url]))
 
 (defonce app (atom nil))
 
-;; Effects-side scratch: held keys, pointers on the view (raycaster.input),
-;; reused buffers, frame timing.
+;; Effects-side state, one small atom per concern (the app state itself is
+;; `app`, pure data changed by raycaster.state's updaters).
+;; input: held keys, pointers on the view (raycaster.input), the map
+;; editor's press on a canvas (nil, :minimap, :walls or {:origin p}), what
+;; focused the last control (raycaster.input/key-goes-to)
 (defonce held (atom #{}))
+(defonce pointers (atom input/empty-input))
+(defonce editor-press (atom nil))
+(defonce focus-by (atom :keyboard))
+;; frames: the ring of frame times and their count (for the benchmark), the
+;; last frame's timestamp and duration, the HUD's statistics (raycaster.hud)
 (defonce frame-log (js/Float64Array. 240))
 (defonce frame-count (atom 0))
-(defonce pointers (atom input/empty-input))
-(defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
-                        :tfb nil :timage nil :topdown nil :walk nil :walk-key nil :press nil
-                        :rec nil :text-key nil :failures {} :fail-next {}
-                        :frames 0 :stats-ts 0 :acc {}
-                        :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}}))
+(defonce frame-clock (atom {:last-ts nil :prev-ms 0}))
+(defonce hud-stats (atom hud/empty-stats))
+;; the 3D view's reused buffers (`buffers-for`): the method's rays, the
+;; meter's reference rays and wrong-column flags, the floor's columns, the
+;; framebuffer and its ImageData
+(defonce frame-buffers (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil}))
+;; the explain view: the step recorder, the explained walk and its key, the
+;; top-down framebuffer, ImageData and layout, the step text's key
+(defonce explain-view (atom {:rec nil :walk nil :walk-key nil :tfb nil :timage nil :topdown nil :text-key nil}))
+;; the URL writer (`write-url!`): the fragment written, when, whether a map
+;; link is still being restored, a link message, the map's encoding
+(defonce url-writer (atom {:fragment nil :url-ts nil :restoring? false :link-msg nil :map-enc nil}))
+;; the failing-ray search: the stability families once built, the failures
+;; found per method label, the next one to show, the label being searched
+(defonce failing-search (atom {:families nil :failures {} :fail-next {} :searching nil}))
+
+(defonce work-log
+  ;; the last duration, ms, of each named piece of main-thread work (see
+  ;; `timed!`), for the end-to-end checks of frame gaps
+  (atom {}))
+
+(defn- timed!
+  "Calls `f` and returns what it returns; its duration in ms goes into
+  `work-log` under `k` (the largest since the page loaded)."
+  [k f]
+  (let [t0 (js/performance.now)
+        v (f)]
+    (swap! work-log update k #(max (or % 0) (- (js/performance.now) t0)))
+    v))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
@@ -52,12 +87,12 @@
   (merge
    ;; the view's switches, declared with the controls
    (update-vals ui/key-toggles (fn [f] {:update f}))
-   {"KeyX" {:update state/toggle-explain}
-   "Comma" {:update #(state/explain-step % :prev) :repeat? true :explain? true}
-   "Period" {:update #(state/explain-step % :next) :repeat? true :explain? true}
-   "Home" {:update #(state/explain-step % :first) :explain? true}
-   "End" {:update #(state/explain-step % :last) :explain? true}
-   "KeyP" {:update state/toggle-play :explain? true}}))
+   {"KeyX" {:update explain-state/toggle-explain}
+   "Comma" {:update #(explain-state/explain-step % :prev) :repeat? true :explain? true}
+   "Period" {:update #(explain-state/explain-step % :next) :repeat? true :explain? true}
+   "Home" {:update #(explain-state/explain-step % :first) :explain? true}
+   "End" {:update #(explain-state/explain-step % :last) :explain? true}
+   "KeyP" {:update explain-state/toggle-play :explain? true}}))
 
 (defn- show-error! [msg]
   (let [^js e (js/document.getElementById "error")
@@ -83,7 +118,7 @@
   flags, one aimed per screen column for the floor) and framebuffer,
   reallocated only when sizes change."
   [n w h]
-  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^pixels/Framebuffer fb] :as s} @scratch
+  (let [{:keys [^cast/RayBuffer rays ^cast/RayBuffer cols ^pixels/Framebuffer fb] :as s} @frame-buffers
         fresh-rays? (not (and rays (= n (.-n rays))))
         fresh-cols? (not (and cols (= w (.-n cols))))
         fresh-fb? (not (and fb (= w (.-width fb)) (= h (.-height fb))))
@@ -93,33 +128,42 @@
              fresh-cols? (assoc :cols (cast/ray-buffer w))
              fresh-fb? (as-> s (let [fb (pixels/framebuffer w h)]
                                  (assoc s :fb fb :image (js/ImageData. (.-bytes fb) w h)))))]
-    (when (or fresh-rays? fresh-cols? fresh-fb?) (reset! scratch s'))
+    (when (or fresh-rays? fresh-cols? fresh-fb?) (reset! frame-buffers s'))
     s'))
-
-(defn- accumulate!
-  "Adds this frame's timings to the running sums; every 500 ms turns them
-  into the averages the HUD shows."
-  [ts sample]
-  (let [{:keys [frames stats-ts acc]} @scratch
-        acc (merge-with + acc sample)
-        n (inc frames)]
-    (if (>= (- ts stats-ts) 500)
-      (swap! scratch assoc :frames 0 :stats-ts ts :acc {}
-             :stats (-> (update-vals acc #(/ % n))
-                        (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
-                               :error-px (:error-px sample)
-                               :error-texels (:error-texels sample))))
-      (swap! scratch assoc :frames n :acc acc))))
 
 ;; calls of `init`, and how many of them started the page (the guard keeps it at 1)
 (defonce ^:private inits (atom 0))
 (defonce ^:private starts (atom 0))
 
 (defn- stability-families
-  "The stability families (raycaster.families/families), made once."
+  "The stability families (raycaster.families/families), made once (all at
+  once: for an old link naming a case; the failing-ray search builds them
+  across frames, `build-families!`)."
   []
-  (or (:families @scratch)
-      (let [f (fam/families)] (swap! scratch assoc :families f) f)))
+  (or (:families @failing-search)
+      (let [f (fam/families)] (swap! failing-search assoc :families f) f)))
+
+(defn- build-families!
+  "Calls `(done families)` with the stability families: at once when they
+  are made, else built a family (or a piece of one) per task
+  (raycaster.families/family-steps),
+  the browser drawing frames between them, the explain mode's note saying
+  how far it is."
+  [done]
+  (if-let [f (:families @failing-search)]
+    (done f)
+    (let [steps (fam/family-steps 400)
+          n (count steps)]
+      (letfn [(run [k acc]
+                (if (< k n)
+                  (let [acc (fam/add-piece acc (timed! :family #((nth steps k))))]
+                    (swap! app assoc-in [:explain :note]
+                           (str "Working: building the stability families (" (inc k) " of " n ")"))
+                    (js/setTimeout #(run (inc k) acc) 0))
+                  (do (swap! failing-search assoc :families acc)
+                      (done acc))))]
+        (swap! app assoc-in [:explain :note] (str "Working: building the stability families (0 of " n ")"))
+        (js/setTimeout #(run 0 []) 0)))))
 
 (defn- family-map-text
   "The map text of a stability family's case called `label` (\"edge-origin
@@ -148,7 +192,7 @@
                                                  (assoc opts :resolve-map family-map-text))
         msg (url/message problems)]
     (reset! app (cond-> s msg (assoc :error msg)))
-    (swap! scratch assoc :fragment (subs hash 1) :restoring? false
+    (swap! url-writer assoc :fragment (subs hash 1) :restoring? false
            :link-msg (when msg {:msg msg :key (link-key s)}))))
 
 (defn- from-url!
@@ -164,7 +208,7 @@
       (apply-url! hash {:map-problem "this browser cannot decompress a map (no CompressionStream)"})
       :else
       (do (when (nil? @app) (reset! app (state/initial-state)))
-          (swap! scratch assoc :restoring? true)
+          (swap! url-writer assoc :restoring? true)
           (-> (share/decode data)
               (.then (fn [text] (apply-url! hash {:map-text text}))
                      (fn [e] (apply-url! hash {:map-problem (ex-message e)}))))))))
@@ -175,24 +219,43 @@
   [s]
   (or (:edited? s) (nil? (maps/text (:map-name s)))))
 
+(defn- map-bytes!
+  "Calls `(done bytes)` with the map text of grid `g` as bytes
+  (raycaster.grid/write-rows!), written 64 rows a task so a 4096-row map
+  never holds a frame up; `(progress share)` after each piece, 0 to 1."
+  [g progress done]
+  (let [out (grid/text-bytes g)
+        h (:height g)]
+    (letfn [(run [y]
+              (if (< y h)
+                (do (timed! :map-rows #(grid/write-rows! out g y (+ y 64)))
+                    (progress (/ y h))
+                    (js/setTimeout #(run (+ y 64)) 0))
+                (done out)))]
+      (run 0))))
+
 (defn- encode-map!
   "Starts encoding the map of `s` for a link (raycaster.share, off the
-  frame); when done, `:map-enc` in the scratch holds it for that grid, or
+  frame); when done, `:map-enc` of `url-writer` holds it for that grid, or
   `:too-big` and the page says so."
   [s]
   (let [g (:grid s)]
-    (swap! scratch assoc :map-enc {:grid g :data :pending})
-    (-> (share/encode (state/text-to-share s))
+    (swap! url-writer assoc :map-enc {:grid g :data :pending})
+    (-> (js/Promise. (fn [ok _]
+                       (if (or (:edited? s) (nil? (:map-text s)))
+                         (map-bytes! g (fn [_]) ok)
+                         (ok (:map-text s)))))
+        (.then #(share/encode % share/max-link-chars))
         (.then (fn [data]
-                 (let [too-big? (> (count data) share/max-link-chars)]
-                   (swap! scratch assoc :map-enc {:grid g :data (if too-big? :too-big data)})
+                 (let [too-big? (or (nil? data) (> (count data) share/max-link-chars))]
+                   (swap! url-writer assoc :map-enc {:grid g :data (if too-big? :too-big data)})
                    (when (and too-big? (identical? g (:grid @app)))
                      (swap! app assoc :error
-                            (str "This map is too big for a link (" (count data) " characters compressed; a link"
-                                 " carries at most " share/max-link-chars "): the link keeps the settings, not"
+                            (str "This map is too big for a link (more than " share/max-link-chars
+                                 " characters compressed, all a link carries): the link keeps the settings, not"
                                  " the map. Use Download map to share it."))))))
         (.catch (fn [e]
-                  (swap! scratch assoc :map-enc {:grid g :data :too-big})
+                  (swap! url-writer assoc :map-enc {:grid g :data :too-big})
                   (js/console.error e))))))
 
 (defn- map-data-for
@@ -200,7 +263,7 @@
   encoded text, `:too-big`, or `:pending` while it is being encoded (the
   link is then written on a later frame)."
   [s]
-  (let [{:keys [grid data]} (:map-enc @scratch)]
+  (let [{:keys [grid data]} (:map-enc @url-writer)]
     (cond
       (not (needs-map-data? s)) nil
       (not (share/supported?)) :too-big
@@ -215,18 +278,18 @@
   built in goes with it (compressed, see `map-data-for`). A link message
   clears once the view it was about has changed."
   [s ts]
-  (let [{:keys [fragment url-ts restoring? link-msg]} @scratch]
+  (let [{:keys [fragment url-ts restoring? link-msg]} @url-writer]
     (when (and (not restoring?) (>= (- ts (or url-ts 0)) 250))
-      (swap! scratch assoc :url-ts ts)
+      (swap! url-writer assoc :url-ts ts)
       (when link-msg
         (when (or (not= (:msg link-msg) (:error s)) (not= (:key link-msg) (link-key s)))
           (when (= (:msg link-msg) (:error s)) (swap! app state/clear-error))
-          (swap! scratch dissoc :link-msg)))
+          (swap! url-writer dissoc :link-msg)))
       (let [data (map-data-for s)]
         (when-not (= :pending data)
           (let [f (url/fragment s url/fields {:map-data data})]
             (when (not= f fragment)
-              (swap! scratch assoc :fragment f)
+              (swap! url-writer assoc :fragment f)
               (js/history.replaceState nil "" (str "#" f)))))))))
 
 (defn- show-explain!
@@ -242,8 +305,8 @@
   march with a fine step on a big map may take more; those are counted,
   not stored)."
   []
-  (or (:rec @scratch)
-      (let [r (cast/step-buffer 32768)] (swap! scratch assoc :rec r) r)))
+  (or (:rec @explain-view)
+      (let [r (cast/step-buffer 32768)] (swap! explain-view assoc :rec r) r)))
 
 (defn- explained-walk
   "The walk of the explained ray of state `s` for this frame's `rays`,
@@ -251,10 +314,10 @@
   [s rays]
   (let [ray (explain/ray-of s rays)
         k [(:grid s) (:origin ray) (:dir ray) (:column ray) (:method s) (:step s)]]
-    (if (= k (:walk-key @scratch))
-      (:walk @scratch)
+    (if (= k (:walk-key @explain-view))
+      (:walk @explain-view)
       (let [w (explain/walk (:grid s) ray s (recorder))]
-        (swap! scratch assoc :walk w :walk-key k)
+        (swap! explain-view assoc :walk w :walk-key k)
         w))))
 
 (defn- draw-topdown!
@@ -264,22 +327,44 @@
   [s w]
   (let [^js canvas (js/document.getElementById "topdown")
         [tw th] (fit-canvas! canvas)
-        {:keys [^pixels/Framebuffer tfb timage]} @scratch
+        {:keys [^pixels/Framebuffer tfb timage]} @explain-view
         [tfb timage] (if (and tfb (= tw (.-width tfb)) (= th (.-height tfb)))
                        [tfb timage]
                        (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
-        k (state/shown-step s)
+        k (explain-state/shown-step s)
         note (get-in s [:explain :note])
         l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
     (topdown/draw! tfb l (:grid s) (explain/scene s w k))
     (.putImageData (.getContext canvas "2d") timage 0 0)
-    (swap! scratch assoc :tfb tfb :timage timage :topdown l)
-    (when (not= [w k note] (:text-key @scratch))
-      (swap! scratch assoc :text-key [w k note])
+    (swap! explain-view assoc :tfb tfb :timage timage :topdown l)
+    (when (not= [w k note] (:text-key @explain-view))
+      (swap! explain-view assoc :text-key [w k note])
       (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
 
+(def ^:private finger-css-px
+  "The least size, CSS pixels, of a minimap cell in the Edit walls mode:
+  about a fingertip."
+  28)
+
+(defn- minimap-cell
+  "The least size of a minimap cell, backing-store pixels, for state `s`:
+  `finger-css-px` on the screen in the Edit walls mode, else 1 (the map
+  fits its box)."
+  [s]
+  (if (:edit-walls? s)
+    (js/Math.ceil (* finger-css-px (or js/window.devicePixelRatio 1)))
+    1))
+
+(defn- show-editing!
+  "Marks the stage while the Edit walls mode is on (the HUD then keeps to
+  the right half, clear of the zoomed minimap)."
+  [on?]
+  (let [^js stage (js/document.querySelector ".stage")]
+    (when (not= on? (.contains (.-classList stage) "editing"))
+      (.toggle (.-classList stage) "editing" on?))))
+
 (defn- frame! [^js canvas ^js ctx ts]
-  (let [{:keys [last-ts]} @scratch
+  (let [{:keys [last-ts]} @frame-clock
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
         [w h] (fit-canvas! canvas)
@@ -296,11 +381,11 @@
         tc (js/performance.now)]
     (camera/cast-view! rays (:grid s) cam (:projection s) opts)
     (let [t1 (js/performance.now)
-          dda? (= :dda (:method s))
-          ;; DDA against itself needs no second cast
+          dda? (= registry/meter-reference (:method s))
+          ;; the meter's reference against itself needs no second cast
           _ (if dda?
               (.fill wrong 0)
-              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda)))
+              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method registry/meter-reference)))
           error-px (if dda? 0 (meter/measure! rays ref wrong h))
           error-texels (if dda? 0 (meter/texel-error rays ref))
           t2 (js/performance.now)
@@ -310,29 +395,30 @@
       (when (:overlay? s) (overlay/tint-columns! fb wrong (state/ray-count s)))
       (if (:explain? s)
         (let [w (explained-walk s rays)]
-          (swap! app state/sync-trace (:count w))
+          (swap! app explain-state/sync-trace (:count w))
           (when-let [c (get-in w [:ray :column])] (overlay/mark-column! fb c (state/ray-count s)))
           (draw-topdown! @app w))
-        (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
+        (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]) 128 (minimap-cell s)))
       (.putImageData ctx image 0 0)
       (let [t3 (js/performance.now)]
-        (swap! scratch assoc :last-ts ts)
+        (swap! frame-clock assoc :last-ts ts)
         ;; the HUD's frame time is the whole previous callback (known only at its end)
-        (accumulate! ts {:ms (:prev-ms @scratch 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
+        (swap! hud-stats hud/add-frame ts {:ms (:prev-ms @frame-clock 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
                          :error-px error-px :error-texels error-texels})))
     (ui/sync! s)
     (write-url! s ts)
     (show-explain! (:explain? s))
+    (show-editing! (:edit-walls? s))
     (show-error! (:error s))
     (let [^js hud (js/document.getElementById "hud")
-          text (ui/hud-text s (:stats @scratch))]
+          text (ui/hud-text s (:shown @hud-stats))]
       ;; the text changes twice a second (the stats), not every frame
       (when (not= text (.-textContent hud)) (set! (.-textContent hud) text)))
     (let [full (- (js/performance.now) t0)]
       ;; deliberate mutation: the ring of recent frame times
       (aset frame-log (mod @frame-count (.-length frame-log)) full)
       (swap! frame-count inc)
-      (swap! scratch assoc :prev-ms full))))
+      (swap! frame-clock assoc :prev-ms full))))
 
 (defn ^:export frames-drawn
   "How many frames the page has drawn since it loaded; for the benchmark."
@@ -372,7 +458,7 @@
 (defn- minimap-view
   "The minimap's view (raycaster.render.minimap/minimap-view) on the 3D canvas now."
   [^js canvas s]
-  (minimap/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos])))
+  (minimap/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos]) (minimap-cell s)))
 
 (defn ^:export debug-state
   "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
@@ -380,8 +466,9 @@
   floor (textured or flat); inits (how many times `init` was called: 1 by
   index.html, 2 when shadow-cljs's `:init-fn` called it first), starts (how
   many of those calls started the page: 1), frames
-  (drawn since the page loaded); `mapText` (the current map as text),
-  `edited`, `minimap` (its box on the page in CSS pixels and the size of a
+  (drawn since the page loaded); `mapText` (the current map as text: a
+  getter, made only when read, since a big map takes a while), `edited`,
+  `work` (raycaster.main/work-log: the longest of each named piece of work, ms), `minimap` (its box on the page in CSS pixels and the size of a
   cell, see `box-on-page`; null in the explain mode, which hides it),
   `topdown` (the same for the explain mode's top-down view, else null),
   `explain` (on, the shown step, the step count, the marked column, the
@@ -390,26 +477,27 @@
   (let [s @app
         ^js view (js/document.getElementById "view")
         ex (:explain s)
-        l (:topdown @scratch)]
-    (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
+        l (:topdown @explain-view)]
+    (doto (clj->js {:pos (get-in s [:player :pos]) :angle (get-in s [:player :angle])
               :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
               :inits @inits :starts @starts :frames @frame-count
-              :mapText (state/map-text s) :edited (:edited? s)
+              :edited (:edited? s) :work @work-log
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)
                          (box-on-page (js/document.getElementById "topdown") l))
-              :explain {:on (:explain? s) :step (state/shown-step s) :count (:count ex)
-                        :column (get-in @scratch [:walk :ray :column]) :tool (name (:tool s))
-                        :pinned (:pinned? ex)}})))
+              :explain {:on (:explain? s) :step (explain-state/shown-step s) :count (:count ex)
+                        :column (get-in @explain-view [:walk :ray :column]) :tool (name (:tool s))
+                        :pinned (:pinned? ex)}})
+      (js/Object.defineProperty "mapText" #js {:get #(editor/map-text s) :enumerable true}))))
 
 (defn ^:export trace
   "The explained ray's walk as plain data (JS): origin, direction, method,
   the result, and one object per step with the numbers the page shows
   (raycaster.explain/trace-data); null outside the explain mode."
   []
-  (when-let [w (:walk @scratch)]
+  (when-let [w (:walk @explain-view)]
     (when (:explain? @app)
       (explain/trace-data w))))
 
@@ -428,34 +516,55 @@
   (let [base (-> (str map-name) (.replace #"\.txt$" "") (.replace #"[^A-Za-z0-9._-]+" "-"))]
     (str (if (seq base) base "map") ".txt")))
 
-(defn- download-map!
-  "Saves the current map, edits included, as a text file: `mapText` of
-  `debug-state` once edited, the text it was loaded from before (no work
-  on a big map; it loads as the same map)."
-  []
-  (let [s @app
-        blob (js/Blob. #js [(state/text-to-share s)] #js {:type "text/plain"})
+(defn- show-status!
+  "Shows `text` in the working line under the view, or hides it (nil)."
+  [text]
+  (let [^js e (js/document.getElementById "status")]
+    (set! (.-textContent e) (or text ""))
+    (set! (.-hidden e) (nil? text))))
+
+(defn- save-file!
+  "Hands `data` (a string or bytes) to the browser as a download called `file`."
+  [data file]
+  (let [blob (js/Blob. #js [data] #js {:type "text/plain"})
         url (js/URL.createObjectURL blob)
         ^js a (js/document.createElement "a")]
     (set! (.-href a) url)
-    (set! (.-download a) (file-name (:map-name s)))
+    (set! (.-download a) file)
     (.append js/document.body a)
     (.click a)
     (.remove a)
     (js/setTimeout #(js/URL.revokeObjectURL url) 10000)))
 
+(defn- download-map!
+  "Saves the current map, edits included, as a text file: the text it was
+  loaded from while unedited (no work on a big map; it loads as the same
+  map), else `mapText` of `debug-state`, written as bytes across tasks
+  (`map-bytes!`), with the working line meanwhile."
+  []
+  (let [s @app
+        file (file-name (:map-name s))
+        g (:grid s)]
+    (if-not (or (:edited? s) (nil? (:map-text s)))
+      (save-file! (:map-text s) file)
+      (map-bytes! g
+                  (fn [p] (when (> (:height g) 64)
+                            (show-status! (str "Working: writing " (url/quoted file) " (" (js/Math.round (* 100 p)) "%)"))))
+                  (fn [out] (show-status! nil) (save-file! out file))))))
+
 (def ^:private search-slice
-  "Cases of a family judged in one piece of the failing-ray search."
-  20)
+  "Cases of a family judged in one piece of the failing-ray search (20
+  took up to 37 ms on the far family's map, a frame and more)."
+  5)
 
 (defn- search-failures!
-  "Finds the rays of the stability families where `opts` disagree with the
+  "Finds the rays of `families` (the stability families) where `opts` disagree with the
   exact reference (raycaster.explain/failures, the same judgement) in
   slices across frames: pieces of `search-slice` cases, as many as fit in
   8 ms, then the browser draws a frame. The explain mode's note says how
   far it is. Calls `(done failures)` at the end."
-  [opts done]
-  (let [jobs (vec (for [{:keys [cases] :as f} (stability-families)
+  [families opts done]
+  (let [jobs (vec (for [{:keys [cases] :as f} families
                         a (range 0 (count cases) search-slice)]
                     [f a (min (count cases) (+ a search-slice))]))
         n (count jobs)
@@ -467,7 +576,7 @@
                 (let [t0 (js/performance.now)
                       [k acc] (loop [k k acc acc]
                                 (if (and (< k n) (< (- (js/performance.now) t0) 8))
-                                  (recur (inc k) (into acc (piece (nth jobs k))))
+                                  (recur (inc k) (into acc (timed! :search-piece #(piece (nth jobs k)))))
                                   [k acc]))]
                   (swap! app assoc-in [:explain :note]
                          (str "Working: searching the stability families for a failing ray ("
@@ -483,14 +592,14 @@
   (if (empty? fails)
     (swap! app assoc-in [:explain :note]
            (str "No failing ray: " label " agrees with the exact reference on every ray of the stability families."))
-    (let [i (get-in @scratch [:fail-next label] 0)
+    (let [i (get-in @failing-search [:fail-next label] 0)
           {:keys [family index case]} (nth fails (mod i (count fails)))
           w (explain/walk (:grid case) case opts (recorder))
           k (explain/parting-step w)
           per (frequencies (map :family fails))
           counts (str/join ", " (for [f (distinct (map :family fails))] (str f " " (per f))))]
-      (swap! scratch assoc-in [:fail-next label] (inc i))
-      (swap! app state/show-case
+      (swap! failing-search assoc-in [:fail-next label] (inc i))
+      (swap! app explain-state/show-case
              {:grid (:grid case) :origin (:origin case) :dir (:dir case)
               :label (str family " #" index) :step k
               :note (str "Failing ray " (inc (mod i (count fails))) " of " (count fails) " for " label
@@ -506,14 +615,17 @@
   []
   (let [s @app
         opts (cast/check-options {:method (:method s) :step (:step s)})
-        label (str (name (:method s)) (when (= :march (:method s)) (str " " (:step s))))]
-    (if-let [fails (get-in @scratch [:failures label])]
+        label (str (name (:method s)) (when (registry/param? (:method s) :step) (str " " (:step s))))]
+    (if-let [fails (get-in @failing-search [:failures label])]
       (show-failure! label opts fails)
-      (when-not (:searching @scratch)
-        (swap! scratch assoc :searching label)
-        (search-failures! opts (fn [fails]
-                                 (swap! scratch #(-> % (assoc-in [:failures label] fails) (dissoc :searching)))
-                                 (show-failure! label opts fails)))))))
+      (when-not (:searching @failing-search)
+        (swap! failing-search assoc :searching label)
+        (build-families!
+         (fn [families]
+           (search-failures! families opts
+                             (fn [fails]
+                               (swap! failing-search #(-> % (assoc-in [:failures label] fails) (dissoc :searching)))
+                               (show-failure! label opts fails)))))))))
 
 (defn- pixel-at
   "The position of pointer event `e` on `canvas` in backing-store pixels."
@@ -536,9 +648,9 @@
   [^js view ^js top]
   (let [u-of (fn [^js e] (let [[x] (pixel-at view e)] (/ x (max 1 (.-width view)))))
         map-point (fn [^js e]
-                    (when-let [{:keys [scale ox oy]} (:topdown @scratch)]
+                    (when-let [{:keys [scale ox oy]} (:topdown @explain-view)]
                       (let [[x y] (pixel-at top e)] [(/ (+ x ox) scale) (/ (+ y oy) scale)])))
-        release (fn [_] (swap! scratch assoc :press nil) (swap! app state/end-paint))]
+        release (fn [_] (reset! editor-press nil) (swap! app editor/end-paint))]
     (.addEventListener view "pointerdown"
                        (fn [^js e]
                          (let [s @app]
@@ -547,7 +659,7 @@
                              ;; touches still walk and turn
                              (when (= "mouse" (.-pointerType e))
                                (.stopImmediatePropagation e)
-                               (swap! app state/click-column (u-of e)))
+                               (swap! app explain-state/click-column (u-of e)))
                              (let [[x y] (pixel-at view e)]
                                ;; a touch edits only in the explicit editor mode
                                ;; (Edit walls): else it walks like the rest of its half
@@ -555,42 +667,42 @@
                                                        (minimap/view-cell (minimap-view view s) x y))]
                                  (.stopImmediatePropagation e)
                                  (capture! view e)
-                                 (swap! scratch assoc :press :minimap)
-                                 (swap! app state/toggle-cell cx cy)))))))
+                                 (reset! editor-press :minimap)
+                                 (swap! app editor/toggle-cell cx cy)))))))
     (.addEventListener view "pointermove"
                        (fn [^js e]
                          (let [s @app]
                            (cond
-                             (= :minimap (:press @scratch))
+                             (= :minimap @editor-press)
                              (let [[x y] (pixel-at view e)]
                                ;; a touch edits only in the explicit editor mode
                                ;; (Edit walls): else it walks like the rest of its half
                                (when-let [[cx cy] (and (or (not= "touch" (.-pointerType e)) (:edit-walls? s))
                                                        (minimap/view-cell (minimap-view view s) x y))]
-                                 (swap! app state/paint-cell cx cy)))
-                             (:explain? s) (swap! app state/explain-column (u-of e) false)))))
+                                 (swap! app editor/paint-cell cx cy)))
+                             (:explain? s) (swap! app explain-state/explain-column (u-of e) false)))))
     (.addEventListener top "pointerdown"
                        (fn [^js e]
                          (when-let [[mx my :as p] (map-point e)]
                            (capture! top e)
                            (let [s @app]
                              (if (= :walls (:tool s))
-                               (do (swap! scratch assoc :press :walls)
-                                   (swap! app state/toggle-cell (js/Math.floor mx) (js/Math.floor my)))
-                               (let [d (or (get-in @scratch [:walk :ray :dir]) [1 0])]
-                                 (swap! scratch assoc :press {:origin p})
-                                 (swap! app state/explain-ray p d)))))))
+                               (do (reset! editor-press :walls)
+                                   (swap! app editor/toggle-cell (js/Math.floor mx) (js/Math.floor my)))
+                               (let [d (or (get-in @explain-view [:walk :ray :dir]) [1 0])]
+                                 (reset! editor-press {:origin p})
+                                 (swap! app explain-state/explain-ray p d)))))))
     (.addEventListener top "pointermove"
                        (fn [^js e]
-                         (let [press (:press @scratch)]
+                         (let [press @editor-press]
                            (when-let [[mx my] (and press (map-point e))]
                              (if (= :walls press)
-                               (swap! app state/paint-cell (js/Math.floor mx) (js/Math.floor my))
+                               (swap! app editor/paint-cell (js/Math.floor mx) (js/Math.floor my))
                                (let [[ox oy :as o] (:origin press)
                                      d [(- mx ox) (- my oy)]]
                                  ;; a drag shorter than a tenth of a cell keeps the direction
                                  (when (> (js/Math.hypot (first d) (second d)) 0.1)
-                                   (swap! app state/explain-ray o d))))))))
+                                   (swap! app explain-state/explain-ray o d))))))))
     (doseq [el [view top] t ["pointerup" "pointercancel"]]
       (.addEventListener el t release))))
 (defn- locked? [^js canvas] (identical? canvas (.-pointerLockElement js/document)))
@@ -643,7 +755,7 @@
       (or (= tag "TEXTAREA")
           (and (= tag "INPUT") (#{"text" "search" "number" "email" "url" "password" "tel"} (.-type el))))
       :text
-      :else (:focus-by @scratch :keyboard))))
+      :else @focus-by)))
 
 (defn- give-keys-back!
   "Moves the focus from a control to the view (Esc): the game keys act again."
@@ -669,7 +781,7 @@
   []
   (js/addEventListener "pointerdown" (fn [_] (reset! last-input :pointer)) true)
   (js/addEventListener "focusin"
-                       (fn [_] (swap! scratch assoc :focus-by @last-input)) true)
+                       (fn [_] (reset! focus-by @last-input)) true)
   (js/addEventListener "keydown"
                        (fn [^js e]
                          (let [code (.-code e)
@@ -699,14 +811,8 @@
                        (fn [_]
                          ;; the frames of a hidden tab are not the page's speed: start counting again
                          (when (= "visible" js/document.visibilityState)
-                           (swap! scratch assoc :frames 0 :acc {} :stats-ts (js/performance.now) :last-ts nil)))))
-
-(defn- show-status!
-  "Shows `text` in the working line under the view, or hides it (nil)."
-  [text]
-  (let [^js e (js/document.getElementById "status")]
-    (set! (.-textContent e) (or text ""))
-    (set! (.-hidden e) (nil? text))))
+                           (swap! hud-stats hud/restart (js/performance.now))
+                           (swap! frame-clock assoc :last-ts nil)))))
 
 (defn- load-file!
   "Loads map text `text` of the file called `name`: parsed in slices across
@@ -727,12 +833,12 @@
                     (if (grid/parse-done? job)
                       (let [g (grid/parse-result job)]
                         (show-status! nil)
-                        (swap! app state/load-grid name text g))
+                        (timed! :load-grid #(swap! app state/load-grid name text g)))
                       (do (show-status! (str "Working: reading " (url/quoted name) " ("
                                              (js/Math.round (* 100 (grid/parse-progress job))) "%)"))
                           (js/setTimeout #(run job) 0))))
                   (catch :default e (fail e))))]
-        (run (grid/parser text name)))
+        (run (timed! :parse-start #(grid/parser text name))))
       (catch :default e (fail e)))))
 
 (defn- mount-controls! []
@@ -756,7 +862,7 @@
       (mount-controls!)
       (listen-editor! canvas (js/document.getElementById "topdown"))
       (js/addEventListener "hashchange"
-                           (fn [_] (when (not= (subs js/location.hash 1) (:fragment @scratch))
+                           (fn [_] (when (not= (subs js/location.hash 1) (:fragment @url-writer))
                                      (from-url!))))
       (listen-keys!)
       (js/addEventListener "blur" (fn [_] (reset! held #{})))

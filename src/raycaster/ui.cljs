@@ -5,8 +5,11 @@
   (:require [clojure.string :as str]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.maps :as maps]
-            [raycaster.state :as state]))
+            [raycaster.state :as state]
+            [raycaster.state.editor :as editor]
+            [raycaster.state.explain :as explain-state]))
 
 (def march-steps
   "The march steps offered in the page, map units."
@@ -48,43 +51,43 @@
    {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
     :value :map-name
     :update #(state/load-map %1 %2 (maps/text %2))}
-   {:id "edit-tile" :label "Wall tile" :kind :select :options state/palette
+   {:id "edit-tile" :label "Wall tile" :kind :select :options editor/palette
     :value :edit-tile
-    :update #(state/set-edit-tile %1 %2)}
+    :update #(editor/set-edit-tile %1 %2)}
    {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
-    :update (fn [s _] (state/reset-map s))}
+    :update (fn [s _] (editor/reset-map s))}
    {:id "download-map" :label "Download map" :kind :button :effect :download}
    {:id "edit-walls" :label "Edit walls" :title "touch the minimap to draw walls (a mouse click always does)"
     :kind :button :pressed :edit-walls?
-    :update (fn [s _] (state/toggle-edit-walls s))}
+    :update (fn [s _] (editor/toggle-edit-walls s))}
    {:id "fullscreen" :label "Fullscreen (F)" :kind :button :effect :fullscreen}
    {:id "explain-mode" :label "Explain (X)" :kind :button :pressed :explain?
-    :update (fn [s _] (state/toggle-explain s))}])
+    :update (fn [s _] (explain-state/toggle-explain s))}])
 
 (def explain-controls
   "The explain mode's controls, shown beside the top-down view: step
   through the explained ray's walk, pick what a press on the view does,
   jump to a ray where the method fails."
   [{:id "step-first" :label "« first" :title "first step (Home)" :kind :button
-    :update (fn [s _] (state/explain-step s :first))}
+    :update (fn [s _] (explain-state/explain-step s :first))}
    {:id "step-prev" :label "‹ prev" :title "previous step (,)" :kind :button
-    :update (fn [s _] (state/explain-step s :prev))}
+    :update (fn [s _] (explain-state/explain-step s :prev))}
    {:id "step-play" :label "▶ play" :title "play / pause (P)" :kind :button
     :pressed #(get-in % [:explain :playing?])
-    :update (fn [s _] (state/toggle-play s))}
+    :update (fn [s _] (explain-state/toggle-play s))}
    {:id "step-next" :label "next ›" :title "next step (.)" :kind :button
-    :update (fn [s _] (state/explain-step s :next))}
+    :update (fn [s _] (explain-state/explain-step s :next))}
    {:id "step-last" :label "last »" :title "last step (End)" :kind :button
-    :update (fn [s _] (state/explain-step s :last))}
+    :update (fn [s _] (explain-state/explain-step s :last))}
    {:id "failing-ray" :label "Show a failing ray" :title "a ray of the stability families where this method is wrong"
     :kind :button :effect :failing-ray}
    {:id "zoom" :label "Zoom" :kind :range :min (first (:zoom state/limits))
     :max (constantly (second (:zoom state/limits))) :step 0.5
     :value :zoom :show #(str % "×")
-    :update #(state/set-zoom %1 (js/parseFloat %2))}
+    :update #(explain-state/set-zoom %1 (js/parseFloat %2))}
    {:id "tool" :label "Press on the view" :kind :select :options ["ray" "walls"]
     :value (comp name :tool)
-    :update #(state/set-tool %1 (keyword %2))}])
+    :update #(explain-state/set-tool %1 (keyword %2))}])
 
 (def key-toggles
   "KeyboardEvent.code to the updater a key press (not a held key) applies."
@@ -186,7 +189,7 @@
                                (str "FOV " (js/Math.round (:fov state)) "°")
                                (str (state/ray-count state) " rays")
                                (name (:method state))
-                               (when (= :march (:method state))
+                               (when (registry/param? (:method state) :step)
                                  (let [used (state/march-step state)]
                                    (str "step " (:step state)
                                         (when (> used (:step state))
@@ -196,4 +199,4 @@
                                (str "floor " (name (:floor state)))]))
        "\n"
        "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
-       "error vs dda " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))
+       "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))

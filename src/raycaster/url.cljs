@@ -15,7 +15,8 @@
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.player :as player]
-            [raycaster.state :as state]))
+            [raycaster.state :as state]
+            [raycaster.state.explain :as explain-state]))
 
 ;; ---------------------------------------------------------------------------
 ;; Kinds of values: how each is written into and read from the fragment. A
@@ -139,13 +140,13 @@
    {:name "ray" :kind :ray
     :get (fn [s] (explained s #(let [{:keys [origin dir]} (get-in % [:explain :ray])]
                                  (when origin (into origin dir)))))
-    :set (fn [s [ox oy dx dy]] (state/explain-ray s [ox oy] [dx dy]))}
+    :set (fn [s [ox oy dx dy]] (explain-state/explain-ray s [ox oy] [dx dy]))}
    {:name "column" :kind :number :digits 6
     :get (fn [s] (explained s #(when (get-in % [:explain :pinned?]) (get-in % [:explain :ray :column]))))
-    :set #(state/explain-column %1 %2 true)}
+    :set #(explain-state/explain-column %1 %2 true)}
    {:name "at" :kind :int :get (fn [s] (explained s #(get-in % [:explain :step])))
     :set (fn [s k] (if (pos? k) (assoc-in s [:explain :step] k) s))}
-   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set state/set-zoom}])
+   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set explain-state/set-zoom}])
 
 (def map-data-name
   "The fragment's name for the map itself (raycaster.share's encoding of

@@ -8,6 +8,7 @@
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
             [raycaster.state :as state]
+            [raycaster.state.explain :as explain-state]
             [raycaster.test-util :as u :refer [delta=]]))
 
 (def s0 (assoc (state/initial-state) :grid u/box :player {:pos [2.5 2.5] :angle 0}))
@@ -16,18 +17,18 @@
 
 (deftest a-column-ray-starts-at-the-player-along-its-column
   (let [rays (aimed 8)
-        r (explain/ray-of (state/explain-column s0 0.3 true) rays)]
+        r (explain/ray-of (explain-state/explain-column s0 0.3 true) rays)]
     (is (= 2 (:column r)) "0.3 of 8 rays: ray 2")
     (is (= [2.5 2.5] (:origin r)))
     (is (= [(aget (.-dir-x rays) 2) (aget (.-dir-y rays) 2)] (:dir r))))
   (testing "edge case: the right edge is the last ray"
-    (is (= 7 (:column (explain/ray-of (state/explain-column s0 1 true) (aimed 8)))))))
+    (is (= 7 (:column (explain/ray-of (explain-state/explain-column s0 1 true) (aimed 8)))))))
 
 (deftest a-free-ray-is-marked-on-the-nearest-column-from-the-player
   (let [rays (aimed 9)]
-    (is (= 4 (:column (explain/ray-of (state/explain-ray s0 [2.5 2.5] [2 0]) rays))) "straight ahead")
-    (is (nil? (:column (explain/ray-of (state/explain-ray s0 [2.5 2.5] [-1 0]) rays))) "behind: no column")
-    (is (nil? (:column (explain/ray-of (state/explain-ray s0 [1.5 2.5] [1 0]) rays))) "not from the player")))
+    (is (= 4 (:column (explain/ray-of (explain-state/explain-ray s0 [2.5 2.5] [2 0]) rays))) "straight ahead")
+    (is (nil? (:column (explain/ray-of (explain-state/explain-ray s0 [2.5 2.5] [-1 0]) rays))) "behind: no column")
+    (is (nil? (:column (explain/ray-of (explain-state/explain-ray s0 [1.5 2.5] [1 0]) rays))) "not from the player")))
 
 (deftest end-point-of-hits-and-misses
   (let [hit (cast/cast-ray u/box [2.5 2.5] [1 0])

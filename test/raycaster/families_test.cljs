@@ -24,6 +24,16 @@
           (is (<= 0 oy (:height g)))
           (is (not (and (zero? dx) (zero? dy))) "a zero direction"))))))
 
+(deftest family-steps-build-the-same-families-one-at-a-time
+  (let [whole (fam/families 120)
+        steps (fam/family-steps 120)
+        ;; one call at a time, as the page does across frames
+        built (reduce (fn [acc step] (fam/add-piece acc (step))) [] steps)]
+    (is (< (count whole) (count steps)) "the random family comes in pieces")
+    (is (= (mapv :name whole) (mapv :name built)))
+    (is (= (mapv #(mapv (juxt :origin :dir) (:cases %)) whole)
+           (mapv #(mapv (juxt :origin :dir) (:cases %)) built)))))
+
 (deftest corridor-of-one-cell-edge-case
   (is (= "###\n#.#\n###" (fam/corridor-map 1)))
   (is (= [3 3] ((juxt :width :height) (grid/parse (fam/corridor-map 1))))))

@@ -39,3 +39,23 @@
             (.then (fn [_] (is false "bytes that are not deflate decoded"))
                    (fn [e] (is (re-find #"not a compressed map" (ex-message e)))))
             (.finally done))))))
+
+(deftest a-long-text-is-compressed-in-pieces
+  (if-not (share/supported?)
+    (is false "CompressionStream with deflate-raw is missing")
+    (async done
+      ;; edge case: more than one piece (128 KiB), with a surrogate pair
+      ;; (U+1F600) across the first piece's end
+      (let [text (str (apply str (repeat (dec (* 128 1024)) "#")) "\uD83D\uDE00"
+                      (apply str (repeat 300000 ".")))
+            bytes (.encode (js/TextEncoder.) "#.#\n#@#")]
+        (-> (share/encode text)
+            (.then share/decode)
+            (.then (fn [t] (is (= text t) "the text round-trips")))
+            (.then (fn [_] (share/encode bytes)))
+            (.then share/decode)
+            (.then (fn [t] (is (= "#.#\n#@#" t) "bytes are taken as UTF-8 text")))
+            (.then (fn [_] (share/encode text 8)))
+            (.then (fn [s] (is (nil? s) "past the limit: nil")))
+            (.catch (fn [e] (is false (str e))))
+            (.finally done))))))

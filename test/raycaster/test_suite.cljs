@@ -17,6 +17,7 @@
             [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
+            [raycaster.hud-test]
             [raycaster.input-test]
             [raycaster.meter-test]
             [raycaster.render.minimap-test]
@@ -27,6 +28,8 @@
             [raycaster.share-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.state.editor-test]
+            [raycaster.state.explain-test]
             [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]
@@ -46,6 +49,7 @@
     raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
+    raycaster.hud-test
     raycaster.input-test
     raycaster.meter-test
     raycaster.render.minimap-test
@@ -56,6 +60,8 @@
     raycaster.share-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.state.editor-test
+    raycaster.state.explain-test
     raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test

@@ -2,6 +2,8 @@
   (:require [cljs.test :refer [deftest is testing]]
             [clojure.string :as str]
             [raycaster.state :as state]
+            [raycaster.state.editor :as editor]
+            [raycaster.state.explain :as explain-state]
             [raycaster.url :as url]))
 
 (def s0 (state/initial-state))
@@ -124,7 +126,7 @@
       (let [{s' :state :keys [problems]} (url/restore s0 f url/fields {:map-text text})]
         (is (= [] problems))
         (is (= "my upload.txt" (:map-name s')))
-        (is (= (state/map-text s) (state/map-text s')))
+        (is (= (editor/map-text s) (editor/map-text s')))
         (is (= (get-in s [:player :pos]) (get-in s' [:player :pos])))))
     (testing "the mapz text is read back"
       (is (= "ENCODED" (url/map-data f)))
@@ -139,13 +141,13 @@
 (deftest an-edited-built-in-map-restores-as-edited
   (let [s (-> (state/load-map s0 "maze" (raycaster.maps/text "maze"))
               (assoc :player {:pos [1.5 1.5] :angle 0})
-              (state/toggle-cell 5 5))
-        edited (state/map-text s)
+              (editor/toggle-cell 5 5))
+        edited (editor/map-text s)
         {s' :state :keys [problems]} (url/restore s0 (url/fragment s url/fields {:map-data "E"}) url/fields
                                                   {:map-text edited})]
     (is (:edited? s) "the toggle edited the map")
     (is (= [] problems))
-    (is (= edited (state/map-text s')))
+    (is (= edited (editor/map-text s')))
     (is (:edited? s'))
     (is (= (raycaster.maps/text "maze") (:map-text s')) "Reset map goes back to the built-in maze")))
 
@@ -162,9 +164,9 @@
 (deftest the-explained-ray-travels-exactly
   (let [s (-> (state/load-map s0 "maze" (raycaster.maps/text "maze"))
               (assoc :player {:pos [1.5 1.5] :angle 0})
-              (state/toggle-explain)
-              (state/explain-ray [1 1.25] [(/ -1 js/Infinity) 5e-324] 3)
-              (state/set-zoom 2.5))
+              (explain-state/toggle-explain)
+              (explain-state/explain-ray [1 1.25] [(/ -1 js/Infinity) 5e-324] 3)
+              (explain-state/set-zoom 2.5))
         f (url/fragment s)
         {s' :state :keys [problems]} (restored f)
         [dx dy] (get-in s' [:explain :ray :dir])]
@@ -177,7 +179,7 @@
     (is (= 3 (get-in s' [:explain :step])))
     (is (= 2.5 (:zoom s'))))
   (testing "a pinned column"
-    (let [s (-> s0 state/toggle-explain (state/explain-column 0.25 true))
+    (let [s (-> s0 explain-state/toggle-explain (explain-state/explain-column 0.25 true))
           s' (:state (restored (url/fragment s)))]
       (is (= {:column 0.25} (get-in s' [:explain :ray])))
       (is (get-in s' [:explain :pinned?]))))
@@ -189,4 +191,4 @@
         {s :state :keys [problems]} (url/restore s0 "map=edge-origin%20%238" url/fields {:resolve-map resolve})]
     (is (= [] problems))
     (is (= "edge-origin #8" (:map-name s)))
-    (is (= "###\n#.#\n###" (state/map-text s)))))
+    (is (= "###\n#.#\n###" (editor/map-text s)))))

@@ -75,6 +75,18 @@
   [m k]
   (get-in m [:params k :default]))
 
+(defn param?
+  "True when method `id` (a keyword) takes parameter `k` (its entry's
+  `:params` has it); false for an unknown id."
+  [id k]
+  (contains? (:params (by-id id)) k))
+
+(def meter-reference
+  "The id of the method the page's meter compares every other one with
+  (column heights and texels against it), and whose HUD line says \"error
+  vs\" it."
+  (:id dda/dda))
+
 (defn stability-variants
   "The suite's variants of entry `m`, as [label cast-options]: one per
   method, march at a coarse and a fine step."

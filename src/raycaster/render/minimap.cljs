@@ -7,28 +7,36 @@
 
 (defn minimap-layout
   "Where the minimap goes on a `width` x `height` framebuffer for `grid`:
-  `{:x :y :w :h :scale}` in pixels (scale = pixels per map cell), at most a
-  quarter of the width and a third of the height, 8 px from the top left."
-  [width height grid]
-  (let [gw (:width grid) gh (:height grid)
-        scale (max 1 (js/Math.floor (min (/ (* width 0.25) gw) (/ (* height 0.34) gh))))]
-    {:x 8 :y 8 :scale scale
-     :w (min (* scale gw) (js/Math.floor (* width 0.25)))
-     :h (min (* scale gh) (js/Math.floor (* height 0.34)))}))
+  `{:x :y :w :h :scale}` in pixels (scale = pixels per map cell), 8 px from
+  the top left. Normally at most a quarter of the width and a third of the
+  height; with `min-cell` above 1 (the page's Edit walls mode: cells big
+  enough for a finger) a cell is at least `min-cell` pixels and the box
+  takes up to half the width and three quarters of the height (the map
+  scrolls with the player in it, see `minimap-view`)."
+  ([width height grid] (minimap-layout width height grid 1))
+  ([width height grid min-cell]
+   (let [gw (:width grid) gh (:height grid)
+         zoom? (> min-cell 1)
+         fw (if zoom? 0.5 0.25) fh (if zoom? 0.75 0.34)
+         scale (max 1 min-cell (js/Math.floor (min (/ (* width fw) gw) (/ (* height fh) gh))))]
+     {:x 8 :y 8 :scale scale
+      :w (min (* scale gw) (js/Math.floor (* width fw)))
+      :h (min (* scale gh) (js/Math.floor (* height fh)))})))
 
 (defn minimap-view
   "The minimap's `minimap-layout` on a `width` x `height` framebuffer for
-  `grid` with the player at `[px py]` (map units), plus `:ox` `:oy`, the
-  whole pixels the map is scrolled by (a map bigger than the box scrolls
-  with the player): map point (mx, my) is drawn at (x + mx*scale - ox, y +
-  my*scale - oy)."
-  [width height grid [px py]]
-  (let [{:keys [w h scale] :as l} (minimap-layout width height grid)]
-    ;; whole pixels: the cells' rectangles are pixel indices (a fraction
-    ;; there drew them as stripes across the view)
-    (assoc l
-           :ox (js/Math.round (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2)))))
-           :oy (js/Math.round (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2))))))))
+  `grid` with the player at `[px py]` (map units) and cells at least
+  `min-cell` pixels (default 1), plus `:ox` `:oy`, the whole pixels the map
+  is scrolled by (a map bigger than the box scrolls with the player): map
+  point (mx, my) is drawn at (x + mx*scale - ox, y + my*scale - oy)."
+  ([width height grid pos] (minimap-view width height grid pos 1))
+  ([width height grid [px py] min-cell]
+   (let [{:keys [w h scale] :as l} (minimap-layout width height grid min-cell)]
+     ;; whole pixels: the cells' rectangles are pixel indices (a fraction
+     ;; there drew them as stripes across the view)
+     (assoc l
+            :ox (js/Math.round (max 0 (min (- (* (:width grid) scale) w) (- (* px scale) (/ w 2)))))
+            :oy (js/Math.round (max 0 (min (- (* (:height grid) scale) h) (- (* py scale) (/ h 2)))))))))
 
 (defn view-cell
   "The map cell `[x y]` (integers) under pixel (sx, sy) of a view `v` of
@@ -40,10 +48,12 @@
 (defn draw-minimap!
   "Draws a top-down map in the top left corner: walls in their colours, the
   rays of `rays` from `pos` (map units) to their hit points, and the player.
-  Draws at most `max-lines` rays (evenly picked). Returns `fb`."
-  ([fb grid rays pos] (draw-minimap! fb grid rays pos 128))
-  ([^pixels/Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines]
-   (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos)
+  Draws at most `max-lines` rays (evenly picked), cells at least `min-cell`
+  pixels (`minimap-view`). Returns `fb`."
+  ([fb grid rays pos] (draw-minimap! fb grid rays pos 128 1))
+  ([fb grid rays pos max-lines] (draw-minimap! fb grid rays pos max-lines 1))
+  ([^pixels/Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines min-cell]
+   (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos min-cell)
          gw (:width grid) tiles (:tiles grid)
          floor-c (rgb 20 20 26)
          ray-c (rgb 250 230 120)

@@ -74,3 +74,27 @@
                                 1))]
       (is (= 0 outside) "no minimap pixel outside its box")
       (is (< (* 0.3 bw bh) walls-inside) "the box shows the stripes' wall colour"))))
+
+(deftest the-edit-walls-zoom-gives-finger-sized-cells-around-the-player
+  ;; a phone's canvas at ratio 3 (390x195 CSS px), 28 CSS px a cell: 84
+  (let [big (grid/parse (apply str (interpose "\n" (repeat 64 (apply str (repeat 64 ".")))) ) "big")
+        w 1170 h 585
+        plain (minimap/minimap-view w h big [40.5 20.5])
+        v (minimap/minimap-view w h big [40.5 20.5] 84)
+        {:keys [x y scale ox oy]} v]
+    (testing "edge case: without the zoom a 64-cell map fits its box at a few pixels a cell"
+      (is (< (:scale plain) 10)))
+    (is (= 84 scale))
+    (is (<= (:w v) (* 0.5 w)) "the box keeps to the left half")
+    (is (<= (:h v) (* 0.75 h)))
+    (is (>= (:w v) (* 5 scale)) "several cells across")
+    (testing "the player's cell is in the box, and pixels map to the cells drawn there"
+      (is (= [40 20] (minimap/view-cell v (- (+ x (* 40.5 scale)) ox) (- (+ y (* 20.5 scale)) oy))))
+      (is (= [41 20] (minimap/view-cell v (- (+ x (* 41.5 scale)) ox) (- (+ y (* 20.5 scale)) oy)))))
+    (testing "the drawing follows the same view: the player's marker is where the view puts it"
+      (let [fb (pixels/framebuffer w h)
+            rays (cast/ray-buffer 1)]
+        (minimap/draw-minimap! fb big rays [40.5 20.5] 128 84)
+        (is (= (pixels/rgb 255 80 80)
+               (aget (.-pixels fb) (+ (* w (js/Math.round (- (+ y (* 20.5 scale)) oy)))
+                                      (js/Math.round (- (+ x (* 40.5 scale)) ox))))))))))

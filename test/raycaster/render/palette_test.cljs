@@ -5,6 +5,7 @@
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]
             [raycaster.state :as state]
+            [raycaster.state.editor :as editor]
             [raycaster.texture :as tex]))
 
 (defn- code [^string c] (.charCodeAt c 0))
@@ -14,7 +15,7 @@
     (is (= rgb (palette/tile-rgb (code c))) c)
     (is (= pattern (tex/tile-pattern (code c))) c)
     (is (some #{pattern} tex/patterns) c))
-  (is (= palette/characters state/palette) "the map editor offers exactly the named characters")
+  (is (= palette/characters editor/palette) "the map editor offers exactly the named characters")
   (is (apply distinct? palette/characters)))
 
 (deftest other-characters-get-a-hashed-hue

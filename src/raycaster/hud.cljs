@@ -1,0 +1,37 @@
+(ns raycaster.hud
+  "The HUD's frame statistics, pure: frame timings summed over a window
+  and turned into averages every 500 ms of frame time. The page keeps one
+  value of this shape (raycaster.main) and feeds it each frame.")
+
+(def empty-stats
+  "Statistics before the first frame: no frames counted, averages zero."
+  {:frames 0 :stats-ts 0 :acc {}
+   :shown {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}})
+
+(def window-ms
+  "How often, in ms of frame time, the shown averages are renewed."
+  500)
+
+(defn add-frame
+  "Statistics `st` with one more frame at time `ts` (ms, the frame's
+  requestAnimationFrame time) and its timings `sample` (ms per stage, and
+  `:error-px` `:error-texels`, shown as the last frame's). Once `window-ms`
+  has passed since the window began, `:shown` becomes the window's averages
+  and `:fps` its frame rate (frames per second) and a new window begins."
+  [{:keys [frames stats-ts acc] :as st} ts sample]
+  (let [acc (merge-with + acc sample)
+        n (inc frames)]
+    (if (>= (- ts stats-ts) window-ms)
+      (assoc st :frames 0 :stats-ts ts :acc {}
+             :shown (-> (update-vals acc #(/ % n))
+                        (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
+                               :error-px (:error-px sample)
+                               :error-texels (:error-texels sample))))
+      (assoc st :frames n :acc acc))))
+
+(defn restart
+  "Statistics `st` counting again from time `ts` (ms): the frames of a
+  hidden tab are not the page's speed, so the window they fell in is
+  dropped; the shown averages stay until the next window ends."
+  [st ts]
+  (assoc st :frames 0 :acc {} :stats-ts ts))

@@ -1,0 +1,99 @@
+(ns raycaster.state.editor
+  "The map editor's pure updaters on the application state (raycaster.state):
+  the wall character, a click and a drag on cells, the touch editor mode,
+  Reset, and the map as text."
+  (:require [raycaster.grid :as grid]
+            [raycaster.player :as player]
+            [raycaster.render.palette :as wall-palette]
+            [raycaster.state :as state]))
+
+(def palette
+  "The wall characters the map editor offers: those the renderer gives a
+  named colour (raycaster.render.palette)."
+  wall-palette/characters)
+
+(defn set-edit-tile
+  "State with `ch` (a string of `palette`) as the editor's wall character;
+  other values leave the state as it is."
+  [state ch]
+  (if (some #{ch} palette) (assoc state :edit-tile ch) state))
+
+(defn player-cells
+  "The cells `[x y]` the player's footprint overlaps (one to four): the
+  editor never walls them, so the player is never stuck inside a wall."
+  [state]
+  (let [[x y] (get-in state [:player :pos])
+        r player/radius]
+    (distinct (for [cx [(js/Math.floor (- x r)) (js/Math.floor (+ x r))]
+                    cy [(js/Math.floor (- y r)) (js/Math.floor (+ y r))]]
+                [cx cy]))))
+
+(defn- put-tile
+  "State with cell (x, y) set to tile `code`, unless the cell is off the
+  map or under the player."
+  [state x y code]
+  (let [g (:grid state)]
+    (if (or (not (grid/in-bounds? g x y))
+            (some #{[x y]} (player-cells state))
+            (= code (grid/tile g x y)))
+      state
+      (assoc state :grid (grid/with-tile g x y code) :edited? true))))
+
+(defn toggle-cell
+  "State after a click on cell (x, y), integers: an empty cell becomes a
+  wall of the editor's tile, a wall becomes empty. What the click did is
+  kept in `:paint` so a drag (`paint-cell`) goes on doing it. A click off
+  the map or on the player's cells changes nothing (and starts no drag)."
+  [state x y]
+  (let [g (:grid state)]
+    (if (or (not (grid/in-bounds? g x y)) (some #{[x y]} (player-cells state)))
+      state
+      (let [code (if (grid/solid? g x y) grid/empty-code (.charCodeAt (:edit-tile state) 0))]
+        (assoc (put-tile state x y code) :paint code)))))
+
+(defn paint-cell
+  "State after dragging over cell (x, y) while painting: the cell gets what
+  the click that started the drag did (see `toggle-cell`). Without a drag,
+  nothing changes."
+  [state x y]
+  (if-let [code (:paint state)]
+    (put-tile state x y code)
+    state))
+
+(defn toggle-edit-walls
+  "State with the touch editor on or off: while it is on, a touch on the
+  minimap draws walls; while it is off, a touch there walks or turns like
+  the rest of its half of the view (a mouse click on the minimap always
+  edits)."
+  [state]
+  (update state :edit-walls? not))
+
+(defn end-paint
+  "State after the button that painted is released."
+  [state]
+  (assoc state :paint nil))
+
+(defn reset-map
+  "State with the map restored to the text it was loaded from (the grid
+  parsed then, `:loaded-grid`, when there is one: grids are never changed
+  in place, so it is still that map, and a big map needs no second parse).
+  The player stays where they are when that is free in the restored map,
+  else goes to its start."
+  [state]
+  (if-let [text (:map-text state)]
+    (let [g (or (:loaded-grid state) (grid/parse text (:map-name state)))
+          [x y] (get-in state [:player :pos])]
+      (cond-> (assoc state :grid g :edited? false :paint nil :error nil)
+        (player/blocked? g x y) (assoc :player (state/fresh-player g))))
+    state))
+
+(defn map-text
+  "The current map (edits included) as map text, see `raycaster.grid/to-text`."
+  [state]
+  (grid/to-text (:grid state)))
+
+(defn text-to-share
+  "Map text that loads as the current map: the text it was loaded from
+  while it is unedited (no work on a big map), else `map-text`."
+  [state]
+  (if (or (:edited? state) (nil? (:map-text state))) (map-text state) (:map-text state)))

@@ -1,0 +1,35 @@
+(ns raycaster.hud-test
+  (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.hud :as hud]))
+
+(defn- run-frames
+  "Statistics after frames at times ts0, ts0+dt, ... (n of them)."
+  [st ts0 dt n]
+  (reduce (fn [st k] (hud/add-frame st (+ ts0 (* k dt)) {:ms 2 :error-px 0 :error-texels 0}))
+          st (range n)))
+
+(deftest sixty-frames-a-second-read-as-sixty
+  (let [st (run-frames hud/empty-stats 0 (/ 1000 60) 80)]
+    (is (< 55 (get-in st [:shown :fps]) 65))
+    (is (= 2 (get-in st [:shown :ms])))))
+
+(defn- shown-fps
+  "The fps shown after each of n frames from ts0, dt apart."
+  [st ts0 dt n]
+  (rest (map #(get-in % [:shown :fps])
+             (reductions (fn [st k] (hud/add-frame st (+ ts0 (* k dt)) {:ms 2 :error-px 0 :error-texels 0}))
+                         st (range n)))))
+
+(deftest a-hidden-tab-slows-the-counter-unless-it-restarts
+  (let [st (run-frames hud/empty-stats 0 (/ 1000 60) 40)
+        ;; the tab was hidden for 10 s: no frames, then it is visible again
+        back 10660]
+    (testing "edge case: without a restart the hidden time counts in the window"
+      (is (some #(< % 10) (shown-fps st back (/ 1000 60) 80))))
+    (testing "restarted at the visibilitychange, every shown value is the real rate"
+      (is (every? #(< 55 % 65) (shown-fps (hud/restart st back) back (/ 1000 60) 80))))))
+
+(deftest restart-keeps-the-shown-values
+  (let [st (run-frames hud/empty-stats 0 (/ 1000 60) 40)]
+    (is (= (:shown st) (:shown (hud/restart st 99999))))
+    (is (= 0 (:frames (hud/restart st 99999))))))

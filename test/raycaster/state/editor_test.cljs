@@ -1,0 +1,86 @@
+(ns raycaster.state.editor-test
+  (:require [cljs.test :refer [deftest is testing]]
+            [clojure.string :as str]
+            [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
+            [raycaster.player :as player]
+            [raycaster.state :as state]
+            [raycaster.state.editor :as editor]
+            [raycaster.test-util :as u :refer [delta=]]))
+
+(def s0 (state/initial-state))
+
+(def room
+  (u/grid "#####"
+          "#...#"
+          "#...#"
+          "#####"))
+
+(defn- in-room [x y] (assoc s0 :grid room :map-text (grid/to-text room) :player {:pos [x y] :angle 0}))
+
+(deftest the-editor-toggles-and-paints-cells
+  (let [s (editor/toggle-cell (in-room 1.5 1.5) 3 2)]
+    (is (grid/solid? (:grid s) 3 2))
+    (is (= "#" (grid/tile-char (grid/tile (:grid s) 3 2))) "the palette's default tile")
+    (is (:edited? s))
+    (is (= 35 (:paint s)) "the drag goes on walling")
+    (let [s (-> s (editor/paint-cell 2 2) (editor/paint-cell 3 1) editor/end-paint)]
+      (is (= "#####\n#..##\n#.###\n#####" (editor/map-text s)))
+      (is (nil? (:paint s)))
+      (is (= s (editor/paint-cell s 2 1)) "no drag, no paint")
+      (testing "a click on a wall empties it and the drag goes on emptying"
+        (let [s (-> s (editor/toggle-cell 3 2) (editor/paint-cell 2 2) editor/end-paint)]
+          (is (= "#####\n#..##\n#...#\n#####" (editor/map-text s))))))))
+
+(deftest the-editor-uses-the-chosen-tile
+  (let [s (-> (in-room 1.5 1.5) (editor/set-edit-tile "2") (editor/toggle-cell 3 1))]
+    (is (= "2" (grid/tile-char (grid/tile (:grid s) 3 1)))))
+  (is (= "#" (:edit-tile (editor/set-edit-tile s0 "@"))) "not a palette tile: unchanged"))
+
+(deftest the-players-cells-cannot-be-walled
+  (testing "the player's own cell"
+    (let [s (in-room 1.5 1.5)]
+      (is (= s (editor/toggle-cell s 1 1)))))
+  (testing "edge case: a footprint over a cell corner covers four cells"
+    (let [s (in-room 2.1 1.9)]
+      (is (= #{[1 1] [2 1] [1 2] [2 2]} (set (editor/player-cells s))))
+      (doseq [[x y] [[1 1] [2 1] [1 2] [2 2]]]
+        (is (= s (editor/toggle-cell s x y)) (str [x y])))
+      (is (not= s (editor/toggle-cell s 3 1)))))
+  (testing "a drag that starts elsewhere skips them"
+    (let [s (-> (in-room 1.5 1.5) (editor/toggle-cell 2 1) (editor/paint-cell 1 1))]
+      (is (not (grid/solid? (:grid s) 1 1)))))
+  (testing "off the map nothing happens"
+    (let [s (in-room 1.5 1.5)]
+      (is (= s (editor/toggle-cell s 9 9))))))
+
+(deftest reset-restores-the-loaded-map
+  (let [s (state/load-map s0 "r.txt" "#####\n#@..#\n#...#\n#####")
+        edited (-> s (editor/toggle-cell 3 2) editor/end-paint)
+        back (editor/reset-map edited)]
+    (is (not= (editor/map-text s) (editor/map-text edited)))
+    (is (= (editor/map-text s) (editor/map-text back)))
+    (is (false? (:edited? back)))
+    (is (= [1.5 1.5] (get-in back [:player :pos])) "the player stays where they stand"))
+  (testing "a player standing where the restored map has a wall goes to the start"
+    (let [s (state/load-map s0 "r.txt" "#####\n#@.##\n#####")
+          s (-> s (editor/toggle-cell 3 1) editor/end-paint (assoc :player {:pos [3.5 1.5] :angle 0}))]
+      (is (= [1.5 1.5] (get-in (editor/reset-map s) [:player :pos]))))))
+
+(deftest reset-and-share-need-no-work-on-a-big-map
+  (let [text "#####\n#@..#\n#...#\n#####\n\n"
+        s (state/load-map (state/initial-state) "m.txt" text)
+        e (editor/toggle-cell s 3 2)]
+    (is (:edited? e))
+    (testing "Reset gives back the grid parsed at load (grids are never changed in place)"
+      (is (identical? (:grid s) (:grid (editor/reset-map e))))
+      (is (= (editor/map-text s) (editor/map-text (editor/reset-map e)))))
+    (testing "the text to share (link, Download): the loaded text until edited, then the grid's"
+      (is (identical? text (editor/text-to-share s)))
+      (is (= (editor/map-text e) (editor/text-to-share e))))))
+
+(deftest edit-walls-is-an-explicit-mode
+  (let [s (state/initial-state)]
+    (is (false? (:edit-walls? s)) "off by default: a touch on the minimap walks")
+    (is (true? (:edit-walls? (editor/toggle-edit-walls s))))
+    (is (false? (:edit-walls? (editor/toggle-edit-walls (editor/toggle-edit-walls s)))))))
