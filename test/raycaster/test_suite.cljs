@@ -17,6 +17,7 @@
             [raycaster.explain-test]
             [raycaster.families-test]
             [raycaster.grid-test]
+            [raycaster.hud-test]
             [raycaster.input-test]
             [raycaster.lab.measure-test]
             [raycaster.lab.run-test]
@@ -29,6 +30,8 @@
             [raycaster.share-test]
             [raycaster.stability-test]
             [raycaster.state-test]
+            [raycaster.state.editor-test]
+            [raycaster.state.explain-test]
             [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]
@@ -48,6 +51,7 @@
     raycaster.explain-test
     raycaster.families-test
     raycaster.grid-test
+    raycaster.hud-test
     raycaster.input-test
     raycaster.lab.measure-test
     raycaster.lab.run-test
@@ -60,6 +64,8 @@
     raycaster.share-test
     raycaster.stability-test
     raycaster.state-test
+    raycaster.state.editor-test
+    raycaster.state.explain-test
     raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test
