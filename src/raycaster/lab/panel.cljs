@@ -243,7 +243,7 @@
                      :projections [(name plan/projection)]
                      :cross-origin-isolated (boolean (.-crossOriginIsolated js/window))
                      :user-agent (.-userAgent js/navigator)}}
-        r (plan/->js (plan/result config (:done run) info (:info current)))]
+        ^js r (plan/->js (plan/result config (:done run) info (:info current)))]
     (swap! lab assoc :run nil :results r)
     (set-running! false)
     (set-progress! 1 (str "Done: " (name (:form config)) " form in "
