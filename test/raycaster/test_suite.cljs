@@ -16,11 +16,13 @@
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
+            [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
             [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
             [raycaster.render.view-test]
+            [raycaster.scale-test]
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.texture-test]
@@ -41,11 +43,13 @@
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
+    raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
     raycaster.render.palette-test
     raycaster.render.pixels-test
     raycaster.render.view-test
+    raycaster.scale-test
     raycaster.stability-test
     raycaster.state-test
     raycaster.texture-test

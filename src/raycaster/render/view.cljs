@@ -119,11 +119,14 @@
   (merged into `default-style`): the rows its wall covers, its flat colour
   or texture column, texture step and fog; per row the flat background
   colour; and, for a textured floor, the floor direction of each column.
-  The passes below read these. Returns `fb`."
+  The passes below read these. A strip framebuffer (`pixels/strip`) gets
+  its own columns of the frame; the floor directions span the whole frame,
+  so that each strip decides the plane's stepping as the whole frame does.
+  Returns `fb`."
   [^pixels/Framebuffer fb ^cast/RayBuffer rays style]
   (let [style (full-style style)
         {:keys [fog fog-distance ceiling floor textured-walls? textured-floor? columns]} style
-        w (.-width fb) h (.-height fb)
+        w (.-width fb) h (.-height fb) x0 (.-x0 fb) fw (.-frame-width fb)
         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
         hit-x (.-hit-x rays) hit-y (.-hit-y rays) cell-x (.-cell-x rays) cell-y (.-cell-y rays)
         dir-x (.-dir-x rays) dir-y (.-dir-y rays)
@@ -139,7 +142,7 @@
     ;; deliberate mutation from here on: the scratch arrays are reused every frame
     (loop [x 0]
       (when (< x w)
-        (let [r (js/Math.floor (/ (* x n) w))
+        (let [r (js/Math.floor (/ (* (+ x0 x) n) fw))
               t (aget tile r)]
           (if (and (>= t 0) (< t 128))
             (let [d (aget dist r)
@@ -192,8 +195,8 @@
         ;; length D / corr: the same correction that turned its wall's length
         ;; into the distance its height is drawn from
         (loop [x 0]
-          (when (< x w)
-            (let [r (js/Math.floor (/ (* x cn) w))
+          (when (< x fw)
+            (let [r (js/Math.floor (/ (* x cn) fw))
                   dx (aget cdx r) dy (aget cdy r)
                   ;; the direction may have any length: per unit of length
                   c (* (aget corr r) (js/Math.hypot dx dy))]
@@ -204,10 +207,10 @@
         ;; then the floor pass steps along it instead of multiplying per pixel
         (let [line (.-line fb)
               kx0 (aget kx 0) ky0 (aget ky 0)
-              dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
-              dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
+              dkx (if (> fw 1) (/ (- (aget kx (dec fw)) kx0) (dec fw)) 0)
+              dky (if (> fw 1) (/ (- (aget ky (dec fw)) ky0) (dec fw)) 0)
               linear (loop [x 0]
-                       (cond (>= x w) true
+                       (cond (>= x fw) true
                              (or (> (js/Math.abs (- (aget kx x) (+ kx0 (* x dkx)))) 1e-9)
                                  (> (js/Math.abs (- (aget ky x) (+ ky0 (* x dky)))) 1e-9)) false
                              :else (recur (inc x))))]
@@ -297,9 +300,10 @@
   D. When the columns' (kx, ky) lie on a line (the plane projection), each
   row steps along it in 16.16 fixed point, wrapping modulo 2^32 like the
   texture (at most 0.03 texel off at 3840 columns); otherwise the point is
-  computed per pixel."
+  computed per pixel. A strip starts its row where the whole frame's row
+  is at its first column."
   [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
-  (let [w (.-width fb) h (.-height fb) all (.-all fb)
+  (let [w (.-width fb) h (.-height fb) all (.-all fb) x0 (.-x0 fb)
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         row-dist (.-row-dist fb) row-bg (.-row-bg fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
@@ -339,9 +343,11 @@
             linear
             (let [sx (bit-or (js/Math.round (* ts dkx fixed-one)) 0)
                   sy (bit-or (js/Math.round (* ts dky fixed-one)) 0)]
+              ;; x0 steps of the whole frame's row, wrapping as they would
+              ;; (|x0 sx| < 2^44: the sum is exact before the wrap)
               (loop [x 0
-                     fx (bit-or (* (+ tox (* ts kx0)) fixed-one) 0)
-                     fy (bit-or (* (+ toy (* ts ky0)) fixed-one) 0)]
+                     fx (bit-or (+ (bit-or (* (+ tox (* ts kx0)) fixed-one) 0) (* x0 sx)) 0)
+                     fy (bit-or (+ (bit-or (* (+ toy (* ts ky0)) fixed-one) 0) (* x0 sy)) 0)]
                 (when (< x w)
                   (when (> (aget top x) y)
                     (let [i (bit-or (bit-shift-left (bit-and (bit-shift-right fy 16) tex/mask) tex/bits)
@@ -358,9 +364,9 @@
             (loop [x 0]
               (when (< x w)
                 (when (> (aget top x) y)
-                  (let [i (bit-or (bit-shift-left (bit-and (bit-or (+ toy (* ts (aget ky x))) 0) tex/mask)
+                  (let [i (bit-or (bit-shift-left (bit-and (bit-or (+ toy (* ts (aget ky (+ x0 x)))) 0) tex/mask)
                                                   tex/bits)
-                                  (bit-and (bit-or (+ tox (* ts (aget kx x))) 0) tex/mask))
+                                  (bit-and (bit-or (+ tox (* ts (aget kx (+ x0 x)))) 0) tex/mask))
                         pf (aget floor-t i) pc (aget ceil-t i)]
                     (if (> a 0)
                       (do (aset all (+ od x) (blend pf a arb ag))
