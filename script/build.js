@@ -5,8 +5,15 @@ const path = require('path');
 
 const root = path.join(__dirname, '..');
 
+/** The builds to compile for `names`: the page (`app`) always with its
+ *  drawing worker (`worker`, build/worker.edn), which it loads as js/worker.js. */
+function expand(names) {
+  return [...new Set(names.flatMap((n) => (n === 'app' ? ['app', 'worker'] : [n])))];
+}
+
 /** Compiles the named builds; throws when the compiler fails. */
 function build(names) {
+  names = expand(names);
   const r = spawnSync(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...names],
                       { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
   const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');

@@ -8,11 +8,12 @@
             [raycaster.families :as fam]
             [raycaster.input :as input]
             [raycaster.meter :as meter]
+            [raycaster.parallel :as parallel]
             [raycaster.player]
             [raycaster.render.minimap :as minimap]
-            [raycaster.render.overlay :as overlay]
+            [raycaster.render.frame :as frame]
             [raycaster.render.pixels :as pixels]
-            [raycaster.render.view :as view]
+            [raycaster.scale :as scale]
             [raycaster.state :as state]
             [raycaster.topdown :as topdown]
             [raycaster.ui :as ui]
@@ -24,12 +25,14 @@
 ;; reused buffers, frame timing.
 (defonce held (atom #{}))
 (defonce frame-log (js/Float64Array. 240))
+(defonce latency-log (js/Float64Array. 240))
 (defonce frame-count (atom 0))
 (defonce pointers (atom input/empty-input))
 (defonce scratch (atom {:rays nil :ref nil :wrong nil :cols nil :fb nil :image nil :last-ts nil
                         :tfb nil :timage nil :topdown nil :walk nil :walk-key nil :press nil
                         :rec nil :text-key nil :failures {} :fail-next {}
                         :frames 0 :stats-ts 0 :acc {}
+                        :pool nil :blit :transfer :auto (scale/controller)
                         :stats {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}}))
 
 (def key-actions
@@ -64,10 +67,11 @@
     (when (not= (nil? msg) (.-hidden e)) (set! (.-hidden e) (nil? msg)))))
 
 (defn- fit-canvas!
-  "Gives the canvas a backing store of its CSS size times devicePixelRatio;
-  returns [width height] in device pixels."
-  [^js canvas]
-  (let [dpr (or js/window.devicePixelRatio 1)
+  "Gives the canvas a backing store of its CSS size times devicePixelRatio
+  (times the render scale `k`, 0..1, default 1: the canvas upscales it);
+  returns [width height] in backing-store pixels."
+  [^js canvas & [k]]
+  (let [dpr (* (or js/window.devicePixelRatio 1) (or k 1))
         w (max 1 (js/Math.round (* dpr (.-clientWidth canvas))))
         h (max 1 (js/Math.round (* dpr (.-clientHeight canvas))))]
     (when (or (not= w (.-width canvas)) (not= h (.-height canvas)))
@@ -104,6 +108,7 @@
       (swap! scratch assoc :frames 0 :stats-ts ts :acc {}
              :stats (-> (update-vals acc #(/ % n))
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
+                               :scale (:scale sample) :threads (:threads sample)
                                :error-px (:error-px sample)
                                :error-texels (:error-texels sample))))
       (swap! scratch assoc :frames n :acc acc))))
@@ -179,48 +184,117 @@
       (swap! scratch assoc :text-key [w k note])
       (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
 
+(defn- log-frame!
+  "Records a drawn frame: `main-ms` of main-thread work, `latency-ms` from
+  the start of its cast to its image put; the auto scale learns from it."
+  [main-ms latency-ms]
+  ;; deliberate mutation: the rings of recent frame times
+  (aset frame-log (mod @frame-count (.-length frame-log)) main-ms)
+  (aset latency-log (mod @frame-count (.-length latency-log)) latency-ms)
+  (swap! frame-count inc)
+  (swap! scratch update :auto scale/update-auto latency-ms))
+
+(defn- put-minimap!
+  "Draws the minimap into the page's own framebuffer `fb` and puts only the
+  pixels it drew (the workers drew the rest of the canvas)."
+  [^js ctx s rays ^pixels/Framebuffer fb image]
+  (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]))
+  (doseq [[x y w h] (minimap/drawn-rects (.-width fb) (.-height fb) (:grid s) (get-in s [:player :pos]))]
+    (.putImageData ctx image 0 0 x y w h)))
+
+(defn- strips-done!
+  "A frame's strips are back from the workers (raycaster.parallel): puts
+  them and the minimap, records the frame."
+  [pool ctx strips started {:keys [s rays fb image sample]}]
+  ;; the callback that posted the frame has returned: its time is known
+  (let [t0 (js/performance.now)
+        main-ms (:posting-ms @scratch 0)]
+    (parallel/put! pool ctx strips)
+    (when-not (:explain? s) (put-minimap! ctx s rays fb image))
+    (let [t1 (js/performance.now)
+          main (+ main-ms (- t1 t0))]
+      (swap! scratch assoc :drew-threads (:n @pool))
+      (log-frame! main (- t1 started))
+      (accumulate! t1 (-> sample (dissoc :posted)
+                          (assoc :ms (- t1 started) :main-ms main :draw-ms (- t1 (:posted sample))
+                                 :threads (:n @pool)))))))
+
+(defn- pool-for!
+  "The worker pool that draws state `s`'s frames on `ctx`, started, kept or
+  stopped to follow the threads setting; nil when the page draws alone
+  (one thread, no Worker, or a pool that failed: it is kept, so that it is
+  not retried every frame)."
+  [s ctx]
+  (let [n (if (parallel/available?) (parallel/threads-for (:threads s) js/navigator.hardwareConcurrency) 1)
+        p (:pool @scratch)]
+    (cond
+      (== n 1) (do (when p (parallel/stop! p) (swap! scratch assoc :pool nil)) nil)
+      (and p (== n (:n @p))) (when-not (:broken @p) p)
+      ;; a new pool draws once its workers are up; until then the page does
+      :else (do (parallel/stop! p)
+                (swap! scratch assoc :pool
+                       (parallel/start! n {:blit (:blit @scratch)
+                                           :on-frame (fn [pool strips started info]
+                                                       (try (strips-done! pool ctx strips started info)
+                                                            (catch :default e
+                                                              (show-error! (str "The renderer stopped: " (ex-message e)))
+                                                              (js/console.error e))))}))
+                nil))))
+
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @scratch
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
-        [w h] (fit-canvas! canvas)
+        pct (scale/current (:scale @app) (:auto @scratch))
+        [w h] (fit-canvas! canvas (/ pct 100))
         ;; take the pointers' pending turn and clear it in one step
         [in _] (swap-vals! pointers input/consume)
         s (swap! app #(-> % (state/set-max-rays w)
                           (state/tick (merge {:dt dt :keys @held}
                                              (input/intents in (:sensitivity %))))))
-        {:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
-        cam (state/camera s)
-        ;; with fog on, nothing past the fog is visible: rays stop there
-        opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
-        style (state/view-style s (:pos cam))
-        tc (js/performance.now)]
-    (camera/cast-view! rays (:grid s) cam (:projection s) opts)
-    (let [t1 (js/performance.now)
-          dda? (= :dda (:method s))
-          ;; DDA against itself needs no second cast
-          _ (if dda?
-              (.fill wrong 0)
-              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda)))
-          error-px (if dda? 0 (meter/measure! rays ref wrong h))
-          error-texels (if dda? 0 (meter/texel-error rays ref))
-          t2 (js/performance.now)
-          floor-cols (when (:textured-floor? style)
-                       (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
-      (view/draw-view! fb rays (assoc style :columns floor-cols))
-      (when (:overlay? s) (overlay/tint-columns! fb wrong (state/ray-count s)))
-      (if (:explain? s)
-        (let [w (explained-walk s rays)]
-          (swap! app state/sync-trace (:count w))
-          (when-let [c (get-in w [:ray :column])] (overlay/mark-column! fb c (state/ray-count s)))
-          (draw-topdown! @app w))
-        (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
-      (.putImageData ctx image 0 0)
-      (let [t3 (js/performance.now)]
-        (swap! scratch assoc :last-ts ts)
-        ;; the HUD's frame time is the whole previous callback (known only at its end)
-        (accumulate! ts {:ms (:prev-ms @scratch 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
-                         :error-px error-px :error-texels error-texels})))
+        pool (pool-for! s ctx)
+        ;; a frame still with the workers: this callback only moves the player
+        draw? (or (nil? pool) (not (parallel/busy? pool t0)))
+        pool (when (and pool (parallel/ready? pool t0)) pool)]
+    (when draw?
+      (let [{:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
+            cam (state/camera s)
+            ;; with fog on, nothing past the fog is visible: rays stop there
+            opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
+            style (state/view-style s (:pos cam))
+            tc (js/performance.now)]
+        (camera/cast-view! rays (:grid s) cam (:projection s) opts)
+        (let [t1 (js/performance.now)
+              dda? (= :dda (:method s))
+              ;; DDA against itself needs no second cast
+              _ (if dda?
+                  (.fill wrong 0)
+                  (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method :dda)))
+              error-px (if dda? 0 (meter/measure! rays ref wrong h))
+              error-texels (if dda? 0 (meter/texel-error rays ref))
+              t2 (js/performance.now)
+              floor-cols (when (:textured-floor? style)
+                           (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))
+              walk (when (:explain? s) (explained-walk s rays))
+              marks {:wrong (when (:overlay? s) wrong) :mark (get-in walk [:ray :column])}
+              sample {:cast-ms (- t1 tc) :error-px error-px :error-texels error-texels :scale pct}]
+          (when walk
+            (swap! app state/sync-trace (:count walk))
+            (draw-topdown! @app walk))
+          (if pool
+            (let [posted (js/performance.now)]
+              (parallel/post! pool w h rays floor-cols style marks tc
+                              {:s s :rays rays :fb fb :image image :sample (assoc sample :posted posted)})
+              (swap! scratch assoc :drawn {:posted true}))
+            (do (frame/draw! fb rays (assoc style :columns floor-cols) marks)
+                (when-not walk (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
+                (.putImageData ctx image 0 0)
+                (let [t3 (js/performance.now)]
+                  (swap! scratch assoc :drawn {:latency (- t3 tc)} :drew-threads 1)
+                  ;; the main thread's time is the whole previous callback (known only at its end)
+                  (accumulate! ts (assoc sample :ms (- t3 tc) :main-ms (:prev-ms @scratch 0) :draw-ms (- t3 t2)
+                                         :threads 1))))))))
+    (swap! scratch assoc :last-ts ts)
     (ui/sync! s)
     (write-url! s ts)
     (show-explain! (:explain? s))
@@ -229,25 +303,45 @@
           text (ui/hud-text s (:stats @scratch))]
       ;; the text changes twice a second (the stats), not every frame
       (when (not= text (.-textContent hud)) (set! (.-textContent hud) text)))
-    (let [full (- (js/performance.now) t0)]
-      ;; deliberate mutation: the ring of recent frame times
-      (aset frame-log (mod @frame-count (.-length frame-log)) full)
-      (swap! frame-count inc)
-      (swap! scratch assoc :prev-ms full))))
+    (let [full (- (js/performance.now) t0)
+          {:keys [posted latency]} (:drawn @scratch)]
+      (swap! scratch assoc :drawn nil)
+      (cond
+        posted (swap! scratch assoc :posting-ms full)
+        latency (do (log-frame! full latency) (swap! scratch assoc :prev-ms full))))))
 
 (defn ^:export frames-drawn
   "How many frames the page has drawn since it loaded; for the benchmark."
   []
   @frame-count)
 
+(defn- ring [^js log]
+  (let [n (.-length log) c @frame-count]
+    (into-array (for [k (range (max 0 (- c n)) c)] (aget log (mod k n))))))
+
 (defn ^:export frame-times
-  "The durations, in ms, of the page's last frames (up to 240, oldest
-  first): each the whole requestAnimationFrame callback, from reading the
-  input to the HUD text, everything the page does per frame; for the
+  "The main thread's time, in ms, for each of the page's last drawn frames
+  (up to 240, oldest first): drawing alone, the whole requestAnimationFrame
+  callback, from reading the input to the HUD text; with workers, the
+  callback that cast and posted the frame plus putting its strips and the
+  minimap. For the benchmark."
+  []
+  (ring frame-log))
+
+(defn ^:export frame-latencies
+  "For each of the page's last drawn frames (up to 240, oldest first), the
+  ms from the start of its cast to its finished image being put; for the
   benchmark."
   []
-  (let [n (.-length frame-log) c @frame-count]
-    (into-array (for [k (range (max 0 (- c n)) c)] (aget frame-log (mod k n))))))
+  (ring latency-log))
+
+(defn ^:export set-blit
+  "How the workers' strips reach the canvas: \"transfer\" or \"shared\"
+  (raycaster.parallel; shared only where the page is cross-origin
+  isolated). Restarts the pool; for the benchmark."
+  [mode]
+  (parallel/stop! (:pool @scratch))
+  (swap! scratch assoc :pool nil :blit (keyword mode)))
 
 (defn- loop! [canvas ctx]
   (js/requestAnimationFrame
@@ -301,7 +395,14 @@
                          (box-on-page (js/document.getElementById "topdown") l))
               :explain {:on (:explain? s) :step (state/shown-step s) :count (:count ex)
                         :column (get-in @scratch [:walk :ray :column]) :tool (name (:tool s))
-                        :pinned (:pinned? ex)}})))
+                        :pinned (:pinned? ex)}
+              :render (let [p (:pool @scratch)]
+                        {:scale (scale/current (:scale s) (:auto @scratch))
+                         :scaleSetting (scale/setting-text (:scale s))
+                         :threads (:drew-threads @scratch 1)
+                         :broken (some-> p deref :broken)
+                         :blit (some-> p deref :blit name)
+                         :canvas (when view [(.-width view) (.-height view)])})})))
 
 (defn ^:export trace
   "The explained ray's walk as plain data (JS): origin, direction, method,

@@ -54,6 +54,10 @@
    :choice {:write (fn [k _] (name k))
             :read (fn [s f] (some #(when (= s (name %)) %) (:choices f)))
             :expected nil}
+   :auto-int {:write (fn [v _] (if (= :auto v) "auto" (str v)))
+              :read (fn [s _] (cond (= "auto" s) :auto
+                                    (re-matches #"\d+" s) (js/parseInt s 10)))
+              :expected "auto or a whole number"}
    :text {:write (fn [s _] (str s))
           :read (fn [s _] s)
           :expected "text"}})
@@ -95,7 +99,9 @@
    {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}
    {:name "sensitivity" :kind :number :digits 3 :get :sensitivity :set state/set-sensitivity}
    {:name "textures" :kind :bool :get :textures? :set state/set-textures}
-   {:name "floor" :kind :choice :choices state/floor-modes :get :floor :set state/set-floor}])
+   {:name "floor" :kind :choice :choices state/floor-modes :get :floor :set state/set-floor}
+   {:name "scale" :kind :auto-int :get :scale :set state/set-scale}
+   {:name "threads" :kind :auto-int :get :threads :set state/set-threads}])
 
 ;; ---------------------------------------------------------------------------
 

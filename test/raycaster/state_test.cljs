@@ -256,3 +256,17 @@
   (is (= 8 (:zoom (state/set-zoom s0 100))))
   (is (= 1 (:zoom (state/set-zoom s0 0))))
   (is (= 1 (:zoom (state/set-zoom s0 js/NaN))) "NaN leaves the value"))
+
+(deftest scale-and-threads-are-clamped
+  (let [s (state/initial-state)]
+    (is (= :auto (:scale s)))
+    (is (= :auto (:threads s)))
+    (is (= 25 (:scale (state/set-scale s 3))))
+    (is (= 100 (:scale (state/set-scale s 250))))
+    (is (= 67 (:scale (state/set-scale s 66.6))))
+    (is (= :auto (:scale (state/set-scale (state/set-scale s 50) :auto))))
+    (is (= s (state/set-scale s js/NaN)) "not a number: unchanged")
+    (is (= s (state/set-scale s :half)))
+    (is (= 1 (:threads (state/set-threads s 0))))
+    (is (= 8 (:threads (state/set-threads s 64))))
+    (is (= s (state/set-threads s js/Infinity)))))

@@ -16,6 +16,7 @@
             [raycaster.grid-test]
             [raycaster.input-test]
             [raycaster.meter-test]
+            [raycaster.parallel-test]
             [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
@@ -28,7 +29,8 @@
             [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]
-            [raycaster.url-test]))
+            [raycaster.url-test]
+            [raycaster.worker-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -43,6 +45,7 @@
     raycaster.grid-test
     raycaster.input-test
     raycaster.meter-test
+    raycaster.parallel-test
     raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
@@ -55,4 +58,5 @@
     raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test
-    raycaster.url-test])
+    raycaster.url-test
+    raycaster.worker-test])
