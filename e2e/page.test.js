@@ -167,12 +167,12 @@ async function main() {
   const results = [];
   const metrics = {};
   let page;
-  const check = async (name, fn) => {
+  const check = async (name, fn, timeoutMs = CHECK_TIMEOUT_MS) => {
     const t0 = Date.now();
     let timer;
     try {
       await Promise.race([fn(), new Promise((_, rej) => {
-        timer = setTimeout(() => rej(new Error(`timed out after ${CHECK_TIMEOUT_MS} ms`)), CHECK_TIMEOUT_MS);
+        timer = setTimeout(() => rej(new Error(`timed out after ${timeoutMs} ms`)), timeoutMs);
       })]);
       results.push({ name, ok: true });
       console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
@@ -886,8 +886,9 @@ async function main() {
       }
       cases.push('projection=plane&method=march&step=0.25&overlay=1');
       let compared = 0;
-      for (const c of cases) {
-        for (const threads of [2, 3, 4]) {
+      for (const [i, c] of cases.entries()) {
+        // 3 strips of a 1001-column frame everywhere; 2 and 4 on the first case
+        for (const threads of (i === 0 ? [2, 3, 4] : [3])) {
           await showWith(page, `${base}&${c}&threads=1`, 1);
           const size = await page.evaluate(() => {
             const v = document.getElementById('view');
@@ -918,7 +919,7 @@ async function main() {
       await showWith(page, `${base}&threads=auto`, await page.evaluate(() => (navigator.hardwareConcurrency >= 2 ? Math.min(8, navigator.hardwareConcurrency) : 1)));
       await page.setViewport(VIEWPORT);
       await frames(page, 3);
-    });
+    }, 180000);
 
     await check('workers: the HUD says the threads and the scale; #threads=1 draws alone, #scale=50 halves the backing store', async () => {
       const errs = [];

@@ -186,13 +186,16 @@
 
 (defn- log-frame!
   "Records a drawn frame: `main-ms` of main-thread work, `latency-ms` from
-  the start of its cast to its image put; the auto scale learns from it."
-  [main-ms latency-ms]
+  the start of its cast to its image put, `pixel-ms` the work that grows
+  with its pixels (drawing and putting: the longest strip's drawing plus
+  the put, with workers), which the auto scale learns from (waiting for a
+  busy core does not shrink with the scale)."
+  [main-ms latency-ms pixel-ms]
   ;; deliberate mutation: the rings of recent frame times
   (aset frame-log (mod @frame-count (.-length frame-log)) main-ms)
   (aset latency-log (mod @frame-count (.-length latency-log)) latency-ms)
   (swap! frame-count inc)
-  (swap! scratch update :auto scale/update-auto latency-ms))
+  (swap! scratch update :auto scale/update-auto pixel-ms))
 
 (defn- put-minimap!
   "Draws the minimap into the page's own framebuffer `fb` and puts only the
@@ -214,7 +217,7 @@
     (let [t1 (js/performance.now)
           main (+ main-ms (- t1 t0))]
       (swap! scratch assoc :drew-threads (:n @pool))
-      (log-frame! main (- t1 started))
+      (log-frame! main (- t1 started) (+ (parallel/draw-ms strips) (- t1 t0)))
       (accumulate! t1 (-> sample (dissoc :posted)
                           (assoc :ms (- t1 started) :main-ms main :draw-ms (- t1 (:posted sample))
                                  :threads (:n @pool)))))))
@@ -281,16 +284,16 @@
           (when walk
             (swap! app state/sync-trace (:count walk))
             (draw-topdown! @app walk))
-          (if pool
-            (let [posted (js/performance.now)]
-              (parallel/post! pool w h rays floor-cols style marks tc
-                              {:s s :rays rays :fb fb :image image :sample (assoc sample :posted posted)})
-              (swap! scratch assoc :drawn {:posted true}))
+          (if (and pool
+                   (parallel/post! pool w h rays floor-cols style marks tc
+                                   {:s s :rays rays :fb fb :image image
+                                    :sample (assoc sample :posted (js/performance.now))}))
+            (swap! scratch assoc :drawn {:posted true})
             (do (frame/draw! fb rays (assoc style :columns floor-cols) marks)
                 (when-not walk (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos])))
                 (.putImageData ctx image 0 0)
                 (let [t3 (js/performance.now)]
-                  (swap! scratch assoc :drawn {:latency (- t3 tc)} :drew-threads 1)
+                  (swap! scratch assoc :drawn {:latency (- t3 tc) :pixel-ms (- t3 t2)} :drew-threads 1)
                   ;; the main thread's time is the whole previous callback (known only at its end)
                   (accumulate! ts (assoc sample :ms (- t3 tc) :main-ms (:prev-ms @scratch 0) :draw-ms (- t3 t2)
                                          :threads 1))))))))
@@ -304,11 +307,11 @@
       ;; the text changes twice a second (the stats), not every frame
       (when (not= text (.-textContent hud)) (set! (.-textContent hud) text)))
     (let [full (- (js/performance.now) t0)
-          {:keys [posted latency]} (:drawn @scratch)]
+          {:keys [posted latency pixel-ms]} (:drawn @scratch)]
       (swap! scratch assoc :drawn nil)
       (cond
         posted (swap! scratch assoc :posting-ms full)
-        latency (do (log-frame! full latency) (swap! scratch assoc :prev-ms full))))))
+        latency (do (log-frame! full latency pixel-ms) (swap! scratch assoc :prev-ms full))))))
 
 (defn ^:export frames-drawn
   "How many frames the page has drawn since it loaded; for the benchmark."

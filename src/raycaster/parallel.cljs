@@ -24,7 +24,8 @@
             [raycaster.render.pixels :as pixels]))
 
 (goog-define ^{:doc "The worker script's URL, relative to the page (the
-  shadow-cljs build sets its own)."} worker-url "js/worker.js")
+  shadow-cljs build sets its own; empty: no workers, as in `npm run dev`,
+  which builds none)."} worker-url "js/worker.js")
 
 (def max-threads "The most workers a pool starts." 8)
 
@@ -45,9 +46,10 @@
   (if (= :auto t) (auto-threads cores) (max 1 (min max-threads t))))
 
 (defn available?
-  "True when this page can run workers at all."
+  "True when this page can run workers at all (and its build has a worker
+  script)."
   []
-  (exists? js/Worker))
+  (and (exists? js/Worker) (not= "" worker-url)))
 
 (defn shared-possible?
   "True when the page may share memory with its workers (cross-origin
@@ -162,7 +164,8 @@
   textured floor, or nil), view `style`, overlay `marks` (`:wrong` flags,
   `:mark` ray; see `raycaster.render.frame/draw!`); `started` the frame's
   start time (ms) and `info` anything, both handed to `:on-frame`. Returns
-  the number of strips."
+  the number of strips, or nil when posting failed (the pool is then
+  broken: draw the frame alone)."
   [p w h rays columns style {:keys [wrong mark]} started info]
   (let [{:keys [strips sab]} (geometry! p w h)
         {:keys [workers bufs]} @p
@@ -171,16 +174,20 @@
         msg-rays (frame/ray-message rays (when-not (identical? rays columns) columns))
         msg-style (frame/style-message style)]
     (swap! p assoc :busy {:id id :left k :started started :info info :strips (make-array k)})
-    (dotimes [i k]
+    (try
+     (dotimes [i k]
       (let [[x0 sw off] (nth strips i)
-            ^js w (nth workers i)
+            ^js worker (nth workers i)
             buf (or sab (nth bufs i))
             m (strip-message id w h [x0 sw] msg-rays msg-style wrong mark buf (if sab off 0))]
         (if (and buf (not sab))
           (do (swap! p assoc-in [:bufs i] nil)
-              (.postMessage w m #js [buf]))
-          (.postMessage w m))))
-    k))
+              (.postMessage worker m #js [buf]))
+          (.postMessage worker m))))
+     k
+     (catch :default e
+       (fail! p (str "posting a frame failed: " (ex-message e)))
+       nil))))
 
 (defn put!
   "Puts the strips `strips` (the replies of a frame, see `post!`) of pool
