@@ -339,8 +339,10 @@ async function parallelFrames(browser) {
     page.setDefaultTimeout(600000);
     page.on('pageerror', (e) => console.error(`page error: ${e.message}`));
     await page.setViewport({ width: 1280, height: 1000, deviceScaleFactor: 1 });
+    let loads = 0;
     const open = async (u, srv = plain) => {
-      await page.goto(at(srv) + u);
+      // a fresh document each time (a new query; only the fragment differing would not reload)
+      await page.goto(`${at(srv)}?load=${++loads}${u}`);
       await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
     };
     // a page that draws nothing of its own while frames are timed: one thread, a tiny view
