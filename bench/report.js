@@ -161,7 +161,7 @@ function parallelSection(r, p) {
     'plus putting the strips and the minimap; alone, the whole callback.');
   p('### The page at device pixel ratios 1–3', '',
     table(['ratio', 'canvas', 'scale', 'threads', 'cast to put, ms', 'main thread, ms', 'fps', 'HUD'],
-          [...P.dpr, ...P.auto].map((x) => [x.dpr, x.canvas.join('×'), `${x.scale} %${x.fragment.includes('auto') ? ' (auto)' : ''}`,
+          [...P.dpr, ...P.auto].map((x) => [x.dpr, x.canvas.join('×'), `${x.scale} %${x.fragment.includes('scale=auto') ? ' (auto)' : ''}`,
                                             x.threads, spread(x.latency_ms), ms(x.main_ms.median), num(x.fps, 1),
                                             `\`${x.hud.split('\n')[0]}\``])));
   const B = P.blit;
@@ -185,7 +185,7 @@ function parallelLines(r) {
     if (!s) continue;
     const line = threads.filter((t) => t !== '1').map((t) => `${t} threads ${ms(s.threads[t].ms.median)} ms`).join(', ');
     const b = threads.reduce((x, t) => (s.threads[t].ms.median < s.threads[x].ms.median ? t : x), '1');
-    out.push(`- In parallel (workers, ${P.cores} cores, load ${P.load_average_at_start[0]}), 1920×1080 ${mode}, the whole frame: ` +
+    out.push(`- In parallel (workers, ${P.cores} cores, ${P.date ? `${P.date.slice(0, 16).replace('T', ' ')} UTC, ` : ''}load average ${P.load_average_at_start[0]}), 1920×1080 ${mode}, the whole frame: ` +
              `1 thread ${ms(s.threads['1'].ms.median)} ms, ${line}; target ${goal} ms ${target(s.threads[b].ms.median, goal, 'lower')}.`);
   }
   const one = P.page.find((x) => x.threads === 1), many = P.page.find((x) => x.threads > 1) || P.page[P.page.length - 1];
