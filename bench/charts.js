@@ -179,7 +179,8 @@ function parallel(r) {
   return {
     ...base,
     title: { text: 'Whole frames by threads (DDA, plane, textured walls, floor and ceiling, no fog)',
-             subtitle: `median ms from the start of the cast to the image put; ${r.parallel ? r.parallel.cores : '?'} cores` },
+             subtitle: `median ms from the start of the cast to the image put; ${r.parallel ? r.parallel.cores : '?'} cores, ` +
+                       `load average ${r.parallel ? r.parallel.load_average_at_start[0] : '?'} (shared with other processes)` },
     data: { values: rows },
     width: 420, height: 300,
     mark: 'bar',
