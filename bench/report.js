@@ -124,12 +124,17 @@ function parallelSection(r, p) {
     '(other processes share the cores: the speedups are what this machine gave, not what two idle cores give). ' +
     'Whole frames in the built page by `raycaster.parallel/bench_frames`: courtyard, DDA, plane, a ray per column, ' +
     'no fog, turning; timed from the start of the cast to the image put (a 1-pixel `getImageData` waits for it); ' +
-    '1 thread is the page drawing alone (the fallback), more threads a pool of workers, strips transferred.', '',
+    '1 thread is the page drawing alone (the fallback), more threads a fresh pool of workers, strips transferred; ' +
+    `${P.frames} frames a run, after ${P.warm} not counted (a fresh worker's code is not yet optimised).`, '',
     table(['size', 'walls, floor', ...threads.map((t) => `${t} thread${t === '1' ? '' : 's'}, ms`),
-           ...threads.filter((t) => t !== '1').map((t) => `speedup, ${t}`), 'main thread, ms (most threads)'],
+           ...threads.filter((t) => t !== '1').map((t) => `speedup, ${t}`),
+           `drawing, ms (${threads.join(' / ')} threads)`, 'main thread, ms (most threads)'],
           P.sizes.map((s) => [`${s.width}×${s.height}`, s.mode, ...threads.map((t) => spread(s.threads[t].ms)),
                               ...threads.filter((t) => t !== '1').map((t) => num(s.threads[t].speedup)),
+                              threads.map((t) => (s.threads[t].draw_ms ? ms(s.threads[t].draw_ms.median) : '–')).join(' / '),
                               ms(s.threads[threads[threads.length - 1]].main_ms.median)])),
+    'The drawing column separates the work from the waiting: alone, the whole frame\'s drawing; with workers, ' +
+    'the slowest strip\'s, timed inside its worker (`raycaster.worker` sends it with the strip).',
     '![frames by threads](charts/parallel.svg)');
   const tex = size(1920, 'textured'), flat = size(1920, 'flat');
   const best = (s) => threads.reduce((b, t) => (s.threads[t].ms.median < s.threads[b].ms.median ? t : b), '1');

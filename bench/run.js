@@ -37,7 +37,7 @@ const FULL = {
   longRays: 600, allocFrames: 64, allocRepeats: 2,
   bigSizes: [250, 1000, 3000], bigSamples: 7, bigMinMs: 20, pageMs: 3000,
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
-  parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 8,
+  parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -331,7 +331,8 @@ function pageServer(isolated) {
  *  the start of the cast to the image put, and the main thread's share), and
  *  the page at device pixel ratios 1-3, the last with scale=auto. */
 async function parallelFrames(browser) {
-  const out = { cores: os.cpus().length, load_average_at_start: os.loadavg().map((x) => +x.toFixed(2)) };
+  const out = { cores: os.cpus().length, load_average_at_start: os.loadavg().map((x) => +x.toFixed(2)),
+                frames: CFG.parallelFrames, warm: CFG.parallelWarm };
   const plain = await pageServer(false), isolated = await pageServer(true);
   const at = (srv) => `http://127.0.0.1:${srv.address().port}/`;
   try {
@@ -349,7 +350,8 @@ async function parallelFrames(browser) {
     await open('#threads=1&scale=25&rays=16');
     out.hardware_concurrency = await page.evaluate(() => navigator.hardwareConcurrency);
     const frames = (w, h, t, mode, blit = 'transfer') => page.evaluate(
-      (a) => raycaster.parallel.bench_frames(...a).then((r) => ({ ...r, ms: Array.from(r.ms), main: Array.from(r.main) })),
+      (a) => raycaster.parallel.bench_frames(...a).then((r) => ({ ...r, ms: Array.from(r.ms), main: Array.from(r.main),
+                                                                   draw: Array.from(r.draw || []) })),
       [w, h, t, CFG.parallelFrames, CFG.parallelWarm, mode, blit]);
     out.sizes = [];
     for (const [w, h] of CFG.parallelSizes) {
@@ -358,7 +360,7 @@ async function parallelFrames(browser) {
         const row = { width: w, height: h, mode, threads: {} };
         for (const t of CFG.parallelThreads) {
           const r = await frames(w, h, t, mode);
-          row.threads[t] = { ms: summary(r.ms), main_ms: summary(r.main), blit: r.blit };
+          row.threads[t] = { ms: summary(r.ms), main_ms: summary(r.main), draw_ms: summary(r.draw), blit: r.blit };
         }
         const one = row.threads[1].ms.median;
         for (const t of CFG.parallelThreads) row.threads[t].speedup = one / row.threads[t].ms.median;
@@ -373,7 +375,7 @@ async function parallelFrames(browser) {
     out.blit = { isolated: isolatedOk, width: 1920, height: 1080, threads: 2, mode: 'textured' };
     for (const blit of ['transfer', 'shared']) {
       const r = await frames(1920, 1080, 2, 'textured', blit);
-      out.blit[blit] = { ms: summary(r.ms), main_ms: summary(r.main), used: r.blit };
+      out.blit[blit] = { ms: summary(r.ms), main_ms: summary(r.main), draw_ms: summary(r.draw), used: r.blit };
     }
     log(`  blit at 1920x1080, 2 threads: transfer ${out.blit.transfer.ms.median.toFixed(2)} ms ` +
         `(main ${out.blit.transfer.main_ms.median.toFixed(2)}), shared ${out.blit.shared.ms.median.toFixed(2)} ms ` +

@@ -227,8 +227,9 @@
   `mode` \"textured\" (walls, floor, ceiling) or \"flat\", no fog. A frame
   is timed from the start of its cast to its image being put (a 1-pixel
   `getImageData` waits for the put). Resolves to `#js {:ms [...] :main
-  [...] :threads :blit}`: per frame the whole frame and the main thread's
-  share of it, ms, after `warm` frames not counted."
+  [...] :draw [...] :threads :blit}`: per frame the whole frame, the main
+  thread's share of it and the slowest strip's drawing (inside its worker;
+  with one thread, the drawing), ms, after `warm` frames not counted."
   [w h threads frames warm mode blit]
   (js/Promise.
    (fn [resolve reject]
@@ -245,23 +246,25 @@
            base (or (bench-styles mode) (get bench-styles "textured"))
            opts (cast/check-options {:method :dda})
            total (+ warm frames)
-           ms #js [] main #js []
+           ms #js [] main #js [] draw #js []
            cam (fn [k] {:pos [3.5 2.5] :angle (* 3 k) :fov 66})
            cast! (fn [k] (camera/cast-view! rays g (cam k) :plane opts)
                    (assoc base :origin [3.5 2.5] :columns rays))
            finish (fn [info]
                     (.remove canvas)
-                    (resolve (clj->js (merge {:ms ms :main main :threads threads :width w :height h :mode mode}
+                    (resolve (clj->js (merge {:ms ms :main main :draw draw :threads threads :width w :height h :mode mode}
                                              info))))]
        (if (<= threads 1)
          (do (dotimes [k total]
                (let [t0 (js/performance.now)
-                     style (cast! k)]
+                     style (cast! k)
+                     td (js/performance.now)]
                  (frame/draw! fb rays style {})
-                 (.putImageData ctx image 0 0)
-                 (.getImageData ctx 0 0 1 1)
-                 (let [t1 (js/performance.now)]
-                   (when (>= k warm) (.push ms (- t1 t0)) (.push main (- t1 t0))))))
+                 (let [te (js/performance.now)]
+                   (.putImageData ctx image 0 0)
+                   (.getImageData ctx 0 0 1 1)
+                   (let [t1 (js/performance.now)]
+                     (when (>= k warm) (.push ms (- t1 t0)) (.push main (- t1 t0)) (.push draw (- te td)))))))
              (finish {:blit "none"}))
          (let [state (atom {:k 0 :t0 0 :posted 0})
                p (atom nil)
@@ -281,7 +284,8 @@
                                   {:keys [k t0 posted]} @state]
                               (when (>= k warm)
                                 (.push ms (- t2 t0))
-                                (.push main (+ posted (- t2 t1))))
+                                (.push main (+ posted (- t2 t1)))
+                                (.push draw (draw-ms strips)))
                               (swap! state update :k inc)
                               ;; the next frame from a fresh task, as a page's next frame would be
                               (js/setTimeout next! 0))))
