@@ -160,7 +160,7 @@ function parallelSection(r, p) {
   rows.push(['the page at ratio 3 (3072×1536), scale=auto: 60 fps',
              `${num(autoMany.fps, 1)} fps at ${autoMany.scale} % (${autoMany.canvas.join('×')})`,
              autoOne ? `${num(autoOne.fps, 1)} fps at ${autoOne.scale} %` : '–',
-             autoMany.fps >= 58 ? 'met' : 'missed']);
+             autoMany.fps >= 58 ? 'met (counted as met from 58 fps: frames of a 60 Hz display over 3 s)' : 'missed']);
   p('### Targets', '', table(['target', 'with workers', 'one thread, same run', 'result'], rows),
     'The page\'s main-thread share is the callback that casts and posts the frame (input, cast, meter, HUD, URL) ' +
     'plus putting the strips and the minimap; alone, the whole callback.');

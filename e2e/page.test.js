@@ -985,15 +985,24 @@ async function main() {
 
     await check('the auto scale: a frame far over its budget lowers the backing store, the HUD says auto', async () => {
       const errs = [];
-      const p = await openPage(url + '#scale=auto&threads=1', errs);
+      // a 4x device pixel ratio from the start: 4096x2048 at 100 %, far over the
+      // 10 ms budget on any machine this runs on
+      const p = await browser.newPage();
       try {
-        // a 4x device pixel ratio: 4096x2048, far over the 10 ms budget on any machine this runs on
+        p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
+        p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
         await p.setViewport({ ...VIEWPORT, deviceScaleFactor: 4 });
+        await p.goto(url + '#scale=auto&threads=1', { waitUntil: 'load' });
+        await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
         await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: 15000 });
-        const s = await state(p);
-        const size = await p.$eval('#view', (c) => ({ cw: c.clientWidth, w: c.width }));
-        assert(size.w < 4096 && size.w === Math.round(4 * 1024 * s.render.scale / 100),
-          `scale ${s.render.scale}: ${JSON.stringify(size)}`);
+        // one evaluate: no frame in between may resize the canvas
+        const [scale, size] = await p.evaluate(() => {
+          const c = document.getElementById('view');
+          return [raycaster.main.debug_state().render.scale,
+                  { cw: c.clientWidth, w: c.width, dpr: window.devicePixelRatio }];
+        });
+        assert(size.dpr === 4 && size.w < 4096 && size.w === Math.round(4 * 1024 * scale / 100),
+          `scale ${scale}: ${JSON.stringify(size)}`);
         await sleep(600);
         const hud = await p.$eval('#hud', (e) => e.textContent);
         assert(/scale \d+% auto/.test(hud), `HUD ${hud}`);

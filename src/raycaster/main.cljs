@@ -250,6 +250,7 @@
         t0 (js/performance.now)
         pct (scale/current (:scale @app) (:auto @scratch))
         [w h] (fit-canvas! canvas (/ pct 100))
+        _ (swap! scratch assoc :canvas-scale pct)
         ;; take the pointers' pending turn and clear it in one step
         [in _] (swap-vals! pointers input/consume)
         s (swap! app #(-> % (state/set-max-rays w)
@@ -400,7 +401,9 @@
                         :column (get-in @scratch [:walk :ray :column]) :tool (name (:tool s))
                         :pinned (:pinned? ex)}
               :render (let [p (:pool @scratch)]
-                        {:scale (scale/current (:scale s) (:auto @scratch))
+                        ;; the scale the canvas has now (the auto controller may
+                        ;; already have chosen the next frame's)
+                        {:scale (:canvas-scale @scratch (scale/current (:scale s) (:auto @scratch)))
                          :scaleSetting (scale/setting-text (:scale s))
                          :threads (:drew-threads @scratch 1)
                          :broken (some-> p deref :broken)
