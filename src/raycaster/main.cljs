@@ -604,7 +604,7 @@
                          :threads (:drew-threads @render-pool 1)
                          :broken (some-> p deref :broken)
                          :blit (some-> p deref :blit name)
-                         :canvas (when view [(.-width view) (.-height view)])}})
+                         :canvas (when view [(.-width view) (.-height view)])})})
       (js/Object.defineProperty "mapText" #js {:get #(editor/map-text s) :enumerable true}))))
 
 (defn ^:export trace

@@ -194,8 +194,6 @@
     (is (= "edge-origin #8" (:map-name s)))
     (is (= "###\n#.#\n###" (editor/map-text s)))))
 
-      (is (str/ends-with? f "&zoom=2.5"))
-      (is (= 2.5 (:zoom (:state (url/restore s0 f fields))))))))
 
 (deftest scale-and-threads
   (let [{s :state :keys [problems]} (restored "#scale=50&threads=1")]

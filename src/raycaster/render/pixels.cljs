@@ -20,7 +20,7 @@
   [(js/Uint32Array. buf offset n) (js/Uint8ClampedArray. buf offset (* 4 n))
    (js/Int32Array. buf offset (+ n spare))])
 
-(defn strip
+(defn ^Framebuffer strip
   "A framebuffer for the columns [`x0`, `x0` + `width`) of a frame
   `frame-width` x `height` pixels, all pixels transparent black: the 3D
   view's passes draw into it exactly the pixels they draw there in the
@@ -67,7 +67,7 @@
   [width height]
   (* 4 (+ (* width height) (* 2 width))))
 
-(defn framebuffer
+(defn ^Framebuffer framebuffer
   "A `width` x `height` pixel framebuffer for a whole frame, all pixels
   transparent black: a `strip` of all its columns."
   [width height]
