@@ -202,8 +202,9 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
   });
 
   // --- fullscreen ----------------------------------------------------------------
-  await check('F puts the view full screen (HUD inside, device pixels kept); F leaves', async () => {
-    const page = await open({ width: 1280, height: 800 });
+  await check('F puts the view full screen (HUD inside, device pixels kept at scale=100); F leaves', async () => {
+    // scale=100: the auto render scale (raycaster.scale) may draw fewer pixels than the device has
+    const page = await open({ width: 1280, height: 800 }, 'scale=100');
     try {
       await page.focus('#view');
       await page.keyboard.press('KeyF');
