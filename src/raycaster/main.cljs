@@ -359,11 +359,13 @@
 
 (defn- minimap-cell
   "The least size of a minimap cell, backing-store pixels, for state `s`:
-  `finger-css-px` on the screen in the Edit walls mode, else 1 (the map
-  fits its box)."
+  `finger-css-px` on the screen in the Edit walls mode (the backing store
+  has devicePixelRatio times the render scale pixels a CSS pixel), else 1
+  (the map fits its box)."
   [s]
   (if (:edit-walls? s)
-    (js/Math.ceil (* finger-css-px (or js/window.devicePixelRatio 1)))
+    (js/Math.ceil (* finger-css-px (or js/window.devicePixelRatio 1)
+                     (/ (or (:canvas-scale @render-pool) 100) 100)))
     1))
 
 (defn- show-editing!
