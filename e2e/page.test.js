@@ -972,6 +972,10 @@ async function runEngine(engine) {
         await frames(p, 3);
         let s = await state(p);
         assert(s.render.threads === 1 && s.render.canvas[0] === 1024, `render ${JSON.stringify(s.render)}`);
+        // the HUD's statistics are renewed every 500 ms of frame time (raycaster.hud): wait for
+        // the first window rather than read it a few frames after the load
+        await p.waitForFunction(() => /scale 100%\s+1 thread$/m.test(document.getElementById('hud').textContent.split('\n')[0]),
+          { timeout: 5000, polling: 50 }).catch(() => {});
         assert(/scale 100%\s+1 thread$/m.test(await p.$eval('#hud', (e) => e.textContent.split('\n')[0])),
           `HUD ${await p.$eval('#hud', (e) => e.textContent)}`);
         assert((await flat(p, () => picture(p))).wallShare > 0.5, 'threads=1: no walls drawn');
