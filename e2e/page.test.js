@@ -8,7 +8,8 @@
 // check and a machine-readable last line:
 //   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
 // a line per engine.
-// Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output.
+// Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output;
+// E2E_ONLY=<regexp> runs only the checks whose names match.
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -19,6 +20,8 @@ const { hostileProblems } = require('./hostile');
 const { productChecks } = require('./product');
 
 const root = path.join(__dirname, '..');
+// E2E_ONLY=<regexp> runs only the checks whose names match (a quick local run)
+const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
 const PAGE_DIR = path.resolve(process.env.E2E_PAGE_DIR || path.join(root, 'resources', 'public'));
 // main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
 const VIEWPORT = { width: 1280, height: 1000, deviceScaleFactor: 1 };
@@ -168,6 +171,7 @@ async function runEngine(engine) {
   const metrics = {};
   let page;
   const check = async (name, fn) => {
+    if (ONLY && !ONLY.test(name)) return;
     const t0 = Date.now();
     let timer;
     try {

@@ -344,7 +344,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
     } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }
   });
 
-  await check('a 4096x4096 map: upload, an edit, Download and Reset each leave no frame gap over 100 ms', async () => {
+  await check('a 4096x4096 map: upload, an edit (a drag), Download and Reset each leave no frame gap over 100 ms', async () => {
     const page = await open({ width: 1280, height: 800 });
     let seed = 13;
     const rnd = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
@@ -374,11 +374,16 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       await waitState(page, () => raycaster.main.debug_state().map === 'huge4096.txt', null, 60000);
       await frames(page, 5);
       gaps.upload = await stop();
-      const s0 = await state(page);
-      // a mouse click on the minimap edits a cell
+      // only the minimap's box: the whole state would carry 16 MB of mapText
+      const m = await page.evaluate(() => raycaster.main.debug_state().minimap);
+      // a mouse press on the minimap edits a cell, a drag paints 8 more
+      // (the first edit copies the tiles, the next ones write in place)
       await watch();
-      const m = s0.minimap;
-      await page.mouse.click(m.x + m.width / 2 + m.cell * 2, m.y + m.height / 2);
+      const cx = m.x + m.width / 2 + m.cell * 2, cy = m.y + m.height / 2;
+      await page.mouse.move(cx, cy);
+      await page.mouse.down();
+      for (let k = 1; k <= 8; k++) await page.mouse.move(cx + m.cell * k, cy);
+      await page.mouse.up();
       await waitState(page, () => raycaster.main.debug_state().edited, null, 10000);
       await sleep(1500); // the link of an edited map is written (encoded) in the next frames
       gaps.edit = await stop();

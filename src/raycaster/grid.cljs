@@ -230,12 +230,10 @@
   [grid]
   (js/Uint8Array. (dec (* (inc (:width grid)) (:height grid)))))
 
-(defn write-rows!
-  "Writes rows `y0` to `y1` (exclusive) of `grid`'s map text (see `to-text`)
-  into `out` (of `text-bytes`) as ASCII, each with the newline after it but
-  the last; returns `out`. Rows at a time, so a big map can be written
-  across frames."
-  [^js out grid y0 y1]
+(defn- write-rows-at!
+  "Writes rows `y0` to `y1` (exclusive) of `grid`'s map text into `out`, the
+  byte at text offset k going to index k - `base`; returns `out`."
+  [^js out grid y0 y1 base]
   (let [w (:width grid) h (:height grid) tiles (:tiles grid)
         [sx sy] (:start grid)
         sx (if (some? sx) sx -1) sy (if (some? sy) sy -1)
@@ -243,7 +241,7 @@
     ;; deliberate mutation: filling the caller's byte array
     (loop [y (max 0 y0)]
       (when (< y y1)
-        (let [row (* y w) at (* y (inc w))]
+        (let [row (* y w) at (- (* y (inc w)) base)]
           (loop [x 0]
             (when (< x w)
               (let [t (aget tiles (+ row x))]
@@ -254,6 +252,25 @@
           (when (< (inc y) h) (aset out (+ at w) 10)))
         (recur (inc y))))
     out))
+
+(defn write-rows!
+  "Writes rows `y0` to `y1` (exclusive) of `grid`'s map text (see `to-text`)
+  into `out` (of `text-bytes`) as ASCII, each with the newline after it but
+  the last; returns `out`. Rows at a time, so a big map can be written
+  across frames."
+  [^js out grid y0 y1]
+  (write-rows-at! out grid y0 y1 0))
+
+(defn rows-bytes
+  "Rows `y0` to `y1` (exclusive, clamped to the map) of `grid`'s map text
+  as a fresh Uint8Array of ASCII, each row with the newline after it but
+  the map's last: the map text a piece at a time, for a consumer that
+  takes pieces (a compressor) and needs no whole copy."
+  [grid y0 y1]
+  (let [h (:height grid) w1 (inc (:width grid))
+        y0 (max 0 (min h y0)) y1 (max y0 (min h y1))
+        n (- (* (- y1 y0) w1) (if (and (== y1 h) (> y1 y0)) 1 0))]
+    (write-rows-at! (js/Uint8Array. n) grid y0 y1 (* y0 w1))))
 
 (defn to-bytes
   "The map text of `grid` (see `to-text`) as ASCII bytes, a Uint8Array of
@@ -271,18 +288,44 @@
   [grid]
   (.decode (js/TextDecoder.) (to-bytes grid)))
 
+(defn- settable?
+  "True when cell (x, y) is on `grid` and `code` is a tile (a char code of a
+  printable non-space ASCII wall character, or `empty-code`)."
+  [grid x y code]
+  (and (in-bounds? grid x y)
+       (or (= code empty-code)
+           (and (> code 32) (< code 127) (not (#{46 48 64} code)))))) ; not . 0 @
+
+(defn- put-into
+  "`grid` with `tiles` as its tiles, cell (x, y) of them set to `code`
+  (deliberate mutation of `tiles`); a start cell that becomes a wall is no
+  longer the start."
+  [grid ^js tiles x y code]
+  (aset tiles (+ (* y (:width grid)) x) code)
+  (cond-> (assoc grid :tiles tiles)
+    (and (pos? code) (= [x y] (:start grid))) (assoc :start nil)))
+
 (defn with-tile
   "A new grid like `grid` with cell (x, y) set to tile `code` (a char code
   of a printable non-space ASCII wall character, or `empty-code`); `grid`
-  itself is not changed. A start cell that becomes a wall is no longer the
-  start. Cells off the map, or codes that are not tiles, leave the grid as
-  it is."
+  itself is not changed (its tiles are copied: width * height work).
+  A start cell that becomes a wall is no longer the start. Cells off the
+  map, or codes that are not tiles, leave the grid as it is."
   [grid x y code]
-  (if (and (in-bounds? grid x y)
-           (or (= code empty-code)
-               (and (> code 32) (< code 127) (not (#{46 48 64} code))))) ; not . 0 @
-    (let [tiles (js/Uint16Array. (:tiles grid))]
-      (aset tiles (+ (* y (:width grid)) x) code)
-      (cond-> (assoc grid :tiles tiles)
-        (and (pos? code) (= [x y] (:start grid))) (assoc :start nil)))
+  (if (settable? grid x y code)
+    (put-into grid (js/Uint16Array. (:tiles grid)) x y code)
+    grid))
+
+(defn with-tile!
+  "Like `with-tile`, but writes the cell into the tiles of `grid` in place
+  (constant work) and returns a new grid map sharing them (`:edits`, the
+  count of such writes, one more), so caches keyed on the grid see a new
+  grid. Every grid that shares those
+  tiles changes with it: only for tiles the caller made and owns (the map
+  editor's copy, raycaster.state.editor)."
+  [grid x y code]
+  (if (settable? grid x y code)
+    ;; `:edits` counts the writes: the grid map must differ from `grid`
+    ;; even though its tiles are the same object
+    (update (put-into grid (:tiles grid) x y code) :edits (fnil inc 0))
     grid))

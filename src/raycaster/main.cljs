@@ -238,15 +238,17 @@
 (defn- encode-map!
   "Starts encoding the map of `s` for a link (raycaster.share, off the
   frame); when done, `:map-enc` of `url-writer` holds it for that grid, or
-  `:too-big` and the page says so."
+  `:too-big` and the page says so. An edited map goes to the compressor
+  64 rows a task as they are written (raycaster.grid/rows-bytes): no whole
+  copy of its text, and nothing past the link's limit."
   [s]
-  (let [g (:grid s)]
+  (let [g (:grid s)
+        h (:height g)]
     (swap! url-writer assoc :map-enc {:grid g :data :pending})
-    (-> (js/Promise. (fn [ok _]
-                       (if (or (:edited? s) (nil? (:map-text s)))
-                         (map-bytes! g (fn [_]) ok)
-                         (ok (:map-text s)))))
-        (.then #(share/encode % share/max-link-chars))
+    (-> (if (or (:edited? s) (nil? (:map-text s)))
+          (share/encode-pieces (fn [y] (when (< y h) [(timed! :map-rows #(grid/rows-bytes g y (+ y 64))) (+ y 64)]))
+                               share/max-link-chars)
+          (share/encode (:map-text s) share/max-link-chars))
         (.then (fn [data]
                  (let [too-big? (or (nil? data) (> (count data) share/max-link-chars))]
                    (swap! url-writer assoc :map-enc {:grid g :data (if too-big? :too-big data)})

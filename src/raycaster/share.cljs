@@ -65,59 +65,72 @@
   (a 4096x4096 map is 16 MB)."
   (* 128 1024))
 
+(defn encode-pieces
+  "A promise of the bytes that `(piece i)` gives, read in order, as
+  base64url of their raw-DEFLATE bytes; or of nil once the compressed bytes
+  pass `limit` characters of base64url, the rest then neither asked for
+  nor compressed. `(piece i)` is a Uint8Array and the index of the next
+  piece, or nil past the end (the first piece is `(piece 0)`); one piece
+  goes to the compressor a task (setTimeout between them), so no frame
+  waits for all of them, and a producer that writes its pieces on demand
+  never holds the whole text."
+  [piece limit]
+  (let [^js cs (js/CompressionStream. "deflate-raw")
+        ^js w (.getWriter (.-writable cs))
+        ^js r (.getReader (.-readable cs))
+        max-bytes (* 3 (js/Math.ceil (/ limit 4)))
+        parts #js []
+        size (volatile! 0)
+        over? (volatile! false)
+        ignore (fn [_] nil)]
+    (letfn [(feed [i]
+              (if @over?
+                nil
+                (if-let [[bs next-i] (piece i)]
+                  (-> (.write w bs)
+                      (.then #(js/setTimeout (fn [] (feed next-i)) 0) ignore))
+                  (.catch (.close w) ignore))))
+            (drain []
+              (-> (.read r)
+                  (.then (fn [^js res]
+                           (if (.-done res)
+                             (let [out (js/Uint8Array. @size)]
+                               ;; deliberate mutation: joining the compressed parts
+                               (reduce (fn [at ^js p] (.set out p at) (+ at (.-length p))) 0 parts)
+                               (bytes->base64url out))
+                             (do (.push parts (.-value res))
+                                 (vswap! size + (.-length (.-value res)))
+                                 (if (> @size max-bytes)
+                                   (do (vreset! over? true)
+                                       (.catch (.cancel r) ignore)
+                                       (.catch (.abort w) ignore)
+                                       nil)
+                                   (drain))))))))]
+      (feed 0)
+      (drain))))
+
 (defn encode
   "A promise of map text `text` (a string, or its UTF-8 bytes as a
   Uint8Array) as base64url of its raw-DEFLATE bytes; or of nil once the
   compressed bytes pass `limit` characters of base64url (default: no
   limit), the rest then not compressed. The text goes to the compressor
-  `encode-chunk` bytes a task (setTimeout between them), so no frame waits
-  for all of it."
+  `encode-chunk` bytes a task (see `encode-pieces`)."
   ([text] (encode text js/Infinity))
   ([text limit]
    (let [str? (string? text)
          ^js enc (js/TextEncoder.)
-         ^js cs (js/CompressionStream. "deflate-raw")
-         ^js w (.getWriter (.-writable cs))
-         ^js r (.getReader (.-readable cs))
-         n (.-length text)
-         ;; the piece [i, end) of the text as bytes: a string is encoded a
-         ;; piece at a time, never splitting a surrogate pair
-         piece (fn [i]
-                 (let [end (min n (+ i encode-chunk))]
-                   (if str?
-                     (let [end (if (and (< end n) (<= 0xD800 (.charCodeAt text (dec end)) 0xDBFF)) (inc end) end)]
-                       [(.encode enc (.substring text i end)) end])
-                     [(.subarray text i end) end])))
-         max-bytes (* 3 (js/Math.ceil (/ limit 4)))
-         parts #js []
-         size (volatile! 0)
-         over? (volatile! false)
-         ignore (fn [_] nil)]
-     (letfn [(feed [i]
-               (cond
-                 @over? nil
-                 (< i n) (let [[bs end] (piece i)]
-                           (-> (.write w bs)
-                               (.then #(js/setTimeout (fn [] (feed end)) 0) ignore)))
-                 :else (.catch (.close w) ignore)))
-             (drain []
-               (-> (.read r)
-                   (.then (fn [^js res]
-                            (if (.-done res)
-                              (let [out (js/Uint8Array. @size)]
-                                ;; deliberate mutation: joining the compressed parts
-                                (reduce (fn [at ^js p] (.set out p at) (+ at (.-length p))) 0 parts)
-                                (bytes->base64url out))
-                              (do (.push parts (.-value res))
-                                  (vswap! size + (.-length (.-value res)))
-                                  (if (> @size max-bytes)
-                                    (do (vreset! over? true)
-                                        (.catch (.cancel r) ignore)
-                                        (.catch (.abort w) ignore)
-                                        nil)
-                                    (drain))))))))]
-       (feed 0)
-       (drain)))))
+         n (.-length text)]
+     ;; the piece [i, end) of the text as bytes: a string is encoded a piece
+     ;; at a time, never splitting a surrogate pair
+     (encode-pieces
+      (fn [i]
+        (when (< i n)
+          (let [end (min n (+ i encode-chunk))]
+            (if str?
+              (let [end (if (and (< end n) (<= 0xD800 (.charCodeAt text (dec end)) 0xDBFF)) (inc end) end)]
+                [(.encode enc (.substring text i end)) end])
+              [(.subarray text i end) end]))))
+      limit))))
 
 (defn decode
   "A promise of the map text encoded by `encode` in `s`; it rejects with an

@@ -30,7 +30,7 @@
   ([] (initial-state (ffirst maps/builtin)))
   ([map-name]
    (let [g (grid/parse (maps/text map-name) map-name)]
-     {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false
+     {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
       :player (fresh-player g)
       :fov 66 :rays 256 :max-rays 4096
       :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
@@ -152,7 +152,7 @@
   "State with grid `g`, parsed from `text` (called `name`), as the map and
   the player at its start, the error cleared."
   [state name text g]
-  (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false
+  (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false :edit-tiles nil
          :player (fresh-player g) :explain explain/fresh-explain :error nil))
 
 (defn load-map

@@ -128,6 +128,30 @@
       (is (identical? g (grid/with-tile g 2 1 64)) "@ is not a wall")
       (is (identical? g (grid/with-tile g 2 1 32)) "space is not a tile"))))
 
+(deftest rows-bytes-are-the-map-text-in-pieces
+  (let [g (grid/parse "####\n#@.#\n#.3#\n####" "t")
+        text (fn [bs] (.decode (js/TextDecoder.) bs))]
+    (is (= "####\n#@.#\n" (text (grid/rows-bytes g 0 2))) "a newline after each row")
+    (is (= "#.3#\n####" (text (grid/rows-bytes g 2 9))) "but the map's last; the end clamped")
+    (is (= (grid/to-text g) (apply str (map #(text (grid/rows-bytes g % (inc %))) (range 4)))))
+    (testing "edge cases: empty and off-map ranges"
+      (is (zero? (.-length (grid/rows-bytes g 4 8))))
+      (is (zero? (.-length (grid/rows-bytes g 2 2))))
+      (is (= "####\n" (text (grid/rows-bytes g -3 1)))))))
+
+(deftest with-tile!-writes-in-place
+  (let [g (grid/with-tile (grid/parse "#####\n#@..#\n#####" "t") 3 1 grid/empty-code)
+        g2 (grid/with-tile! g 2 1 (.charCodeAt "3" 0))]
+    (is (not (identical? g g2)) "a new grid value")
+    (is (identical? (:tiles g) (:tiles g2)) "sharing the written tiles")
+    (is (= "#####\n#@3.#\n#####" (grid/to-text g2) (grid/to-text g)))
+    (testing "walling the start cell drops the start"
+      (is (nil? (:start (grid/with-tile! g 1 1 35)))))
+    (testing "edge cases: off the map, or a code that is not a wall character"
+      (is (identical? g (grid/with-tile! g 5 1 35)))
+      (is (identical? g (grid/with-tile! g 2 1 46)) ". is not a wall")
+      (is (identical? g (grid/with-tile! g 2 1 32)) "space is not a tile"))))
+
 (deftest a-parse-in-steps-gives-the-same-grid-and-errors
   (let [text "#####\n#@..#\n#.1.#\n#...#\n#####\n"
         whole (grid/parse text "t")

@@ -1,5 +1,6 @@
 (ns raycaster.share-test
   (:require [cljs.test :refer [async deftest is testing]]
+            [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.share :as share]))
 
@@ -56,6 +57,25 @@
             (.then share/decode)
             (.then (fn [t] (is (= "#.#\n#@#" t) "bytes are taken as UTF-8 text")))
             (.then (fn [_] (share/encode text 8)))
+            (.then (fn [s] (is (nil? s) "past the limit: nil")))
+            (.catch (fn [e] (is false (str e))))
+            (.finally done))))))
+
+(deftest a-grid-is-compressed-a-few-rows-at-a-time
+  (if-not (share/supported?)
+    (is false "CompressionStream with deflate-raw is missing")
+    (async done
+      (let [g (grid/parse (maps/text "maze") "maze")
+            h (:height g)
+            asked (atom [])
+            piece (fn [y] (swap! asked conj y) (when (< y h) [(grid/rows-bytes g y (+ y 3)) (+ y 3)]))]
+        (-> (share/encode-pieces piece js/Infinity)
+            (.then share/decode)
+            (.then (fn [t]
+                     (is (= (grid/to-text g) t) "the pieces make the map text")
+                     (is (= (range 0 (+ h 3) 3) (take-while #(<= % h) @asked)))
+                     (reset! asked [])
+                     (share/encode-pieces piece 8)))
             (.then (fn [s] (is (nil? s) "past the limit: nil")))
             (.catch (fn [e] (is false (str e))))
             (.finally done))))))

@@ -1,7 +1,7 @@
 (ns raycaster.ui-test
   "The pure half of the UI: the controls' updaters and the HUD text (the DOM
   half is covered end to end)."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [cljs.test :refer [async deftest is testing]]
             [clojure.string :as str]
             [raycaster.state :as state]
             [raycaster.ui :as ui]))
@@ -67,3 +67,15 @@
       (is (str/ends-with? line2 "error vs dda 0.0 px 12.50 texels"))))
   (is (not (str/includes? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0}) "step"))
       "the march step shows only for the march"))
+
+(deftest a-file-is-read-a-piece-at-a-time
+  (async done
+    ;; edge case: a two-byte character (e acute) across the end of the
+    ;; first 1 MiB piece, and a file of more than two pieces
+    (let [text (str (apply str (repeat (dec (* 1024 1024)) "#")) "\u00e9" (apply str (repeat (* 1100 1024) ".")) "\n")]
+      (-> (ui/read-text (js/Blob. #js [text]))
+          (.then (fn [t] (is (= text t) "the text is whole")))
+          (.then (fn [_] (ui/read-text (js/Blob. #js []))))
+          (.then (fn [t] (is (= "" t) "edge case: an empty file")))
+          (.catch (fn [e] (is false (str e))))
+          (.finally done)))))

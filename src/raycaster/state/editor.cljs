@@ -30,14 +30,24 @@
 
 (defn- put-tile
   "State with cell (x, y) set to tile `code`, unless the cell is off the
-  map or under the player."
+  map or under the player. The first edit after a load or Reset copies the
+  tiles (`:edit-tiles` keeps that copy); the edits after it write that copy
+  in place (raycaster.grid/with-tile!), so a drag over a 4096x4096 map does
+  constant work a cell, not 32 MB of copying. The grids of earlier states
+  of the same edit share the copy; the loaded grid (`:loaded-grid`, for
+  Reset) never does."
   [state x y code]
   (let [g (:grid state)]
     (if (or (not (grid/in-bounds? g x y))
             (some #{[x y]} (player-cells state))
             (= code (grid/tile g x y)))
       state
-      (assoc state :grid (grid/with-tile g x y code) :edited? true))))
+      (if (identical? (:tiles g) (:edit-tiles state))
+        (assoc state :grid (grid/with-tile! g x y code) :edited? true)
+        (let [g' (grid/with-tile g x y code)]
+          (if (identical? g' g)
+            state
+            (assoc state :grid g' :edit-tiles (:tiles g') :edited? true)))))))
 
 (defn toggle-cell
   "State after a click on cell (x, y), integers: an empty cell becomes a
@@ -75,15 +85,15 @@
 
 (defn reset-map
   "State with the map restored to the text it was loaded from (the grid
-  parsed then, `:loaded-grid`, when there is one: grids are never changed
-  in place, so it is still that map, and a big map needs no second parse).
+  parsed then, `:loaded-grid`, when there is one: the editor never writes
+  into it, so it is still that map, and a big map needs no second parse).
   The player stays where they are when that is free in the restored map,
   else goes to its start."
   [state]
   (if-let [text (:map-text state)]
     (let [g (or (:loaded-grid state) (grid/parse text (:map-name state)))
           [x y] (get-in state [:player :pos])]
-      (cond-> (assoc state :grid g :edited? false :paint nil :error nil)
+      (cond-> (assoc state :grid g :edited? false :edit-tiles nil :paint nil :error nil)
         (player/blocked? g x y) (assoc :player (state/fresh-player g))))
     state))
 

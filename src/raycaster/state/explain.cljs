@@ -140,7 +140,7 @@
         angle (mod (* (js/Math.atan2 dy dx) (/ 180 js/Math.PI)) 360)
         pos (if (player/blocked? grid ox oy) (grid/start-position grid) [ox oy])]
     (-> state
-        (assoc :grid grid :loaded-grid grid :map-name label :map-text (grid/to-text grid) :edited? false
+        (assoc :grid grid :loaded-grid grid :map-name label :map-text (grid/to-text grid) :edited? false :edit-tiles nil
                :player {:pos pos :angle angle} :error nil :explain? true)
         (explain-ray origin dir step)
         (assoc-in [:explain :note] note))))

@@ -79,6 +79,30 @@
       (is (identical? text (editor/text-to-share s)))
       (is (= (editor/map-text e) (editor/text-to-share e))))))
 
+(deftest a-drag-copies-the-tiles-once
+  (let [s (state/load-map s0 "r.txt" "######\n#@...#\n#....#\n######")
+        loaded (:tiles (:grid s))
+        e1 (editor/toggle-cell s 3 1)
+        e2 (editor/paint-cell e1 4 1)
+        e3 (editor/paint-cell e2 4 2)]
+    (testing "the first edit copies the loaded tiles, the next ones write that copy"
+      (is (not (identical? loaded (:tiles (:grid e1)))))
+      (is (identical? (:tiles (:grid e1)) (:tiles (:grid e2)) (:tiles (:grid e3)) (:edit-tiles e3))))
+    (testing "each edit still gives a new grid value (caches keyed on it see the change)"
+      (is (not (identical? (:grid e1) (:grid e2))))
+      (is (not (identical? (:grid e2) (:grid e3)))))
+    (is (= "######\n#@.###\n#...##\n######" (editor/map-text e3)))
+    (testing "the loaded map is never written: Reset gives it back, and the next edit copies again"
+      (is (= "######\n#@...#\n#....#\n######" (grid/to-text (:loaded-grid e3))))
+      (let [back (editor/reset-map e3)
+            again (editor/toggle-cell back 2 2)]
+        (is (identical? loaded (:tiles (:grid back))))
+        (is (nil? (:edit-tiles back)))
+        (is (not (identical? loaded (:tiles (:grid again)))))
+        (is (= "######\n#@...#\n#....#\n######" (editor/map-text back)))))
+    (testing "a load drops the copy"
+      (is (nil? (:edit-tiles (state/load-map e3 "q.txt" "###\n#@#\n###")))))))
+
 (deftest edit-walls-is-an-explicit-mode
   (let [s (state/initial-state)]
     (is (false? (:edit-walls? s)) "off by default: a touch on the minimap walks")
