@@ -121,9 +121,35 @@ function precision(r) {
   };
 }
 
+function parallel(r) {
+  const rows = [];
+  const sizes = [];
+  for (const f of ((r.parallel && r.parallel.sizes) || []).filter((x) => x.mode === 'textured')) {
+    const size = `${f.width}×${f.height}`;
+    sizes.push(size);
+    for (const [t, v] of Object.entries(f.threads)) {
+      rows.push({ size, threads: `${t} thread${t === '1' ? '' : 's'}`, ms: v.ms.median, speedup: v.speedup });
+    }
+  }
+  return {
+    ...base,
+    title: { text: 'Whole frames by threads (DDA, plane, textured walls, floor and ceiling, no fog)',
+             subtitle: `median ms from the start of the cast to the image put; ${r.parallel ? r.parallel.cores : '?'} cores, ` +
+                       `load average ${r.parallel ? r.parallel.load_average_at_start[0] : '?'} (shared with other processes)` },
+    data: { values: rows },
+    width: 420, height: 300,
+    mark: 'bar',
+    encoding: { x: { field: 'size', type: 'ordinal', sort: sizes, title: 'frame size' },
+                xOffset: { field: 'threads', type: 'nominal' },
+                y: { field: 'ms', type: 'quantitative', title: 'ms per frame' },
+                color: { field: 'threads', type: 'nominal', title: 'threads' },
+                tooltip: [{ field: 'speedup', format: '.2f' }] },
+  };
+}
+
 const CHARTS = { 'precision.svg': precision, 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
                  'frame-stages.svg': frameStages, 'straightness.svg': straightness,
-                 'texel-error.svg': texelError };
+                 'texel-error.svg': texelError, 'parallel.svg': parallel };
 
 /** Writes every chart into `dir`; resolves to the paths written. */
 async function write(results, dir) {

@@ -100,6 +100,7 @@ function readmeBlock(r) {
     `- Full-HD frame (1920×1080, DDA, plane, no fog), flat: **${ms(f.stages.total.median)} ms** median, target ${FULL_HD_TARGET_MS} ms ${target(f.stages.total.median, FULL_HD_TARGET_MS, 'lower')}.`,
     ...(t ? [`- The same, textured walls, floor and ceiling: **${ms(t.stages.total.median)} ms**, target ${TEXTURED_TARGET_MS} ms ${target(t.stages.total.median, TEXTURED_TARGET_MS, 'lower')}.`] : []),
     ...(pf ? [`- The page itself (1024×512, 512 rays, minimap, flat; the whole frame callback): **${ms(pf.ms.median)} ms**, target ${PAGE_TARGET_MS} ms ${target(pf.ms.median, PAGE_TARGET_MS, 'lower')}.`] : []),
+    ...parallelLines(r),
     `- cljs DDA vs plain JavaScript DDA: **${num(h.js_ratio)}** of the JS speed (target ${JS_RATIO_TARGET}).`,
     `- Allocation: ${num(r.allocation.stages.cast.bytes_per_ray, 1)} bytes per ray in the cast, ${Math.round(r.allocation.stages.frame.bytes_per_frame)} bytes per Full-HD frame (boxed doubles made by V8; see docs/bench.md and docs/allocation.md).`,
     '',
@@ -203,6 +204,99 @@ function enginesSection(r, engine, e) {
 }
 
 const m = (r) => r.machine;
+
+const PAGE_PARALLEL_TARGET_MS = 2.5;  // the page, 1024x512, 512 rays, textured: cast start to image put
+const PAGE_MAIN_TARGET_MS = 1.0;      // the main thread's share of that frame
+
+/** The frames-in-parallel figures (raycaster.parallel), beside their one-thread values. */
+function parallelSection(r, p) {
+  const P = r.parallel;
+  const threads = Object.keys(P.sizes[0].threads);
+  const size = (w, mode) => P.sizes.find((s) => s.width === w && s.mode === mode);
+  p('## Frames in parallel', '',
+    `Measured ${P.date ? `on ${P.date} ` : ''}${P.git && P.git.commit ? `(commit \`${P.git.commit.slice(0, 12)}\`) ` : ''}` +
+    `on ${P.cores} cores (navigator.hardwareConcurrency ${P.hardware_concurrency}); load average ` +
+    `${P.load_average_at_start.join(', ')} at the start of this stage, ${P.load_average_at_end.join(', ')} at its end ` +
+    '(other processes share the cores: the speedups are what this machine gave, not what two idle cores give). ' +
+    'Whole frames in the built page by `raycaster.parallel/bench_frames`: courtyard, DDA, plane, a ray per column, ' +
+    'no fog, turning; timed from the start of the cast to the image put (a 1-pixel `getImageData` waits for it); ' +
+    '1 thread is the page drawing alone (the fallback), more threads a fresh pool of workers, strips transferred; ' +
+    `${P.frames} frames a run, after ${P.warm} not counted (a fresh worker's code is not yet optimised).`, '',
+    table(['size', 'walls, floor', ...threads.map((t) => `${t} thread${t === '1' ? '' : 's'}, ms`),
+           ...threads.filter((t) => t !== '1').map((t) => `speedup, ${t}`),
+           `drawing, ms (${threads.join(' / ')} threads)`, 'main thread, ms (most threads)'],
+          P.sizes.map((s) => [`${s.width}×${s.height}`, s.mode, ...threads.map((t) => spread(s.threads[t].ms)),
+                              ...threads.filter((t) => t !== '1').map((t) => num(s.threads[t].speedup)),
+                              threads.map((t) => (s.threads[t].draw_ms ? ms(s.threads[t].draw_ms.median) : '–')).join(' / '),
+                              ms(s.threads[threads[threads.length - 1]].main_ms.median)])),
+    'The drawing column separates the work from the waiting: alone, the whole frame\'s drawing; with workers, ' +
+    'the slowest strip\'s, timed inside its worker (`raycaster.worker` sends it with the strip).',
+    '![frames by threads](charts/parallel.svg)');
+  const tex = size(1920, 'textured'), flat = size(1920, 'flat');
+  const best = (s) => threads.reduce((b, t) => (s.threads[t].ms.median < s.threads[b].ms.median ? t : b), '1');
+  const rows = [];
+  if (tex) {
+    const b = best(tex);
+    rows.push([`1920×1080, textured, ≤ ${TEXTURED_TARGET_MS} ms`, `${ms(tex.threads[b].ms.median)} ms (${b} thread${b === '1' ? '' : 's'})`,
+               `${ms(tex.threads['1'].ms.median)} ms`, target(tex.threads[b].ms.median, TEXTURED_TARGET_MS, 'lower')]);
+  }
+  if (flat) {
+    const b = best(flat);
+    rows.push([`1920×1080, flat, ≤ ${FULL_HD_TARGET_MS} ms`, `${ms(flat.threads[b].ms.median)} ms (${b} thread${b === '1' ? '' : 's'})`,
+               `${ms(flat.threads['1'].ms.median)} ms`, target(flat.threads[b].ms.median, FULL_HD_TARGET_MS, 'lower')]);
+  }
+  const one = P.page.find((x) => x.threads === 1), many = P.page.find((x) => x.threads > 1) || P.page[P.page.length - 1];
+  rows.push([`the page, 1024×512, 512 rays, textured: cast to put ≤ ${PAGE_PARALLEL_TARGET_MS} ms`,
+             `${ms(many.latency_ms.median)} ms (${many.threads} thread${many.threads === 1 ? '' : 's'})`,
+             `${ms(one.latency_ms.median)} ms`, target(many.latency_ms.median, PAGE_PARALLEL_TARGET_MS, 'lower')]);
+  rows.push([`the page: the main thread's share ≤ ${PAGE_MAIN_TARGET_MS} ms`, `${ms(many.main_ms.median)} ms`,
+             `${ms(one.main_ms.median)} ms (it does everything)`, target(many.main_ms.median, PAGE_MAIN_TARGET_MS, 'lower')]);
+  const autoMany = P.auto.find((x) => x.threads > 1) || P.auto[P.auto.length - 1];
+  const autoOne = P.auto.find((x) => x.threads === 1);
+  rows.push(['the page at ratio 3 (3072×1536), scale=auto: 60 fps',
+             `${num(autoMany.fps, 1)} fps at ${autoMany.scale} % (${autoMany.canvas.join('×')})`,
+             autoOne ? `${num(autoOne.fps, 1)} fps at ${autoOne.scale} %` : '–',
+             autoMany.fps >= 58 ? 'met (counted as met from 58 fps: frames of a 60 Hz display over 3 s)' : 'missed']);
+  p('### Targets', '', table(['target', 'with workers', 'one thread, same run', 'result'], rows),
+    'The page\'s main-thread share is the callback that casts and posts the frame (input, cast, meter, HUD, URL) ' +
+    'plus putting the strips and the minimap; alone, the whole callback.');
+  p('### The page at device pixel ratios 1–3', '',
+    table(['ratio', 'canvas', 'scale', 'threads', 'cast to put, ms', 'main thread, ms', 'fps', 'HUD'],
+          [...P.dpr, ...P.auto].map((x) => [x.dpr, x.canvas.join('×'), `${x.scale} %${x.fragment.includes('scale=auto') ? ' (auto)' : ''}`,
+                                            x.threads, spread(x.latency_ms), ms(x.main_ms.median), num(x.fps, 1),
+                                            `\`${x.hud.split('\n')[0]}\``])));
+  const B = P.blit;
+  p('### How the strips reach the canvas', '',
+    `1920×1080, textured, 2 workers, on a cross-origin isolated page (${B.isolated ? 'isolated' : 'NOT isolated: shared fell back to transfer'}): ` +
+    'transferred per-strip buffers put without a copy, against one SharedArrayBuffer whose strips are copied into ImageData first ' +
+    '(`putImageData` takes no shared memory). OffscreenCanvas in the workers was not measured.', '',
+    table(['blit', 'frame, ms', 'main thread, ms'],
+          ['transfer', 'shared'].map((k) => [`${k}${B[k].used !== k ? ` (ran as ${B[k].used})` : ''}`, spread(B[k].ms), spread(B[k].main_ms)])));
+}
+
+/** The README's lines on frames in parallel (empty without those figures). */
+function parallelLines(r) {
+  const P = r.parallel;
+  if (!P) return [];
+  const threads = Object.keys(P.sizes[0].threads);
+  const at = (w, mode) => P.sizes.find((s) => s.width === w && s.mode === mode);
+  const out = [];
+  for (const [mode, goal] of [['textured', TEXTURED_TARGET_MS], ['flat', FULL_HD_TARGET_MS]]) {
+    const s = at(1920, mode);
+    if (!s) continue;
+    const line = threads.filter((t) => t !== '1').map((t) => `${t} threads ${ms(s.threads[t].ms.median)} ms`).join(', ');
+    const b = threads.reduce((x, t) => (s.threads[t].ms.median < s.threads[x].ms.median ? t : x), '1');
+    out.push(`- In parallel (workers, ${P.cores} cores, ${P.date ? `${P.date.slice(0, 16).replace('T', ' ')} UTC, ` : ''}load average ${P.load_average_at_start[0]}), 1920×1080 ${mode}, the whole frame: ` +
+             `1 thread ${ms(s.threads['1'].ms.median)} ms, ${line}; target ${goal} ms ${target(s.threads[b].ms.median, goal, 'lower')}.`);
+  }
+  const one = P.page.find((x) => x.threads === 1), many = P.page.find((x) => x.threads > 1) || P.page[P.page.length - 1];
+  out.push(`- The page (1024×512, 512 rays, textured), cast to image put: **${ms(many.latency_ms.median)} ms** with ${many.threads} threads ` +
+           `(alone ${ms(one.latency_ms.median)} ms), target ${PAGE_PARALLEL_TARGET_MS} ms ${target(many.latency_ms.median, PAGE_PARALLEL_TARGET_MS, 'lower')}; ` +
+           `the main thread's share ${ms(many.main_ms.median)} ms, target ${PAGE_MAIN_TARGET_MS} ms ${target(many.main_ms.median, PAGE_MAIN_TARGET_MS, 'lower')}.`);
+  const auto = P.auto.find((x) => x.threads > 1) || P.auto[P.auto.length - 1];
+  out.push(`- At device pixel ratio 3 with scale=auto: ${num(auto.fps, 1)} fps, settled at ${auto.scale} % (${auto.canvas.join('×')}).`);
+  return out;
+}
 
 function markdown(r) {
   const h = headline(r);
@@ -431,6 +525,7 @@ function markdown(r) {
     }
     p('![precision against map size](charts/precision.svg)');
   }
+  if (r.parallel) parallelSection(r, p);
 
   // allocation
   const al = r.allocation;

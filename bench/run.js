@@ -10,6 +10,8 @@
 //                                   bench/results/quick.json only
 //   npm run bench -- --no-build     reuse bench/page/js/bench.js
 //   npm run bench -- --report-only  regenerate docs and charts from latest.json
+//   npm run bench -- --parallel-only  only the frames-in-parallel stage (builds the
+//                                   page), merged into latest.json, then the docs
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -22,6 +24,7 @@ const args = process.argv.slice(2);
 const QUICK = args.includes('--quick');
 const NO_BUILD = args.includes('--no-build');
 const REPORT_ONLY = args.includes('--report-only');
+const PARALLEL_ONLY = args.includes('--parallel-only');
 
 const T0 = Date.now();
 const elapsed = () => `${((Date.now() - T0) / 1000).toFixed(1)} s`;
@@ -37,6 +40,8 @@ const FULL = {
   longRays: 600, allocFrames: 64, allocRepeats: 2,
   bigSizes: [250, 1000, 3000], bigSamples: 7, bigMinMs: 20, pageMs: 3000,
   precisionSizes: [16, 64, 256, 1024, 4096, 16384, 65536], precisionMinMs: 20, precisionSamples: 5,
+  parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
+  parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -48,6 +53,8 @@ const QUICKCFG = {
   longRays: 120, allocFrames: 16, allocRepeats: 1,
   bigSizes: [250, 1000], bigSamples: 3, bigMinMs: 8, pageMs: 1500,
   precisionSizes: [16, 4096, 65536], precisionMinMs: 8, precisionSamples: 2,
+  parallelSizes: [[640, 320], [1920, 1080]],
+  parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 // the registries' lists, read from the bench page (raycaster.cast.registry,
@@ -219,6 +226,9 @@ async function measure() {
     log(`stage 11/${STAGES}: the page itself (1024x512, 512 rays, whole rAF callback) ...`);
     results.page_frames = await pageFrames(browser);
     for (const f of results.page_frames) log(`  ${f.label}: ${f.ms.median.toFixed(2)} ms/frame, ${f.fps.toFixed(1)} fps`);
+    log(`stage 11/${STAGES}: frames in parallel (workers), the page's share, the render scale ...`);
+    results.parallel = await parallelFrames(browser);
+    results.parallel.date = new Date().toISOString();
     results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
   } catch (e) {
     console.error(`bench: ${e.stack || e.message}`);
@@ -362,6 +372,127 @@ async function pageFrames(browser) {
   return out;
 }
 
+/** Serves the built page (resources/public) on a free port, cross-origin
+ *  isolated when `isolated` (COOP/COEP: SharedArrayBuffer allowed). */
+function pageServer(isolated) {
+  const http = require('http');
+  const { sendFile, requestPath, listen } = require('../script/serve');
+  const pub = path.join(root, 'resources', 'public');
+  return listen(http.createServer((req, res) => {
+    if (isolated) {
+      res.setHeader('Cross-Origin-Opener-Policy', 'same-origin');
+      res.setHeader('Cross-Origin-Embedder-Policy', 'require-corp');
+    }
+    sendFile(res, pub, requestPath(req));
+  }), 0);
+}
+
+/** Frames in parallel (raycaster.parallel), each figure beside its one-thread
+ *  value of the same run: whole frames by size and threads
+ *  (raycaster.parallel/bench_frames: cast, draw, put), the two ways strips
+ *  reach the canvas, the page at 1024x512 with and without workers (from
+ *  the start of the cast to the image put, and the main thread's share), and
+ *  the page at device pixel ratios 1-3, the last with scale=auto. */
+async function parallelFrames(browser) {
+  const out = { cores: os.cpus().length, load_average_at_start: os.loadavg().map((x) => +x.toFixed(2)),
+                frames: CFG.parallelFrames, warm: CFG.parallelWarm };
+  const plain = await pageServer(false), isolated = await pageServer(true);
+  const at = (srv) => `http://127.0.0.1:${srv.address().port}/`;
+  try {
+    const page = await browser.newPage();
+    page.setDefaultTimeout(600000);
+    page.on('pageerror', (e) => console.error(`page error: ${e.message}`));
+    await page.setViewport({ width: 1280, height: 1000, deviceScaleFactor: 1 });
+    let loads = 0;
+    const open = async (u, srv = plain) => {
+      // a fresh document each time (a new query; only the fragment differing would not reload)
+      await page.goto(`${at(srv)}?load=${++loads}${u}`);
+      await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+    };
+    // a page that draws nothing of its own while frames are timed: one thread, a tiny view
+    await open('#threads=1&scale=25&rays=16');
+    out.hardware_concurrency = await page.evaluate(() => navigator.hardwareConcurrency);
+    const frames = (w, h, t, mode, blit = 'transfer') => page.evaluate(
+      (a) => raycaster.parallel.bench_frames(...a).then((r) => ({ ...r, ms: Array.from(r.ms), main: Array.from(r.main),
+                                                                   draw: Array.from(r.draw || []) })),
+      [w, h, t, CFG.parallelFrames, CFG.parallelWarm, mode, blit]);
+    out.sizes = [];
+    for (const [w, h] of CFG.parallelSizes) {
+      for (const mode of ['textured', 'flat']) {
+        if (mode === 'flat' && w !== 1920) continue;
+        const row = { width: w, height: h, mode, threads: {} };
+        for (const t of CFG.parallelThreads) {
+          const r = await frames(w, h, t, mode);
+          row.threads[t] = { ms: summary(r.ms), main_ms: summary(r.main), draw_ms: summary(r.draw), blit: r.blit };
+        }
+        const one = row.threads[1].ms.median;
+        for (const t of CFG.parallelThreads) row.threads[t].speedup = one / row.threads[t].ms.median;
+        out.sizes.push(row);
+        log(`  ${mode} ${w}x${h}: ` + CFG.parallelThreads.map((t) =>
+          `${t} thread${t > 1 ? 's' : ''} ${row.threads[t].ms.median.toFixed(2)} ms (x${row.threads[t].speedup.toFixed(2)})`).join(', '));
+      }
+    }
+    // the strips' way to the canvas: transferred buffers against one shared buffer (copied before the put)
+    await open('#threads=1&scale=25&rays=16', isolated);
+    const isolatedOk = await page.evaluate(() => self.crossOriginIsolated === true);
+    out.blit = { isolated: isolatedOk, width: 1920, height: 1080, threads: 2, mode: 'textured' };
+    for (const blit of ['transfer', 'shared']) {
+      const r = await frames(1920, 1080, 2, 'textured', blit);
+      out.blit[blit] = { ms: summary(r.ms), main_ms: summary(r.main), draw_ms: summary(r.draw), used: r.blit };
+    }
+    log(`  blit at 1920x1080, 2 threads: transfer ${out.blit.transfer.ms.median.toFixed(2)} ms ` +
+        `(main ${out.blit.transfer.main_ms.median.toFixed(2)}), shared ${out.blit.shared.ms.median.toFixed(2)} ms ` +
+        `(main ${out.blit.shared.main_ms.median.toFixed(2)}; ${out.blit.shared.used})`);
+
+    // the page itself, turning, textured (the default), 512 rays
+    const pageRun = async (fragment, dpr) => {
+      await page.setViewport({ width: 1280, height: 1000, deviceScaleFactor: dpr });
+      await open(`#rays=512&${fragment}`);
+      await page.focus('#view');
+      await page.keyboard.down('KeyD');
+      await new Promise((r) => setTimeout(r, 1500)); // workers up, JIT warm, the auto scale settled
+      const before = await page.evaluate(() => raycaster.main.frames_drawn());
+      const t0 = Date.now();
+      await new Promise((r) => setTimeout(r, CFG.pageMs));
+      const [after, main, lat, s] = await page.evaluate(() => [raycaster.main.frames_drawn(),
+        Array.from(raycaster.main.frame_times()), Array.from(raycaster.main.frame_latencies()),
+        raycaster.main.debug_state()]);
+      const elapsed = Date.now() - t0;
+      await page.keyboard.up('KeyD');
+      const n = Math.max(1, Math.min(main.length, after - before));
+      return { fragment, dpr, canvas: s.render.canvas, scale: s.render.scale, threads: s.render.threads,
+               rays: s.rays, frames: after - before, fps: (after - before) / (elapsed / 1000),
+               latency_ms: summary(lat.slice(-n)), main_ms: summary(main.slice(-n)),
+               hud: await page.$eval('#hud', (e) => e.textContent) };
+    };
+    out.page = [];
+    for (const threads of ['1', 'auto']) {
+      const r = await pageRun(`threads=${threads}&scale=100`, 1);
+      out.page.push(r);
+      log(`  page 1024x512, threads=${threads} (${r.threads}): ${r.latency_ms.median.toFixed(2)} ms cast to put, ` +
+          `main thread ${r.main_ms.median.toFixed(2)} ms, ${r.fps.toFixed(1)} fps`);
+    }
+    out.dpr = [];
+    for (const dpr of [1, 2, 3]) {
+      for (const threads of ['1', 'auto']) {
+        const r = await pageRun(`threads=${threads}&scale=100`, dpr);
+        out.dpr.push(r);
+        log(`  page at ratio ${dpr} (${r.canvas.join('x')}), threads=${threads}: ${r.latency_ms.median.toFixed(2)} ms, ${r.fps.toFixed(1)} fps`);
+      }
+    }
+    out.auto = [];
+    for (const threads of ['1', 'auto']) {
+      const r = await pageRun(`threads=${threads}&scale=auto`, 3);
+      out.auto.push(r);
+      log(`  page at ratio 3, scale=auto, threads=${threads}: settled at ${r.scale} % (${r.canvas.join('x')}), ` +
+          `${r.latency_ms.median.toFixed(2)} ms, ${r.fps.toFixed(1)} fps`);
+    }
+    await page.close();
+  } finally { plain.close(); isolated.close(); }
+  out.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
+  return out;
+}
+
 /** Renders the grazing view once per method with the CLI into `dir`; returns the files. */
 function grazingPictures(dir) {
   fs.mkdirSync(dir, { recursive: true });
@@ -383,6 +514,20 @@ async function main() {
   let results;
   if (REPORT_ONLY) {
     results = JSON.parse(fs.readFileSync(latest, 'utf8'));
+  } else if (PARALLEL_ONLY) {
+    results = JSON.parse(fs.readFileSync(latest, 'utf8'));
+    if (!NO_BUILD) { log('compiling the page and its worker (build/app.edn, build/worker.edn) ...'); require('../script/build').build(['app']); }
+    const { launch } = require('../script/chromium');
+    const browser = await launch(['--disable-renderer-backgrounding', '--disable-background-timer-throttling',
+                                  '--disable-backgrounding-occluded-windows']);
+    try {
+      log(`stage 11/${STAGES}: frames in parallel (workers), the page's share, the render scale ...`);
+      results.parallel = await parallelFrames(browser);
+    } finally { await browser.close(); }
+    results.parallel.date = new Date().toISOString();
+    results.parallel.git = { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') };
+    if (!QUICK) fs.writeFileSync(latest, JSON.stringify(results, null, 1) + '\n');
+    log(QUICK ? 'quick: latest.json left alone' : `merged into ${path.relative(root, latest)}`);
   } else {
     results = await measure();
     results.wall_time_s = +((Date.now() - T0) / 1000).toFixed(1);
@@ -393,9 +538,11 @@ async function main() {
   }
   const report = require('./report');
   const headline = report.headline(results);
-  log(`stage 12/${STAGES}: the grazing view once per method (npm run render) ...`);
-  const grazingDir = QUICK ? fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-grazing-')) : path.join(root, 'docs', 'charts');
-  for (const f of grazingPictures(grazingDir)) log(`  wrote ${path.relative(root, f)}`);
+  if (!PARALLEL_ONLY) {
+    log(`stage 12/${STAGES}: the grazing view once per method (npm run render) ...`);
+    const grazingDir = QUICK ? fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-grazing-')) : path.join(root, 'docs', 'charts');
+    for (const f of grazingPictures(grazingDir)) log(`  wrote ${path.relative(root, f)}`);
+  }
   if (QUICK) {
     console.log(report.headlineText(headline));
     log('quick run: docs/bench.md, the charts, latest.json and README left alone');

@@ -358,6 +358,16 @@ check('render: --rays, --minimap, --out -', () => {
   assert.deepEqual(pa.pixel(150, 50), pb.pixel(150, 50), 'the view outside the minimap is unchanged');
 });
 
+check('render --scale 50: the frame drawn at half the size, each pixel repeated 2x2', () => {
+  const args = ['render', '--map', courtyard, '--angle', '20', '--textures', 'on', '--floor', 'textured'];
+  const half = decodePng(ok([...args, '--width', '48', '--height', '30', '--out', '-'], { binary: true }));
+  const big = decodePng(ok([...args, '--width', '96', '--height', '60', '--scale', '50', '--out', '-'], { binary: true }));
+  assert.deepEqual([big.width, big.height], [96, 60]);
+  for (let y = 0; y < 60; y++) {
+    for (let x = 0; x < 96; x++) assert.deepEqual(big.pixel(x, y), half.pixel(x >> 1, y >> 1), `pixel ${x},${y}`);
+  }
+});
+
 // The golden picture: a fixed textured pose, compared pixel by pixel (decoded,
 // so a different PNG encoder or compression level does not matter).
 const GOLDEN = path.join('e2e', 'golden', 'courtyard-textured-160x80.png');
@@ -473,6 +483,9 @@ const badCases = [
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--pos', '0,0'], /--pos: .*inside a wall/],
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--textures', 'maybe'], /--textures: unknown textures "maybe"; expected one of on, off/],
   [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--floor', 'carpet'], /--floor: unknown floor "carpet"; expected one of textured, flat/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--scale', '10'], /--scale: 10 is too small/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--scale', 'auto'], /--scale: expected a whole number/],
+  [['render', '--map', courtyard, '--out', path.join(tmp, 'x.png'), '--width', '64', '--scale', '25', '--rays', '20'], /--rays: 20 is more than the 16 columns drawn at --scale 25/],
   [['cast', '--map', courtyard, '--textures', 'on'], /unknown option "--textures"/],
   [['frobnicate'], /unknown command "frobnicate"/],
 ];

@@ -9,7 +9,8 @@
 //   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
 // a line per engine.
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output;
-// E2E_ONLY=<regexp> runs only the checks whose names match.
+// E2E_ONLY=<regexp> runs only the checks whose names match (and the first,
+// which opens the page the others share).
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -33,10 +34,20 @@ const courtyard = fs.readFileSync(path.join(root, 'resources', 'maps', 'courtyar
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-/** Resolves after `n` animation frames of the page. */
+/** Resolves after `n` animation frames of the page in which it also drew `n`
+ *  frames (with workers a frame may take more than one animation frame: the
+ *  last one drawn then started after whatever the caller changed before). */
 const frames = (page, n = 3) => page.evaluate((n) => new Promise((resolve) => {
-  const step = (k) => (k <= 0 ? resolve() : requestAnimationFrame(() => step(k - 1)));
-  step(n);
+  const drawn = () => (window.raycaster && raycaster.main && raycaster.main.frames_drawn
+    ? raycaster.main.frames_drawn() : null);
+  const start = drawn();
+  let k = 0;
+  const step = () => {
+    k++;
+    const d = drawn();
+    if (k >= n && (start === null || d === null || d - start >= n)) resolve(); else requestAnimationFrame(step);
+  };
+  requestAnimationFrame(step);
 }), n);
 
 const state = (page) => page.evaluate(() => raycaster.main.debug_state());
@@ -170,13 +181,14 @@ async function runEngine(engine) {
   const results = [];
   const metrics = {};
   let page;
-  const check = async (name, fn) => {
-    if (ONLY && !ONLY.test(name)) return;
+  const check = async (name, fn, timeoutMs = CHECK_TIMEOUT_MS) => {
+    // the first check opens the page the others use: it always runs
+    if (ONLY && !ONLY.test(name) && results.length > 0) return;
     const t0 = Date.now();
     let timer;
     try {
       await Promise.race([fn(), new Promise((_, rej) => {
-        timer = setTimeout(() => rej(new Error(`timed out after ${CHECK_TIMEOUT_MS} ms`)), CHECK_TIMEOUT_MS);
+        timer = setTimeout(() => rej(new Error(`timed out after ${timeoutMs} ms`)), timeoutMs);
       })]);
       results.push({ name, ok: true });
       console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
@@ -198,7 +210,9 @@ async function runEngine(engine) {
     page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
 
     await check('page loads without console or page errors; canvas is 1024x512', async () => {
-      await page.goto(url, { waitUntil: 'load' });
+      // a fixed render scale: these checks measure the backing store (the
+      // auto scale follows the machine's load; its own checks are below)
+      await page.goto(url + '#scale=100', { waitUntil: 'load' });
       await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
       await frames(page, 5);
       const s = await state(page);
@@ -471,6 +485,22 @@ async function runEngine(engine) {
       return p;
     };
     const near = (a, b, eps) => Math.abs(a - b) <= eps;
+
+    await check('a new fragment is followed even when the page rewrites its own fragment before the hashchange event', async () => {
+      // the page writes its fragment at most every 250 ms from a frame: a
+      // frame can run between a navigation to #... and its hashchange event
+      // and replace the new fragment with the page's own; simulated here by
+      // doing that replaceState at once
+      await sleep(300);
+      const fov = (await state(page)).fov === 80 ? 81 : 80;
+      await page.evaluate((f) => {
+        const own = location.hash;
+        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}`;
+        history.replaceState(null, '', own);
+      }, fov);
+      await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: 5000 }, fov)
+        .catch(() => { throw new Error(`the navigation to fov=${fov} was lost`); });
+    });
 
     await check('the URL fragment follows the view, and a reload comes back to it', async () => {
       await holdKey(page, 'KeyD', 300);
@@ -898,6 +928,161 @@ async function runEngine(engine) {
     await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
       const p = await hostileProblems(server.address().port);
       assert(p.length === 0, p.join('\n'));
+    });
+
+    // ---- drawing workers and the render scale (raycaster.parallel, raycaster.scale)
+
+    /** Sets the page's view by its fragment and waits until `threads` threads drew
+     *  two frames of it. */
+    const showWith = async (p, fragment, threads) => {
+      await p.evaluate((f) => { location.hash = f; }, fragment);
+      await p.waitForFunction((t) => raycaster.main.debug_state().render.threads === t, { timeout: 10000 }, threads);
+      await frames(p, 3);
+    };
+
+    await check('workers: the picture equals the single-threaded one pixel for pixel (projections, textures, fog, floor, overlay; 1001 px wide)', async () => {
+      await page.setViewport({ ...VIEWPORT, width: 1025 });
+      await frames(page, 3);
+      const base = 'map=courtyard&pos=3.5,2.5&angle=17&fov=75&rays=333&scale=100';
+      const cases = [];
+      for (const projection of ['fan', 'plane', 'fisheye']) {
+        for (const [textures, floor, fog] of [[1, 'textured', 1], [1, 'textured', 0], [0, 'flat', 1], [0, 'textured', 0], [1, 'flat', 0]]) {
+          cases.push(`projection=${projection}&textures=${textures}&floor=${floor}&fog=${fog}`);
+        }
+      }
+      cases.push('projection=plane&method=march&step=0.25&overlay=1');
+      // Firefox compares a stated subset (the first case at 2, 3 and 4
+      // threads, a flat fisheye, the overlay): which strip draws which
+      // column is the same code in both engines, and the whole list twice
+      // would take npm test past its time budget
+      if (engine === 'firefox') cases.splice(1, cases.length - 2, 'projection=fisheye&textures=0&floor=flat&fog=1');
+      let compared = 0;
+      for (const [i, c] of cases.entries()) {
+        // 3 strips of a 1001-column frame everywhere; 2 and 4 on the first case
+        for (const threads of (i === 0 ? [2, 3, 4] : [3])) {
+          await showWith(page, `${base}&${c}&threads=1`, 1);
+          const size = await page.evaluate(() => {
+            const v = document.getElementById('view');
+            window.__single = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
+            return [v.width, v.height];
+          });
+          assert(size[0] === 1001, `canvas ${size}, expected 1001 px wide`);
+          await showWith(page, `${base}&${c}&threads=${threads}`, threads);
+          const diff = await page.evaluate(() => {
+            const v = document.getElementById('view');
+            const d = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
+            const a = window.__single;
+            if (a.length !== d.length) return `size ${a.length / 4} vs ${d.length / 4} pixels`;
+            for (let i = 0; i < d.length; i++) {
+              if (a[i] !== d[i]) {
+                const px = i >> 2;
+                return `first different pixel (${px % v.width}, ${Math.floor(px / v.width)}): ` +
+                  `${Array.from(a.slice(px * 4, px * 4 + 4))} alone, ${Array.from(d.slice(px * 4, px * 4 + 4))} with workers`;
+              }
+            }
+            return null;
+          });
+          assert(diff === null, `${c}, ${threads} threads, ${size[0]}x${size[1]}: ${diff}`);
+          compared++;
+        }
+      }
+      console.log(`       ${compared} pictures compared, each ${1001} px wide`);
+      await showWith(page, `${base}&threads=auto`, await page.evaluate(() => (navigator.hardwareConcurrency >= 2 ? Math.min(8, navigator.hardwareConcurrency) : 1)));
+      await page.setViewport(VIEWPORT);
+      await frames(page, 3);
+    }, 180000);
+
+    await check('workers: the HUD says the threads and the scale; #threads=1 draws alone, #scale=50 halves the backing store', async () => {
+      const errs = [];
+      const p = await openPage(url + '#threads=1&scale=100', errs);
+      try {
+        await frames(p, 3);
+        let s = await state(p);
+        assert(s.render.threads === 1 && s.render.canvas[0] === 1024, `render ${JSON.stringify(s.render)}`);
+        // the HUD's statistics are renewed every 500 ms of frame time (raycaster.hud): wait for
+        // the first window rather than read it a few frames after the load
+        await p.waitForFunction(() => /scale 100%\s+1 thread$/m.test(document.getElementById('hud').textContent.split('\n')[0]),
+          { timeout: 5000, polling: 50 }).catch(() => {});
+        assert(/scale 100%\s+1 thread$/m.test(await p.$eval('#hud', (e) => e.textContent.split('\n')[0])),
+          `HUD ${await p.$eval('#hud', (e) => e.textContent)}`);
+        assert((await flat(p, () => picture(p))).wallShare > 0.5, 'threads=1: no walls drawn');
+        await showWith(p, 'threads=2&scale=50', 2);
+        s = await state(p);
+        const size = await p.$eval('#view', (c) => ({ cw: c.clientWidth, ch: c.clientHeight, w: c.width, h: c.height }));
+        assert(size.cw === 1024 && size.w === 512 && size.h === 256, `scale=50: ${JSON.stringify(size)}`);
+        await sleep(600); // the HUD's statistics change twice a second
+        const hud = await p.$eval('#hud', (e) => e.textContent);
+        assert(/scale 50%\s+2 threads/.test(hud), `HUD ${hud}`);
+        assert((await flat(p, () => picture(p))).wallShare > 0.5, 'scale=50 with workers: no walls drawn');
+        assert(errs.length === 0, errs.join('\n'));
+      } finally { await p.close(); }
+    });
+
+    await check('workers: without Worker, or with a worker that fails, the page draws alone, says 1 thread, logs no error', async () => {
+      const scripts = {
+        'no Worker': null,
+        'a worker script that throws': 'throw new Error("worker test: broken on purpose");',
+        'a worker that fails a frame': 'postMessage({ready: true}); onmessage = (e) => postMessage({id: e.data.id, error: "broken on purpose"});',
+      };
+      for (const [label, body] of Object.entries(scripts)) {
+        const errs = [];
+        const p = await browser.newPage();
+        try {
+          await p.setViewport(VIEWPORT);
+          p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
+          p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
+          // the page's workers run `body` instead of js/worker.js
+          await p.evaluateOnNewDocument((body) => {
+            if (body === null) { delete window.Worker; return; }
+            const W = window.Worker;
+            window.Worker = class extends W {
+              constructor(u, o) { super(URL.createObjectURL(new Blob([body], { type: 'text/javascript' })), o); }
+            };
+          }, body);
+          await p.goto(url + '#threads=2&scale=100', { waitUntil: 'load' });
+          await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+          await frames(p, 10);
+          await sleep(600);
+          await frames(p, 3);
+          const s = await state(p);
+          assert(s.render.threads === 1, `${label}: ${JSON.stringify(s.render)}`);
+          assert(body === null || s.render.broken, `${label}: the pool is not marked broken: ${JSON.stringify(s.render)}`);
+          const hud = await p.$eval('#hud', (e) => e.textContent);
+          assert(/1 thread$/m.test(hud.split('\n')[0]), `${label}: HUD ${hud}`);
+          const f0 = s.frames;
+          await frames(p, 5);
+          assert((await state(p)).frames >= f0 + 5, `${label}: the page stopped drawing`);
+          assert((await flat(p, () => picture(p))).wallShare > 0.5, `${label}: no walls drawn`);
+          assert(errs.length === 0, `${label}: ${errs.join('\n')}`);
+        } finally { await p.close(); }
+      }
+    });
+
+    await check('the auto scale: a frame far over its budget lowers the backing store, the HUD says auto', async () => {
+      const errs = [];
+      // a 4x device pixel ratio from the start: 4096x2048 at 100 %, far over the
+      // 10 ms budget on any machine this runs on
+      const p = await browser.newPage();
+      try {
+        p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
+        p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
+        await p.setViewport({ ...VIEWPORT, deviceScaleFactor: 4 });
+        await p.goto(url + '#scale=auto&threads=1', { waitUntil: 'load' });
+        await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+        await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: 15000 });
+        // one evaluate: no frame in between may resize the canvas
+        const [scale, size] = await p.evaluate(() => {
+          const c = document.getElementById('view');
+          return [raycaster.main.debug_state().render.scale,
+                  { cw: c.clientWidth, w: c.width, dpr: window.devicePixelRatio }];
+        });
+        assert(size.dpr === 4 && size.w < 4096 && size.w === Math.round(4 * 1024 * scale / 100),
+          `scale ${scale}: ${JSON.stringify(size)}`);
+        await sleep(600);
+        const hud = await p.$eval('#hud', (e) => e.textContent);
+        assert(/scale \d+% auto/.test(hud), `HUD ${hud}`);
+        assert(errs.length === 0, errs.join('\n'));
+      } finally { await p.close(); }
     });
 
     await check('no console errors or page errors during the session', async () => {

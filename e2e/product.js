@@ -99,7 +99,9 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
 
   // --- touch ------------------------------------------------------------------
   await check('phone: a touch on the minimap walks (it draws walls only in the Edit walls mode)', async () => {
-    const page = await open(SIZES[0], 'map=maze&pos=1.5,1.5&angle=0');
+    // scale=100: the auto render scale would resize the canvas (and the minimap's
+    // cells with it) between reading the layout and tapping it
+    const page = await open(SIZES[0], 'map=maze&pos=1.5,1.5&angle=0&scale=100');
     try {
       const s0 = await state(page);
       const m = s0.minimap;
@@ -202,8 +204,9 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
   });
 
   // --- fullscreen ----------------------------------------------------------------
-  await check('F puts the view full screen (HUD inside, device pixels kept); F leaves', async () => {
-    const page = await open({ width: 1280, height: 800 });
+  await check('F puts the view full screen (HUD inside, device pixels kept at scale=100); F leaves', async () => {
+    // scale=100: the auto render scale (raycaster.scale) may draw fewer pixels than the device has
+    const page = await open({ width: 1280, height: 800 }, 'scale=100');
     try {
       await page.focus('#view');
       await page.keyboard.press('KeyF');

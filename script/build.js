@@ -5,10 +5,16 @@ const path = require('path');
 
 const root = path.join(__dirname, '..');
 
-/** Compiles the named builds; throws when the compiler fails. The page
- *  (`app`) comes with the Lab's bundle (`lab`) and its files (script/lab-assets.js). */
+/** The builds to compile for `names`: the page (`app`) always with its
+ *  drawing worker (`worker`, build/worker.edn), which it loads as js/worker.js,
+ *  and the Lab's bundle (`lab`) and its files (script/lab-assets.js). */
+function expand(names) {
+  return [...new Set(names.flatMap((n) => (n === 'app' ? ['app', 'worker', 'lab'] : [n])))];
+}
+
+/** Compiles the named builds; throws when the compiler fails. */
 function build(names) {
-  if (names.includes('app') && !names.includes('lab')) names = [...names, 'lab'];
+  names = expand(names);
   const r = spawnSync(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...names],
                       { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
   const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');

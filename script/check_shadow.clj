@@ -87,7 +87,24 @@
 (doseq [root (vals (:dev-http shadow))]
   (check! (.isDirectory (io/file root)) (str ":dev-http serves " root ", which does not exist")))
 
-(doseq [[build cfg] (:builds shadow)]
+(defn worker-build?
+  "A :browser build whose every module is a :web-worker: not loaded by the
+  page but by raycaster.parallel, at the URL the app build defines for it."
+  [cfg]
+  (and (seq (:modules cfg)) (every? :web-worker (vals (:modules cfg)))))
+
+(doseq [[build cfg] (:builds shadow)
+        :when (and (= :browser (:target cfg)) (worker-build? cfg))]
+  (doseq [[m {:keys [init-fn]}] (:modules cfg)]
+    (check! init-fn (str "build " build ": module " m " has no :init-fn"))
+    (when init-fn (check-fn! build init-fn))
+    (let [url (str (:asset-path cfg) "/" (name m) ".js")]
+      (check! (some #(= url (get-in % [:closure-defines 'raycaster.parallel/worker-url])) (vals (:builds shadow)))
+              (str "build " build ": no build sets raycaster.parallel/worker-url to " url))))
+  (output-path! build (:output-dir cfg)))
+
+(doseq [[build cfg] (:builds shadow)
+        :when (not (and (= :browser (:target cfg)) (worker-build? cfg)))]
   (case (:target cfg)
     :browser
     (do (doseq [[m {:keys [init-fn]}] (:modules cfg)]

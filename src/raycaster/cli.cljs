@@ -157,6 +157,8 @@
                             :parse-fn (one-of "textures" [:on :off]))
                        (opt nil "--floor F" "textured | flat floor and ceiling (default textured)"
                             :parse-fn (one-of "floor" [:textured :flat]))
+                       (opt nil "--scale P" "render scale, percent, 25 to 100: draw at P % of W x H, upscaled (default 100)"
+                            :parse-fn a-whole-number :validate (in-range 25 100))
                        (opt nil "--minimap" "draw the top-down map with the rays in the corner")
                        (opt nil "--out FILE" "the PNG file to write, - for stdout (required)"
                             :parse-fn (value identity))
@@ -508,14 +510,21 @@ options:
         _ (when (> (* w h) max-pixels)
             (fail (str "--width, --height: " w "x" h " is " (* w h) " pixels, more than "
                        max-pixels)))
+        ;; the render scale: the frame is drawn at sw x sh and upscaled, as
+        ;; the page's canvas does
+        pct (:scale opts 100)
+        sw (max 1 (js/Math.round (/ (* w pct) 100)))
+        sh (max 1 (js/Math.round (/ (* h pct) 100)))
         n (if-let [n (:rays opts)]
-            (if (> n w) (fail (str "--rays: " n " is more than --width " w)) n)
-            w)
+            (cond (> n w) (fail (str "--rays: " n " is more than --width " w))
+                  (> n sw) (fail (str "--rays: " n " is more than the " sw " columns drawn at --scale " pct))
+                  :else n)
+            sw)
         _ (check-march! n grid copts)
-        fb (pixels/framebuffer w h)
+        fb (pixels/framebuffer sw sh)
         rays (cast/ray-buffer n)
         ;; the floor follows one direction per pixel column, as in the page
-        cols (if (= n w) rays (camera/aim! (cast/ray-buffer w) camera projection))]
+        cols (if (= n sw) rays (camera/aim! (cast/ray-buffer sw) camera projection))]
     (camera/cast-view! rays grid camera projection copts)
     (view/draw-view! fb rays {:textured-walls? (not= :off (:textures opts))
                                 :textured-floor? (not= :flat (:floor opts))
@@ -523,7 +532,8 @@ options:
     (when (:minimap opts)
       (minimap/draw-minimap! fb grid rays (:pos camera)))
     (let [^js img (PNG. #js {:width w :height h})
-          _ (.set (.-data img) (.-bytes ^pixels/Framebuffer fb))
+          ^pixels/Framebuffer fb (if (= [sw sh] [w h]) fb (pixels/upscale fb w h))
+          _ (.set (.-data img) (.-bytes fb))
           bytes (.write (.-sync PNG) img png-options)]
       (if (= out "-")
         (.write js/process.stdout bytes)

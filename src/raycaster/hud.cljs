@@ -15,7 +15,8 @@
 (defn add-frame
   "Statistics `st` with one more frame at time `ts` (ms, the frame's
   requestAnimationFrame time) and its timings `sample` (ms per stage, and
-  `:error-px` `:error-texels`, shown as the last frame's). Once `window-ms`
+  `:error-px` `:error-texels` `:scale` `:threads`, shown as the last
+  frame's). Once `window-ms`
   has passed since the window began, `:shown` becomes the window's averages
   and `:fps` its frame rate (frames per second) and a new window begins."
   [{:keys [frames stats-ts acc] :as st} ts sample]
@@ -26,7 +27,10 @@
              :shown (-> (update-vals acc #(/ % n))
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
                                :error-px (:error-px sample)
-                               :error-texels (:error-texels sample))))
+                               :error-texels (:error-texels sample)
+                               ;; the render scale and the threads: the last frame's
+                               :scale (:scale sample)
+                               :threads (:threads sample))))
       (assoc st :frames n :acc acc))))
 
 (defn restart

@@ -13,12 +13,14 @@
             [raycaster.maps :as maps]
             [raycaster.lab.loader :as lab]
             [raycaster.meter :as meter]
+            [raycaster.parallel :as parallel]
             [raycaster.player]
             [raycaster.render.minimap :as minimap]
-            [raycaster.render.overlay :as overlay]
+            [raycaster.render.frame :as frame]
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
             [raycaster.share :as share]
+            [raycaster.scale :as scale]
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
             [raycaster.state.explain :as explain-state]
@@ -40,6 +42,7 @@
 ;; frames: the ring of frame times and their count (for the benchmark), the
 ;; last frame's timestamp and duration, the HUD's statistics (raycaster.hud)
 (defonce frame-log (js/Float64Array. 240))
+(defonce latency-log (js/Float64Array. 240))
 (defonce frame-count (atom 0))
 (defonce frame-clock (atom {:last-ts nil :prev-ms 0}))
 (defonce hud-stats (atom hud/empty-stats))
@@ -70,6 +73,12 @@
         v (f)]
     (swap! work-log update k #(max (or % 0) (- (js/performance.now) t0)))
     v))
+;; the drawing workers (raycaster.parallel) and the render scale (raycaster.scale):
+;; the pool, how strips reach the canvas, the auto scale's controller, the scale
+;; the canvas has now, what the last callback drew, the posting callback's time,
+;; how many threads drew the last frame
+(defonce render-pool (atom {:pool nil :blit :transfer :auto (scale/controller) :canvas-scale nil
+                            :drawn nil :posting-ms 0 :drew-threads 1}))
 
 (def key-actions
   "KeyboardEvent.code to the action it holds down."
@@ -103,10 +112,11 @@
     (when (not= (nil? msg) (.-hidden e)) (set! (.-hidden e) (nil? msg)))))
 
 (defn- fit-canvas!
-  "Gives the canvas a backing store of its CSS size times devicePixelRatio;
-  returns [width height] in device pixels."
-  [^js canvas]
-  (let [dpr (or js/window.devicePixelRatio 1)
+  "Gives the canvas a backing store of its CSS size times devicePixelRatio
+  (times the render scale `k`, 0..1, default 1: the canvas upscales it);
+  returns [width height] in backing-store pixels."
+  [^js canvas & [k]]
+  (let [dpr (* (or js/window.devicePixelRatio 1) (or k 1))
         w (max 1 (js/Math.round (* dpr (.-clientWidth canvas))))
         h (max 1 (js/Math.round (* dpr (.-clientHeight canvas))))]
     (when (or (not= w (.-width canvas)) (not= h (.-height canvas)))
@@ -197,12 +207,12 @@
            :link-msg (when msg {:msg msg :key (link-key s)}))))
 
 (defn- from-url!
-  "Sets the state to the view the URL fragment names. A map carried in the
-  fragment (raycaster.share) decodes asynchronously: until it is there the
-  page draws the defaults and writes no link (it would overwrite this one)."
-  []
-  (let [hash (str js/location.hash)
-        data (url/map-data hash)]
+  "Sets the state to the view URL fragment `hash` (with its #) names. A map
+  carried in the fragment (raycaster.share) decodes asynchronously: until
+  it is there the page draws the defaults and writes no link (it would
+  overwrite this one)."
+  [hash]
+  (let [data (url/map-data hash)]
     (cond
       (nil? data) (apply-url! hash {})
       (not (share/supported?))
@@ -351,11 +361,13 @@
 
 (defn- minimap-cell
   "The least size of a minimap cell, backing-store pixels, for state `s`:
-  `finger-css-px` on the screen in the Edit walls mode, else 1 (the map
-  fits its box)."
+  `finger-css-px` on the screen in the Edit walls mode (the backing store
+  has devicePixelRatio times the render scale pixels a CSS pixel), else 1
+  (the map fits its box)."
   [s]
   (if (:edit-walls? s)
-    (js/Math.ceil (* finger-css-px (or js/window.devicePixelRatio 1)))
+    (js/Math.ceil (* finger-css-px (or js/window.devicePixelRatio 1)
+                     (/ (or (:canvas-scale @render-pool) 100) 100)))
     1))
 
 (defn- show-editing!
@@ -366,48 +378,123 @@
     (when (not= on? (.contains (.-classList stage) "editing"))
       (.toggle (.-classList stage) "editing" on?))))
 
+(defn- log-frame!
+  "Records a drawn frame: `main-ms` of main-thread work, `latency-ms` from
+  the start of its cast to its image put, `pixel-ms` the work that grows
+  with its pixels (drawing and putting: the longest strip's drawing plus
+  the put, with workers), which the auto scale learns from (waiting for a
+  busy core does not shrink with the scale)."
+  [main-ms latency-ms pixel-ms]
+  ;; deliberate mutation: the rings of recent frame times
+  (aset frame-log (mod @frame-count (.-length frame-log)) main-ms)
+  (aset latency-log (mod @frame-count (.-length latency-log)) latency-ms)
+  (swap! frame-count inc)
+  (swap! render-pool update :auto scale/update-auto pixel-ms))
+
+(defn- put-minimap!
+  "Draws the minimap into the page's own framebuffer `fb` and puts only the
+  pixels it drew (the workers drew the rest of the canvas)."
+  [^js ctx s rays ^pixels/Framebuffer fb image]
+  (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]) 128 (minimap-cell s))
+  (doseq [[x y w h] (minimap/drawn-rects (.-width fb) (.-height fb) (:grid s) (get-in s [:player :pos])
+                                         (minimap-cell s))]
+    (.putImageData ctx image 0 0 x y w h)))
+
+(defn- strips-done!
+  "A frame's strips are back from the workers (raycaster.parallel): puts
+  them and the minimap, records the frame."
+  [pool ctx strips started {:keys [s rays fb image sample]}]
+  ;; the callback that posted the frame has returned: its time is known
+  (let [t0 (js/performance.now)
+        main-ms (:posting-ms @render-pool 0)]
+    (parallel/put! pool ctx strips)
+    (when-not (:explain? s) (put-minimap! ctx s rays fb image))
+    (let [t1 (js/performance.now)
+          main (+ main-ms (- t1 t0))]
+      (swap! render-pool assoc :drew-threads (:n @pool))
+      (log-frame! main (- t1 started) (+ (parallel/draw-ms strips) (- t1 t0)))
+      (swap! hud-stats hud/add-frame t1 (-> sample (dissoc :posted)
+                          (assoc :ms (- t1 started) :main-ms main :draw-ms (- t1 (:posted sample))
+                                 :threads (:n @pool)))))))
+
+(defn- pool-for!
+  "The worker pool that draws state `s`'s frames on `ctx`, started, kept or
+  stopped to follow the threads setting; nil when the page draws alone
+  (one thread, no Worker, or a pool that failed: it is kept, so that it is
+  not retried every frame)."
+  [s ctx]
+  (let [n (if (parallel/available?) (parallel/threads-for (:threads s) js/navigator.hardwareConcurrency) 1)
+        p (:pool @render-pool)]
+    (cond
+      (== n 1) (do (when p (parallel/stop! p) (swap! render-pool assoc :pool nil)) nil)
+      (and p (== n (:n @p))) (when-not (:broken @p) p)
+      ;; a new pool draws once its workers are up; until then the page does
+      :else (do (parallel/stop! p)
+                (swap! render-pool assoc :pool
+                       (parallel/start! n {:blit (:blit @render-pool)
+                                           :on-frame (fn [pool strips started info]
+                                                       (try (strips-done! pool ctx strips started info)
+                                                            (catch :default e
+                                                              (show-error! (str "The renderer stopped: " (ex-message e)))
+                                                              (js/console.error e))))}))
+                nil))))
+
 (defn- frame! [^js canvas ^js ctx ts]
   (let [{:keys [last-ts]} @frame-clock
         dt (if last-ts (/ (- ts last-ts) 1000) 0)
         t0 (js/performance.now)
-        [w h] (fit-canvas! canvas)
+        pct (scale/current (:scale @app) (:auto @render-pool))
+        [w h] (fit-canvas! canvas (/ pct 100))
+        _ (swap! render-pool assoc :canvas-scale pct)
         ;; take the pointers' pending turn and clear it in one step
         [in _] (swap-vals! pointers input/consume)
         s (swap! app #(-> % (state/set-max-rays w)
                           (state/tick (merge {:dt dt :keys @held}
                                              (input/intents in (:sensitivity %))))))
-        {:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
-        cam (state/camera s)
-        ;; with fog on, nothing past the fog is visible: rays stop there
-        opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
-        style (state/view-style s (:pos cam))
-        tc (js/performance.now)]
-    (camera/cast-view! rays (:grid s) cam (:projection s) opts)
-    (let [t1 (js/performance.now)
-          dda? (= registry/meter-reference (:method s))
-          ;; the meter's reference against itself needs no second cast
-          _ (if dda?
-              (.fill wrong 0)
-              (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method registry/meter-reference)))
-          error-px (if dda? 0 (meter/measure! rays ref wrong h))
-          error-texels (if dda? 0 (meter/texel-error rays ref))
-          t2 (js/performance.now)
-          floor-cols (when (:textured-floor? style)
-                       (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))]
-      (view/draw-view! fb rays (assoc style :columns floor-cols))
-      (when (:overlay? s) (overlay/tint-columns! fb wrong (state/ray-count s)))
-      (if (:explain? s)
-        (let [w (explained-walk s rays)]
-          (swap! app explain-state/sync-trace (:count w))
-          (when-let [c (get-in w [:ray :column])] (overlay/mark-column! fb c (state/ray-count s)))
-          (draw-topdown! @app w))
-        (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]) 128 (minimap-cell s)))
-      (.putImageData ctx image 0 0)
-      (let [t3 (js/performance.now)]
-        (swap! frame-clock assoc :last-ts ts)
-        ;; the HUD's frame time is the whole previous callback (known only at its end)
-        (swap! hud-stats hud/add-frame ts {:ms (:prev-ms @frame-clock 0) :cast-ms (- t1 tc) :draw-ms (- t3 t2)
-                         :error-px error-px :error-texels error-texels})))
+        pool (pool-for! s ctx)
+        ;; a frame still with the workers: this callback only moves the player
+        draw? (or (nil? pool) (not (parallel/busy? pool t0)))
+        pool (when (and pool (parallel/ready? pool t0)) pool)]
+    (when draw?
+      (let [{:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)
+            cam (state/camera s)
+            ;; with fog on, nothing past the fog is visible: rays stop there
+            opts {:method (:method s) :step (state/march-step s) :max-distance (state/max-distance s)}
+            style (state/view-style s (:pos cam))
+            tc (js/performance.now)]
+        (camera/cast-view! rays (:grid s) cam (:projection s) opts)
+        (let [t1 (js/performance.now)
+              dda? (= registry/meter-reference (:method s))
+              ;; the meter's reference against itself needs no second cast
+              _ (if dda?
+                  (.fill wrong 0)
+                  (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method registry/meter-reference)))
+              error-px (if dda? 0 (meter/measure! rays ref wrong h))
+              error-texels (if dda? 0 (meter/texel-error rays ref))
+              t2 (js/performance.now)
+              floor-cols (when (:textured-floor? style)
+                           (if (= (.-n ^cast/RayBuffer rays) w) rays (camera/aim! cols cam (:projection s))))
+              walk (when (:explain? s) (explained-walk s rays))
+              marks {:wrong (when (:overlay? s) wrong) :mark (get-in walk [:ray :column])}
+              sample {:cast-ms (- t1 tc) :error-px error-px :error-texels error-texels :scale pct}]
+          (when walk
+            (swap! app explain-state/sync-trace (:count walk))
+            (draw-topdown! @app walk))
+          (if (and pool
+                   (parallel/post! pool w h rays floor-cols style marks tc
+                                   {:s s :rays rays :fb fb :image image
+                                    :sample (assoc sample :posted (js/performance.now))}))
+            (swap! render-pool assoc :drawn {:posted true})
+            (do (frame/draw! fb rays (assoc style :columns floor-cols) marks)
+                (when-not walk (minimap/draw-minimap! fb (:grid s) rays (get-in s [:player :pos]) 128 (minimap-cell s)))
+                (.putImageData ctx image 0 0)
+                (let [t3 (js/performance.now)]
+                  (swap! render-pool assoc :drawn {:latency (- t3 tc) :pixel-ms (- t3 t2)} :drew-threads 1)
+                  ;; the main thread's time is the whole previous callback (known only at its end)
+                  (swap! hud-stats hud/add-frame ts
+                         (assoc sample :ms (- t3 tc) :main-ms (:prev-ms @frame-clock 0) :draw-ms (- t3 t2)
+                                :threads 1))))))))
+    (swap! frame-clock assoc :last-ts ts)
     (ui/sync! s)
     (write-url! s ts)
     (show-explain! (:explain? s))
@@ -417,25 +504,45 @@
           text (ui/hud-text s (:shown @hud-stats))]
       ;; the text changes twice a second (the stats), not every frame
       (when (not= text (.-textContent hud)) (set! (.-textContent hud) text)))
-    (let [full (- (js/performance.now) t0)]
-      ;; deliberate mutation: the ring of recent frame times
-      (aset frame-log (mod @frame-count (.-length frame-log)) full)
-      (swap! frame-count inc)
-      (swap! frame-clock assoc :prev-ms full))))
+    (let [full (- (js/performance.now) t0)
+          {:keys [posted latency pixel-ms]} (:drawn @render-pool)]
+      (swap! render-pool assoc :drawn nil)
+      (cond
+        posted (swap! render-pool assoc :posting-ms full)
+        latency (do (log-frame! full latency pixel-ms) (swap! frame-clock assoc :prev-ms full))))))
 
 (defn ^:export frames-drawn
   "How many frames the page has drawn since it loaded; for the benchmark."
   []
   @frame-count)
 
+(defn- ring [^js log]
+  (let [n (.-length log) c @frame-count]
+    (into-array (for [k (range (max 0 (- c n)) c)] (aget log (mod k n))))))
+
 (defn ^:export frame-times
-  "The durations, in ms, of the page's last frames (up to 240, oldest
-  first): each the whole requestAnimationFrame callback, from reading the
-  input to the HUD text, everything the page does per frame; for the
+  "The main thread's time, in ms, for each of the page's last drawn frames
+  (up to 240, oldest first): drawing alone, the whole requestAnimationFrame
+  callback, from reading the input to the HUD text; with workers, the
+  callback that cast and posted the frame plus putting its strips and the
+  minimap. For the benchmark."
+  []
+  (ring frame-log))
+
+(defn ^:export frame-latencies
+  "For each of the page's last drawn frames (up to 240, oldest first), the
+  ms from the start of its cast to its finished image being put; for the
   benchmark."
   []
-  (let [n (.-length frame-log) c @frame-count]
-    (into-array (for [k (range (max 0 (- c n)) c)] (aget frame-log (mod k n))))))
+  (ring latency-log))
+
+(defn ^:export set-blit
+  "How the workers' strips reach the canvas: \"transfer\" or \"shared\"
+  (raycaster.parallel; shared only where the page is cross-origin
+  isolated). Restarts the pool; for the benchmark."
+  [mode]
+  (parallel/stop! (:pool @render-pool))
+  (swap! render-pool assoc :pool nil :blit (keyword mode)))
 
 (defn- loop! [canvas ctx]
   (js/requestAnimationFrame
@@ -492,7 +599,16 @@
                          (box-on-page (js/document.getElementById "topdown") l))
               :explain {:on (:explain? s) :step (explain-state/shown-step s) :count (:count ex)
                         :column (get-in @explain-view [:walk :ray :column]) :tool (name (:tool s))
-                        :pinned (:pinned? ex)}})
+                        :pinned (:pinned? ex)}
+              :render (let [p (:pool @render-pool)]
+                        ;; the scale the canvas has now (the auto controller may
+                        ;; already have chosen the next frame's)
+                        {:scale (:canvas-scale @render-pool (scale/current (:scale s) (:auto @render-pool)))
+                         :scaleSetting (scale/setting-text (:scale s))
+                         :threads (:drew-threads @render-pool 1)
+                         :broken (some-> p deref :broken)
+                         :blit (some-> p deref :blit name)
+                         :canvas (when view [(.-width view) (.-height view)])})})
       (js/Object.defineProperty "mapText" #js {:get #(editor/map-text s) :enumerable true}))))
 
 (defn ^:export trace
@@ -871,12 +987,17 @@
     (swap! starts inc)
     (let [^js canvas (js/document.getElementById "view")
           ctx (.getContext canvas "2d")]
-      (when (nil? @app) (from-url!))
+      (when (nil? @app) (from-url! (str js/location.hash)))
       (mount-controls!)
       (listen-editor! canvas (js/document.getElementById "topdown"))
+      ;; the fragment navigated to is the event's, not location.hash: the
+      ;; page's own writer (`write-url!`, from a frame) may have replaced it
+      ;; between the navigation and this event
       (js/addEventListener "hashchange"
-                           (fn [_] (when (not= (subs js/location.hash 1) (:fragment @url-writer))
-                                     (from-url!))))
+                           (fn [^js e]
+                             (let [hash (.-hash (js/URL. (.-newURL e)))]
+                               (when (not= (subs hash 1) (:fragment @url-writer))
+                                 (from-url! hash)))))
       (listen-keys!)
       (js/addEventListener "blur" (fn [_] (reset! held #{})))
       (listen-pointers! canvas)

@@ -37,7 +37,9 @@
       :textures? true :floor :textured
       :edit-tile "#" :paint nil :edit-walls? false
       :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
-      :sensitivity 0.2 :error nil})))
+      :sensitivity 0.2 :error nil
+      ;; the render scale (raycaster.scale) and the drawing workers (raycaster.parallel)
+      :scale :auto :threads :auto})))
 
 (defn set-fov
   "State with the FOV set to `fov` degrees, clamped to the limits."
@@ -124,6 +126,26 @@
   "State with the floor switched between textured and flat."
   [state]
   (set-floor state (if (= :textured (:floor state)) :flat :textured)))
+
+(defn set-scale
+  "State drawing the view at render scale `v`: `:auto` (held to the frame
+  budget by raycaster.scale) or percent of the device pixels, rounded and
+  clamped to raycaster.scale/limits (25-100)."
+  [state v]
+  (cond
+    (= :auto v) (assoc state :scale :auto)
+    (and (number? v) (js/isFinite v)) (assoc state :scale (clamp 25 100 (js/Math.round v)))
+    :else state))
+
+(defn set-threads
+  "State drawing with `v` threads: `:auto` (as many as the cores suggest,
+  raycaster.parallel/auto-threads) or a count, rounded and clamped to 1-8
+  (1: the page draws alone)."
+  [state v]
+  (cond
+    (= :auto v) (assoc state :threads :auto)
+    (and (number? v) (js/isFinite v)) (assoc state :threads (clamp 1 8 (js/Math.round v)))
+    :else state))
 
 (def fog-distance
   "Where the fog is complete, map units: nothing further away is visible."

@@ -48,6 +48,14 @@
     :update #(state/set-floor %1 (keyword %2))}
    {:id "overlay" :label "Tint wrong columns" :kind :checkbox :value :overlay?
     :update #(assoc %1 :overlay? (boolean %2))}
+   {:id "scale" :label "Render scale" :kind :select
+    :options (cons "auto" (map str (range 100 24 -5)))
+    :value #(str (if (= :auto (:scale %)) "auto" (:scale %)))
+    :update #(state/set-scale %1 (if (= "auto" %2) :auto (js/parseInt %2 10)))}
+   {:id "threads" :label "Threads" :kind :select
+    :options (cons "auto" (map str (range 1 9)))
+    :value #(str (if (= :auto (:threads %)) "auto" (:threads %)))
+    :update #(state/set-threads %1 (if (= "auto" %2) :auto (js/parseInt %2 10)))}
    {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
     :value :map-name
     :update #(state/load-map %1 %2 (maps/text %2))}
@@ -210,8 +218,10 @@
   milliseconds per frame `:ms` (all), `:cast-ms` (the method's cast),
   `:draw-ms` (drawing and blit); `:error-px` the meter's worst column-height
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
-  error, texels. Two lines."
-  [state {:keys [fps ms cast-ms draw-ms error-px error-texels]}]
+  error, texels; when given, `:scale` the render scale drawn at (percent),
+  `:threads` how many threads drew, `:main-ms` the main thread's share of a
+  frame. Two lines."
+  [state {:keys [fps ms cast-ms draw-ms error-px error-texels scale threads main-ms]}]
   (str (str/join "  " (remove nil?
                               [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
                                (str "FOV " (js/Math.round (:fov state)) "°")
@@ -224,7 +234,11 @@
                                           (str " (" (.toPrecision used 2) " for speed)")))))
                                (name (:projection state))
                                (if (:textures? state) "textured" "flat")
-                               (str "floor " (name (:floor state)))]))
+                               (str "floor " (name (:floor state)))
+                               (when scale
+                                 (str "scale " (js/Math.round scale) "%" (when (= :auto (:scale state)) " auto")))
+                               (when threads (str threads (if (== 1 threads) " thread" " threads")))]))
        "\n"
        "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
+       (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))
        "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))

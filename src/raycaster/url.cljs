@@ -86,6 +86,10 @@
                              (let [xs (mapv read-number parts)]
                                (when (every? some? xs) xs)))))
          :expected "four numbers X,Y,DX,DY"}
+   :auto-int {:write (fn [v _] (if (= :auto v) "auto" (str v)))
+              :read (fn [s _] (cond (= "auto" s) :auto
+                                    (re-matches #"\d+" s) (js/parseInt s 10)))
+              :expected "auto or a whole number"}
    :text {:write (fn [s _] (str s))
           :read (fn [s _] s)
           :expected "text"}})
@@ -146,7 +150,10 @@
     :set #(explain-state/explain-column %1 %2 true)}
    {:name "at" :kind :int :get (fn [s] (explained s #(get-in % [:explain :step])))
     :set (fn [s k] (if (pos? k) (assoc-in s [:explain :step] k) s))}
-   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set explain-state/set-zoom}])
+   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set explain-state/set-zoom}
+   {:name "scale" :kind :auto-int :get :scale :set state/set-scale}
+   {:name "threads" :kind :auto-int :get :threads :set state/set-threads}])
+
 
 (def map-data-name
   "The fragment's name for the map itself (raycaster.share's encoding of

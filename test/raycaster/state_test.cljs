@@ -135,3 +135,17 @@
     (let [s (assoc s0 :fov 120 :projection :plane)]
       (is (<= state/fog-distance (+ 1e-9 (* (state/max-distance s) (js/Math.cos (/ js/Math.PI 3))))))))
   (is (= js/Infinity (state/max-distance (assoc s0 :fog? false))) "no fog: no limit"))
+
+(deftest scale-and-threads-are-clamped
+  (let [s (state/initial-state)]
+    (is (= :auto (:scale s)))
+    (is (= :auto (:threads s)))
+    (is (= 25 (:scale (state/set-scale s 3))))
+    (is (= 100 (:scale (state/set-scale s 250))))
+    (is (= 67 (:scale (state/set-scale s 66.6))))
+    (is (= :auto (:scale (state/set-scale (state/set-scale s 50) :auto))))
+    (is (= s (state/set-scale s js/NaN)) "not a number: unchanged")
+    (is (= s (state/set-scale s :half)))
+    (is (= 1 (:threads (state/set-threads s 0))))
+    (is (= 8 (:threads (state/set-threads s 64))))
+    (is (= s (state/set-threads s js/Infinity)))))

@@ -22,11 +22,14 @@
             [raycaster.lab.measure-test]
             [raycaster.lab.run-test]
             [raycaster.meter-test]
+            [raycaster.parallel-test]
+            [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
             [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
             [raycaster.render.view-test]
+            [raycaster.scale-test]
             [raycaster.share-test]
             [raycaster.stability-test]
             [raycaster.state-test]
@@ -35,7 +38,8 @@
             [raycaster.texture-test]
             [raycaster.topdown-test]
             [raycaster.ui-test]
-            [raycaster.url-test]))
+            [raycaster.url-test]
+            [raycaster.worker-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -56,11 +60,14 @@
     raycaster.lab.measure-test
     raycaster.lab.run-test
     raycaster.meter-test
+    raycaster.parallel-test
+    raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
     raycaster.render.palette-test
     raycaster.render.pixels-test
     raycaster.render.view-test
+    raycaster.scale-test
     raycaster.share-test
     raycaster.stability-test
     raycaster.state-test
@@ -69,4 +76,5 @@
     raycaster.texture-test
     raycaster.topdown-test
     raycaster.ui-test
-    raycaster.url-test])
+    raycaster.url-test
+    raycaster.worker-test])

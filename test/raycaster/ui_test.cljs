@@ -79,3 +79,13 @@
           (.then (fn [t] (is (= "" t) "edge case: an empty file")))
           (.catch (fn [e] (is false (str e))))
           (.finally done)))))
+
+(deftest hud-names-scale-and-threads
+  (let [stats {:fps 60 :ms 3 :cast-ms 0.1 :draw-ms 2 :error-px 0 :scale 60 :threads 2 :main-ms 0.75}
+        [line1 line2] (str/split-lines (ui/hud-text s0 stats))]
+    (is (str/ends-with? line1 "floor textured  scale 60% auto  2 threads"))
+    (is (str/includes? line2 "draw 2.00 ms  main 0.75 ms  error"))
+    (testing "a fixed scale, one thread"
+      (is (str/ends-with? (first (str/split-lines (ui/hud-text (state/set-scale s0 50)
+                                                               (assoc stats :scale 50 :threads 1))))
+                          "scale 50%  1 thread")))))

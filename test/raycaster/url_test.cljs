@@ -17,7 +17,8 @@
 
 (deftest the-defaults-spell-every-field
   (is (= (str "map=courtyard&pos=3.5,2.5&angle=0&fov=66&rays=256&method=dda&step=0.05"
-              "&projection=fan&fog=1&overlay=0&sensitivity=0.2&textures=1&floor=textured")
+              "&projection=fan&fog=1&overlay=0&sensitivity=0.2&textures=1&floor=textured"
+              "&scale=auto&threads=auto")
          (url/fragment s0))))
 
 (deftest round-trip
@@ -192,3 +193,22 @@
     (is (= [] problems))
     (is (= "edge-origin #8" (:map-name s)))
     (is (= "###\n#.#\n###" (editor/map-text s)))))
+
+
+(deftest scale-and-threads
+  (let [{s :state :keys [problems]} (restored "#scale=50&threads=1")]
+    (is (= [] problems))
+    (is (= 50 (:scale s)))
+    (is (= 1 (:threads s))))
+  (is (= :auto (:scale (:state (restored "#scale=50&scale=auto")))) "the last one counts")
+  (testing "out of range: clamped and named"
+    (let [{s :state :keys [problems]} (restored "#scale=10&threads=99")]
+      (is (= 25 (:scale s)))
+      (is (= 8 (:threads s)))
+      (is (= ["scale=10: out of range, using 25" "threads=99: out of range, using 8"] problems))))
+  (testing "not auto nor a whole number: the default stays"
+    (let [{s :state :keys [problems]} (restored "#scale=half&threads=-2")]
+      (is (= :auto (:scale s)))
+      (is (= :auto (:threads s)))
+      (is (= ["scale=half: expected auto or a whole number" "threads=-2: expected auto or a whole number"]
+             problems)))))

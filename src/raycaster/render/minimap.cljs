@@ -45,6 +45,26 @@
   (when (and (>= sx x) (< sx (+ x w)) (>= sy y) (< sy (+ y h)))
     [(js/Math.floor (/ (+ (- sx x) ox) scale)) (js/Math.floor (/ (+ (- sy y) oy) scale))]))
 
+(defn- dot-box
+  "[x0 y0 x1 y1], pixels, of the player's dot at screen point (sx, sy)."
+  [sx sy]
+  [(- (js/Math.round sx) 2) (- (js/Math.round sy) 2) (+ (js/Math.round sx) 2) (+ (js/Math.round sy) 2)])
+
+(defn drawn-rects
+  "The rectangles `[x y w h]` (pixels, clipped to the framebuffer, none
+  empty) outside which `draw-minimap!` on a `width` x `height` framebuffer
+  for `grid` and the player at `pos` changes no pixel: its box and the
+  player's dot (which may stick out of the box at the map's edge); cells
+  at least `min-cell` pixels, as `draw-minimap!` draws them."
+  ([width height grid pos] (drawn-rects width height grid pos 1))
+  ([width height grid [px py :as pos] min-cell]
+  (let [{:keys [x y w h scale ox oy]} (minimap-view width height grid pos min-cell)
+        [a b c d] (dot-box (- (+ x (* px scale)) ox) (- (+ y (* py scale)) oy))
+        clip (fn [[x0 y0 x1 y1]]
+               (let [x0 (max 0 x0) y0 (max 0 y0) x1 (min width x1) y1 (min height y1)]
+                 (when (and (< x0 x1) (< y0 y1)) [x0 y0 (- x1 x0) (- y1 y0)])))]
+    (vec (keep clip [[x y (+ x w) (+ y h)] [a b c d]])))))
+
 (defn draw-minimap!
   "Draws a top-down map in the top left corner: walls in their colours, the
   rays of `rays` from `pos` (map units) to their hit points, and the player.
@@ -82,6 +102,6 @@
                        (- (+ x (* (aget hx i) scale)) ox) (- (+ y (* (aget hy i) scale)) oy)
                        ray-c x y x1 y1)
            (recur (+ i every))))
-       (fill-rect! fb (- (js/Math.round sx) 2) (- (js/Math.round sy) 2)
-                   (+ (js/Math.round sx) 2) (+ (js/Math.round sy) 2) (rgb 255 80 80)))
+       (let [[a b c d] (dot-box sx sy)]
+         (fill-rect! fb a b c d (rgb 255 80 80))))
      fb)))

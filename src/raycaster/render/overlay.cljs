@@ -5,12 +5,13 @@
 
 (defn tint-columns!
   "Tints red the screen columns of every ray `i` with `(aget flags i)` = 1,
-  for the accuracy overlay; `n` is the ray count. Returns `fb`."
+  for the accuracy overlay; `n` is the ray count. A strip framebuffer
+  tints its own columns of the frame. Returns `fb`."
   [^pixels/Framebuffer fb flags n]
-  (let [w (.-width fb) h (.-height fb) px (.-pixels fb)]
+  (let [w (.-width fb) h (.-height fb) px (.-pixels fb) x0 (.-x0 fb) fw (.-frame-width fb)]
     (loop [x 0]
       (when (< x w)
-        (when (= 1 (aget flags (js/Math.floor (/ (* x n) w))))
+        (when (= 1 (aget flags (js/Math.floor (/ (* (+ x0 x) n) fw))))
           (loop [y 0]
             (when (< y h)
               (let [i (+ (* y w) x) p (aget px i)]
@@ -26,15 +27,15 @@
     fb))
 (defn mark-column!
   "Outlines the screen columns of ray `i` of `n` (the chosen ray of the
-  explain mode) with two bright vertical lines, at least 3 pixels apart.
-  Returns `fb`."
+  explain mode) with two bright vertical lines, at least 3 pixels apart;
+  a strip framebuffer draws the part in its columns. Returns `fb`."
   [^pixels/Framebuffer fb i n]
-  (let [w (.-width fb) h (.-height fb)
+  (let [w (.-frame-width fb) h (.-height fb) sx (.-x0 fb)
         x0 (js/Math.ceil (/ (* i w) n)) x1 (js/Math.ceil (/ (* (inc i) w) n))
         x0 (js/Math.min x0 (- x1 1)) c (js/Math.floor (/ (+ x0 x1) 2))
         l (js/Math.min (- x0 1) (- c 2)) r (js/Math.max x1 (+ c 2))
         colour (rgb 80 240 255)]
-    (fill-rect! fb l 0 (inc l) h colour)
-    (fill-rect! fb r 0 (inc r) h colour)
+    (fill-rect! fb (- l sx) 0 (- (inc l) sx) h colour)
+    (fill-rect! fb (- r sx) 0 (- (inc r) sx) h colour)
     fb))
 

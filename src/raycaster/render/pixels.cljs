@@ -6,33 +6,86 @@
   mode's top-down view all draw through these.")
 
 (deftype Framebuffer [width height pixels bytes all
+                      ;; the columns [x0, x0 + width) of a frame frame-width wide
+                      ;; that this buffer holds (0 and width for a whole frame)
+                      x0 frame-width
                       ;; per-frame scratch of the 3D view, written by
                       ;; raycaster.render.view/prepare-columns! (one slot per screen column or row): deliberate mutation, reused every frame
                       top v0 vstep texel alpha colour kx ky line
                       head next row-bg row-dist])
 
-(defn framebuffer
-  "A `width` x `height` pixel framebuffer, all pixels transparent black.
-  `pixels` is a Uint32Array, `bytes` a Uint8ClampedArray over the same
-  memory (RGBA order, as `ImageData` wants); the rest is scratch the
-  passes reuse (two spare rows after the image, per-column and per-row
-  arrays). The passes write pixels through `all`, an Int32Array over the
-  image and the spare rows: an opaque pixel read as a signed 32-bit
-  integer is a small negative number, which V8 keeps unboxed (a Uint32
-  above 2^31 is a double)."
+(defn- image-arrays
+  "[pixels bytes all] over `n` pixels and `spare` more of `buf` from byte `offset`."
+  [buf offset n spare]
+  [(js/Uint32Array. buf offset n) (js/Uint8ClampedArray. buf offset (* 4 n))
+   (js/Int32Array. buf offset (+ n spare))])
+
+(defn ^Framebuffer strip
+  "A framebuffer for the columns [`x0`, `x0` + `width`) of a frame
+  `frame-width` x `height` pixels, all pixels transparent black: the 3D
+  view's passes draw into it exactly the pixels they draw there in the
+  whole frame (`raycaster.parallel` gives each worker one). `pixels` is a
+  Uint32Array, `bytes` a Uint8ClampedArray over the same memory (RGBA
+  order, as `ImageData` wants); the rest is scratch the passes reuse (two
+  spare rows after the image, per-column and per-row arrays; the floor
+  directions `kx` `ky` span the whole frame). The passes write pixels
+  through `all`, an Int32Array over the image and the spare rows: an
+  opaque pixel read as a signed 32-bit integer is a small negative number,
+  which V8 keeps unboxed (a Uint32 above 2^31 is a double). `buf`, when
+  given, is the ArrayBuffer (or SharedArrayBuffer) to use, `(strip-bytes
+  width height)` bytes from byte `offset` (a multiple of 4)."
+  ([frame-width x0 width height] (strip frame-width x0 width height nil 0))
+  ([frame-width x0 width height buf offset]
+   (let [n (* width height)
+         buf (or buf (js/ArrayBuffer. (* 4 (+ n (* 2 width)))))
+         [px bytes all] (image-arrays buf offset n (* 2 width))
+         row-dist (js/Float64Array. height)]
+     ;; the floor distance of each row below the horizon (raycaster.render.view/row-distance)
+     (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
+     (Framebuffer. width height px bytes all
+                   x0 frame-width
+                   (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
+                   (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
+                   (js/Float64Array. frame-width) (js/Float64Array. frame-width) (js/Float64Array. 5)
+                   (js/Int32Array. (inc height)) (js/Int32Array. width)
+                   (js/Int32Array. height) row-dist))))
+
+(defn with-buffer
+  "Framebuffer `fb` drawing its image into `buf` from byte `offset` instead
+  (`strip-bytes` of its size), its scratch shared with `fb`: a worker's
+  strip after its last buffer was handed to the page."
+  [^Framebuffer fb buf offset]
+  (let [w (.-width fb) h (.-height fb)
+        [px bytes all] (image-arrays buf offset (* w h) (* 2 w))]
+    (Framebuffer. w h px bytes all (.-x0 fb) (.-frame-width fb)
+                  (.-top fb) (.-v0 fb) (.-vstep fb) (.-texel fb) (.-alpha fb) (.-colour fb)
+                  (.-kx fb) (.-ky fb) (.-line fb) (.-head fb) (.-next fb) (.-row-bg fb) (.-row-dist fb))))
+
+(defn strip-bytes
+  "The bytes of the buffer behind a `strip` `width` x `height` pixels
+  (the image and two spare rows)."
   [width height]
-  (let [n (* width height)
-        buf (js/ArrayBuffer. (* 4 (+ n (* 2 width))))
-        row-dist (js/Float64Array. height)]
-    ;; the floor distance of each row below the horizon (raycaster.render.view/row-distance)
-    (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
-    (Framebuffer. width height (js/Uint32Array. buf 0 n) (js/Uint8ClampedArray. buf 0 (* 4 n))
-                  (js/Int32Array. buf)
-                  (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
-                  (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
-                  (js/Float64Array. width) (js/Float64Array. width) (js/Float64Array. 5)
-                  (js/Int32Array. (inc height)) (js/Int32Array. width)
-                  (js/Int32Array. height) row-dist)))
+  (* 4 (+ (* width height) (* 2 width))))
+
+(defn ^Framebuffer framebuffer
+  "A `width` x `height` pixel framebuffer for a whole frame, all pixels
+  transparent black: a `strip` of all its columns."
+  [width height]
+  (strip width 0 width height))
+
+(defn upscale
+  "A new `width` x `height` framebuffer showing framebuffer `fb` enlarged by
+  nearest neighbour, as a pixelated canvas shows a smaller backing store:
+  pixel (x, y) is `fb`'s pixel (floor(x w / width), floor(y h / height))."
+  [^Framebuffer fb width height]
+  (let [^Framebuffer out (framebuffer width height)
+        sw (.-width fb) sh (.-height fb) src (.-pixels fb) dst (.-pixels out)]
+    ;; deliberate mutation: the new image
+    (dotimes [y height]
+      (let [sy (* (js/Math.floor (/ (* y sh) height)) sw) o (* y width)]
+        (dotimes [x width]
+          (aset dst (+ o x) (aget src (+ sy (js/Math.floor (/ (* x sw) width))))))))
+    out))
 
 (defn- ^number channel
   "Channel value `v` floored and clamped into 0..255."

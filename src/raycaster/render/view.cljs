@@ -126,10 +126,11 @@
   row 0 and `vstep` per row (`wall-span`), the fog weight `alpha`, the
   fogged flat colour, with `textured-walls?` the atlas offset of its
   texel column; and the columns linked by `top` (`head`, `next`) for the
-  flat walls pass. `fog-k` is 1 / fog distance (0: none), `frb` `fgg` the
+  flat walls pass. A strip framebuffer (`pixels/strip`) gets its own
+  columns of the frame. `fog-k` is 1 / fog distance (0: none), `frb` `fgg` the
   fog's lanes (`fog-parts`)."
   [^pixels/Framebuffer fb ^cast/RayBuffer rays fog-k frb fgg textured-walls?]
-  (let [w (.-width fb) h (.-height fb)
+  (let [w (.-width fb) h (.-height fb) x0 (.-x0 fb) fw (.-frame-width fb)
         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
         hit-x (.-hit-x rays) hit-y (.-hit-y rays) cell-x (.-cell-x rays) cell-y (.-cell-y rays)
         dir-x (.-dir-x rays) dir-y (.-dir-y rays)
@@ -139,7 +140,7 @@
     ;; deliberate mutation: the scratch arrays are reused every frame
     (loop [x 0]
       (when (< x w)
-        (let [r (js/Math.floor (/ (* x n) w))
+        (let [r (js/Math.floor (/ (* (+ x0 x) n) fw))
               t (aget tile r)]
           (if (and (>= t 0) (< t 128))
             (let [d (aget dist r)
@@ -193,11 +194,13 @@
           (recur (inc y)))))))
 
 (defn- prepare-floor-directions!
-  "Per screen column x of `fb`, the floor direction (kx, ky) of column ray
-  floor(x * n / w) of RayBuffer `cb`: a floor point at drawn distance D
-  lies at origin + D (kx, ky)."
+  "Per screen column x of the whole frame `fb` is part of (a strip's
+  directions span the frame, so that each strip decides the plane's
+  stepping as the whole frame does), the floor direction (kx, ky) of
+  column ray floor(x * n / w) of RayBuffer `cb`: a floor point at drawn
+  distance D lies at origin + D (kx, ky)."
   [^pixels/Framebuffer fb ^cast/RayBuffer cb]
-  (let [w (.-width fb)
+  (let [w (.-frame-width fb)
         cn (.-n cb) cdx (.-dir-x cb) cdy (.-dir-y cb) corr (.-corr cb)
         kx (.-kx fb) ky (.-ky fb)]
     ;; a floor point at drawn distance D along column x's ray lies at
@@ -220,7 +223,7 @@
   multiplying per pixel: `line` = [1 or 0, kx0, dkx, ky0, dky], the
   direction of column x being (kx0 + x dkx, ky0 + x dky) within 1e-9."
   [^pixels/Framebuffer fb]
-  (let [w (.-width fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
+  (let [w (.-frame-width fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         kx0 (aget kx 0) ky0 (aget ky 0)
         dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
         dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
@@ -345,7 +348,8 @@
   "The floor and ceiling textures on every pixel no wall covers: row pair
   (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
   the point origin + D (kx, ky) of the floor and of the ceiling, fogged by
-  D. Per row pair one of three loops: where the fog is total, the fog
+  D. A strip starts its row where the whole frame's row is at its first
+  column. Per row pair one of three loops: where the fog is total, the fog
   colour (no texel read); when the columns' (kx, ky) lie on a line (the
   plane projection, `prepare-floor-line!`), the point stepped along the row
   in 16.16 fixed point, wrapping modulo 2^32 like the texture (at most
@@ -353,7 +357,7 @@
   (The loops stay in this one function: split into a function per row
   they ran up to 10 % slower, bench/frame_compare.js.)"
   [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
-  (let [w (.-width fb) h (.-height fb) all (.-all fb)
+  (let [w (.-width fb) h (.-height fb) all (.-all fb) x0 (.-x0 fb)
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
@@ -387,9 +391,11 @@
             linear
             (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
                   sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)]
+              ;; x0 steps of the whole frame's row, wrapping as they would
+              ;; (|x0 sx| < 2^44: the sum is exact before the wrap)
               (loop [x 0
-                     fx (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
-                     fy (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)]
+                     fx (bit-or (+ (bit-or (* (+ tox (* scale kx0)) fixed-one) 0) (* x0 sx)) 0)
+                     fy (bit-or (+ (bit-or (* (+ toy (* scale ky0)) fixed-one) 0) (* x0 sy)) 0)]
                 (when (< x w)
                   (when (> (aget top x) y)
                     (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
@@ -401,8 +407,8 @@
             (loop [x 0]
               (when (< x w)
                 (when (> (aget top x) y)
-                  (let [i (texel-index (bit-or (+ tox (* scale (aget kx x))) 0)
-                                       (bit-or (+ toy (* scale (aget ky x))) 0))
+                  (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
+                                       (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
                         pf (aget floor-t i) pc (aget ceil-t i)]
                     (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
                 (recur (inc x))))))

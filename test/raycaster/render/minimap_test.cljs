@@ -98,3 +98,23 @@
         (is (= (pixels/rgb 255 80 80)
                (aget (.-pixels fb) (+ (* w (js/Math.round (- (+ y (* 20.5 scale)) oy)))
                                       (js/Math.round (- (+ x (* 40.5 scale)) ox))))))))))
+
+
+(deftest drawn-rects-hold-every-pixel-the-minimap-changes
+  ;; the page's workers draw the view; the main thread puts only these
+  ;; rectangles of its own minimap: nothing outside them may differ
+  (doseq [[g pos] [[room [1.5 2.5]] [open-field [0.05 0.05]] [open-field [4.97 2.9]]]]
+    (let [w 97 h 61
+          [fb ^cast/RayBuffer rays] (frame g {:pos pos :angle 30 :fov 66} 17 w h)
+          before (vec (.-pixels fb))
+          _ (minimap/draw-minimap! fb g rays pos)
+          rects (minimap/drawn-rects w h g pos)
+          inside? (fn [xx yy] (some (fn [[x y rw rh]] (and (<= x xx) (< xx (+ x rw)) (<= y yy) (< yy (+ y rh))))
+                                    rects))
+          changed (for [i (range (* w h)) :when (not= (before i) (aget (.-pixels fb) i))]
+                    [(mod i w) (quot i w)])]
+      (testing (str (:name g) " at " pos)
+        (is (seq changed))
+        (is (every? (fn [[xx yy]] (inside? xx yy)) changed)
+            (str "changed outside " rects ": " (first (remove (fn [[xx yy]] (inside? xx yy)) changed))))
+        (is (every? (fn [[_ _ rw rh]] (and (pos? rw) (pos? rh))) rects))))))

@@ -39,3 +39,31 @@
     (let [fb (pixels/framebuffer 8 8) c (pixels/rgb 0 200 0)]
       (pixels/draw-line! fb 1 1 1e12 1 c 0 0 4 4)
       (is (= #{[1 1] [2 1] [3 1]} (lit fb c))))))
+
+(deftest upscale-repeats-each-pixel
+  (let [fb (pixels/framebuffer 3 2)]
+    (dotimes [i 6] (aset (.-pixels fb) i (pixels/rgb i 0 0)))
+    (testing "twice the size: 2x2 blocks"
+      (let [^pixels/Framebuffer big (pixels/upscale fb 6 4)
+            red (fn [x y] (first (pixels/channels (aget (.-pixels big) (+ (* y 6) x)))))]
+        (is (= [6 4] [(.-width big) (.-height big)]))
+        (is (= [0 0 1 1 2 2] (mapv #(red % 0) (range 6))))
+        (is (= [3 3 4 4 5 5] (mapv #(red % 3) (range 6))))))
+    (testing "edge case: a size that is not a multiple keeps the nearest pixel, the same size copies"
+      (let [^pixels/Framebuffer odd (pixels/upscale fb 7 3)]
+        (is (= [0 0 0 1 1 2 2] (mapv #(first (pixels/channels (aget (.-pixels odd) %))) (range 7)))))
+      (is (= (vec (.-pixels fb)) (vec (.-pixels ^pixels/Framebuffer (pixels/upscale fb 3 2))))))))
+
+(deftest strips-hold-their-columns
+  (let [^pixels/Framebuffer s (pixels/strip 100 40 17 9)]
+    (is (= [17 9 40 100] [(.-width s) (.-height s) (.-x0 s) (.-frame-width s)]))
+    (is (= (* 17 9) (.-length (.-pixels s))))
+    (is (= 100 (.-length (.-kx s))) "the floor directions span the frame")
+    (testing "a strip over a given buffer at an offset, and rewrapped"
+      (let [buf (js/ArrayBuffer. (+ 64 (pixels/strip-bytes 17 9)))
+            ^pixels/Framebuffer t (pixels/strip 100 40 17 9 buf 64)
+            ^pixels/Framebuffer u (pixels/with-buffer t (js/ArrayBuffer. (pixels/strip-bytes 17 9)) 0)]
+        (is (identical? buf (.-buffer (.-pixels t))))
+        (is (= 64 (.-byteOffset (.-pixels t))))
+        (is (identical? (.-top t) (.-top u)) "the scratch is shared")
+        (is (not (identical? (.-buffer (.-pixels t)) (.-buffer (.-pixels u)))))))))

@@ -1,0 +1,80 @@
+(ns raycaster.render.frame
+  "A frame's pixel work, whole or one strip of columns at a time: the 3D
+  view and the overlays drawn over it (the accuracy tint, the explain
+  mode's marked column). The page's main thread draws a whole frame with
+  `draw!` when it draws alone; each worker (`raycaster.worker`) draws its
+  strip with the same `draw!` from the frame's ray data, which travels as
+  a few typed arrays (`ray-message`, `message-rays`). Pure apart from the
+  framebuffer it writes: no DOM, no worker API."
+  (:require [raycaster.cast :as cast]
+            [raycaster.render.overlay :as overlay]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.view :as view]))
+
+(defn split
+  "The strips of a frame `width` columns wide for `k` workers: a vector of
+  `[x0 w]`, columns [x0, x0 + w), left to right, covering every column
+  once; widths differ by at most one; no empty strip (fewer strips than
+  `k` when the frame is narrower than `k`)."
+  [width k]
+  (let [k (max 1 (min k width))]
+    (mapv (fn [i]
+            (let [a (js/Math.floor (/ (* i width) k))
+                  b (js/Math.floor (/ (* (inc i) width) k))]
+              [a (- b a)]))
+          (range k))))
+
+(defn draw!
+  "Draws into `fb` (a whole frame or a strip, `raycaster.render.pixels`) the
+  3D view of the cast RayBuffer `rays` with `style`
+  (`raycaster.render.view/draw-view!`), then the overlays of `marks`:
+  `:wrong` (ray flags, a Uint8Array of the ray count) tints those columns,
+  `:mark` (a ray index) outlines that ray's columns. Returns `fb`."
+  [fb ^cast/RayBuffer rays style {:keys [wrong mark]}]
+  (view/draw-view! fb rays style)
+  (when wrong (overlay/tint-columns! fb wrong (.-n rays)))
+  (when mark (overlay/mark-column! fb mark (.-n rays)))
+  fb)
+
+(defn ray-message
+  "The ray data a strip needs of RayBuffer `rays` (and `columns`, the
+  RayBuffer aimed per screen column for a textured floor, or nil), as a JS
+  object of the typed arrays themselves (posting it copies them)."
+  [^cast/RayBuffer rays ^cast/RayBuffer columns]
+  #js {:n (.-n rays)
+       :dirX (.-dir-x rays) :dirY (.-dir-y rays) :corr (.-corr rays) :dist (.-dist rays)
+       :hitX (.-hit-x rays) :hitY (.-hit-y rays) :cellX (.-cell-x rays) :cellY (.-cell-y rays)
+       :tile (.-tile rays) :side (.-side rays)
+       :cn (if columns (.-n columns) 0)
+       :cdirX (when columns (.-dir-x columns)) :cdirY (when columns (.-dir-y columns))
+       :ccorr (when columns (.-corr columns))})
+
+(defn message-rays
+  "The [rays columns] RayBuffers of a `ray-message` object `m` (columns nil
+  when it had none), over its arrays: only the slots the view reads."
+  [^js m]
+  (let [rays (cast/RayBuffer. (.-n m) (.-dirX m) (.-dirY m) (.-corr m) nil (.-dist m)
+                              (.-hitX m) (.-hitY m) (.-cellX m) (.-cellY m) (.-tile m) (.-side m) nil)
+        cols (when (pos? (.-cn m))
+               (cast/RayBuffer. (.-cn m) (.-cdirX m) (.-cdirY m) (.-ccorr m)
+                                nil nil nil nil nil nil nil nil nil))]
+    [rays cols]))
+
+(defn style-message
+  "The parts of a view `style` (`raycaster.render.view/default-style`'s
+  keys, as `raycaster.state/view-style` gives them) a worker needs, as a JS
+  object: fog distance (-1 for none), the two texture switches, the origin."
+  [{:keys [fog-distance textured-walls? textured-floor? origin]}]
+  (let [[ox oy] origin]
+    #js {:fog (if fog-distance fog-distance -1)
+         :walls (boolean textured-walls?) :floor (boolean textured-floor?)
+         :ox (or ox 0) :oy (or oy 0)}))
+
+(defn message-style
+  "The view style of a `style-message` object `m`, its floor directions
+  from RayBuffer `columns` (nil: the rays')."
+  [^js m columns]
+  {:fog-distance (when (>= (.-fog m) 0) (.-fog m))
+   :textured-walls? (.-walls m) :textured-floor? (.-floor m)
+   :origin [(.-ox m) (.-oy m)]
+   :columns columns})

@@ -1,0 +1,45 @@
+(ns raycaster.worker-test
+  "The worker's handler, run in place: what it draws from a strip message
+  is the whole frame's strip (the page's e2e test runs the real workers)."
+  (:require [cljs.test :refer-macros [deftest is testing]]
+            [raycaster.camera :as camera]
+            [raycaster.cast :as cast]
+            [raycaster.parallel :as parallel]
+            [raycaster.render.frame :as frame]
+            [raycaster.render.frames :refer [room]]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.state :as state]
+            [raycaster.worker :as worker]))
+
+(deftest a-strip-message-draws-the-frames-columns
+  (let [w 77 h 45 n 30
+        cam {:pos [1.5 2.5] :angle -10 :fov 80}
+        rays (cast/ray-buffer n)
+        cols (cast/ray-buffer w)
+        _ (camera/cast-view! rays room cam :plane (cast/check-options {:method :dda}))
+        _ (camera/aim! cols cam :plane)
+        style (assoc (state/view-style (state/initial-state) [1.5 2.5]) :columns cols)
+        wrong (doto (js/Uint8Array. n) (aset 3 1))
+        ^pixels/Framebuffer whole (frame/draw! (pixels/framebuffer w h) rays style {:wrong wrong :mark 12})
+        mr (frame/ray-message rays cols)
+        ms (frame/style-message style)]
+    (doseq [[i [x0 sw :as part]] (map-indexed vector (frame/split w 3))]
+      (testing (str "strip " i ", columns " x0 " + " sw)
+        (doseq [buf [nil (js/ArrayBuffer. (pixels/strip-bytes sw h))]]
+          (let [^js r (worker/draw-message! (parallel/strip-message 7 w h part mr ms wrong 12 buf 0))
+                px (js/Uint32Array. (.-buf r) 0 (* sw h))]
+            (is (= 7 (.-id r)))
+            (is (= [x0 sw h] [(.-x0 r) (.-w r) (.-h r)]))
+            (is (= (vec (for [y (range h) x (range x0 (+ x0 sw))] (aget (.-pixels whole) (+ (* y w) x))))
+                   (vec px)))))))
+    (testing "a shared buffer at an offset: the reply carries no buffer"
+      (when (exists? js/SharedArrayBuffer)
+        (let [[x0 sw :as part] (second (frame/split w 3))
+              off (pixels/strip-bytes 10 h)
+              sab (js/SharedArrayBuffer. (+ off (pixels/strip-bytes sw h)))
+              ^js r (worker/draw-message! (parallel/strip-message 8 w h part mr ms nil nil sab off))
+              px (js/Uint32Array. sab off (* sw h))
+              ^pixels/Framebuffer ref (frame/draw! (pixels/framebuffer w h) rays style {})]
+          (is (nil? (.-buf r)))
+          (is (= (vec (for [y (range h) x (range x0 (+ x0 sw))] (aget (.-pixels ref) (+ (* y w) x))))
+                 (vec px))))))))
