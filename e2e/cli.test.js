@@ -300,8 +300,12 @@ check('--rays-from - streams: rays come out before the input ends', async () => 
   const line = '3.5 2.5 1 0.25\n';
   child.stdin.write(line.repeat(20000));
   // stdin stays open: the rays cast so far must arrive anyway
+  // the timer is cleared once output came: a pending one would hold the
+  // process (and npm test) open for the rest of its 60 s
+  let timer;
   const got = await Promise.race([firstOutput.then(() => 'output'),
-                                  new Promise((resolve) => setTimeout(() => resolve('timeout'), 60000))]);
+                                  new Promise((resolve) => { timer = setTimeout(() => resolve('timeout'), 60000); })]);
+  clearTimeout(timer);
   assert.equal(got, 'output', `no output within 60 s while stdin is open (stderr: ${err})`);
   child.stdin.end(line);
   const code = await new Promise((resolve) => child.on('close', resolve));
