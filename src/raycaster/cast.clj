@@ -114,3 +114,21 @@
            (aset ~dist ~i (* (aget ~len ~i) (aget ~corr ~i)))
            (recur (inc ~i))))
        ~b')))
+
+(defmacro grid-walk-fns
+  "The `:walk`, `:walk-traced`, `:cast-all!`, `:cast-into!` and
+  `:cast-traced!` of a registry entry
+  (raycaster.cast.registry) whose walk takes no parameter: `walk` is called
+  `(walk b i tiles w h ox oy max-dist)`, its traced twin `walk-rec` (see
+  `defwalk`) with the StepBuffer last. Each function calls the walk
+  directly (a macro, so no dispatch per ray)."
+  [walk walk-rec]
+  (let [i (gensym "i")]
+    `{:walk ~walk :walk-traced ~walk-rec
+      :cast-all! (fn [b# grid# ox# oy# _step# max-dist#]
+                   (let [tiles# (:tiles grid#) w# (:width grid#) h# (:height grid#)]
+                     (cast-loop! b# ~i (~walk b# ~i tiles# w# h# ox# oy# max-dist#))))
+      :cast-into! (fn [b# i# grid# ox# oy# _step# max-dist# _rep#]
+                    (~walk b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
+      :cast-traced! (fn [b# i# grid# ox# oy# _step# max-dist# rec#]
+                      (~walk-rec b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist# rec#))}))

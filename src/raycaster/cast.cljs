@@ -167,9 +167,9 @@
 (defn check-options
   "Throws a one-line error when `method`, `step`, `max-distance` or
   `repairs` of a casting options map is unusable; returns the options with
-  defaults filled in (`:method :dda`, `:step 0.01`, `:max-distance`
-  infinite, `:repairs` none)."
-  [{:keys [method step max-distance repairs] :or {method :dda step 0.01 max-distance js/Infinity}
+  defaults filled in (`:method` raycaster.cast.registry/default-method,
+  `:step 0.01`, `:max-distance` infinite, `:repairs` none)."
+  [{:keys [method step max-distance repairs] :or {method registry/default-method step 0.01 max-distance js/Infinity}
     :as opts}]
   (registry/method method)
   (when-not (and (number? step) (js/isFinite step) (>= step 1e-6))

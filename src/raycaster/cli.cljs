@@ -14,6 +14,7 @@
             [clojure.tools.cli :as cli]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.render.minimap :as minimap]
@@ -128,7 +129,7 @@
         :parse-fn (one-of "projection" camera/projections))])
 
 (def ^:private casting-specs
-  [(opt nil "--method M" (str (str/join " | " (map name cast/methods)) " (default dda)") :parse-fn (one-of "method" cast/methods))
+  [(opt nil "--method M" (str (str/join " | " (map name cast/methods)) " (default " (name registry/default-method) ")") :parse-fn (one-of "method" cast/methods))
    (opt nil "--step S" "march step in map units, >= 1e-6 (default 0.01)" :parse-fn a-number)
    (opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
 
@@ -254,7 +255,7 @@ options:
 (defn- casting
   "The checked casting options of `opts` ({:method :step :max-distance})."
   [opts]
-  (let [o {:method (:method opts :dda)
+  (let [o {:method (:method opts registry/default-method)
            :step (:step opts 0.01)
            :max-distance (:max-distance opts js/Infinity)}]
     (try (cast/check-options o)

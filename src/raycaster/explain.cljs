@@ -7,7 +7,6 @@
   fails."
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
-            [raycaster.cast.march :as march]
             [raycaster.cast.registry :as registry]
             [raycaster.cast.words :as words :refer [fmt pt cell-str]]
             [raycaster.exact :as exact]
@@ -185,12 +184,6 @@
   unit direction."
   [w]
   {:step-of #(step w %) :unit (cast/unit (get-in w [:ray :dir]))})
-
-(defn march-jump
-  "The wall cell the march jumps between sample `k - 1` and sample `k` of
-  walk `w` (see raycaster.cast.march/march-jump), or nil."
-  [w k]
-  (march/march-jump w k #(step w %)))
 
 (defn- result-words [{:keys [hit? point cell length steps]}]
   (if hit?

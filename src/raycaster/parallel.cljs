@@ -18,6 +18,7 @@
   thread or without `Worker`."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.render.frame :as frame]
@@ -223,7 +224,7 @@
   "Times `frames` whole frames of `w` x `h` pixels drawn with `threads`
   threads (1: on the main thread alone, as the page's fallback draws;
   more: a fresh pool, `blit` \"transfer\" or \"shared\"): the courtyard
-  map, DDA, plane projection, a ray per column, turning 3 degrees a frame,
+  map, the default method (DDA), plane projection, a ray per column, turning 3 degrees a frame,
   `mode` \"textured\" (walls, floor, ceiling) or \"flat\", no fog. A frame
   is timed from the start of its cast to its image being put (a 1-pixel
   `getImageData` waits for the put). Resolves to `#js {:ms [...] :main
@@ -244,7 +245,7 @@
            fb (pixels/framebuffer w h)
            image (js/ImageData. (.-bytes ^pixels/Framebuffer fb) w h)
            base (or (bench-styles mode) (get bench-styles "textured"))
-           opts (cast/check-options {:method :dda})
+           opts (cast/check-options {:method registry/default-method})
            total (+ warm frames)
            ms #js [] main #js [] draw #js []
            cam (fn [k] {:pos [3.5 2.5] :angle (* 3 k) :fov 66})

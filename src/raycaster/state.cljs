@@ -6,6 +6,7 @@
   in as data; every updater clamps what it is given."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.player :as player]
@@ -33,7 +34,7 @@
      {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
       :player (fresh-player g)
       :fov 66 :rays 256 :max-rays 4096
-      :method :dda :step 0.05 :projection :fan :fog? true :overlay? false
+      :method registry/default-method :step 0.05 :projection :fan :fog? true :overlay? false
       :textures? true :floor :textured
       :edit-tile "#" :paint nil :edit-walls? false
       :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
@@ -127,25 +128,28 @@
   [state]
   (set-floor state (if (= :textured (:floor state)) :flat :textured)))
 
+(defn- auto-or-count
+  "State with setting `k` set to `v`: `:auto`, or a finite number rounded
+  and clamped to `lo`..`hi`; any other `v` leaves the state as it is."
+  [state k lo hi v]
+  (cond
+    (= :auto v) (assoc state k :auto)
+    (and (number? v) (js/isFinite v)) (assoc state k (clamp lo hi (js/Math.round v)))
+    :else state))
+
 (defn set-scale
   "State drawing the view at render scale `v`: `:auto` (held to the frame
   budget by raycaster.scale) or percent of the device pixels, rounded and
   clamped to raycaster.scale/limits (25-100)."
   [state v]
-  (cond
-    (= :auto v) (assoc state :scale :auto)
-    (and (number? v) (js/isFinite v)) (assoc state :scale (clamp 25 100 (js/Math.round v)))
-    :else state))
+  (auto-or-count state :scale 25 100 v))
 
 (defn set-threads
   "State drawing with `v` threads: `:auto` (as many as the cores suggest,
   raycaster.parallel/auto-threads) or a count, rounded and clamped to 1-8
   (1: the page draws alone)."
   [state v]
-  (cond
-    (= :auto v) (assoc state :threads :auto)
-    (and (number? v) (js/isFinite v)) (assoc state :threads (clamp 1 8 (js/Math.round v)))
-    :else state))
+  (auto-or-count state :threads 1 8 v))
 
 (def fog-distance
   "Where the fog is complete, map units: nothing further away is visible."

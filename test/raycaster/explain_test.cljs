@@ -5,6 +5,7 @@
             [clojure.string :as str]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.march :as march]
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
             [raycaster.state :as state]
@@ -84,8 +85,8 @@
   (let [w (walk pillar [1.2 2.9] [1 -1] :march 1)]
     (is (= [2 2] (:cell (:exact w))))
     (is (= [(:cell (explain/step w 1)) (:cell (explain/step w 2))] [[1 2] [2 1]]))
-    (is (nil? (explain/march-jump w 1)))
-    (is (= [2 2] (explain/march-jump w 2)))
+    (is (nil? (march/march-jump w 1 #(explain/step w %))))
+    (is (= [2 2] (march/march-jump w 2 #(explain/step w %))))
     (is (str/includes? (explain/step-text w 2) "jumps the wall at cell (2, 2)"))))
 
 (deftest parting-step-finds-where-the-walks-part

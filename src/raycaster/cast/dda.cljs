@@ -5,7 +5,7 @@
                                                    exact-into!]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours along]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! defwalk cast-loop!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk]]))
 
 (defn budget
   "The most cells a DDA ray visits on a `w` x `h` map (its loop bound)."
@@ -143,23 +143,17 @@
 
 (def dda
   "Registry entry: the exact DDA."
-  {:id :dda :label "dda"
-   :doc "Amanatides and Woo's grid traversal, each decision exact for the given doubles"
-   :corner :y-first
-   :expect {:cells :exact :rel-length 1e-15}
-   :walk cast-dda! :walk-traced cast-dda-rec!
-   :cast-all! (fn [b grid ox oy _step max-dist]
-                (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-                  (cast-loop! b i (cast-dda! b i tiles w h ox oy max-dist))))
-   :cast-into! (fn [b i grid ox oy _step max-dist _rep]
-                 (cast-dda! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist))
-   :cast-traced! (fn [b i grid ox oy _step max-dist rec]
-                   (cast-dda-rec! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist rec))
-   :exact-fallback? true
-   :max-steps (fn [w h _step] (budget w h))
-   :step-layout step-layout
-   :read-step read-step
-   :start-cell :cell
-   :after-cell :next-cell
-   :words words
-   :shapes shapes})
+  (merge
+   (grid-walk-fns cast-dda! cast-dda-rec!)
+   {:id :dda :label "dda"
+    :doc "Amanatides and Woo's grid traversal, each decision exact for the given doubles"
+    :corner :y-first
+    :expect {:cells :exact :rel-length 1e-15}
+    :exact-fallback? true
+    :max-steps (fn [w h _step] (budget w h))
+    :step-layout step-layout
+    :read-step read-step
+    :start-cell :cell
+    :after-cell :next-cell
+    :words words
+    :shapes shapes}))

@@ -13,7 +13,7 @@
   docs/stability.md say what follows."
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda])
-  (:require-macros [raycaster.cast :refer [hit! miss! defwalk cast-loop!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk]]))
 
 (def max-side
   "The largest map width or height `:dda-f32` accepts, in cells: 2^24, the
@@ -106,25 +106,19 @@
 
 (def dda-f32
   "Registry entry: the DDA in float32."
-  {:id :dda-f32 :label "dda-f32"
-   :doc "the DDA with every operation rounded to float32 (Math.fround): a GPU shader's walk"
-   :corner :y-first
-   :expect {:cells :pinned :length-error (fn [c e _got] (length-bound (:origin c) (:length e)))}
-   :limits {:max-side max-side}
-   :check check
-   :walk cast-f32! :walk-traced cast-f32-rec!
-   :cast-all! (fn [b grid ox oy _step max-dist]
-                (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-                  (cast-loop! b i (cast-f32! b i tiles w h ox oy max-dist))))
-   :cast-into! (fn [b i grid ox oy _step max-dist _rep]
-                 (cast-f32! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist))
-   :cast-traced! (fn [b i grid ox oy _step max-dist rec]
-                   (cast-f32-rec! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist rec))
-   :exact-fallback? false
-   :max-steps (fn [w h _step] (dda/budget w h))
-   :step-layout step-layout
-   :read-step dda/read-step
-   :start-cell :cell
-   :after-cell :next-cell
-   :words dda/words
-   :shapes dda/shapes})
+  (merge
+   (grid-walk-fns cast-f32! cast-f32-rec!)
+   {:id :dda-f32 :label "dda-f32"
+    :doc "the DDA with every operation rounded to float32 (Math.fround): a GPU shader's walk"
+    :corner :y-first
+    :expect {:cells :pinned :length-error (fn [c e _got] (length-bound (:origin c) (:length e)))}
+    :limits {:max-side max-side}
+    :check check
+    :exact-fallback? false
+    :max-steps (fn [w h _step] (dda/budget w h))
+    :step-layout step-layout
+    :read-step dda/read-step
+    :start-cell :cell
+    :after-cell :next-cell
+    :words dda/words
+    :shapes dda/shapes}))

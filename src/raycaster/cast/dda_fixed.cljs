@@ -34,7 +34,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours]])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk cast-loop!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! limit-miss! defwalk]]))
 
 (def ^:const one
   "1.0 in 16.16 fixed point."
@@ -190,26 +190,20 @@
 
 (def dda-fixed
   "Registry entry: the 16.16 fixed-point walk of Wolfenstein 3D."
-  {:id :dda-fixed :label "dda-fixed"
-   :doc "Wolfenstein 3D's walk in 16.16 fixed point: int32 intercepts stepped by truncated tangents"
-   :corner :diagonal
-   :expect {:cells :pinned
-            :length-error (fn [c _e g] (length-bound (:steps g) (:side g) (core/unit-of (:dir c))))}
-   :limits {:max-side max-side}
-   :walk cast-fixed! :walk-traced cast-fixed-rec!
-   :cast-all! (fn [b grid ox oy _step max-dist]
-                (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-                  (cast-loop! b i (cast-fixed! b i tiles w h ox oy max-dist))))
-   :cast-into! (fn [b i grid ox oy _step max-dist _rep]
-                 (cast-fixed! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist))
-   :cast-traced! (fn [b i grid ox oy _step max-dist rec]
-                   (cast-fixed-rec! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist rec))
-   :check check
-   :exact-fallback? false
-   :max-steps (fn [w h _step] (dda/budget w h))
-   :step-layout step-layout
-   :read-step read-step
-   :start-cell :cell
-   :after-cell :next-cell
-   :words words
-   :shapes shapes})
+  (merge
+   (grid-walk-fns cast-fixed! cast-fixed-rec!)
+   {:id :dda-fixed :label "dda-fixed"
+    :doc "Wolfenstein 3D's walk in 16.16 fixed point: int32 intercepts stepped by truncated tangents"
+    :corner :diagonal
+    :expect {:cells :pinned
+             :length-error (fn [c _e g] (length-bound (:steps g) (:side g) (core/unit-of (:dir c))))}
+    :limits {:max-side max-side}
+    :check check
+    :exact-fallback? false
+    :max-steps (fn [w h _step] (dda/budget w h))
+    :step-layout step-layout
+    :read-step read-step
+    :start-cell :cell
+    :after-cell :next-cell
+    :words words
+    :shapes shapes}))

@@ -81,6 +81,11 @@
   [id k]
   (contains? (:params (by-id id)) k))
 
+(def default-method
+  "The id of the method the page, the CLI and the cast API use when none is
+  named: the exact DDA."
+  (:id dda/dda))
+
 (def meter-reference
   "The id of the method the page's meter compares every other one with
   (column heights and texels against it), and whose HUD line says \"error
