@@ -533,6 +533,23 @@ function markdown(r) {
                   walls: '`draw-walls!` (flat)', textured: 'columns, floor and walls, textured',
                   minimap: '`draw-minimap!`', frame: 'the flat frame (cast, columns, floor, walls, minimap)',
                   js: 'plain JS DDA (640-ray views)' };
+  if (r.before_after) {
+    const { walk: w, frame: f } = r.before_after;
+    p('## Before and after the registry and the render split', '',
+      `The casting walks of commit ${w.before} (one namespace, a \`case\` on the method per ray) against this tree's ` +
+      `registry walks (${w.after}), and the frame stages of commit ${f.before}'s renderer against this tree's, each in one ` +
+      `Node ${w.node} process (\`node bench/walk_compare.js\`, \`node bench/frame_compare.js\`, run by \`npm run bench\`): ` +
+      `the same rays, alternating rounds, ${w.clock === 'cpu' ? 'CPU' : 'wall'} time; the median over rounds, and the ` +
+      'median of the per-round ratios new / old (1 = the same speed). The results must agree: rays that differ, pixels that differ.', '',
+      table(['walk', 'old ns/ray', 'new ns/ray', 'new / old', 'rays that differ'],
+            w.methods.map((m) => [m.method, num(m['old-ns'], 1), num(m['new-ns'], 1), num(m.ratio, 3), m['differing-rays']])), '',
+      `${w.views} views of ${w.rays} rays, ${w.reps} passes a round, ${w.rounds} rounds.`, '',
+      table(['frame', 'stage', 'old ms', 'new ms', 'new / old'],
+            Object.entries(f.modes).flatMap(([mode, md]) => Object.entries(md.stages).map(([stage, st]) =>
+              [mode, stage, num(st['old-ms'], 3), num(st['new-ms'], 3), num(st.ratio, 3)]))), '',
+      `${f.width}×${f.height}, ${f.views} views × ${f.reps} reps, ${f.rounds} rounds; pixels that differ: ` +
+      `${Object.entries(f.modes).map(([mode, md]) => `${mode} ${md['differing-pixels']}`).join(', ')}.`);
+  }
   p('## Allocation', '', `Bytes allocated at ${al.width}×${al.height}, sampling heap profiler estimate, ` +
     `harness baseline (${Math.round(al.baseline_bytes)} B per run) subtracted.`, '',
     table(['stage', 'bytes per frame', 'bytes per ray'],

@@ -508,6 +508,22 @@ function grazingPictures(dir) {
   return files;
 }
 
+/** The walks and the frame stages of the trees before the registry and the
+ *  render split against this tree's, each in one Node process
+ *  (bench/walk_compare.js, bench/frame_compare.js; CPU time, alternating
+ *  rounds): `{walk, frame}` as those scripts write them. */
+function beforeAfter() {
+  const out = {};
+  for (const [key, script, extra] of [['walk', 'walk_compare.js', []], ['frame', 'frame_compare.js', ['--rounds', '7']]]) {
+    log(`before and after: node bench/${script} ${extra.join(' ')} ...`);
+    const r = spawnSync(process.execPath, [path.join(__dirname, script), ...extra],
+                        { cwd: root, stdio: ['ignore', 'inherit', 'inherit'] });
+    if (r.status !== 0) throw new Error(`bench/${script} failed (exit ${r.status})`);
+    out[key] = JSON.parse(fs.readFileSync(path.join(__dirname, 'results', `${key}-compare.json`), 'utf8'));
+  }
+  return out;
+}
+
 async function main() {
   const resultsDir = path.join(__dirname, 'results');
   const latest = path.join(resultsDir, 'latest.json');
@@ -530,6 +546,7 @@ async function main() {
     log(QUICK ? 'quick: latest.json left alone' : `merged into ${path.relative(root, latest)}`);
   } else {
     results = await measure();
+    if (!QUICK) results.before_after = beforeAfter();
     results.wall_time_s = +((Date.now() - T0) / 1000).toFixed(1);
     fs.mkdirSync(resultsDir, { recursive: true });
     const out = QUICK ? path.join(resultsDir, 'quick.json') : latest;
