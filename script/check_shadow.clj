@@ -107,14 +107,24 @@
         :when (not (and (= :browser (:target cfg)) (worker-build? cfg)))]
   (case (:target cfg)
     :browser
-    (do (doseq [[m {:keys [init-fn]}] (:modules cfg)]
-          (check! init-fn (str "build " build ": module " m " has no :init-fn"))
-          (when init-fn (check-fn! build init-fn))
-          ;; the page the dev server serves must load this module's output
-          (doseq [root (vals (:dev-http shadow))
-                  :let [html (io/file root "index.html")] :when (.exists html)]
-            (check! (str/includes? (slurp html) (str "src=\"" (:asset-path cfg) "/" (name m) ".js\""))
-                    (str root "/index.html does not load " (:asset-path cfg) "/" (name m) ".js (build " build ")"))))
+    (do (doseq [[m {:keys [init-fn entries depends-on]}] (:modules cfg)]
+          (if (seq depends-on)
+            ;; a module the page loads later (the Lab): its entries exist, and
+            ;; the build tells raycaster.lab.loader where it writes it
+            (let [url (str (:asset-path cfg) "/" (name m) ".js")]
+              (check! (seq entries) (str "build " build ": module " m " has no :entries"))
+              (doseq [e entries]
+                (check! (contains? namespaces e) (str "build " build ": module " m "'s entry " e " is no namespace under src/")))
+              (check! (= url (get-in cfg [:closure-defines 'raycaster.lab.loader/bundle-url]))
+                      (str "build " build ": module " m " is written to " url
+                           ", but raycaster.lab.loader/bundle-url is not set to it")))
+            (do (check! init-fn (str "build " build ": module " m " has no :init-fn"))
+                (when init-fn (check-fn! build init-fn))
+                ;; the page the dev server serves must load this module's output
+                (doseq [root (vals (:dev-http shadow))
+                        :let [html (io/file root "index.html")] :when (.exists html)]
+                  (check! (str/includes? (slurp html) (str "src=\"" (:asset-path cfg) "/" (name m) ".js\""))
+                          (str root "/index.html does not load " (:asset-path cfg) "/" (name m) ".js (build " build ")"))))))
         (check! (some (fn [[_ forms]] (some #(:dev/after-load (meta (defined %))) forms))
                       (select-keys namespaces (keep #(some-> % :init-fn namespace symbol) (vals (:modules cfg)))))
                 (str "build " build ": no ^:dev/after-load hook in the init-fn's namespace"))

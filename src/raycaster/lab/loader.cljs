@@ -1,9 +1,14 @@
 (ns raycaster.lab.loader
-  "The page's side of the Lab: loads the Lab's own bundle (js/lab/lab.js,
+  "The page's side of the Lab: loads the Lab's own bundle (`bundle-url`,
   build/lab.edn: raycaster.lab.panel and the measurement) the first time the
   Lab is opened, so the page's first load carries only this; then hands
   it the toggles. The bundle is found through the names it exports
   (`raycaster.lab.panel.*`).")
+
+(goog-define ^{:doc "The Lab bundle's URL, relative to the page: cljs.main's
+  build/lab.edn writes js/lab/lab.js; shadow-cljs's :app build makes the Lab
+  a module of its own (js/lab.js, sharing the page's cljs.core) and sets
+  this."} bundle-url "js/lab/lab.js")
 
 (defonce ^:private loading (atom false))
 
@@ -29,11 +34,11 @@
     (when-not @loading
       (reset! loading true)
       (let [^js s (js/document.createElement "script")]
-        (set! (.-src s) "js/lab/lab.js")
+        (set! (.-src s) bundle-url)
         (set! (.-onload s) (fn [_] (if-let [a (api)]
                                      (call a "toggle")
-                                     (fail! "The Lab did not start: js/lab/lab.js defines no raycaster.lab.panel."))))
-        (set! (.-onerror s) (fn [_] (fail! "The Lab could not be loaded: js/lab/lab.js is missing (npm run build makes it).")))
+                                     (fail! (str "The Lab did not start: " bundle-url " defines no raycaster.lab.panel.")))))
+        (set! (.-onerror s) (fn [_] (fail! (str "The Lab could not be loaded: " bundle-url " is missing (npm run build makes it)."))))
         (.append (.-head js/document) s)))))
 
 (defn results

@@ -390,12 +390,17 @@
 
             linear
             (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
-                  sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)]
-              ;; x0 steps of the whole frame's row, wrapping as they would
-              ;; (|x0 sx| < 2^44: the sum is exact before the wrap)
-              (loop [x 0
-                     fx (bit-or (+ (bit-or (* (+ tox (* scale kx0)) fixed-one) 0) (* x0 sx)) 0)
-                     fy (bit-or (+ (bit-or (* (+ toy (* scale ky0)) fixed-one) 0) (* x0 sy)) 0)]
+                  sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)
+                  fx0 (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
+                  fy0 (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)
+                  ;; a strip starts x0 steps into the whole frame's row,
+                  ;; wrapping as they would (|x0 sx| < 2^44: the sum is exact
+                  ;; before the wrap); a whole frame skips the product (in
+                  ;; the loop's start values it cost the loop 19 % in V8,
+                  ;; bench/frame_compare.js)
+                  fx1 (if (zero? x0) fx0 (bit-or (+ fx0 (* x0 sx)) 0))
+                  fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
+              (loop [x 0 fx fx1 fy fy1]
                 (when (< x w)
                   (when (> (aget top x) y)
                     (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
