@@ -23,8 +23,9 @@ const SIZES = [
   { name: 'wide', width: 1920, height: 1080, deviceScaleFactor: 1 },
 ];
 
-// a fixed view: the courtyard's south-east room, looking back north-west
-const VIEW = 'map=courtyard&pos=13.5,11.2&angle=215&rays=512';
+// a fixed view: the courtyard's south-east room, looking back north-west, at
+// the full render scale (auto would follow this machine's load of the moment)
+const VIEW = 'map=courtyard&pos=13.5,11.2&angle=215&rays=512&scale=100';
 
 (async () => {
   if (!process.argv.includes('--no-build')) build(['app']);
