@@ -7,6 +7,7 @@
   allocated once, outside the timing."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.core :as core]
             [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
@@ -358,6 +359,124 @@
               :ratio-view (/ (:median (nsr 1)) (:median (nsr 2)))
               ;; per-sample ratios, for their spread
               :ratio-cast-samples (mapv #(/ (nth % 1) (nth % 0)) ts)})))
+
+;; --- plain JavaScript variants: where the cljs/JS gap goes ----------------------------
+
+(defn- js-buffer
+  "A plain object of typed arrays shaped like RayBuffer `b` (its direction
+  and corr arrays shared, outputs of its own, plus `cell`, the 2-output
+  variants' cell index): what bench/page/plain-variants.js writes."
+  [^cast/RayBuffer b]
+  (let [n (.-n b)]
+    #js {:n n :dirX (.-dir-x b) :dirY (.-dir-y b) :corr (.-corr b)
+         :len (js/Float64Array. n) :dist (js/Float64Array. n)
+         :hitX (js/Float64Array. n) :hitY (js/Float64Array. n)
+         :cellX (js/Int32Array. n) :cellY (js/Int32Array. n) :tile (js/Int32Array. n)
+         :side (js/Int8Array. n) :steps (js/Int32Array. n) :cell (js/Int32Array. n)}))
+
+(defn- js-exact-into!
+  "The variants' slow path for a direction `scale-lossy?` flags (never on
+  the bench's unit rays): raycaster.cast.core/exact-into! into a one-ray
+  RayBuffer, copied into slot `i` of js-buffer `jb`."
+  [^js jb i tiles w h ox oy gx gy max-dist]
+  (let [^cast/RayBuffer r (cast/ray-buffer 1)]
+    (core/exact-into! r 0 tiles w h ox oy gx gy max-dist :y-first)
+    (aset (.-len jb) i (aget (.-len r) 0)) (aset (.-hitX jb) i (aget (.-hit-x r) 0))
+    (aset (.-hitY jb) i (aget (.-hit-y r) 0)) (aset (.-cellX jb) i (aget (.-cell-x r) 0))
+    (aset (.-cellY jb) i (aget (.-cell-y r) 0)) (aset (.-tile jb) i (aget (.-tile r) 0))
+    (aset (.-side jb) i (aget (.-side r) 0)) (aset (.-steps jb) i (aget (.-steps r) 0))
+    nil))
+
+(defn- variant-check
+  "Ray by ray, js-buffer `jb` (written by a variant with `outs` outputs, 2 or
+  8) against RayBuffer `b` (the cljs walk's) on grid width `w`: lengths to
+  1e-12, the cell, and for 8 outputs the hit point (1e-12), tile, side and
+  steps. Adds the mismatches to `acc`."
+  [acc ^js jb ^cast/RayBuffer b w outs]
+  (reduce
+   (fn [acc i]
+     (let [cell (if (>= (aget (.-tile b) i) 0)
+                  (+ (* (aget (.-cell-y b) i) w) (aget (.-cell-x b) i))
+                  -1)
+           jcell (if (== outs 2)
+                   (aget (.-cell jb) i)
+                   (if (>= (aget (.-tile jb) i) 0)
+                     (+ (* (aget (.-cellY jb) i) w) (aget (.-cellX jb) i))
+                     -1))
+           d (js/Math.abs (- (aget (.-len b) i) (aget (.-len jb) i)))
+           other (and (== outs 8)
+                      (or (not (<= (js/Math.abs (- (aget (.-hit-x b) i) (aget (.-hitX jb) i))) 1e-12))
+                          (not (<= (js/Math.abs (- (aget (.-hit-y b) i) (aget (.-hitY jb) i))) 1e-12))
+                          (not (<= (js/Math.abs (- (aget (.-dist b) i) (aget (.-dist jb) i))) 1e-12))
+                          (not= (aget (.-tile b) i) (aget (.-tile jb) i))
+                          (not= (aget (.-side b) i) (aget (.-side jb) i))
+                          (not= (aget (.-steps b) i) (aget (.-steps jb) i))))]
+       (-> acc
+           (update :max-diff max d)
+           (update :len-mismatch + (if (<= d 1e-12) 0 1))
+           (update :cell-mismatch + (if (= cell jcell) 0 1))
+           (update :other-mismatch + (if other 1 0)))))
+   acc (range (.-n b))))
+
+(defn ^:export plain-probe
+  "Where the cljs DDA's time goes against plain JS (`node bench/plain_probe.js`):
+  plainDda, each variant of bench/page/plain-variants.js (plainDda plus one
+  piece of cast-dda!'s work, or all of it) and the cljs walk
+  (`raycaster.cast/cast-all!` with :dda, as `plain-compare` times it), on the
+  same aimed rays (every fixed view, plane projection). Checks every
+  variant against the cljs walk first (mismatch counts), then times them
+  interleaved, the order rotated each round: `samples` samples of at least
+  `min-ms` each. Returns per variant ns per ray (median and spread) and the
+  median over rounds of plainDda's time over the variant's (1 = as fast as
+  plainDda)."
+  [min-ms samples warm-ms]
+  (let [^js pv js/plainVariants
+        _ (set! (.. pv -hooks -compareCrossingsBig) exact/compare-crossings-big)
+        _ (set! (.. pv -hooks -exactInto) js-exact-into!)
+        ^js vs (.-variants pv)
+        avs (aimed-views)
+        jbs (mapv (fn [[_ b]] (js-buffer b)) avs)
+        vjs (map vector avs jbs)
+        rays (* rays-per-view (count avs))
+        run-plain #(doseq [[[v ^cast/RayBuffer b] ^js jb] vjs]
+                     (let [g (:grid v) [x y] (:pos (:cam v))]
+                       (js/plainDda (:tiles g) (:width g) (:height g) x y (.-dir-x b) (.-dir-y b)
+                                    rays-per-view js/Infinity (.-len jb) (.-cell jb))))
+        run-variant (fn [f] #(doseq [[[v _] ^js jb] vjs]
+                               (let [g (:grid v) [x y] (:pos (:cam v))]
+                                 (f (:tiles g) (:width g) (:height g) x y jb js/Infinity))))
+        run-cljs #(doseq [[v b] avs]
+                    (let [[x y] (:pos (:cam v))] (cljs-cast-only! b (:grid v) x y frame-opts)))
+        entries (into [{:name "plainDda" :outs 2 :adds "plain-dda.js as it is" :f run-plain}]
+                      (concat
+                       (for [k (js/Object.keys vs)
+                             :let [^js e (unchecked-get vs k)]]
+                         {:name k :outs (aget e 1) :adds (aget e 2) :f (run-variant (aget e 0))})
+                       [{:name "cljs" :outs 8 :adds "raycaster.cast/cast-all! :dda (cast-dda!)" :f run-cljs}]))
+        ;; the cljs walk's results, then every variant against them
+        _ (run-cljs)
+        checks (mapv (fn [{:keys [name outs f]}]
+                       (when (not= name "cljs")
+                         (f)
+                         (reduce (fn [acc [[v b] jb]] (variant-check acc jb b (:width (:grid v)) outs))
+                                 {:max-diff 0 :len-mismatch 0 :cell-mismatch 0 :other-mismatch 0}
+                                 vjs)))
+                     entries)
+        reps (mapv #(calibrate (:f %) warm-ms min-ms) entries)
+        ne (count entries)
+        ;; ms per call, [round][entry]; the order rotated by round
+        ts (vec (for [r (range samples)]
+                  (let [row (make-array ne)]
+                    (doseq [j (range ne)
+                            :let [k (mod (+ j r) ne)]]
+                      (aset row k (sample (:f (nth entries k)) (nth reps k))))
+                    (vec row))))
+        nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]
+    (clj->js {:rays rays :views (count avs) :samples samples :min-ms min-ms
+              :variants (vec (for [[k {:keys [name outs adds]}] (map-indexed vector entries)]
+                               {:name name :outputs outs :adds adds :check (nth checks k)
+                                :ns-per-ray (nsr k)
+                                :speed-vs-plain (:median (stats (mapv #(/ (nth % 0) (nth % k)) ts)))}))})))
 
 ;; --- the step recorder ---------------------------------------------------------------
 
