@@ -2,10 +2,11 @@
   "Macros for the casting walks (raycaster.cast and the method namespaces
   raycaster.cast.*): writing a ray's results inline, so the walks call no
   function per ray (a call would box its float arguments), and `defwalk`,
-  which compiles a walk twice from one source, with and without its step
-  recorder."
+  which compiles a walk three times from one source: with and without its
+  step recorder, and inlined in the loop over every ray."
   (:refer-clojure :exclude [cast methods])
-  (:require [clojure.walk :as walk]))
+  (:require [clojure.string :as str]
+            [clojure.walk :as walk]))
 
 (defmacro hit!
   "Writes a hit into slot `i` of RayBuffer `b`: length `l`, point (hx, hy),
@@ -80,23 +81,39 @@
                                                     ", not a field of " fields) {:form f}))))
                            (partition 2 kvs)))))
 
+(defn- all-name
+  "The name of the every-ray function `defwalk` defines for walk `walk`:
+  cast-dda! -> cast-dda-all!."
+  [walk]
+  (symbol (str (str/replace (name walk) #"!$" "") "-all!")))
+
 (defmacro defwalk
-  "Defines a walk twice from one source: `name`, taking `args`, with every
-  `(rec! rec n :field value ...)` form of `body` removed at compile time (the
-  renderer's walk: not one instruction of recording), and `rec-name`, taking
-  `args` and one more, a StepBuffer `rec` into whose step `n` (1-based) the
-  body's `rec!` forms write each named field (the explain mode's trace). One
-  implementation, so the trace is the walk the renderer runs.
-  `layout-name` is def'd to `fields`, the recorded step's layout: a vector
-  of keywords, field j in slot j of the step (at most `step-stride`); read
-  back by name with raycaster.cast.core/step-fields."
+  "Defines a walk three times from one source: `name`, taking `args`, with
+  every `(rec! rec n :field value ...)` form of `body` removed at compile
+  time (the renderer's walk: not one instruction of recording); `rec-name`,
+  taking `args` and one more, a StepBuffer `rec` into whose step `n`
+  (1-based) the body's `rec!` forms write each named field (the explain
+  mode's trace); and `name` without its `!` plus `-all!` (cast-dda! ->
+  cast-dda-all!), taking `args` but the ray index (the second), which runs
+  the renderer's walk inlined in `cast-loop!` over every ray of the buffer:
+  no call per ray (the method's `cast-all!`). One implementation, so the
+  trace is the walk the renderer runs. `layout-name` is def'd to `fields`,
+  the recorded step's layout: a vector of keywords, field j in slot j of the
+  step (at most `step-stride`); read back by name with
+  raycaster.cast.core/step-fields."
   [name rec-name layout-name fields args & body]
   (when (> (count fields) stride)
     (throw (ex-info (str name ": " (count fields) " step fields exceed the stride " stride) {})))
-  `(do (def ~layout-name ~fields)
-       (defn- ~name ~args ~@(walk/postwalk #(if (rec-form? %) nil %) body))
-       (defn- ~rec-name ~(conj args 'rec)
-         ~@(walk/postwalk #(if (rec-form? %) (named-slots name fields %) %) body))))
+  (let [plain (walk/postwalk #(if (rec-form? %) nil %) body)
+        [b i & more] args]
+    `(do (def ~layout-name ~fields)
+         (defn- ~name ~args ~@plain)
+         (defn- ~rec-name ~(conj args 'rec)
+           ~@(walk/postwalk #(if (rec-form? %) (named-slots name fields %) %) body))
+         ;; the body in statement position of the ray loop: its own loop and
+         ;; exits stay inline (no function per ray, no closure)
+         (defn- ~(all-name name) ~(into [b] more)
+           (cast-loop! ~b ~i (do ~@plain))))))
 
 (defmacro cast-loop!
   "The loop over every ray of RayBuffer `b` that each method's `cast-all!`
@@ -120,15 +137,14 @@
   `:cast-traced!` of a registry entry
   (raycaster.cast.registry) whose walk takes no parameter: `walk` is called
   `(walk b i tiles w h ox oy max-dist)`, its traced twin `walk-rec` (see
-  `defwalk`) with the StepBuffer last. Each function calls the walk
-  directly (a macro, so no dispatch per ray)."
+  `defwalk`) with the StepBuffer last, and `:cast-all!` runs the walk
+  inlined in the loop over the rays (`defwalk`'s `-all!` function). Each
+  function calls the walk directly (a macro, so no dispatch per ray)."
   [walk walk-rec]
-  (let [i (gensym "i")]
-    `{:walk ~walk :walk-traced ~walk-rec
-      :cast-all! (fn [b# grid# ox# oy# _step# max-dist#]
-                   (let [tiles# (:tiles grid#) w# (:width grid#) h# (:height grid#)]
-                     (cast-loop! b# ~i (~walk b# ~i tiles# w# h# ox# oy# max-dist#))))
-      :cast-into! (fn [b# i# grid# ox# oy# _step# max-dist# _rep#]
-                    (~walk b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
-      :cast-traced! (fn [b# i# grid# ox# oy# _step# max-dist# rec#]
-                      (~walk-rec b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist# rec#))}))
+  `{:walk ~walk :walk-traced ~walk-rec
+    :cast-all! (fn [b# grid# ox# oy# _step# max-dist#]
+                 (~(all-name walk) b# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
+    :cast-into! (fn [b# i# grid# ox# oy# _step# max-dist# _rep#]
+                  (~walk b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
+    :cast-traced! (fn [b# i# grid# ox# oy# _step# max-dist# rec#]
+                    (~walk-rec b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist# rec#))})

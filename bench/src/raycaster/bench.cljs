@@ -19,7 +19,8 @@
             [raycaster.render.view :as view]
             [raycaster.state :as state]
             [raycaster.texture :as tex]
-            [clojure.string :as str]))
+            [clojure.string :as str])
+  (:require-macros [raycaster.cast :refer [cast-loop!]]))
 
 ;; --- the scenes and the measurement: raycaster.lab.measure ---------------------
 
@@ -387,6 +388,22 @@
     (aset (.-side jb) i (aget (.-side r) 0)) (aset (.-steps jb) i (aget (.-steps r) 0))
     nil))
 
+(defn- copy-buffer
+  "A fresh RayBuffer holding RayBuffer `b`'s outputs (a snapshot)."
+  [^cast/RayBuffer b]
+  (let [^cast/RayBuffer c (cast/ray-buffer (.-n b))]
+    (doseq [k [#(.-len ^cast/RayBuffer %) #(.-dist ^cast/RayBuffer %) #(.-hit-x ^cast/RayBuffer %)
+               #(.-hit-y ^cast/RayBuffer %) #(.-cell-x ^cast/RayBuffer %) #(.-cell-y ^cast/RayBuffer %)
+               #(.-tile ^cast/RayBuffer %) #(.-side ^cast/RayBuffer %) #(.-steps ^cast/RayBuffer %)]]
+      (.set ^js (k c) (k b)))
+    c))
+
+(defn- js-view
+  "RayBuffer `b`'s outputs under js-buffer's field names (the same arrays)."
+  [^cast/RayBuffer b]
+  #js {:len (.-len b) :dist (.-dist b) :hitX (.-hit-x b) :hitY (.-hit-y b)
+       :cellX (.-cell-x b) :cellY (.-cell-y b) :tile (.-tile b) :side (.-side b) :steps (.-steps b)})
+
 (defn- variant-check
   "Ray by ray, js-buffer `jb` (written by a variant with `outs` outputs, 2 or
   8) against RayBuffer `b` (the cljs walk's) on grid width `w`: lengths to
@@ -418,6 +435,15 @@
            (update :other-mismatch + (if other 1 0)))))
    acc (range (.-n b))))
 
+(defn- cljs-per-ray!
+  "The :dda cast loop with the walk called once per ray, as `cast-all!` ran
+  it before `defwalk` inlined the walk in the loop: `cast-loop!` over the
+  registry entry's `:walk` (raycaster.cast.dda/cast-dda!), same arguments."
+  [b grid x y max-dist]
+  (let [^js walk (:walk (registry/method :dda))
+        tiles (:tiles grid) w (:width grid) h (:height grid)]
+    (cast-loop! b i (.call walk nil b i tiles w h x y max-dist))))
+
 (defn ^:export plain-probe
   "Where the cljs DDA's time goes against plain JS (`node bench/plain_probe.js`):
   plainDda, each variant of bench/page/plain-variants.js (plainDda plus one
@@ -447,20 +473,32 @@
                                  (f (:tiles g) (:width g) (:height g) x y jb js/Infinity))))
         run-cljs #(doseq [[v b] avs]
                     (let [[x y] (:pos (:cam v))] (cljs-cast-only! b (:grid v) x y frame-opts)))
+        run-per-ray #(doseq [[v b] avs]
+                       (let [[x y] (:pos (:cam v))] (cljs-per-ray! b (:grid v) x y js/Infinity)))
         entries (into [{:name "plainDda" :outs 2 :adds "plain-dda.js as it is" :f run-plain}]
                       (concat
                        (for [k (js/Object.keys vs)
                              :let [^js e (unchecked-get vs k)]]
                          {:name k :outs (aget e 1) :adds (aget e 2) :f (run-variant (aget e 0))})
-                       [{:name "cljs" :outs 8 :adds "raycaster.cast/cast-all! :dda (cast-dda!)" :f run-cljs}]))
+                       [{:name "cljsPerRay" :outs 8 :f run-per-ray
+                         :adds "cast-dda! called per ray from cast-loop! (cast-all! before the walk was inlined)"}
+                        {:name "cljs" :outs 8 :adds "raycaster.cast/cast-all! :dda (cast-dda-all!)" :f run-cljs}]))
         ;; the cljs walk's results, then every variant against them
         _ (run-cljs)
+        ;; (cljsPerRay writes into the cljs walk's own buffers: checked
+        ;; against a snapshot of them)
+        snaps (mapv (fn [[_ b]] (copy-buffer b)) avs)
+        zero {:max-diff 0 :len-mismatch 0 :cell-mismatch 0 :other-mismatch 0}
         checks (mapv (fn [{:keys [name outs f]}]
-                       (when (not= name "cljs")
-                         (f)
-                         (reduce (fn [acc [[v b] jb]] (variant-check acc jb b (:width (:grid v)) outs))
-                                 {:max-diff 0 :len-mismatch 0 :cell-mismatch 0 :other-mismatch 0}
-                                 vjs)))
+                       (case name
+                         "cljs" nil
+                         "cljsPerRay" (do (f)
+                                          (reduce (fn [acc [[v b] snap]]
+                                                    (variant-check acc (js-view b) snap (:width (:grid v)) outs))
+                                                  zero (map vector avs snaps)))
+                         (do (f)
+                             (reduce (fn [acc [[v b] jb]] (variant-check acc jb b (:width (:grid v)) outs))
+                                     zero vjs))))
                      entries)
         reps (mapv #(calibrate (:f %) warm-ms min-ms) entries)
         ne (count entries)

@@ -4,7 +4,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y dir-scale keep-nonzero]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours solid-at?]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk cast-loop!]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk]]))
 
 (def march-budget
   "The most samples one march request may take, rays x samples per ray
@@ -153,7 +153,7 @@
                 (let [tiles (:tiles grid) w (:width grid) h (:height grid)
                       ;; a step too small for the budget over all the rays is raised
                       step (js/Math.max step (march-step-floor (.-n ^raycaster.cast/RayBuffer b) grid max-dist march-budget))]
-                  (cast-loop! b i (cast-march! b i tiles w h ox oy max-dist step))))
+                  (cast-march-all! b tiles w h ox oy max-dist step)))
    :cast-into! (fn [b i grid ox oy step max-dist _rep]
                  (cast-march! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist step))
    :cast-traced! (fn [b i grid ox oy step max-dist rec]

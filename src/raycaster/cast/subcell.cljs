@@ -9,7 +9,7 @@
             [raycaster.cast.words :as words :refer [fmt pt cell-str deg cell-words colours]]
             [raycaster.cell :as cell]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk cast-loop!]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk]]))
 
 (defn budget
   "The most sub-cell steps a ray may take on a `w` x `h` map: a faithful walk
@@ -254,7 +254,7 @@
          {:cells :pinned}
          (fn [b grid ox oy _step max-dist]
            (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-             (cast-loop! b i (cast-subcell! b i tiles w h ox oy max-dist 0))))))
+             (cast-subcell-all! b tiles w h ox oy max-dist 0)))))
 
 (def subcell-fixed
   "The seed's walk with every repair of `repairs`."
@@ -263,4 +263,4 @@
          {:cells :exact :rel-length 1e-15}
          (fn [b grid ox oy _step max-dist]
            (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-             (cast-loop! b i (cast-subcell! b i tiles w h ox oy max-dist repairs-all))))))
+             (cast-subcell-all! b tiles w h ox oy max-dist repairs-all)))))
