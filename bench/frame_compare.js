@@ -17,28 +17,13 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { execFileSync, spawnSync } = require('child_process');
+const { root, options, git, head, buildBundle } = require('./compare');
 
-const root = path.join(__dirname, '..');
 const out = path.join(root, 'out', 'frame-compare');
 const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-  const i = args.indexOf(`--${name}`);
-  return i >= 0 ? args[i + 1] : dflt;
-};
+const { opt, reps: REPS, rounds: ROUNDS, clock: CLOCK, width: W, height: H } =
+  options('frame_compare', args, { reps: 2, rounds: 9, width: 1920, height: 1080, extra: ['width', 'height'] });
 const BEFORE = opt('before', '13f13eb');
-const W = Number(opt('width', 1920));
-const H = Number(opt('height', 1080));
-const REPS = Number(opt('reps', 2));
-const ROUNDS = Number(opt('rounds', 9));
-const CLOCK = opt('clock', 'cpu');
-if (!['cpu', 'wall'].includes(CLOCK)) { console.error(`frame_compare: --clock must be cpu or wall, got ${CLOCK}`); process.exit(2); }
-for (const [k, v] of [['width', W], ['height', H], ['reps', REPS], ['rounds', ROUNDS]]) {
-  if (!Number.isInteger(v) || v < 1) { console.error(`frame_compare: --${k} must be a positive integer, got ${opt(k)}`); process.exit(2); }
-}
-
-const git = (...a) => execFileSync('git', a, { cwd: root, encoding: 'utf8' });
-
 /** Copies the renderer at BEFORE into out/frame-compare/src under raycaster.before.*. */
 function copyBefore() {
   const files = git('ls-tree', '-r', '--name-only', BEFORE, 'src/raycaster/')
@@ -69,31 +54,17 @@ function copyBefore() {
   return files;
 }
 
-function build() {
-  const form = `(require 'cljs.build.api)
-(cljs.build.api/build (cljs.build.api/inputs "bench/compare" "out/frame-compare/src")
-  {:target :nodejs :optimizations :advanced
-   :output-to "out/frame-compare/frame-compare.js" :output-dir "out/frame-compare/build"
-   :infer-externs true :closure-defines {'goog.DEBUG false}})`;
-  const r = spawnSync(path.join(root, 'bin', 'clj'), ['-M:test:bench', '-e', form],
-                      { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
-  const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');
-  process.stderr.write(err);
-  if (r.status !== 0) throw new Error(`frame_compare: build failed (exit ${r.status})`);
-  if (/^WARNING:/m.test(err)) throw new Error('frame_compare: the compiler printed warnings');
-}
-
 function main() {
   if (!args.includes('--no-build')) {
     const files = copyBefore();
     console.log(`frame_compare: before = ${BEFORE} (${files.join(', ')}); building ...`);
-    build();
+    buildBundle('frame_compare', 'frame-compare', ['bench/compare', 'out/frame-compare/src']);
   }
   const { run } = require(path.join(out, 'frame-compare.js'));
   const t0 = Date.now();
   const res = run(W, H, REPS, ROUNDS, CLOCK);
   res.before = BEFORE;
-  res.after = git('rev-parse', '--short', 'HEAD').trim() + (git('status', '--porcelain', 'src').trim() ? '+dirty' : '');
+  res.after = head();
   res.node = process.version;
   res.seconds = (Date.now() - t0) / 1000;
   const file = path.join(root, 'bench', 'results', 'frame-compare.json');

@@ -19,26 +19,12 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { execFileSync, spawnSync } = require('child_process');
+const { root, options, git, head, buildBundle } = require('./compare');
 
-const root = path.join(__dirname, '..');
 const out = path.join(root, 'out', 'walk-compare');
 const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-  const i = args.indexOf(`--${name}`);
-  return i >= 0 ? args[i + 1] : dflt;
-};
+const { opt, reps: REPS, rounds: ROUNDS, clock: CLOCK } = options('walk_compare', args, { reps: 3, rounds: 9 });
 const BEFORE = opt('before', '3b66954');
-const REPS = Number(opt('reps', 3));
-const ROUNDS = Number(opt('rounds', 9));
-const CLOCK = opt('clock', 'cpu');
-if (!['cpu', 'wall'].includes(CLOCK)) { console.error(`walk_compare: --clock must be cpu or wall, got ${CLOCK}`); process.exit(2); }
-for (const [k, v] of [['reps', REPS], ['rounds', ROUNDS]]) {
-  if (!Number.isInteger(v) || v < 1) { console.error(`walk_compare: --${k} must be a positive integer, got ${opt(k)}`); process.exit(2); }
-}
-
-const git = (...a) => execFileSync('git', a, { cwd: root, encoding: 'utf8' });
-
 /** Copies cast.cljs and cast.clj at BEFORE into out/walk-compare/src as raycaster.before.cast. */
 function copyBefore() {
   const files = ['src/raycaster/cast.cljs', 'src/raycaster/cast.clj'];
@@ -55,33 +41,18 @@ function copyBefore() {
   return files;
 }
 
-function build() {
-  const form = `(require 'cljs.build.api)
-(cljs.build.api/build (cljs.build.api/inputs "bench/walk-compare" "out/walk-compare/src")
-  {:target :nodejs :optimizations :advanced
-   :output-to "out/walk-compare/walk-compare.js" :output-dir "out/walk-compare/build"
-   :infer-externs true :closure-defines {'goog.DEBUG false}})`;
-  // the old macros (raycaster/before/cast.clj) must be on the JVM's classpath
-  const sdeps = '{:aliases {:walk-before {:extra-paths ["out/walk-compare/src"]}}}';
-  const r = spawnSync(path.join(root, 'bin', 'clj'), ['-Sdeps', sdeps, '-M:test:bench:walk-before', '-e', form],
-                      { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
-  const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');
-  process.stderr.write(err);
-  if (r.status !== 0) throw new Error(`walk_compare: build failed (exit ${r.status})`);
-  if (/^WARNING:/m.test(err)) throw new Error('walk_compare: the compiler printed warnings');
-}
-
 function main() {
   if (!args.includes('--no-build')) {
     const files = copyBefore();
     console.log(`walk_compare: before = ${BEFORE} (${files.join(', ')}); building ...`);
-    build();
+    // the old macros (raycaster/before/cast.clj) must be on the JVM's classpath
+    buildBundle('walk_compare', 'walk-compare', ['bench/walk-compare', 'out/walk-compare/src'], ['out/walk-compare/src']);
   }
   const { run } = require(path.join(out, 'walk-compare.js'));
   const t0 = Date.now();
   const res = run(REPS, ROUNDS, CLOCK, Infinity);
   res.before = BEFORE;
-  res.after = git('rev-parse', '--short', 'HEAD').trim() + (git('status', '--porcelain', 'src').trim() ? '+dirty' : '');
+  res.after = head();
   res.node = process.version;
   res.seconds = (Date.now() - t0) / 1000;
   const file = path.join(root, 'bench', 'results', 'walk-compare.json');

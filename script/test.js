@@ -1,5 +1,6 @@
-// `npm test`: checks the test suite list and shadow-cljs.edn (statically),
-// compiles the Node, Karma, page and CLI builds in one JVM, then runs the
+// `npm test`: checks the test suite list and shadow-cljs.edn (statically,
+// in a JVM of its own beside the build's), compiles the Node, Karma, page
+// and CLI builds in one JVM, then runs the
 // Node unit tests, the Karma unit tests and the end-to-end page checks (each
 // in headless Chromium and headless Firefox; TEST_BROWSERS=chromium or
 // firefox for one), the `npm run dev` check and the CLI checks. Every stage runs
@@ -12,8 +13,9 @@
 // TEST_BROWSERS=chromium (or firefox) runs the Karma and e2e stages in one engine.
 'use strict';
 const fs = require('fs');
+const os = require('os');
 const path = require('path');
-const { spawnSync } = require('child_process');
+const { spawn, spawnSync } = require('child_process');
 const { build } = require('./build');
 const { engines } = require('./browser');
 
@@ -39,6 +41,30 @@ function run(cmd, args, env = {}) {
   const out = (r.stdout || '') + (r.stderr || '') +
     (r.error ? `\n${r.error.code === 'ETIMEDOUT' ? `timed out after ${secs(STAGE_TIMEOUT_MS)}` : r.error.message}\n` : '');
   return { status: r.error ? 1 : r.status, out, ms: Date.now() - start };
+}
+
+/** Starts `cmd args` in the background, its output and then its exit
+ *  status written to files (nothing to drain while this script blocks in a
+ *  spawnSync); `finishJob` waits for it. */
+function startJob(cmd, args) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-test-job-'));
+  spawn('sh', ['-c', '"$@" > "$J/out" 2>&1; echo $? > "$J/status.tmp" && mv "$J/status.tmp" "$J/status"', 'sh', cmd, ...args],
+        { cwd: root, stdio: 'ignore', env: { ...process.env, J: dir } });
+  return { dir, start: Date.now() };
+}
+
+/** Waits (synchronously, at most the stage timeout) for a `startJob` job:
+ *  the same result as `run`, its time counted from the start. */
+function finishJob(job) {
+  const status = path.join(job.dir, 'status');
+  const nap = new Int32Array(new SharedArrayBuffer(4));
+  while (!fs.existsSync(status) && Date.now() - job.start < STAGE_TIMEOUT_MS) Atomics.wait(nap, 0, 0, 100);
+  const done = fs.existsSync(status);
+  const out = fs.readFileSync(path.join(job.dir, 'out'), 'utf8') +
+    (done ? '' : `\ntimed out after ${secs(STAGE_TIMEOUT_MS)}\n`);
+  const code = done ? Number(fs.readFileSync(status, 'utf8').trim()) : 1;
+  fs.rmSync(job.dir, { recursive: true, force: true });
+  return { status: code, out, ms: Date.now() - job.start };
 }
 
 /** key=value pairs of every line of `out` starting with `tag`. */
@@ -132,13 +158,23 @@ if (want('suite')) {
   }
 }
 
+// the shadow check's JVM runs beside the build's (the compiler works on
+// about one core); its result is reported once the build is done
+let shadowJob = null;
 if (want('shadow')) {
-  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj)');
-  const r = run(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
+  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the build');
+  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
+}
+
+function finishShadow() {
+  if (!shadowJob) return;
+  const r = finishJob(shadowJob);
+  shadowJob = null;
   const kv = machineLine(r.out, 'SHADOW');
   const ok = r.status === 0 && kv && kv.problems === 0;
+  say(`[2/${TOTAL}] shadow-cljs.edn check ...`);
   if (verbose || !ok) showFailure(r.out.split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n'));
-  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
+  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)} (beside the build): ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
   record('shadow', ok, `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}`);
 }
 
@@ -175,6 +211,7 @@ if (names.length) {
   say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
   built = { 'test-node': true, 'test-karma': true, app: true, cli: true };
 }
+finishShadow();
 
 let nodeCounts = null;
 if (want('node')) {

@@ -27,6 +27,13 @@
         "1...2"
         "44444"))
 
+(def room
+  "A 5x4 room: walls all round (tile #), empty 3x2 inside, no start cell."
+  (grid "#####"
+        "#...#"
+        "#...#"
+        "#####"))
+
 (def open-field
   "A 6x4 map with no border walls and a single wall tile at (3, 1)."
   (grid "......"

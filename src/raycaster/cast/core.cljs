@@ -94,3 +94,16 @@
   "`[(f a) (f b)]`: a point or cell from two named fields of a step."
   [f a b]
   [(f a) (f b)])
+
+(defn max-side-check
+  "A registry entry's `:check` (`(fn [n grid opts])`) refusing a map wider
+  or taller than `max-side` cells with a one-line error naming method
+  `label` and `holds`, what its numbers cannot represent past that side;
+  returns nil for a map it accepts."
+  [label max-side holds]
+  (fn [_n grid _opts]
+    (let [w (:width grid) h (:height grid)]
+      (when (> (max w h) max-side)
+        (throw (ex-info (str "method " label ": a " w "x" h " map exceeds what " holds " ("
+                             max-side " cells a side); use a smaller map or another method")
+                        {:option :method :max-side max-side}))))))

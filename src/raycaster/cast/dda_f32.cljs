@@ -21,15 +21,10 @@
   (and cell index) is exact; beyond it lines 2 apart would merge."
   16777216)
 
-(defn check
-  "Throws a one-line error naming the method when `grid` is too large for
-  float32 cell indices (`max-side`); returns nil."
-  [_n grid _opts]
-  (let [w (:width grid) h (:height grid)]
-    (when (> (max w h) max-side)
-      (throw (ex-info (str "method dda-f32: a " w "x" h " map exceeds what float32 indexes exactly ("
-                           max-side " cells a side); use a smaller map or another method")
-                      {:option :method :max-side max-side})))))
+(def check
+  "Throws a one-line error naming the method when a map is too large for
+  float32 cell indices (`max-side`); returns nil (raycaster.cast.core/max-side-check)."
+  (core/max-side-check "dda-f32" max-side "float32 indexes exactly"))
 
 (defwalk cast-f32! cast-f32-rec! step-layout
   ;; the same fields as the DDA's (raycaster.cast.dda/read-step reads them)

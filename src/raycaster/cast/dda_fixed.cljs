@@ -56,15 +56,10 @@
   [n]
   (- 2147483647 (* (inc n) one)))
 
-(defn check
-  "Throws a one-line error naming the method when `grid` is too large for
-  16.16 fixed point (`max-side`); returns nil."
-  [_n grid _opts]
-  (let [w (:width grid) h (:height grid)]
-    (when (> (max w h) max-side)
-      (throw (ex-info (str "method dda-fixed: a " w "x" h " map exceeds what 16.16 fixed point holds ("
-                           max-side " cells a side); use a smaller map or another method")
-                      {:option :method :max-side max-side})))))
+(def check
+  "Throws a one-line error naming the method when a map is too large for
+  16.16 fixed point (`max-side`); returns nil (raycaster.cast.core/max-side-check)."
+  (core/max-side-check "dda-fixed" max-side "16.16 fixed point holds"))
 
 (defwalk cast-fixed! cast-fixed-rec! step-layout
   ;; a step's fields: which line (0 vertical, 1 horizontal), the cell left

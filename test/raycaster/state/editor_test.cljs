@@ -10,11 +10,7 @@
 
 (def s0 (state/initial-state))
 
-(def room
-  (u/grid "#####"
-          "#...#"
-          "#...#"
-          "#####"))
+(def room u/room)
 
 (defn- in-room [x y] (assoc s0 :grid room :map-text (grid/to-text room) :player {:pos [x y] :angle 0}))
 

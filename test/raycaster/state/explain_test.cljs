@@ -10,11 +10,7 @@
 
 (def s0 (state/initial-state))
 
-(def room
-  (u/grid "#####"
-          "#...#"
-          "#...#"
-          "#####"))
+(def room u/room)
 
 (deftest explain-steps-stay-within-the-trace
   (let [s (-> s0 explain-state/toggle-explain (explain-state/sync-trace 5))]
