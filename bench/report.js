@@ -480,7 +480,7 @@ function markdown(r) {
     `Same results: max length difference ${pj.check.max_diff} (must be ≤ 1e-12), ${pj.check.cell_mismatch} cell mismatches.`, '',
     table(['loop', 'ns/ray median (min–max)', 'JS speed ÷ this'], [
       ['plain JS', spread(pj.js_ns_per_ray, (x) => num(x, 1)), '1'],
-      ['cljs, cast loop (`raycaster.cast/cast-all!`: the registry entry's loop calling the walk per ray, `cast-view!` without aiming)', spread(pj.cljs_cast_ns_per_ray, (x) => num(x, 1)), num(pj.ratio_cast)],
+      ['cljs, cast loop (`raycaster.cast/cast-all!`: the registry entry\'s loop over the rays, the walk inlined; `cast-view!` without aiming)', spread(pj.cljs_cast_ns_per_ray, (x) => num(x, 1)), num(pj.ratio_cast)],
       ['cljs, `cast-view!` (aiming included)', spread(pj.cljs_view_ns_per_ray, (x) => num(x, 1)), num(pj.ratio_view)],
     ]),
     `Ratio cljs ÷ JS speed (cast loop): ${num(pj.ratio_cast)} (per-sample ${num(pj.ratio_cast_spread.min)}–` +
