@@ -162,6 +162,12 @@ if (want('suite')) {
 // about one core); its result is reported once the build is done
 let shadowJob = null;
 if (want('shadow')) {
+  // both JVMs' classpaths resolved first, one after the other: on a fresh
+  // machine each would otherwise fetch tools.deps and the jars at once
+  for (const aliases of ['-M:test', '-M:test:bench']) {
+    const r = run(path.join(root, 'bin', 'clj'), ['-Spath', aliases]);
+    if (r.status !== 0) console.log(indent(r.out));
+  }
   stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the build');
   shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
 }
