@@ -1,6 +1,6 @@
-// `npm test`: checks the test suite list and shadow-cljs.edn (statically,
-// in a JVM of its own beside the build's), compiles the Node, Karma, page
-// and CLI builds in one JVM, then runs the
+// `npm test`: checks the test suite list, compiles the Node, Karma, page
+// and CLI builds in one JVM, checks shadow-cljs.edn statically (in a JVM of
+// its own, beside the Node and Karma unit tests), then runs the
 // Node unit tests, the Karma unit tests and the end-to-end page checks (each
 // in headless Chromium and headless Firefox; TEST_BROWSERS=chromium or
 // firefox for one), the `npm run dev` check and the CLI checks. Every stage runs
@@ -158,20 +158,6 @@ if (want('suite')) {
   }
 }
 
-// the shadow check's JVM runs beside the build's (the compiler works on
-// about one core); its result is reported once the build is done
-let shadowJob = null;
-if (want('shadow')) {
-  // both JVMs' classpaths resolved first, one after the other: on a fresh
-  // machine each would otherwise fetch tools.deps and the jars at once
-  for (const aliases of ['-M:test', '-M:test:bench']) {
-    const r = run(path.join(root, 'bin', 'clj'), ['-Spath', aliases]);
-    if (r.status !== 0) console.log(indent(r.out));
-  }
-  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the build');
-  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
-}
-
 function finishShadow() {
   if (!shadowJob) return;
   const r = finishJob(shadowJob);
@@ -180,7 +166,7 @@ function finishShadow() {
   const ok = r.status === 0 && kv && kv.problems === 0;
   say(`[2/${TOTAL}] shadow-cljs.edn check ...`);
   if (verbose || !ok) showFailure(r.out.split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n'));
-  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)} (beside the build): ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
+  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)} (beside the unit tests): ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
   record('shadow', ok, `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}`);
 }
 
@@ -217,7 +203,14 @@ if (names.length) {
   say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
   built = { 'test-node': true, 'test-karma': true, app: true, cli: true };
 }
-finishShadow();
+// the shadow check's JVM runs beside the Node and Karma stages (each works on
+// about one core; no test there is timed); its result is reported before the
+// page checks, which run alone
+let shadowJob = null;
+if (want('shadow')) {
+  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the unit tests');
+  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
+}
 
 let nodeCounts = null;
 if (want('node')) {
@@ -259,6 +252,8 @@ if (want('karma')) {
            ` (${browserEngines.join(', ')})`, { ms: r.ms });
   }
 }
+
+finishShadow();
 
 if (want('e2e')) {
   stage('e2e', 6, TOTAL, `end-to-end page checks (e2e/page.test.js, ${browserEngines.join(' and ')})`);
