@@ -2,6 +2,7 @@
 // options, git, and the one-JVM advanced build of a Node bundle that holds
 // an earlier commit's code (copied under raycaster.before.*) beside the tree's.
 'use strict';
+const fs = require('fs');
 const path = require('path');
 const { execFileSync, spawnSync } = require('child_process');
 
@@ -51,4 +52,19 @@ function buildBundle(tool, name, inputs, extraPaths = []) {
   return path.join(root, 'out', name, `${name}.js`);
 }
 
-module.exports = { root, options, git, head, buildBundle };
+/** Runs `run()` (a comparison's bundle), stamps its result with `before`,
+ *  this tree's commit, Node's version and the seconds it took, and writes it
+ *  to bench/results/<name>.json; returns [result, file]. */
+function runAndSave(name, before, run) {
+  const t0 = Date.now();
+  const res = run();
+  res.before = before;
+  res.after = head();
+  res.node = process.version;
+  res.seconds = (Date.now() - t0) / 1000;
+  const file = path.join(root, 'bench', 'results', `${name}.json`);
+  fs.writeFileSync(file, JSON.stringify(res, null, 2) + '\n');
+  return [res, file];
+}
+
+module.exports = { root, options, git, head, buildBundle, runAndSave };

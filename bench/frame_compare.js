@@ -17,7 +17,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { root, options, git, head, buildBundle } = require('./compare');
+const { root, options, git, buildBundle, runAndSave } = require('./compare');
 
 const out = path.join(root, 'out', 'frame-compare');
 const args = process.argv.slice(2);
@@ -61,14 +61,7 @@ function main() {
     buildBundle('frame_compare', 'frame-compare', ['bench/compare', 'out/frame-compare/src']);
   }
   const { run } = require(path.join(out, 'frame-compare.js'));
-  const t0 = Date.now();
-  const res = run(W, H, REPS, ROUNDS, CLOCK);
-  res.before = BEFORE;
-  res.after = head();
-  res.node = process.version;
-  res.seconds = (Date.now() - t0) / 1000;
-  const file = path.join(root, 'bench', 'results', 'frame-compare.json');
-  fs.writeFileSync(file, JSON.stringify(res, null, 2) + '\n');
+  const [res, file] = runAndSave('frame-compare', BEFORE, () => run(W, H, REPS, ROUNDS, CLOCK));
   console.log(`${W}x${H}, ${res.views} views x ${REPS} reps, ${ROUNDS} rounds; ${CLOCK} ms per frame, median over rounds; ratio = median of new/old per round`);
   console.log('mode          stage      old ms   new ms   ratio');
   let bad = 0;

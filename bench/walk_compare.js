@@ -19,7 +19,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { root, options, git, head, buildBundle } = require('./compare');
+const { root, options, git, buildBundle, runAndSave } = require('./compare');
 
 const out = path.join(root, 'out', 'walk-compare');
 const args = process.argv.slice(2);
@@ -49,14 +49,7 @@ function main() {
     buildBundle('walk_compare', 'walk-compare', ['bench/walk-compare', 'out/walk-compare/src'], ['out/walk-compare/src']);
   }
   const { run } = require(path.join(out, 'walk-compare.js'));
-  const t0 = Date.now();
-  const res = run(REPS, ROUNDS, CLOCK, Infinity);
-  res.before = BEFORE;
-  res.after = head();
-  res.node = process.version;
-  res.seconds = (Date.now() - t0) / 1000;
-  const file = path.join(root, 'bench', 'results', 'walk-compare.json');
-  fs.writeFileSync(file, JSON.stringify(res, null, 2) + '\n');
+  const [res, file] = runAndSave('walk-compare', BEFORE, () => run(REPS, ROUNDS, CLOCK, Infinity));
   console.log(`${res.views} views x ${res.rays} rays x ${REPS} reps, ${ROUNDS} rounds; ${CLOCK} ns per ray, median over rounds; ratio = median of new/old per round`);
   console.log('method          old ns   new ns   ratio');
   let bad = 0;

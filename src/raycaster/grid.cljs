@@ -190,6 +190,22 @@
   (let [t (tile grid x y)]
     (and (some? t) (not= t empty-code))))
 
+(defn each-wall!
+  "Calls `(f cx cy t)` for every wall cell (tile code t, 0 < t < 128) of
+  `grid` in columns [`c0`, `c1`) and rows [`r0`, `r1`), clamped to the map,
+  row by row: the cells a top-down view shows. Returns nil."
+  [grid c0 c1 r0 r1 f]
+  (let [gw (:width grid) tiles (:tiles grid)
+        c0 (max 0 c0) c1 (min gw c1) r1 (min (:height grid) r1)]
+    (loop [cy (max 0 r0)]
+      (when (< cy r1)
+        (loop [cx c0]
+          (when (< cx c1)
+            (let [t (aget tiles (+ (* cy gw) cx))]
+              (when (and (pos? t) (< t 128)) (f cx cy t)))
+            (recur (inc cx))))
+        (recur (inc cy))))))
+
 (defn tile-char
   "The map character of a tile code, e.g. \"1\"; nil for an empty cell."
   [code]

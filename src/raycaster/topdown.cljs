@@ -3,7 +3,8 @@
   the map with its cell grid, the player, and the shapes of a scene (shaded
   rectangles, lines and points in map units) that `raycaster.explain`
   computes. Only rasterising happens here."
-  (:require [raycaster.render.palette :as palette]
+  (:require [raycaster.grid :as grid]
+            [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]))
 
 (def min-cell
@@ -95,7 +96,7 @@
   :rgb :size}, size in pixels), in that order. Returns `fb`."
   [^pixels/Framebuffer fb l grid scene]
   (let [w (.-width fb) h (.-height fb)
-        gw (:width grid) gh (:height grid) tiles (:tiles grid)
+        gw (:width grid) gh (:height grid)
         scale (:scale l)
         c0 (max 0 (js/Math.floor (/ (:ox l) scale))) c1 (min gw (js/Math.ceil (/ (+ (:ox l) w) scale)))
         r0 (max 0 (js/Math.floor (/ (:oy l) scale))) r1 (min gh (js/Math.ceil (/ (+ (:oy l) h) scale)))
@@ -104,17 +105,11 @@
     (pixels/fill-rect! fb (js/Math.floor (px l 0)) (js/Math.floor (py l 0))
                        (js/Math.floor (px l gw)) (js/Math.floor (py l gh)) (pixels/rgb 24 24 30))
     ;; walls, within the visible cells only
-    (loop [cy r0]
-      (when (< cy r1)
-        (loop [cx c0]
-          (when (< cx c1)
-            (let [t (aget tiles (+ (* cy gw) cx))]
-              (when (and (pos? t) (< t 128))
-                (pixels/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
-                                   (js/Math.floor (px l (inc cx))) (js/Math.floor (py l (inc cy)))
-                                   (palette/wall-colour t))))
-            (recur (inc cx))))
-        (recur (inc cy))))
+    (grid/each-wall! grid c0 c1 r0 r1
+                     (fn [cx cy t]
+                       (pixels/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
+                                          (js/Math.floor (px l (inc cx))) (js/Math.floor (py l (inc cy)))
+                                          (palette/wall-colour t))))
     ;; grid lines
     (let [top (max 0 (py l 0)) bottom (min h (py l gh))
           left (max 0 (px l 0)) right (min w (px l gw))]

@@ -128,6 +128,18 @@
       (is (identical? g (grid/with-tile g 2 1 64)) "@ is not a wall")
       (is (identical? g (grid/with-tile g 2 1 32)) "space is not a tile"))))
 
+(deftest each-wall!-visits-the-walls-of-a-window
+  (let [g (grid/parse "####\n#@.#\n#.3#\n####" "t")
+        seen (fn [c0 c1 r0 r1] (let [acc (atom [])]
+                                 (grid/each-wall! g c0 c1 r0 r1 #(swap! acc conj [%1 %2 (grid/tile-char %3)]))
+                                 @acc))]
+    (is (= [[2 2 "3"] [3 2 "#"]] (seen 1 4 2 3)) "empty cells skipped")
+    (is (= [[3 1 "#"] [2 2 "3"] [3 2 "#"]] (seen 2 4 1 3)) "row by row")
+    (is (= [[0 1 "#"] [0 2 "#"]] (seen 0 1 1 3)))
+    (testing "edge cases: a window past the map is clamped, an empty one visits nothing"
+      (is (= 13 (count (seen -5 99 -5 99))))
+      (is (empty? (seen 2 2 0 4))))))
+
 (deftest rows-bytes-are-the-map-text-in-pieces
   (let [g (grid/parse "####\n#@.#\n#.3#\n####" "t")
         text (fn [bs] (.decode (js/TextDecoder.) bs))]

@@ -2,6 +2,7 @@
   "The minimap in the top left corner of the 3D view: where it goes, which
   map cell a pixel of it shows (the page's map editor), and drawing it."
   (:require [raycaster.cast :as cast]
+            [raycaster.grid :as grid]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb fill-rect! draw-line!]]))
 
@@ -74,24 +75,18 @@
   ([fb grid rays pos max-lines] (draw-minimap! fb grid rays pos max-lines 1))
   ([^pixels/Framebuffer fb grid ^cast/RayBuffer rays [px py :as pos] max-lines min-cell]
    (let [{:keys [x y w h scale ox oy]} (minimap-view (.-width fb) (.-height fb) grid pos min-cell)
-         gw (:width grid) tiles (:tiles grid)
          floor-c (rgb 20 20 26)
          ray-c (rgb 250 230 120)
          x1 (+ x w) y1 (+ y h)]
      (fill-rect! fb x y x1 y1 floor-c)
-     (let [c0 (js/Math.floor (/ ox scale)) c1 (min gw (js/Math.ceil (/ (+ ox w) scale)))
-           r0 (js/Math.floor (/ oy scale)) r1 (min (:height grid) (js/Math.ceil (/ (+ oy h) scale)))]
-       (loop [cy r0]
-         (when (< cy r1)
-           (loop [cx c0]
-             (when (< cx c1)
-               (let [t (aget tiles (+ (* cy gw) cx))]
-                 (when (and (pos? t) (< t 128))
-                   (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
-                     (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
-                                 (aget palette/wall-pixels (* 2 t))))))
-               (recur (inc cx))))
-           (recur (inc cy)))))
+     ;; the visible cells (each-wall! clamps them to the map)
+     (let [c0 (js/Math.floor (/ ox scale)) c1 (js/Math.ceil (/ (+ ox w) scale))
+           r0 (js/Math.floor (/ oy scale)) r1 (js/Math.ceil (/ (+ oy h) scale))]
+       (grid/each-wall! grid c0 c1 r0 r1
+                        (fn [cx cy t]
+                          (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
+                            (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
+                                        (aget palette/wall-pixels (* 2 t)))))))
      (let [n (.-n rays)
            every (max 1 (js/Math.ceil (/ n max-lines)))
            sx (- (+ x (* px scale)) ox) sy (- (+ y (* py scale)) oy)
