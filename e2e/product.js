@@ -360,21 +360,38 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
     const file = mapFile('huge4096.txt', rows.join('\n') + '\n');
     rows.length = 0;
     // the longest gap between two animation frames from now until `stop`,
-    // and how long the page's own frames took then (raycaster.main/frame-times)
+    // when it ended (ms after `watch`, beside the moments `mark` named), and
+    // how long the page's own frames took then (raycaster.main/frame-times)
     const watch = () => page.evaluate(() => {
-      window.__gaps = { max: 0, on: true };
-      let last = performance.now();
-      const f = (t) => { window.__gaps.max = Math.max(window.__gaps.max, t - last); last = t; if (window.__gaps.on) requestAnimationFrame(f); };
+      const t0 = performance.now();
+      window.__gaps = { max: 0, at: 0, on: true, t0, marks: [] };
+      let last = t0;
+      const f = (t) => {
+        const g = window.__gaps;
+        if (t - last > g.max) { g.max = t - last; g.at = t - t0; }
+        last = t; if (g.on) requestAnimationFrame(f);
+      };
       requestAnimationFrame(f);
     });
-    const stop = () => page.evaluate(() => { window.__gaps.on = false;
-      return { gap: window.__gaps.max, frame: Math.max(...raycaster.main.frame_times().slice(-60)) }; });
+    const mark = (name) => page.evaluate((n) => { window.__gaps.marks.push(`${n} ${(performance.now() - window.__gaps.t0).toFixed(0)}`); }, name);
+    const stop = () => page.evaluate(() => { const g = window.__gaps; g.on = false;
+      return { gap: g.max, at: g.at, marks: g.marks, frame: Math.max(...raycaster.main.frame_times().slice(-60)) }; });
+    // the page is asked for its state four times a second here (each ask
+    // builds the whole debug state and lays the page out for the minimap's
+    // box; every 50 ms it would be a load of its own on the main thread)
+    const waitPage = (pred, ms) => page.waitForFunction(pred, { timeout: ms, polling: 250 });
     const gaps = {};
     try {
-      await watch();
+      // the window opens once the file picker is open: opening it is the
+      // browser's own work (Firefox loads its form and input modules into a
+      // fresh content process then), not the page's; the page's part starts
+      // when the file is handed to it
       const [chooser] = await Promise.all([page.waitForFileChooser(), page.click('#map-file')]);
+      await watch();
       await chooser.accept([file]);
-      await waitState(page, () => raycaster.main.debug_state().map === 'huge4096.txt', null, 60000);
+      await mark('accepted');
+      await waitPage(() => raycaster.main.debug_state().map === 'huge4096.txt', 60000);
+      await mark('loaded');
       await frames(page, 5);
       gaps.upload = await stop();
       // only the minimap's box: the whole state would carry 16 MB of mapText
@@ -385,9 +402,11 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       const cx = m.x + m.width / 2 + m.cell * 2, cy = m.y + m.height / 2;
       await page.mouse.move(cx, cy);
       await page.mouse.down();
+      await mark('pressed');
       for (let k = 1; k <= 8; k++) await page.mouse.move(cx + m.cell * k, cy);
       await page.mouse.up();
-      await waitState(page, () => raycaster.main.debug_state().edited, null, 10000);
+      await mark('drawn');
+      await waitPage(() => raycaster.main.debug_state().edited, 10000);
       await sleep(1500); // the link of an edited map is written (encoded) in the next frames
       gaps.edit = await stop();
       await watch();
@@ -396,13 +415,14 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       gaps.download = await stop();
       await watch();
       await page.click('#reset-map');
-      await waitState(page, () => !raycaster.main.debug_state().edited, null, 10000);
+      await waitPage(() => !raycaster.main.debug_state().edited, 10000);
       await sleep(1000);
       gaps.reset = await stop();
       const work = await page.evaluate(() => raycaster.main.debug_state().work);
       console.log(`       the page's own work, longest piece of each, ms: ${JSON.stringify(work, (k, v) => (typeof v === 'number' ? +v.toFixed(1) : v))}`);
       for (const [k, v] of Object.entries(gaps)) {
-        console.log(`       4096x4096 ${k}: longest frame gap ${v.gap.toFixed(0)} ms (longest page frame then ${v.frame.toFixed(0)} ms)`);
+        console.log(`       4096x4096 ${k}: longest frame gap ${v.gap.toFixed(0)} ms, ending ${v.at.toFixed(0)} ms in` +
+                    `${v.marks.length ? ` (${v.marks.join(', ')})` : ''}; longest page frame then ${v.frame.toFixed(0)} ms`);
       }
       for (const [k, v] of Object.entries(gaps)) assert(v.gap < 100, `4096x4096 ${k}: a frame gap of ${v.gap.toFixed(0)} ms`);
     } finally { await page.close(); fs.rmSync(path.dirname(file), { recursive: true, force: true }); }

@@ -8,7 +8,7 @@
 global.window = global;
 require('../page/plain-dda.js');
 const warm = Number(process.argv[2] || 2000);
-const w = 24, h = 24, tiles = new Uint16Array(w * h);
+const w = 24, h = 24, tiles = new Uint8Array(w * h);
 for (let x = 0; x < w; x++) { tiles[x] = 1; tiles[(h - 1) * w + x] = 1; }
 for (let y = 0; y < h; y++) { tiles[y * w] = 1; tiles[y * w + w - 1] = 1; }
 const n = 640, dx = new Float64Array(n), dy = new Float64Array(n), len = new Float64Array(n), cell = new Int32Array(n);

@@ -9,7 +9,7 @@
   Conventions: x grows right (columns), y grows down (rows); cell (i, j) covers
   [i, i+1) x [j, j+1); cells outside [0,W) x [0,H) do not exist.
 
-  Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint16Array) of
+  Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint8Array) of
   length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code).
 
   Of the project it uses only `raycaster.grid` (what is a wall). `raycaster.cast` uses

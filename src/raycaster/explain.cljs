@@ -123,7 +123,7 @@
   (let [w (:width grid) h (:height grid)]
     (if-not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h))
       (= :left-map (:reason e))
-      (let [tiles (js/Uint16Array. (* w h))]
+      (let [tiles (js/Uint8Array. (* w h))]
         ;; deliberate mutation: a one-wall copy of the map's size
         (aset tiles (+ (* cy w) cx) 1)
         (let [c (exact/cast-exact {:width w :height h :tiles tiles} origin dir opts)]

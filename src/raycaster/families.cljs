@@ -54,7 +54,7 @@
   `(tile-at x y)` (a char code, 0 empty). For the far family and the
   benchmark's precision maps."
   [w h source tile-at]
-  (let [tiles (js/Uint16Array. (* w h))]
+  (let [tiles (js/Uint8Array. (* w h))]
     ;; deliberate mutation: filling the new map's tiles
     (dotimes [y h]
       (dotimes [x w]

@@ -8,7 +8,8 @@
   [i, i+1) x [j, j+1) in map units.
 
   A grid is a map `{:width W :height H :tiles t :start [x y] :name s}` where
-  `t` is a row-major `Uint16Array` of char codes, 0 for an empty cell."
+  `t` is a row-major `Uint8Array` of char codes (tiles are ASCII), 0 for an
+  empty cell."
   (:require [clojure.string :as str]))
 
 (def max-size
@@ -101,7 +102,7 @@
     (when (> width max-size)
       (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
     {:source source :text text :end end :pos 0 :width width :height height
-     :tiles (js/Uint16Array. (* width height)) :y 0 :start nil :empties 0}))
+     :tiles (js/Uint8Array. (* width height)) :y 0 :start nil :empties 0}))
 
 (defn parse-rows
   "The parse `job` (of `parser`) after up to `n` more rows (js/Infinity:
@@ -329,7 +330,7 @@
   map, or codes that are not tiles, leave the grid as it is."
   [grid x y code]
   (if (settable? grid x y code)
-    (put-into grid (js/Uint16Array. (:tiles grid)) x y code)
+    (put-into grid (js/Uint8Array. (:tiles grid)) x y code)
     grid))
 
 (defn with-tile!

@@ -230,18 +230,31 @@
   [s]
   (or (:edited? s) (nil? (maps/text (:map-name s)))))
 
+(def ^:private piece-bytes
+  "Bytes of map text a task writes or compresses while a big map is
+  downloaded or put in a link (each such task stays far under a frame:
+  about 1 ms for a 64 KiB piece)."
+  65536)
+
+(defn- piece-rows
+  "Rows of grid `g` to a piece of `piece-bytes` (at least one)."
+  [g]
+  (max 1 (js/Math.floor (/ piece-bytes (inc (:width g))))))
+
 (defn- map-bytes!
   "Calls `(done bytes)` with the map text of grid `g` as bytes
-  (raycaster.grid/write-rows!), written 64 rows a task so a 4096-row map
-  never holds a frame up; `(progress share)` after each piece, 0 to 1."
+  (raycaster.grid/write-rows!), written `piece-rows` rows a task so a
+  4096-row map never holds a frame up; `(progress share)` after each
+  piece, 0 to 1."
   [g progress done]
   (let [out (grid/text-bytes g)
-        h (:height g)]
+        h (:height g)
+        n (piece-rows g)]
     (letfn [(run [y]
               (if (< y h)
-                (do (timed! :map-rows #(grid/write-rows! out g y (+ y 64)))
+                (do (timed! :map-rows #(grid/write-rows! out g y (+ y n)))
                     (progress (/ y h))
-                    (js/setTimeout #(run (+ y 64)) 0))
+                    (js/setTimeout #(run (+ y n)) 0))
                 (done out)))]
       (run 0))))
 
@@ -249,14 +262,15 @@
   "Starts encoding the map of `s` for a link (raycaster.share, off the
   frame); when done, `:map-enc` of `url-writer` holds it for that grid, or
   `:too-big` and the page says so. An edited map goes to the compressor
-  64 rows a task as they are written (raycaster.grid/rows-bytes): no whole
-  copy of its text, and nothing past the link's limit."
+  `piece-rows` rows a task as they are written (raycaster.grid/rows-bytes):
+  no whole copy of its text, and nothing past the link's limit."
   [s]
   (let [g (:grid s)
-        h (:height g)]
+        h (:height g)
+        n (piece-rows g)]
     (swap! url-writer assoc :map-enc {:grid g :data :pending})
     (-> (if (or (:edited? s) (nil? (:map-text s)))
-          (share/encode-pieces (fn [y] (when (< y h) [(timed! :map-rows #(grid/rows-bytes g y (+ y 64))) (+ y 64)]))
+          (share/encode-pieces (fn [y] (when (< y h) [(timed! :map-rows #(grid/rows-bytes g y (+ y n))) (+ y n)]))
                                share/max-link-chars)
           (share/encode (:map-text s) share/max-link-chars))
         (.then (fn [data]
@@ -642,11 +656,14 @@
     (str (if (seq base) base "map") ".txt")))
 
 (defn- show-status!
-  "Shows `text` in the working line under the view, or hides it (nil)."
+  "Shows `text` in the working line under the view, or hides it (nil).
+  The element is written only when that changes (a slice of a big job
+  calls this often; each write would lay the page out again)."
   [text]
-  (let [^js e (js/document.getElementById "status")]
-    (set! (.-textContent e) (or text ""))
-    (set! (.-hidden e) (nil? text))))
+  (let [^js e (js/document.getElementById "status")
+        t (or text "")]
+    (when (not= t (.-textContent e)) (set! (.-textContent e) t))
+    (when (not= (nil? text) (.-hidden e)) (set! (.-hidden e) (nil? text)))))
 
 (defn- save-file!
   "Hands `data` (a string or bytes) to the browser as a download called `file`."
@@ -673,7 +690,7 @@
     (if-not (or (:edited? s) (nil? (:map-text s)))
       (save-file! (:map-text s) file)
       (map-bytes! g
-                  (fn [p] (when (> (:height g) 64)
+                  (fn [p] (when (> (:height g) (piece-rows g))
                             (show-status! (str "Working: writing " (url/quoted file) " (" (js/Math.round (* 100 p)) "%)"))))
                   (fn [out] (show-status! nil) (save-file! out file))))))
 

@@ -62,8 +62,8 @@
 (def ^:private encode-chunk
   "Bytes of map text handed to the compressor at a time: compressing is
   synchronous in the browser, so a whole big map at once stalls the page
-  (a 4096x4096 map is 16 MB)."
-  (* 128 1024))
+  (a 4096x4096 map is 16 MB); 64 KiB is about 1 ms of work."
+  (* 64 1024))
 
 (defn encode-pieces
   "A promise of the bytes that `(piece i)` gives, read in order, as

@@ -7,7 +7,7 @@
   [rows]
   (let [h (count rows)
         w (count (first rows))
-        tiles (js/Uint16Array. (* w h))]
+        tiles (js/Uint8Array. (* w h))]
     (doseq [[y row] (map-indexed vector rows)
             [x ch] (map-indexed vector row)]
       (aset tiles (+ (* y w) x) (if (= ch ".") 0 (.charCodeAt ch 0))))

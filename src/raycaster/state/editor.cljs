@@ -33,7 +33,7 @@
   map or under the player. The first edit after a load or Reset copies the
   tiles (`:edit-tiles` keeps that copy); the edits after it write that copy
   in place (raycaster.grid/with-tile!), so a drag over a 4096x4096 map does
-  constant work a cell, not 32 MB of copying. The grids of earlier states
+  constant work a cell, not 16 MB of copying. The grids of earlier states
   of the same edit share the copy; the loaded grid (`:loaded-grid`, for
   Reset) never does."
   [state x y code]
