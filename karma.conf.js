@@ -1,6 +1,6 @@
 // Karma: the unit tests in headless Chromium and headless Firefox (firefox-esr),
 // TEST_BROWSERS=chromium (or firefox) for one of them. The bundle
-// out/test-karma.js (build/test-karma.edn) is its own adapter:
+// out/test.js (build/test.edn, the one Node runs too) is its own adapter:
 // raycaster.karma-runner sets window.__karma__.start, so no framework plugin
 // is needed.
 'use strict';
@@ -66,7 +66,7 @@ module.exports = (config) => {
   config.set({
     basePath: __dirname,
     frameworks: shadowBundle ? ['cljs-test'] : [],
-    files: [shadowBundle || 'out/test-karma.js'],
+    files: [shadowBundle || 'out/test.js'],
     plugins: ['karma-chrome-launcher', 'karma-firefox-launcher', { 'reporter:summary': ['type', SummaryReporter] },
               ...(shadowBundle ? ['karma-cljs-test'] : [])],
     reporters: ['summary'],

@@ -1,4 +1,4 @@
-;; Compiles the named builds in one JVM: `bin/clj -M:test:bench script/build.clj app test-node`.
+;; Compiles the named builds in one JVM: `bin/clj -M:test:bench script/build.clj app test`.
 ;; Each build's compiler options are the EDN file build/<name>.edn.
 (require '[cljs.analyzer :as ana] '[cljs.build.api :as api] '[clojure.edn :as edn]
          '[clojure.string :as str])

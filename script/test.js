@@ -143,7 +143,7 @@ function stage(name, n, total, label) { say(`[${n}/${total}] ${label} ...`); }
 function showFailure(out) { if (out.trim()) console.log(indent(out)); }
 
 const TOTAL = 8;
-let built = { 'test-node': false, 'test-karma': false, app: false, cli: false };
+let built = { test: false, app: false, cli: false };
 
 if (want('suite')) {
   stage('suite', 1, TOTAL, 'checking test/raycaster/test_suite.cljs lists every *-test namespace');
@@ -171,8 +171,9 @@ function finishShadow() {
 }
 
 // the builds the selected stages need
-const names = !want('build') ? [] : ['test-node', 'test-karma', 'app', 'cli'].filter((b) =>
-  want({ 'test-node': 'node', 'test-karma': 'karma', app: 'e2e', cli: 'cli' }[b]));
+// (one unit-test bundle, out/test.js, serves Node and the browsers)
+const names = !want('build') ? [] : ['test', 'app', 'cli'].filter((b) =>
+  ({ test: ['node', 'karma'], app: ['e2e'], cli: ['cli'] })[b].some(want));
 if (names.length) {
   stage('build', 3, TOTAL, `compiling ${names.join(', ')} (one JVM)`);
   const start = Date.now();
@@ -201,7 +202,7 @@ if (names.length) {
   }
 } else if (want('node') || want('karma') || want('e2e')) {
   say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
-  built = { 'test-node': true, 'test-karma': true, app: true, cli: true };
+  built = { test: true, app: true, cli: true };
 }
 // the shadow check's JVM runs beside the Node and Karma stages (each works on
 // about one core; no test there is timed); its result is reported before the
@@ -214,10 +215,10 @@ if (want('shadow')) {
 
 let nodeCounts = null;
 if (want('node')) {
-  stage('node', 4, TOTAL, 'Node unit tests (out/test-node.js)');
-  if (!built['test-node']) record('node', false, 'node not run (build failed)');
+  stage('node', 4, TOTAL, 'Node unit tests (out/test.js, script/node-tests.js)');
+  if (!built.test) record('node', false, 'node not run (build failed)');
   else {
-    const r = run(process.execPath, ['out/test-node.js']);
+    const r = run(process.execPath, ['script/node-tests.js']);
     const kv = machineLine(r.out, 'TESTS');
     nodeCounts = kv;
     const ok = r.status === 0 && kv && kv.fail === 0 && kv.error === 0;
@@ -231,7 +232,7 @@ if (want('node')) {
 
 if (want('karma')) {
   stage('karma', 5, TOTAL, `Karma unit tests (headless ${browserEngines.join(' and ')})`);
-  if (!built['test-karma']) record('karma', false, 'karma not run (build failed)');
+  if (!built.test) record('karma', false, 'karma not run (build failed)');
   else {
     const r = run(process.execPath, [path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js']);
     const rows = perEngine(r.out, 'KARMA');

@@ -1,5 +1,5 @@
 (ns raycaster.karma-runner
-  "Browser entry point of the unit tests (build/test-karma.edn), and the
+  "The unit tests in a browser (the bundle of build/test.edn), and the
   Karma adapter: it sets `window.__karma__.start`, then runs every namespace
   of `raycaster.test-suite` with a cljs.test reporter that forwards to Karma
   `info` (the test count), one `result` per test var and `complete`.

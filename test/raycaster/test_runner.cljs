@@ -1,7 +1,7 @@
 (ns raycaster.test-runner
-  "Node entry point of the unit tests (build/test-node.edn): runs every
-  namespace of `raycaster.test-suite` with cljs.test's default reporter,
-  prints a machine-readable last line
+  "The unit tests under Node (`run`, called by script/node-tests.js on the
+  bundle of build/test.edn): runs every namespace of `raycaster.test-suite`
+  with cljs.test's default reporter, prints a machine-readable last line
 
       TESTS ran=<vars> assertions=<n> fail=<n> error=<n>
 
@@ -36,7 +36,13 @@
     (when-not (and (zero? fail) (zero? error) (empty? missing) (empty? extra))
       (set! (.-exitCode js/process) 1))))
 
-(defn -main [& _]
+(defn ^:export run
+  "Runs the suite under Node: output to stdout, the exit code set as the
+  namespace docstring says."
+  []
+  (set! *print-newline* true)
+  (set! *print-fn* (fn [& args] (.write js/process.stdout (apply str args))))
+  (set! *print-err-fn* (fn [& args] (.write js/process.stderr (apply str args))))
   ;; an async test that never calls done lets Node exit early: fail then
   (.on js/process "exit"
        (fn [_] (when-not @finished?
@@ -48,5 +54,3 @@
   ;; every namespace the suite required that ends in -test; the runner then
   ;; cross-checks them against suite/namespaces
   (run-all-tests #"raycaster\..+-test"))
-
-(set! *main-cli-fn* -main)
