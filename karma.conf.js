@@ -21,7 +21,8 @@ function SummaryReporter(baseReporterDecorator) {
   let counts = new Map(); // browser id -> counts
   const of = (browser) => {
     if (!counts.has(browser.id)) {
-      counts.set(browser.id, { engine: engineOf(browser), ran: 0, failed: 0, skipped: 0, assertions: 0, uncounted: 0, errors: 0 });
+      counts.set(browser.id, { engine: engineOf(browser), ran: 0, failed: 0, skipped: 0, assertions: 0, uncounted: 0, errors: 0,
+                               slowest: null });
     }
     return counts.get(browser.id);
   };
@@ -40,6 +41,7 @@ function SummaryReporter(baseReporterDecorator) {
     const c = of(browser);
     if (r.skipped) { c.skipped++; return; }
     c.ran++;
+    if (!c.slowest || r.time > c.slowest.time) c.slowest = { time: r.time, name: `${r.suite.join(' ')}/${r.description}` };
     if (typeof r.assertions === 'number') c.assertions += r.assertions; else c.uncounted++;
     if (!r.success) {
       c.failed++;
@@ -52,7 +54,8 @@ function SummaryReporter(baseReporterDecorator) {
     for (const c of counts.values()) {
       this.write(`KARMA engine=${c.engine} ran=${c.ran} assertions=${c.uncounted ? 'unreported' : c.assertions} ` +
                  `failed=${c.failed} skipped=${c.skipped} ` +
-                 `errors=${c.errors + (results.error ? 1 : 0)}${results.disconnected ? ' disconnected' : ''}\n`);
+                 `errors=${c.errors + (results.error ? 1 : 0)}${results.disconnected ? ' disconnected' : ''}` +
+                 `${c.slowest ? ` slowest=${c.slowest.name}:${c.slowest.time}ms` : ''}\n`);
     }
   };
 }
@@ -90,6 +93,10 @@ module.exports = (config) => {
     hostname: '127.0.0.1',
     logLevel: config.LOG_WARN,
     browserNoActivityTimeout: 30000,
+    // the client answers the server's pings between test vars (the runner
+    // pauses after each, raycaster.karma-runner/pause); one var alone may
+    // take 5 s on a busy machine (the slowest is named on the KARMA line)
+    pingTimeout: 30000,
     captureTimeout: 60000,
     failOnEmptyTestSuite: true,
   });

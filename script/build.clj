@@ -1,7 +1,16 @@
 ;; Compiles the named builds in one JVM: `bin/clj -M:test:bench script/build.clj app test`.
 ;; Each build's compiler options are the EDN file build/<name>.edn.
+;;
+;; It also records what shadow-cljs would print as :infer-warning in the
+;; source files it compiled (script/infer_warnings.clj), in
+;; out/infer-warnings.edn: {:compiled [files] :warnings [[file line column
+;; form] ...]}. script/check_shadow.clj takes that record and analyses only
+;; the files no build compiled this time (in no build, or from a build whose
+;; output folder existed already: its cache may have served them).
 (require '[cljs.analyzer :as ana] '[cljs.build.api :as api] '[clojure.edn :as edn]
-         '[clojure.string :as str])
+         '[clojure.java.io :as io] '[clojure.string :as str])
+(load-file "script/infer_warnings.clj")
+(alias 'iw 'raycaster.script.infer-warnings)
 
 (defn- known-warning?
   "test.check 1.1.3's random/longs.cljs calls goog.math.Long through an alias
@@ -12,15 +21,45 @@
        (str/ends-with? (str ana/*cljs-file*) "clojure/test/check/random/longs.cljs")
        (str/starts-with? (str (:prefix extra)) "goog.math.Long")))
 
+(def infer-found (atom []))
+
 (defn- warning-handler [warning-type env extra]
-  (when-not (known-warning? warning-type extra)
+  (when-not (or (iw/record! infer-found warning-type env extra)
+                (known-warning? warning-type extra))
     (ana/default-warning-handler warning-type env extra)))
+
+(defn- compiled-sources
+  "The source files under script/infer_warnings.clj's folders that a build
+  into `output-dir` compiled, when that folder was new (`fresh?`): every
+  one with a .js there. Into a folder that existed, the compiler may have
+  taken some from its cache (without analysing them, so without warnings;
+  it gives the .js the source's time, so times do not tell): none then."
+  [output-dir fresh?]
+  (when fresh?
+    (let [out (io/file output-dir)]
+      (for [^java.io.File js (file-seq out)
+            :when (and (.isFile js) (str/ends-with? (.getName js) ".js"))
+            :let [rel (str/replace (subs (.getPath js) (inc (count (.getPath out)))) #"\.js$" "")]
+            d iw/dirs, ext [".cljs" ".cljc"]
+            :let [src (io/file d (str rel ext))]
+            :when (.isFile src)]
+        (iw/source-path src)))))
+
+(def compiled (atom #{}))
 
 (doseq [build *command-line-args*]
   (let [opts (edn/read-string (slurp (str "build/" build ".edn")))
-        t0 (System/nanoTime)]
+        t0 (System/nanoTime)
+        fresh? (not (.exists (io/file (:output-dir opts))))]
     (binding [*out* *err*] (println (str "build " build ": compiling ...")))
-    (api/build (assoc opts :warning-handlers [warning-handler]))
+    (api/build (-> opts
+                   (assoc :warning-handlers [warning-handler])
+                   (update :warnings #(merge (if (map? %) % {}) {:infer-warning true}))))
+    (swap! compiled into (compiled-sources (:output-dir opts) fresh?))
     (binding [*out* *err*]
       (println (format "build %s: done in %.1f s" build (/ (- (System/nanoTime) t0) 1e9))))))
+
+(io/make-parents "out/infer-warnings.edn")
+(spit "out/infer-warnings.edn"
+      (pr-str {:compiled (vec (sort @compiled)) :warnings (vec (distinct @infer-found))}))
 (shutdown-agents)

@@ -4,13 +4,14 @@
 ;; build's entry namespace and function exist in the sources (and the app's
 ;; ^:dev/after-load hook); every input path it names exists, every output
 ;; path lies in a git-ignored folder; the page's <script> loads what the app
-;; build writes; the npm shadow-cljs package matches the jar's version.
+;; build writes; the npm shadow-cljs package matches the jar's version; no
+;; source file under src/ or test/ would make shadow-cljs print an
+;; :infer-warning (`--built out/infer-warnings.edn`: take the files the last
+;; build compiled from its record, script/build.clj).
 ;; Prints one line per problem and `SHADOW checks=N problems=M`; exits 1 on
 ;; any problem.
 (require '[clojure.edn :as edn] '[clojure.java.io :as io] '[clojure.string :as str]
-         '[clojure.tools.reader :as r] '[clojure.tools.reader.reader-types :as rt]
-         '[cljs.analyzer :as ana] '[cljs.compiler :as comp] '[cljs.env :as env]
-         '[cljs.externs :as externs])
+         '[clojure.tools.reader :as r] '[clojure.tools.reader.reader-types :as rt])
 
 (def problems (atom []))
 (def checks (atom 0))
@@ -146,58 +147,21 @@
   (check! (and jar (= jar npm))
           (str "package.json's shadow-cljs " (pr-str npm) " is not the jar's version " (pr-str jar))))
 
-;; shadow-cljs's :infer-warning, reproduced with the cljs analyzer. shadow
-;; (shadow.build.cljs-hacks/infer-externs-dot, 2.28) warns on a dot form
-;; `(.foo x)` / `(.-foo x)` when neither the form nor its target carries a
-;; tag (no ^js, no inferred type), unless the property is one the Closure
-;; externs already name (it needs no extern then) or is a cljs$ / $arity$ /
-;; prototype / constructor / getBasis internal. The cljs analyzer reports
-;; the same untagged targets as :infer-warning {:warn-type :target} when
-;; the warning is switched on; the externs filter is applied here. Only
-;; files on the source paths count (not the jars'), each site once.
-(defn- dot-property [form]
-  (let [[_ _ m] form]
-    (str/replace (str (if (seq? m) (first m) m)) #"^-" "")))
+;; shadow-cljs's :infer-warning (script/infer_warnings.clj): every source
+;; file under src/ and test/ is analysed, except those the last build
+;; compiled when `--built out/infer-warnings.edn` names its record (npm test
+;; does, right after its build: their warnings come from that record).
+(load-file "script/infer_warnings.clj")
+(alias 'iw 'raycaster.script.infer-warnings)
 
-(def known-properties
-  "Every name in the Closure default externs, at any depth (type, property)."
-  (letfn [(names [m] (mapcat (fn [[k v]] (cons (name k) (when (map? v) (names v)))) m))]
-    (set (names (externs/externs-map)))))
-
-(defn- needs-hint? [form]
-  (let [p (dot-property form)]
-    (not (or (known-properties p) (str/starts-with? p "cljs$") (str/includes? p "$arity$")
-             (#{"prototype" "constructor" "getBasis"} p)))))
-
-(defn infer-warnings
-  "The sites [file line column form] under `dirs` where shadow-cljs would
-  print an :infer-warning, analysing every .cljs/.cljc file there."
-  [dirs]
-  (let [found (atom [])
-        roots (map #(.getCanonicalPath (io/file %)) dirs)
-        ;; :cache-analysis lets cljs.core come from the compiler's AOT cache;
-        ;; the files under `dirs` are analysed afresh (their warnings are the point)
-        opts {:optimizations :none :infer-externs true :cache-analysis true :output-dir "out/check-shadow"}
-        rel (fn [f] (let [p (.getCanonicalPath (io/file (str/replace (str f) #"^file:" "")))
-                          root (.getCanonicalPath (io/file "."))]
-                      (when (some #(str/starts-with? p (str % "/")) roots)
-                        (subs p (inc (count root))))))]
-    (binding [ana/*cljs-warnings* (assoc ana/*cljs-warnings* :infer-warning true)
-              ana/*cljs-warning-handlers*
-              [(fn [t env extra]
-                 (when (and (= t :infer-warning) (= :target (:warn-type extra)) (needs-hint? (:form extra)))
-                   (when-let [f (some-> ana/*cljs-file* rel)]
-                     (swap! found conj [f (:line env) (:column env) (:form extra)]))))]]
-      (env/with-compiler-env (env/default-compiler-env opts)
-        (comp/with-core-cljs opts
-          (fn [] (doseq [d dirs, f (sort (file-seq (io/file d)))
-                         :when (re-find #"\.clj[cs]$" (.getName f))]
-                   (ana/analyze-file f (assoc opts :cache-analysis false)))))))
-    (distinct @found)))
-
-(let [dirs (filter #(.isDirectory (io/file %)) ["src" "test"])]
+(let [built (when (= "--built" (first *command-line-args*))
+              (read-edn (second *command-line-args*)))
+      skip (set (:compiled built))
+      files (remove skip (iw/source-files))]
   (swap! checks inc)
-  (doseq [[f line col form] (infer-warnings dirs)]
+  (println (str "SHADOW infer-warnings: " (count skip) " files from the build's record, " (count files) " analysed here"))
+  (doseq [[f line col form] (sort-by (juxt first second) (distinct (concat (filter #(skip (first %)) (:warnings built))
+                                                                          (iw/analyse files))))]
     (swap! problems conj (str f ":" line ":" col ": shadow-cljs :infer-warning, needs a ^js hint: "
                               (pr-str form)))))
 

@@ -172,6 +172,8 @@ function finishShadow() {
 
 // the builds the selected stages need
 // (one unit-test bundle, out/test.js, serves Node and the browsers)
+// true once this run's build wrote out/infer-warnings.edn (script/build.clj)
+let buildRecorded = false;
 const names = !want('build') ? [] : ['test', 'app', 'cli'].filter((b) =>
   ({ test: ['node', 'karma'], app: ['e2e'], cli: ['cli'] })[b].some(want));
 if (names.length) {
@@ -190,12 +192,13 @@ if (names.length) {
     showFailure(captured);
     console.log(indent(e.message));
     // warnings alone still produce fresh output: run the tests on it, but fail
-    if (/printed warnings/.test(e.message)) for (const b of names) built[b] = true;
+    if (/printed warnings/.test(e.message)) { for (const b of names) built[b] = true; buildRecorded = true; }
     record('build', false, /printed warnings/.test(e.message) ? 'build printed warnings' : 'build failed');
   }
   process.stderr.write = write;
   if (ok) {
     for (const b of names) built[b] = true;
+    buildRecorded = true;
     const times = [...captured.matchAll(/build (\S+): done in ([\d.]+) s/g)].map((m) => `${m[1]} ${m[2]} s`);
     say(`      built in ${secs(Date.now() - start)} (${times.join(', ')})`);
     record('build', true, `built in ${secs(Date.now() - start)}`);
@@ -210,7 +213,10 @@ if (names.length) {
 let shadowJob = null;
 if (want('shadow')) {
   stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the unit tests');
-  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj']);
+  // after a build, the files it compiled come with their inference warnings
+  // in its record (script/build.clj); the check analyses only the others
+  const record = buildRecorded ? ['--built', 'out/infer-warnings.edn'] : [];
+  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj', ...record]);
 }
 
 let nodeCounts = null;

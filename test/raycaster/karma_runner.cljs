@@ -5,10 +5,11 @@
   `info` (the test count), one `result` per test var and `complete`.
   Results carry an extra `assertions` count for the summary reporter of
   karma.conf.js."
-  (:require [cljs.test :as test :refer-macros [run-all-tests]]
+  (:require [cljs.test :as test]
             [clojure.string :as str]
             [goog.object :as gobj]
-            [raycaster.test-suite :as suite]))
+            [raycaster.test-suite :as suite])
+  (:require-macros [raycaster.karma-runner :refer [suite-block]]))
 
 (defn- karma [] (gobj/get js/window "__karma__"))
 
@@ -97,13 +98,27 @@
                          " fail=" fail " error=" error))
     (.complete (karma) #js {:coverage (gobj/get js/window "__coverage__")})))
 
+(defn- pause
+  "A block step that lets the browser run its other tasks before the next
+  one (a message through a MessageChannel: no timer clamping). Without
+  it the suite is one task of 20 s and more, and Karma's client cannot
+  answer its server's pings meanwhile: on a busy machine the server then
+  drops the browser (\"ping timeout\")."
+  []
+  (test/async done
+    (let [c (js/MessageChannel.)]
+      (set! (.-onmessage (.-port1 c)) (fn [_] (done)))
+      (.postMessage (.-port2 c) nil))))
+
 (defn start
-  "Karma's start hook: announce the count, then run the suite."
+  "Karma's start hook: announce the count, then run the suite, one step of
+  cljs.test's block (a namespace's start or end, a fixture, a test var) a
+  task."
   [& _]
   (reset! orphans [])
   (reset! ran-namespaces #{})
   (.info (karma) #js {:total (count-tests)})
-  (run-all-tests #"raycaster\..+-test" (test/empty-env ::karma)))
+  (test/run-block (interleave (suite-block #"raycaster\..+-test" (test/empty-env ::karma)) (repeat pause))))
 
 (when (exists? js/window.__karma__)
   (gobj/set (karma) "start" start))
