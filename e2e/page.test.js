@@ -515,7 +515,9 @@ async function runEngine(engine) {
       const fov = (await state(page)).fov === 80 ? 81 : 80;
       await page.evaluate((f) => {
         const own = location.hash;
-        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}`;
+        // scale=100 as the page was opened: a fragment without it sets the
+        // render scale back to auto for the checks after this one
+        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}&scale=100`;
         history.replaceState(null, '', own);
       }, fov);
       await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: 5000 }, fov)
@@ -543,9 +545,13 @@ async function runEngine(engine) {
       const after = await state(page);
       assert(near(after.pos[0], before.pos[0], 1e-4) && near(after.pos[1], before.pos[1], 1e-4) &&
              near(after.angle, before.angle, 0.01), `pose ${after.pos} ${after.angle} after reload, was ${before.pos} ${before.angle}`);
-      for (const k of ['fov', 'rays', 'method', 'projection', 'map']) {
+      // the settings (rays_asked: the count cast, `rays`, is at most the
+      // canvas's columns, which an auto render scale lowers on a busy machine)
+      for (const k of ['fov', 'rays_asked', 'method', 'projection', 'map']) {
         assert(after[k] === before[k], `${k} ${after[k]} after reload, was ${before[k]}`);
       }
+      assert(after.render.scaleSetting === before.render.scaleSetting,
+        `scale ${after.render.scaleSetting} after reload, was ${before.render.scaleSetting}`);
       assert(await page.$eval('#overlay', (e) => e.checked), 'the overlay switch is off after reload');
       assert(await page.$eval('#error', (e) => e.hidden), 'an error shows after reload');
       await page.click('#overlay');
