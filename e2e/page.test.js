@@ -982,36 +982,53 @@ async function runEngine(engine) {
       // column is the same code in both engines, and the whole list twice
       // would take npm test past its time budget
       if (engine === 'firefox') cases.splice(1, cases.length - 2, 'projection=fisheye&textures=0&floor=flat&fog=1');
-      let compared = 0;
-      for (const [i, c] of cases.entries()) {
-        // 3 strips of a 1001-column frame everywhere; 2 and 4 on the first case
-        for (const threads of (i === 0 ? [2, 3, 4] : [3])) {
-          await showWith(page, `${base}&${c}&threads=1`, 1);
-          const size = await page.evaluate(() => {
-            const v = document.getElementById('view');
-            window.__single = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
-            return [v.width, v.height];
-          });
-          assert(size[0] === 1001, `canvas ${size}, expected 1001 px wide`);
-          await showWith(page, `${base}&${c}&threads=${threads}`, threads);
-          const diff = await page.evaluate(() => {
-            const v = document.getElementById('view');
-            const d = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
-            const a = window.__single;
-            if (a.length !== d.length) return `size ${a.length / 4} vs ${d.length / 4} pixels`;
-            for (let i = 0; i < d.length; i++) {
-              if (a[i] !== d[i]) {
-                const px = i >> 2;
-                return `first different pixel (${px % v.width}, ${Math.floor(px / v.width)}): ` +
-                  `${Array.from(a.slice(px * 4, px * 4 + 4))} alone, ${Array.from(d.slice(px * 4, px * 4 + 4))} with workers`;
-              }
-            }
-            return null;
-          });
-          assert(diff === null, `${c}, ${threads} threads, ${size[0]}x${size[1]}: ${diff}`);
-          compared++;
-        }
+      // every case drawn alone first, then every case with workers: the pool
+      // starts once per thread count, not twice per case
+      const drawn = async (fragment, threads) => {
+        // the count of frames put once the page has taken the new fragment
+        // (this listener runs after the page's own); two more puts and one of
+        // them was cast after it (a frame in flight at the change is put first)
+        const f0 = await page.evaluate((f) => new Promise((resolve) => {
+          if (location.hash === `#${f}`) { resolve(raycaster.main.debug_state().frames); return; }
+          addEventListener('hashchange', () => resolve(raycaster.main.debug_state().frames), { once: true });
+          location.hash = f;
+        }), fragment);
+        await page.waitForFunction((t, n) => {
+          const s = raycaster.main.debug_state();
+          return s.render.threads === t && s.frames >= n;
+        }, { timeout: 15000 }, threads, f0 + 2);
+      };
+      const runs = [...cases.map((c) => [c, 3]), [cases[0], 2], [cases[0], 4]];
+      for (const c of cases) {
+        await drawn(`${base}&${c}&threads=1`, 1);
+        const size = await page.evaluate((c) => {
+          const v = document.getElementById('view');
+          (window.__single = window.__single || {})[c] = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
+          return [v.width, v.height];
+        }, c);
+        assert(size[0] === 1001, `canvas ${size}, expected 1001 px wide`);
       }
+      let compared = 0;
+      for (const [c, threads] of runs) {
+        await drawn(`${base}&${c}&threads=${threads}`, threads);
+        const diff = await page.evaluate((c) => {
+          const v = document.getElementById('view');
+          const d = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
+          const a = window.__single[c];
+          if (a.length !== d.length) return `size ${a.length / 4} vs ${d.length / 4} pixels`;
+          for (let i = 0; i < d.length; i++) {
+            if (a[i] !== d[i]) {
+              const px = i >> 2;
+              return `first different pixel (${px % v.width}, ${Math.floor(px / v.width)}): ` +
+                `${Array.from(a.slice(px * 4, px * 4 + 4))} alone, ${Array.from(d.slice(px * 4, px * 4 + 4))} with workers`;
+            }
+          }
+          return null;
+        }, c);
+        assert(diff === null, `${c}, ${threads} threads: ${diff}`);
+        compared++;
+      }
+      await page.evaluate(() => { delete window.__single; });
       console.log(`       ${compared} pictures compared, each ${1001} px wide`);
       await showWith(page, `${base}&threads=auto`, await page.evaluate(() => (navigator.hardwareConcurrency >= 2 ? Math.min(8, navigator.hardwareConcurrency) : 1)));
       await page.setViewport(VIEWPORT);
