@@ -1069,6 +1069,7 @@ async function runEngine(engine) {
       };
       for (const [label, body] of Object.entries(scripts)) {
         const errs = [];
+        const t0 = Date.now();
         const p = await browser.newPage();
         try {
           await p.setViewport(VIEWPORT);
@@ -1084,9 +1085,13 @@ async function runEngine(engine) {
           }, body);
           await p.goto(url + '#threads=2&scale=100', { waitUntil: 'load' });
           await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
-          await frames(p, 10);
-          await sleep(600);
-          await frames(p, 3);
+          // until the page draws alone and its HUD says so (the HUD is renewed
+          // every 500 ms): a pool that broke, or none
+          await p.waitForFunction((none) => {
+            const r = raycaster.main.debug_state().render;
+            const hud = document.getElementById('hud').textContent.split('\n')[0];
+            return r.threads === 1 && (none || r.broken) && /1 thread$/m.test(hud);
+          }, { timeout: 10000, polling: 100 }, body === null).catch(() => {});
           const s = await state(p);
           assert(s.render.threads === 1, `${label}: ${JSON.stringify(s.render)}`);
           assert(body === null || s.render.broken, `${label}: the pool is not marked broken: ${JSON.stringify(s.render)}`);
@@ -1097,6 +1102,7 @@ async function runEngine(engine) {
           assert((await state(p)).frames >= f0 + 5, `${label}: the page stopped drawing`);
           assert((await flat(p, () => picture(p))).wallShare > 0.5, `${label}: no walls drawn`);
           assert(errs.length === 0, `${label}: ${errs.join('\n')}`);
+          console.log(`       ${label}: ${Date.now() - t0} ms`);
         } finally { await p.close(); }
       }
     });
