@@ -515,9 +515,10 @@ async function runEngine(engine) {
       const fov = (await state(page)).fov === 80 ? 81 : 80;
       await page.evaluate((f) => {
         const own = location.hash;
-        // scale=100 as the page was opened: a fragment without it sets the
-        // render scale back to auto for the checks after this one
-        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}&scale=100`;
+        // no scale: from here on the page runs at its default render scale,
+        // auto, as a visitor's does (the explain mode's frame-rate check
+        // below counts on it: the scale holds the frame budget on a slow machine)
+        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}`;
         history.replaceState(null, '', own);
       }, fov);
       await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: 5000 }, fov)
