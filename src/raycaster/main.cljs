@@ -232,8 +232,8 @@
 
 (def ^:private piece-bytes
   "Bytes of map text a task writes or compresses while a big map is
-  downloaded or put in a link (each such task stays far under a frame:
-  about 1 ms for a 64 KiB piece)."
+  downloaded or put in a link: 16 rows of a 4096-wide map, a small part
+  of a frame (`work-log`'s `:map-rows` keeps the longest piece)."
   65536)
 
 (defn- piece-rows

@@ -62,7 +62,8 @@
 (def ^:private encode-chunk
   "Bytes of map text handed to the compressor at a time: compressing is
   synchronous in the browser, so a whole big map at once stalls the page
-  (a 4096x4096 map is 16 MB); 64 KiB is about 1 ms of work."
+  (a 4096x4096 map is 16 MB); 64 KiB, as the page's map pieces
+  (raycaster.main/piece-bytes)."
   (* 64 1024))
 
 (defn encode-pieces
