@@ -170,10 +170,10 @@ function finishShadow() {
   record('shadow', ok, `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}`);
 }
 
-// the builds the selected stages need
-// (one unit-test bundle, out/test.js, serves Node and the browsers)
 // true once this run's build wrote out/infer-warnings.edn (script/build.clj)
 let buildRecorded = false;
+// the builds the selected stages need (one unit-test bundle, out/test.js,
+// serves Node and the browsers)
 const names = !want('build') ? [] : ['test', 'app', 'cli'].filter((b) =>
   ({ test: ['node', 'karma'], app: ['e2e'], cli: ['cli'] })[b].some(want));
 if (names.length) {
