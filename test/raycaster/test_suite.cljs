@@ -31,6 +31,7 @@
             [raycaster.render.view-test]
             [raycaster.scale-test]
             [raycaster.share-test]
+            [raycaster.stability-report-test]
             [raycaster.stability-test]
             [raycaster.state-test]
             [raycaster.state.editor-test]
@@ -69,6 +70,7 @@
     raycaster.render.view-test
     raycaster.scale-test
     raycaster.share-test
+    raycaster.stability-report-test
     raycaster.stability-test
     raycaster.state-test
     raycaster.state.editor-test

@@ -1,0 +1,28 @@
+(ns raycaster.stability-report-test
+  "The text of docs/stability.md (raycaster.stability-report, `npm run
+  stability`), on the smallest family: its sections, a row per method and
+  family, every registry method in the list of promises."
+  (:require [cljs.test :refer [deftest is testing]]
+            [clojure.string :as str]
+            [raycaster.cast.registry :as registry]
+            [raycaster.families :as fam]
+            [raycaster.stability :as st]
+            [raycaster.stability-report :as report]))
+
+(deftest the-report-has-a-row-per-method-and-family
+  (let [family (first (sort-by (comp count :cases) (fam/families)))
+        text (report/report [family] (st/run [family]))
+        lines (set (str/split-lines text))]
+    (is (str/starts-with? text "# Where each casting method breaks"))
+    (doseq [section ["## The families" "## Results" "## Per method, over all families"]]
+      (is (contains? lines section) section))
+    (is (some #(str/starts-with? % (str "- **" (:name family) "** (" (count (:cases family)) " rays)")) lines))
+    (doseq [[label _] st/methods]
+      (testing label
+        (is (some #(str/starts-with? % (str "| " (:name family) " | " label " | ")) lines) "a results row")
+        (is (some #(str/starts-with? % (str "| " label " | " (count (:cases family)) " | ")) lines) "a per-method row")))))
+
+(deftest the-promises-name-every-registry-method
+  (let [text (report/methods-report)]
+    (doseq [id registry/ids]
+      (is (str/includes? text (name id)) (name id)))))
