@@ -7,7 +7,7 @@
 'use strict';
 const test = require('node:test');
 const assert = require('node:assert/strict');
-const { spawnSync } = require('node:child_process');
+const { spawn, spawnSync } = require('node:child_process');
 const fs = require('node:fs');
 const os = require('node:os');
 const path = require('node:path');
@@ -46,6 +46,24 @@ function cli(args, { input, binary } = {}) {
   if (r.error) throw r.error;
   return { status: r.status, signal: r.signal, stdout: r.stdout,
            stderr: binary ? r.stderr.toString('utf8') : r.stderr };
+}
+
+/** `cli`, without waiting: a promise of {status, signal, stdout, stderr} (text). */
+function cliLater(args, { input } = {}) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(process.execPath, [cliScript, ...args], { cwd: root });
+    const out = [], err = [];
+    const timer = setTimeout(() => child.kill(), 120000);
+    child.stdout.on('data', (d) => out.push(d));
+    child.stderr.on('data', (d) => err.push(d));
+    child.on('error', (e) => { clearTimeout(timer); reject(e); });
+    child.on('close', (status, signal) => {
+      clearTimeout(timer);
+      resolve({ status, signal, stdout: Buffer.concat(out).toString('utf8'), stderr: Buffer.concat(err).toString('utf8') });
+    });
+    child.stdin.on('error', () => {}); // a command that exits before reading its input
+    child.stdin.end(input ?? '');
+  });
 }
 
 /** Runs a command that must succeed silently on stderr; returns its stdout. */
@@ -514,11 +532,19 @@ check('directions are walked as given: huge, subnormal, tiny next to large', () 
   assert.ok(tiny.hit && tiny.cell[0] === 2, `faces column 2, the cell before x = 3: ${tiny.cell}`);
 });
 
-check('bad input: exit 2, one line on stderr, nothing on stdout', () => {
-  for (const c of badCases) {
+check('bad input: exit 2, one line on stderr, nothing on stdout', async () => {
+  // three commands at a time (each is a Node start-up and a bundle load,
+  // most of a case's time); the results are checked in the cases' order
+  const runs = badCases.map((c) => {
     const opts = typeof c[0][c[0].length - 1] === 'object' ? c[0].pop() : {};
-    const [args, re] = c;
-    const r = cli(args, opts);
+    return { args: c[0], re: c[1], opts };
+  });
+  let next = 0;
+  const worker = async () => {
+    while (next < runs.length) { const r = runs[next++]; r.result = await cliLater(r.args, r.opts); }
+  };
+  await Promise.all([worker(), worker(), worker()]);
+  for (const { args, re, result: r } of runs) {
     const what = args.join(' ');
     assert.equal(r.status, 2, `exit code for ${what}: ${r.status} (${r.stderr})`);
     assert.equal(r.stdout, '', `no stdout for ${what}`);
