@@ -741,6 +741,10 @@ async function runEngine(engine) {
     });
 
     await check('clicking a minimap cell toggles it: mapText and the 3D view change; the player\'s cell stays empty', async () => {
+      // the minimap's box is laid out in backing-store pixels: at scale=auto a
+      // busy machine can change the scale, and with it the box, between
+      // reading the box and the click (the next check gives auto back)
+      await page.select('#scale', '100');
       await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 0));
       await frames(page, 3);
       const s0 = await state(page);
@@ -760,9 +764,12 @@ async function runEngine(engine) {
       await frames(page, 3);
       const s2 = await state(page);
       assert(s2.mapText === s0.mapText, 'a second click did not empty the cell again');
+      await page.select('#scale', 'auto');
     });
 
     await check('dragging on the minimap paints; "Download map" saves mapText, which loads back identically; "Reset map" restores', async () => {
+      await page.select('#scale', '100'); // the minimap's box stays put (see the check before)
+      await frames(page, 3);
       const s0 = await state(page);
       const [x0, y0] = cellPoint(s0.minimap, 9, 3);
       const [x1] = cellPoint(s0.minimap, 12, 3);
@@ -794,6 +801,7 @@ async function runEngine(engine) {
         const s3 = await state(page);
         assert(s3.mapText === s1.mapText, 'the downloaded map did not load back identically');
       } finally { fs.rmSync(file, { force: true }); }
+      await page.select('#scale', 'auto');
       await page.select('#map', 'courtyard');
       await page.select('#edit-tile', '#');
       await frames(page, 2);

@@ -394,6 +394,11 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       await mark('loaded');
       await frames(page, 5);
       gaps.upload = await stop();
+      // the minimap's box is laid out in backing-store pixels: a render scale
+      // the auto controller lowers (a busy machine, a big map's load) would
+      // move it between reading it and the press
+      await page.select('#scale', '100');
+      await frames(page, 5);
       // only the minimap's box: the whole state would carry 16 MB of mapText
       const m = await page.evaluate(() => raycaster.main.debug_state().minimap);
       // a mouse press on the minimap edits a cell, a drag paints 8 more
