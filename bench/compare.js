@@ -1,6 +1,9 @@
-// What bench/frame_compare.js and bench/walk_compare.js share: their
-// options, git, and the one-JVM advanced build of a Node bundle that holds
-// an earlier commit's code (copied under raycaster.before.*) beside the tree's.
+// What the bench's drivers share: for bench/frame_compare.js and
+// bench/walk_compare.js their options, git, and the one-JVM advanced build
+// of a Node bundle that holds an earlier commit's code (copied under
+// raycaster.before.*) beside the tree's; for bench/run.js and
+// bench/plain_probe.js `snake`, the bench page's results as the JSON files
+// keep them.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -67,4 +70,13 @@ function runAndSave(name, before, run) {
   return [res, file];
 }
 
-module.exports = { root, options, git, head, buildBundle, runAndSave };
+/** Hyphenated keys (from clj->js) to snake_case, recursively. */
+function snake(v) {
+  if (Array.isArray(v)) return v.map(snake);
+  if (v && typeof v === 'object') {
+    return Object.fromEntries(Object.entries(v).map(([k, x]) => [k.replace(/-/g, '_'), snake(x)]));
+  }
+  return v;
+}
+
+module.exports = { root, options, git, head, buildBundle, runAndSave, snake };

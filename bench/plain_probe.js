@@ -13,6 +13,7 @@ const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const { execSync } = require('child_process');
+const { snake } = require('./compare');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -40,14 +41,6 @@ const git = (cmd) => {
   catch (e) { return null; }
 };
 
-/** JSON from clj->js with its keys' dashes as underscores (bench/run.js does the same). */
-function snake(v) {
-  if (Array.isArray(v)) return v.map(snake);
-  if (v && typeof v === 'object') {
-    return Object.fromEntries(Object.entries(v).map(([k, x]) => [k.replace(/-/g, '_'), snake(x)]));
-  }
-  return v;
-}
 
 async function main() {
   if (!args.includes('--no-build')) {

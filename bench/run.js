@@ -18,6 +18,7 @@ const os = require('os');
 const path = require('path');
 const { execSync, spawnSync } = require('child_process');
 const { engines } = require('../script/browser');
+const { snake } = require('./compare');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -82,15 +83,6 @@ function variants() {
   return METHODS.flatMap((m) => (m.stepped
     ? CFG.steps.map((s) => ({ method: m.id, step: s, label: `${m.label} ${s}` }))
     : [{ method: m.id, step: null, label: m.label }]));
-}
-
-/** Hyphenated keys (from clj->js) to snake_case, recursively. */
-function snake(v) {
-  if (Array.isArray(v)) return v.map(snake);
-  if (v && typeof v === 'object') {
-    return Object.fromEntries(Object.entries(v).map(([k, x]) => [k.replace(/-/g, '_'), snake(x)]));
-  }
-  return v;
 }
 
 function median(xs) {
