@@ -526,6 +526,7 @@ function markdown(r) {
     p('![precision against map size](charts/precision.svg)');
   }
   if (r.parallel) parallelSection(r, p);
+  if (r.durations || r.floor_loop) durationsSection(r, p);
 
   // allocation
   const al = r.allocation;
@@ -563,6 +564,52 @@ function markdown(r) {
     'Node or on a blank Chromium page, and one HeapNumber per step on this page even for those rays: the boxing ' +
     'comes from the optimised code built in this page\'s context, not from the loop\'s source.');
   return out.join('\n').replace(/\n{3,}/g, '\n\n');
+}
+
+/** "Durations": what `npm test` prints and never asserts (bench/durations.js),
+ *  and the textured frame against the plainest loop over its pixels. */
+function durationsSection(r, p) {
+  const m = r.machine;
+  p('## Durations', '',
+    `What the page checks of \`npm test\` print and never assert (they assert the work per task and per frame, ` +
+    `in counts), timed here on ${m.cpu}, ${m.cores} logical cores, ${m.chromium}` +
+    `${r.durations && r.durations.load_average ? `, load average ${r.durations.load_average.join(', ')} when they ran` : ''} ` +
+    '(`bench/durations.js` on the built page, 1024×512 view).');
+  const d = r.durations;
+  if (d) {
+    const work = (w) => Object.entries(w || {}).map(([k, v]) => `${k} ${ms(v)}`).join(', ');
+    p(table(['what', 'measured'], [
+      ['the explain mode, 512 rays, turning: main thread a frame (median, quartiles)',
+       `${ms(d.explain.ms.median)} ms (${ms(d.explain.ms.q1)}–${ms(d.explain.ms.q3)}), ${num(d.explain.fps, 1)} fps over ${d.explain.frames} frames`],
+      ['the first failing-ray search (subcell; the families built too)',
+       `${num(d.failing_search.total_ms / 1000, 1)} s, longest frame gap ${num(d.failing_search.max_gap_ms, 0)} ms; longest piece of work, ms: ${work(d.failing_search.longest_ms)}`],
+      ['a 4096×4096 map: the upload (read, parsed a slice a task)',
+       `${num(d.big_map.upload.total_ms / 1000, 1)} s, longest frame gap ${num(d.big_map.upload.gap, 0)} ms, longest page frame ${num(d.big_map.upload.frame, 0)} ms`],
+      ['the same map, edited, downloaded (its text written 64 KiB a task)',
+       `${num(d.big_map.download.total_ms / 1000, 1)} s, longest frame gap ${num(d.big_map.download.gap, 0)} ms`],
+      ['the big map\'s longest piece of each kind of work, ms', work(d.big_map.longest_ms)],
+    ]));
+  }
+  if (r.floor_loop) {
+    const rows = [];
+    for (const f of r.floor_loop) {
+      const floor = f.loop.median + f.blit.median;
+      const tex = f.height === 1080 ? (r.frames || []).find((x) => x.mode === 'textured' && x.width === f.width) : null;
+      const page = f.width === 1024 && f.height === 512 ? (r.page_frames || []).find((x) => x.textured) : null;
+      if (tex) {
+        rows.push([`${f.width}×${f.height}, the bench's textured frame (cast to put)`, ms(f.loop.median), ms(f.blit.median),
+                   ms(tex.stages.total.median), num(tex.stages.total.median / floor, 2)]);
+      }
+      if (page) {
+        rows.push([`${f.width}×${f.height}, the page's default view, textured (whole frame callback)`, ms(f.loop.median), ms(f.blit.median),
+                   ms(page.ms.median), num(page.ms.median / floor, 2)]);
+      }
+    }
+    p('The textured frame against the plainest loop that writes every one of its pixels with one texel fetch ' +
+      '(a 64×64 texture, 16.16 stepping along rows, plain JS in the same page and run: `bench/page/plain-floor.js`), ' +
+      'and that loop\'s `putImageData`; medians, ms; the ratio is the frame over loop plus put.', '',
+      table(['frame', 'plainest loop', 'its put', 'the frame', 'ratio'], rows));
+  }
 }
 
 module.exports = { headline, headlineText, markdown, readmeBlock, FULL_HD_TARGET_MS, TEXTURED_TARGET_MS,

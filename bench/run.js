@@ -43,6 +43,7 @@ const FULL = {
   precisionSizes: [16, 64, 256, 1024, 4096, 16384, 65536], precisionMinMs: 20, precisionSamples: 5,
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
   parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
+  floorSizes: [[1920, 1080], [1024, 512]], durationFrames: 120,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -56,6 +57,7 @@ const QUICKCFG = {
   precisionSizes: [16, 4096, 65536], precisionMinMs: 8, precisionSamples: 2,
   parallelSizes: [[640, 320], [1920, 1080]],
   parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
+  floorSizes: [[1920, 1080], [1024, 512]], durationFrames: 30,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 // the registries' lists, read from the bench page (raycaster.cast.registry,
@@ -180,6 +182,15 @@ async function measure() {
     log(`stage 6/${STAGES}: frame stages at ${CFG.widths.join(', ')} columns x 1080, ${FRAME_MODES.join(' and ')} ...`);
     results.frames = await frameStages(call);
 
+    log(`stage 6/${STAGES} (b): the plainest loop over the same pixels, one texel fetch each (bench/page/plain-floor.js) ...`);
+    results.floor_loop = [];
+    for (const [w, h] of CFG.floorSizes) {
+      const r = await page.evaluate((w, h, n, ms, k) => plainFloorBench(w, h, n, ms, k),
+                                    w, h, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+      results.floor_loop.push({ width: w, height: h, loop: summary(r.loop_ms), blit: summary(r.blit_ms) });
+      log(`  ${w}x${h}: loop ${summary(r.loop_ms).median.toFixed(2)} ms, putImageData ${summary(r.blit_ms).median.toFixed(2)} ms`);
+    }
+
     log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
     results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
     results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
@@ -221,6 +232,13 @@ async function measure() {
     log(`stage 11/${STAGES}: frames in parallel (workers), the page's share, the render scale ...`);
     results.parallel = await parallelFrames(browser);
     results.parallel.date = new Date().toISOString();
+    log(`stage 11/${STAGES} (b): durations npm test prints and never asserts (bench/durations.js) ...`);
+    results.durations = await require('./durations').durations(browser, CFG);
+    results.durations.load_average = os.loadavg().map((x) => +x.toFixed(2));
+    const d = results.durations;
+    log(`  explain mode ${d.explain.ms.median.toFixed(2)} ms/frame (${d.explain.fps.toFixed(1)} fps); failing-ray search ` +
+        `${(d.failing_search.total_ms / 1000).toFixed(1)} s, longest gap ${d.failing_search.max_gap_ms.toFixed(0)} ms; ` +
+        `4096x4096 upload longest gap ${d.big_map.upload.gap.toFixed(0)} ms, download ${d.big_map.download.gap.toFixed(0)} ms`);
     results.machine.load_average_at_end = os.loadavg().map((x) => +x.toFixed(2));
   } catch (e) {
     console.error(`bench: ${e.stack || e.message}`);

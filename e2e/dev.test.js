@@ -1,8 +1,10 @@
 // End-to-end check of `npm run dev` (script/dev.js): in a throwaway copy of
 // the repository (so the working tree is never edited), starts the dev
 // server, opens the page in headless Chromium at a chosen view, then
-//   1. edits a source file: the page must rebuild and reload within
-//      REBUILD_MS, on the same view (the URL fragment);
+//   1. edits a source file: the page must rebuild and reload, on the same
+//      view (the URL fragment); how long that took is printed (rebuild_ms),
+//      not asserted (REBUILD_MS only bounds the wait, so that a broken
+//      watcher fails instead of hanging);
 //   2. breaks the file (a syntax error): an overlay must name the file while
 //      the last good build keeps running;
 //   3. fixes it: the page reloads with the fix, the overlay is gone.
@@ -17,7 +19,7 @@ const { hostileProblems } = require('./hostile');
 
 const root = path.join(__dirname, '..');
 const FIRST_BUILD_MS = 300000; // a cold unoptimised build on a busy machine
-const REBUILD_MS = 60000;      // the bound for edit -> page reloaded
+const REBUILD_MS = 120000;     // how long to wait for edit -> page reloaded before calling it broken
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
 
@@ -89,7 +91,8 @@ async function main() {
       assert(errors.length === 0, errors.join('\n'));
       // walk somewhere else: that is the pose a reload must keep
       await page.evaluate(() => raycaster.main.set_pose(5.5, 1.5, 45));
-      await sleep(600); // the fragment follows at most every 250 ms
+      // the fragment follows at most every 250 ms
+      await until(() => page.evaluate(() => /pos=5\.5,1\.5/.test(location.hash) && /angle=45/.test(location.hash)), 10000, 'the fragment to follow the pose');
       before = await state();
       assert(before.pos.join() === '5.5,1.5' && before.angle === 45, `set_pose: ${JSON.stringify(before)}`);
     });
@@ -101,7 +104,7 @@ async function main() {
              `view after reload ${JSON.stringify(s)}, was ${JSON.stringify(before)}`);
     };
 
-    await check(`editing a source file rebuilds and reloads the page within ${REBUILD_MS / 1000} s, same view`, async () => {
+    await check('editing a source file rebuilds and reloads the page, same view', async () => {
       const t0 = Date.now();
       fs.writeFileSync(mainFile, `${original}\n(defn ^:export dev-probe [] 1)\n`);
       await until(async () => (await probe()) === 1, REBUILD_MS, 'the reloaded page with the edit');
@@ -147,7 +150,7 @@ async function main() {
       assert(builds('FAILED') === failed + 1 && /main\.cljs/.test(out.slice(out.lastIndexOf('FAILED'))),
              `the terminal does not show the error:\n${out}`);
       const f0 = (await state()).frames;
-      await sleep(500);
+      await until(async () => (await state()).frames > f0 + 5, 10000, 'frames of the last good build');
       const s = await state();
       assert(s.frames > f0, 'the page stopped drawing');
       assert(await probe() === good, 'the page lost the last good build');

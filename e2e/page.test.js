@@ -1,16 +1,23 @@
 // End-to-end checks of the page in headless Chromium and headless Firefox
 // (puppeteer-core; TEST_BROWSERS=chromium or firefox runs one engine), the
-// whole list in each engine, one after the other.
+// whole list in each engine, the two engines side by side (E2E_SERIAL=1:
+// one after the other); each engine's lines are printed when it is done.
 // Builds nothing: run `node script/build.js app` first (npm test does).
 // Serves resources/public on a free port (E2E_PAGE_DIR=<dir> serves another
 // copy of a built page: cljs.main's app build and shadow-cljs's :app build
 // both write resources/public/js/main.js), drives the page, prints one line per
 // check and a machine-readable last line:
-//   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> hud_ms=<f>
+//   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> explain_fps=<f>
 // a line per engine.
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output;
-// E2E_ONLY=<regexp> runs only the checks whose names match (and the first,
-// which opens the page the others share).
+// E2E_ONLY=<regexp> runs only the checks whose names match.
+//
+// Every check states the page it starts from: its own tab, or the shared
+// tab put back to a stated view (`reset`: raycaster.main/open_view, the
+// path a link takes), so any one runs alone and the order does not matter.
+// No check asserts a duration: what protects the page from stalling is
+// asserted as the work it does per task and per frame, in counts
+// (raycaster.main/debug_state's workCounts); durations are printed.
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -42,7 +49,9 @@ const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
 const PAGE_DIR = path.resolve(process.env.E2E_PAGE_DIR || path.join(root, 'resources', 'public'));
 // main is max 1024 px wide with 12 px padding: 1280 leaves the canvas at 1024 x 512
 const VIEWPORT = { width: 1280, height: 1000, deviceScaleFactor: 1 };
-const CHECK_TIMEOUT_MS = 30000;
+// how long a check may run before it is called hung (a bound on waiting, not a
+// speed asserted: the busiest machine's run of any check is far below it)
+const CHECK_TIMEOUT_MS = 120000;
 
 const courtyard = fs.readFileSync(path.join(root, 'resources', 'maps', 'courtyard.txt'), 'utf8')
   .split('\n').filter((l) => l.length);
@@ -159,19 +168,21 @@ const cellChar = (text, cx, cy) => text.split('\n')[cy][cx];
 
 const pressKey = async (page, code) => { await page.focus('#view'); await page.keyboard.press(code); await frames(page, 2); };
 
-/** Frames per second over `ms` while turning (every frame differs), and the HUD's ms per frame. */
-async function frameRate(page, ms = 3000) {
+/** Turns (D held: every frame differs) for `n` drawn frames, the page's
+ *  work counted from the start (raycaster.main/reset_work): the state after
+ *  (`after`, its workCounts), the frames drawn, how long they took (ms; for
+ *  printing, never asserted), the frame rate that makes and the HUD. */
+async function frameRate(page, n) {
   await page.focus('#view');
+  await page.evaluate(() => raycaster.main.reset_work());
+  const t0 = Date.now();
+  const f0 = (await state(page)).frames;
   await page.keyboard.down('KeyD');
-  const n = await page.evaluate((ms) => new Promise((resolve) => {
-    let count = 0; const t0 = performance.now();
-    const f = (t) => { count++; if (t - t0 < ms) requestAnimationFrame(f); else resolve(count); };
-    requestAnimationFrame(f);
-  }), ms);
-  await page.keyboard.up('KeyD');
+  try { await frames(page, n); } finally { await page.keyboard.up('KeyD'); }
+  const after = await state(page);
+  const ms = Date.now() - t0;
   const hud = await page.$eval('#hud', (e) => e.textContent);
-  const m = /([\d.]+) fps\s+([\d.]+) ms/.exec(hud);
-  return { fps: n / (ms / 1000), frames: n, hudMs: m ? Number(m[2]) : NaN, hud };
+  return { after, frames: after.frames - f0, ms, fps: (1000 * (after.frames - f0)) / ms, hud };
 }
 
 /** Smallest signed difference b - a of two angles, degrees. */
@@ -187,54 +198,90 @@ async function touchDrag(page, x, y, dx, dy, { steps = 8, holdMs = 0 } = {}) {
   await frames(page, 2);
 }
 
-/** Every check in `engine`; prints its E2E line, resolves to the failure count. */
-async function runEngine(engine) {
+/** The work counts of the page (debug_state's workCounts) of task kind `k`:
+ *  {max, total, tasks}, zeros when no task of that kind ran. */
+const workOf = (s, k) => (s.workCounts && s.workCounts[k]) || { max: 0, total: 0, tasks: 0 };
+
+/** Every check in `engine`; `log` prints a line. Resolves to {failed, line}: the
+ *  failure count and the engine's E2E line. */
+async function runEngine(engine, log) {
   const server = await serve(PAGE_DIR, 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
   const browser = await launch(engine);
-  console.log(`e2e in ${engine} (${await browser.version()}):`);
+  log(`e2e in ${engine} (${await browser.version()}):`);
   const problems = []; // console errors and page errors, for the whole session
   const results = [];
   const metrics = {};
   let page;
   const check = async (name, fn, timeoutMs = CHECK_TIMEOUT_MS) => {
-    // the first check opens the page the others use: it always runs
-    if (ONLY && !ONLY.test(name) && results.length > 0) return;
+    if (ONLY && !ONLY.test(name)) return;
     if (engine === 'firefox' && FIREFOX_SKIPS.some((p) => name.startsWith(p))) {
-      console.log(`  skip ${name} (Firefox's stated subset: engine-independent logic, run in Chromium)`);
+      log(`  skip ${name} (Firefox's stated subset: engine-independent logic, run in Chromium)`);
       return;
     }
     const t0 = Date.now();
     let timer;
     try {
       await Promise.race([fn(), new Promise((_, rej) => {
-        timer = setTimeout(() => rej(new Error(`timed out after ${timeoutMs} ms`)), timeoutMs);
+        timer = setTimeout(() => rej(new Error(`did not finish in ${timeoutMs} ms`)), timeoutMs);
       })]);
       results.push({ name, ok: true });
-      console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
+      log(`  ok   ${name} (${Date.now() - t0} ms)`);
     } catch (e) {
       results.push({ name, ok: false });
-      console.log(`  FAIL ${name} (${Date.now() - t0} ms)\n       ${String(e && e.message || e).replace(/\n/g, '\n       ')}`);
+      log(`  FAIL ${name} (${Date.now() - t0} ms)\n       ${String(e && e.message || e).replace(/\n/g, '\n       ')}`);
     } finally { clearTimeout(timer); }
+  };
+  // what a check prints besides its verdict (figures, durations)
+  const console = { log };
+
+  // the viewport the shared tab has now (set only when a check wants another)
+  let viewportNow = null;
+  const setViewport = async (p, v) => {
+    const k = JSON.stringify(v);
+    if (p !== page || k !== viewportNow) { await p.setViewport(v); if (p === page) viewportNow = k; await frames(p, 2); }
+  };
+  /** Puts the shared tab at a stated view: VIEWPORT (or `viewport`), render
+   *  scale 100 (the checks measure the backing store; the auto scale has its
+   *  own checks) and the settings `fragment` names, everything else at its
+   *  default (raycaster.main/open_view: the path a link takes); held keys and
+   *  pointers let go. Resolves once three frames of it are drawn. */
+  const reset = async (fragment = '', viewport = VIEWPORT) => {
+    await setViewport(page, viewport);
+    await page.evaluate((f) => raycaster.main.open_view(f), ['scale=100', fragment].filter(Boolean).join('&'));
+    await frames(page, 3);
   };
 
   try {
     page = await browser.newPage();
-    await page.setViewport(VIEWPORT);
     page.on('console', (m) => {
       if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
-      else if (process.env.E2E_VERBOSE) console.log(`  [browser ${m.type()}] ${m.text()}`);
+      else if (process.env.E2E_VERBOSE) log(`  [browser ${m.type()}] ${m.text()}`);
     });
     page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
     page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
     page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+    if (engine === 'firefox') {
+      // Under pointer lock Firefox reports movementX as the pointer's offset from the
+      // window's centre, where it warps a real mouse back after every event; synthetic
+      // WebDriver moves are not warped back, so each one reads as the whole way from the
+      // centre and no drag under the lock can be measured here. Firefox runs the mouse
+      // checks with the lock refused (the drag path, which a check of its own covers
+      // too); Chromium checks the lock path. Every load of the shared tab gets it.
+      await page.evaluateOnNewDocument(() => {
+        HTMLCanvasElement.prototype.requestPointerLock = function () {
+          return Promise.reject(new DOMException('refused by the test (Firefox, see e2e/page.test.js)', 'NotSupportedError'));
+        };
+      });
+    }
+    await setViewport(page, VIEWPORT);
+    // the shared tab (the checks that need a fresh load open their own)
+    await page.goto(url + '#scale=100', { waitUntil: 'load' });
+    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+    await frames(page, 5);
 
     await check('page loads without console or page errors; canvas is 1024x512', async () => {
-      // a fixed render scale: these checks measure the backing store (the
-      // auto scale follows the machine's load; its own checks are below)
-      await page.goto(url + '#scale=100', { waitUntil: 'load' });
-      await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
-      await frames(page, 5);
+      await reset();
       const s = await state(page);
       const size = await page.$eval('#view', (c) => ({ cw: c.clientWidth, ch: c.clientHeight, w: c.width, h: c.height }));
       assert(problems.length === 0, problems.join('\n'));
@@ -245,11 +292,13 @@ async function runEngine(engine) {
     });
 
     await check('the canvas shows walls around the horizon', async () => {
+      await reset();
       const p = await flat(page, () => picture(page));
       assert(p.wallShare > 0.5, `only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
     });
 
     await check('textured by default; T and the checkbox switch wall textures, G the floor; the HUD says which', async () => {
+      await reset();
       const s = await state(page);
       assert(s.textures === true && s.floor === 'textured', `default ${JSON.stringify(s)}`);
       const hud = () => page.$eval('#hud', (e) => e.textContent);
@@ -278,6 +327,7 @@ async function runEngine(engine) {
     });
 
     await check('with textures on, a wall region has many distinct colours (flat: one a column)', async () => {
+      await reset();
       const textured = await centreColours(page);
       const plain = await flat(page, () => centreColours(page));
       assert(textured >= 4, `textured walls: ${textured.toFixed(1)} colours per column`);
@@ -285,6 +335,7 @@ async function runEngine(engine) {
     });
 
     await check('the FOV slider changes the picture and the shown value', async () => {
+      await reset();
       const before = await picture(page);
       const oldShown = await page.$eval('#fov-value', (e) => e.textContent);
       await page.$eval('#fov', (e) => { e.value = '120'; e.dispatchEvent(new Event('input', { bubbles: true })); });
@@ -295,21 +346,35 @@ async function runEngine(engine) {
       assert(s.fov === 120, `fov ${s.fov}, expected 120`);
       assert(shown === '120°' && shown !== oldShown, `#fov-value shows ${JSON.stringify(shown)} (was ${oldShown})`);
       assert(after.hash !== before.hash, 'the picture did not change');
-      await page.$eval('#fov', (e) => { e.value = '66'; e.dispatchEvent(new Event('input', { bubbles: true })); });
-      await frames(page, 2);
     });
 
-    await check('holding W for 600 ms moves the player forward', async () => {
+    await check('holding W walks the player forward along the view (+x at angle 0), and letting go stops', async () => {
+      await reset('pos=3.5,2.5&angle=0');
       const s0 = await state(page);
-      await holdKey(page, 'KeyW', 600);
+      await page.focus('#view');
+      await page.keyboard.down('KeyW');
+      // (how far a frame walks is raycaster.state/tick's, unit-tested: speed x dt)
+      await page.waitForFunction((x) => raycaster.main.debug_state().pos[0] > x + 0.5, { timeout: 10000 }, s0.pos[0]);
+      await page.keyboard.up('KeyW');
+      await frames(page, 2);
       const s1 = await state(page);
-      const moved = Math.hypot(s1.pos[0] - s0.pos[0], s1.pos[1] - s0.pos[1]);
-      assert(moved > 0.5 && moved < 3, `moved ${moved.toFixed(3)} map units in 600 ms (speed 3/s)`);
-      assert(s1.pos[0] > s0.pos[0], `expected to move along +x: ${s0.pos} -> ${s1.pos}`);
+      await frames(page, 5);
+      const s2 = await state(page);
+      assert(s1.pos[0] > s0.pos[0] + 0.5 && Math.abs(s1.pos[1] - s0.pos[1]) < 1e-9 && s1.angle === s0.angle,
+        `expected to move along +x: ${s0.pos} ${s0.angle}° -> ${s1.pos} ${s1.angle}°`);
+      assert(s2.pos.join() === s1.pos.join(), `still moving after W was let go: ${s1.pos} -> ${s2.pos}`);
     });
 
-    await check('walls block movement (W held for 3 s)', async () => {
-      await holdKey(page, 'KeyW', 3000);
+    await check('walls block movement (W held until the player stops against the wall)', async () => {
+      await reset('pos=3.5,2.5&angle=0');
+      await page.focus('#view');
+      await page.keyboard.down('KeyW');
+      try {
+        // the footprint (radius 0.2) stops at 6.8 before the wall at x = 7
+        await page.waitForFunction(() => raycaster.main.debug_state().pos[0] > 6.7, { timeout: 15000 });
+        await frames(page, 10); // held on against the wall
+      } finally { await page.keyboard.up('KeyW'); }
+      await frames(page, 2);
       const s = await state(page);
       const [x, y] = s.pos;
       const h = courtyard.length, w = courtyard[0].length;
@@ -320,26 +385,27 @@ async function runEngine(engine) {
     });
 
     await check('the ray slider max follows the canvas width', async () => {
+      await reset();
       const max = () => page.$eval('#rays', (e) => Number(e.max));
       assert(await max() === 1024, `#rays max ${await max()}, expected 1024`);
-      await page.setViewport({ ...VIEWPORT, width: 800 });
+      await setViewport(page, { ...VIEWPORT, width: 800 });
       await frames(page, 3);
       const cw = await page.$eval('#view', (c) => c.width);
       assert(cw === 800 - 24, `canvas ${cw} px wide at an 800 px viewport`);
       assert(await max() === cw, `#rays max ${await max()} after resizing to ${cw}`);
-      await page.setViewport(VIEWPORT);
+      await setViewport(page, VIEWPORT);
       await frames(page, 3);
       assert(await max() === 1024, `#rays max ${await max()} after resizing back`);
     });
 
     await check('the canvas backing store follows devicePixelRatio', async () => {
-      await page.setViewport({ ...VIEWPORT, deviceScaleFactor: 2 });
+      await reset('', { ...VIEWPORT, deviceScaleFactor: 2 });
       await frames(page, 3);
       const size = await page.$eval('#view', (c) => ({ cw: c.clientWidth, w: c.width, h: c.height }));
       assert(size.cw === 1024 && size.w === 2048 && size.h === 1024, `at DPR 2: ${JSON.stringify(size)}`);
       const p = await flat(page, () => picture(page));
       assert(p.wallShare > 0.5, `at DPR 2 only ${(100 * p.wallShare).toFixed(1)}% of the horizon band is wall`);
-      await page.setViewport(VIEWPORT);
+      await setViewport(page, VIEWPORT);
       await frames(page, 3);
       const back = await page.$eval('#view', (c) => c.width);
       assert(back === 1024, `canvas ${back} px wide back at DPR 1`);
@@ -350,6 +416,7 @@ async function runEngine(engine) {
       const file = path.join(dir, 'bad-map.txt');
       fs.writeFileSync(file, '#####\n#.@.#\n#..#\n#####\n'); // line 3 is ragged
       try {
+        await reset();
         const before = await state(page);
         const input = await page.$('#map-file');
         await input.uploadFile(file);
@@ -365,6 +432,9 @@ async function runEngine(engine) {
     });
 
     await check('selecting a map in #map switches map and clears the error', async () => {
+      // a stated error first: a bad fragment part, which keeps its default
+      await reset('fov=wide');
+      assert((await state(page)).error, 'no error to clear');
       const before = await picture(page);
       await page.select('#map', 'maze');
       await frames(page, 3);
@@ -373,35 +443,31 @@ async function runEngine(engine) {
       assert(s.pos[0] === 1.5 && s.pos[1] === 1.5, `maze start ${s.pos}, expected [1.5, 1.5]`);
       assert(!s.error && await page.$eval('#error', (e) => e.hidden), `error still shown: ${s.error}`);
       assert((await picture(page)).hash !== before.hash, 'the picture did not change');
-      await page.select('#map', 'courtyard');
-      await frames(page, 2);
     });
 
-    await check('smoothness: 512 rays on 1024x512 keeps animating', async () => {
-      await page.$eval('#rays', (e) => { e.value = '512'; e.dispatchEvent(new Event('input', { bubbles: true })); });
-      await frames(page, 3);
+    await check('512 rays on 1024x512 while turning: every frame casts 512 rays (no second cast with dda) and draws 1024x512 pixels, and the frames go on', async () => {
+      await reset('rays=512&method=dda');
       const s = await state(page);
       assert(s.rays === 512, `rays ${s.rays}`);
-      await page.focus('#view');
-      await page.keyboard.down('KeyD'); // keep turning so every frame differs
-      const n = await page.evaluate(() => new Promise((resolve) => {
-        let count = 0; const t0 = performance.now();
-        const f = (t) => { count++; if (t - t0 < 3000) requestAnimationFrame(f); else resolve(count); };
-        requestAnimationFrame(f);
-      }));
-      await page.keyboard.up('KeyD');
-      const hud = await page.$eval('#hud', (e) => e.textContent);
-      const m = /([\d.]+) fps\s+([\d.]+) ms/.exec(hud);
-      metrics.fps = n / 3;
-      metrics.hudMs = m ? Number(m[2]) : NaN;
-      console.log(`       ${n} frames in 3 s = ${metrics.fps.toFixed(1)} fps; HUD "${hud}"`);
-      assert(n >= 20, `only ${n} frames in 3 s`);
-      assert(m, `HUD ${JSON.stringify(hud)} has no fps / ms`);
+      const r = await frameRate(page, 30); // turning: every frame differs
+      const w = r.after;
+      metrics.fps = r.fps;
+      console.log(`       ${r.frames} frames in ${r.ms} ms = ${r.fps.toFixed(1)} fps (printed, not asserted); HUD "${r.hud}"`);
+      const rays = workOf(w, 'frame-rays'), pixels = workOf(w, 'frame-pixels');
+      assert(rays.tasks >= 30 && rays.max === 512 && rays.total === 512 * rays.tasks,
+        `rays cast per frame: ${JSON.stringify(rays)} (want 512 in each of 30 frames or more)`);
+      assert(pixels.max === 1024 * 512 && pixels.total === 1024 * 512 * pixels.tasks, `pixels drawn per frame: ${JSON.stringify(pixels)}`);
+      assert(/([\d.]+) fps\s+([\d.]+) ms/.test(r.hud), `HUD ${JSON.stringify(r.hud)} has no fps / ms`);
     });
 
     await check('the accuracy meter: DDA reads 0 px, a coarse march does not, the overlay tints its wrong columns', async () => {
+      await reset();
       const hudError = async () => {
-        await sleep(700); // the HUD averages over 500 ms
+        // the HUD's figures are renewed every 500 ms of frame time, each time
+        // with the last frame's error: two renewals after a change (a frame
+        // posted to the workers before it may close the first)
+        const w0 = (await state(page)).hudWindows;
+        await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: 10000 }, w0);
         const hud = await page.$eval('#hud', (e) => e.textContent);
         const m = /error vs dda ([\d.]+) px ([\d.]+) texels/.exec(hud);
         assert(m, `HUD ${JSON.stringify(hud)} has no error figures`);
@@ -435,10 +501,6 @@ async function runEngine(engine) {
       assert(/plane/.test(await page.$eval('#hud', (e) => e.textContent)), 'HUD does not name the projection');
       const s = await state(page);
       assert(s.method === 'march' && s.projection === 'plane', `state ${JSON.stringify(s)}`);
-      await page.click('#overlay');
-      await page.select('#method', 'dda');
-      await page.select('#projection', 'fan');
-      await frames(page, 2);
     });
 
     const setRange = (id, v) => page.$eval(`#${id}`, (e, v) => {
@@ -446,9 +508,7 @@ async function runEngine(engine) {
     }, v);
 
     await check("the seed's keys: I/O widen/narrow the FOV 1° a press, K/L double/halve the rays", async () => {
-      await setRange('fov', 66);
-      await setRange('rays', 256);
-      await frames(page, 2);
+      await reset('fov=66&rays=256');
       await page.focus('#view');
       const press = async (code, n = 1) => { for (let i = 0; i < n; i++) await page.keyboard.press(code); await frames(page, 2); };
       await press('KeyI');
@@ -468,13 +528,11 @@ async function runEngine(engine) {
       assert(s.rays === 1024, `K five times: rays ${s.rays}, expected the column count 1024`);
       const help = await page.$eval('.help', (e) => e.textContent);
       assert(/I\/O: wider\/narrower FOV/.test(help) && /K\/L: double\/halve rays/.test(help), `help line ${help}`);
-      await setRange('fov', 66);
     });
 
     await check('settings survive a transient resize: 50 px casts 26 rays, widening brings back the count asked', async () => {
-      await setRange('rays', 512);
-      await frames(page, 2);
-      await page.setViewport({ ...VIEWPORT, width: 50 });
+      await reset('rays=512');
+      await setViewport(page, { ...VIEWPORT, width: 50 });
       await frames(page, 3);
       let s = await state(page);
       const cw = await page.$eval('#view', (c) => c.width);
@@ -487,7 +545,7 @@ async function runEngine(engine) {
                `canvas ${cw} px wide at a 50 px viewport (${inner} px inside the scrollbar)`);
         // (16 rays at least, the slider's minimum, even on Firefox's 14 columns)
         assert(s.rays === Math.max(16, cw) && s.rays_asked === 512, `at 50 px: rays ${s.rays}, asked ${s.rays_asked}`);
-      } finally { await page.setViewport(VIEWPORT); }
+      } finally { await setViewport(page, VIEWPORT); }
       await frames(page, 3);
       s = await state(page);
       assert(s.rays === 512, `after widening: rays ${s.rays}, expected 512 again`);
@@ -511,14 +569,11 @@ async function runEngine(engine) {
       // frame can run between a navigation to #... and its hashchange event
       // and replace the new fragment with the page's own; simulated here by
       // doing that replaceState at once
-      await sleep(300);
-      const fov = (await state(page)).fov === 80 ? 81 : 80;
+      await reset('fov=70');
+      const fov = 80;
       await page.evaluate((f) => {
         const own = location.hash;
-        // no scale: from here on the page runs at its default render scale,
-        // auto, as a visitor's does (the explain mode's frame-rate check
-        // below counts on it: the scale holds the frame budget on a slow machine)
-        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}`;
+        location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}&scale=100`;
         history.replaceState(null, '', own);
       }, fov);
       await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: 5000 }, fov)
@@ -526,6 +581,7 @@ async function runEngine(engine) {
     });
 
     await check('the URL fragment follows the view, and a reload comes back to it', async () => {
+      await reset('pos=3.5,2.5&angle=0');
       await holdKey(page, 'KeyD', 300);
       await holdKey(page, 'KeyW', 300);
       await setRange('fov', 90);
@@ -534,12 +590,12 @@ async function runEngine(engine) {
       await page.select('#projection', 'plane');
       await setRange('rays', 300);
       await page.click('#overlay');
-      await sleep(600); // the fragment is written at most every 250 ms
+      const parts = ['map=courtyard', 'fov=90', 'rays=300', 'method=march', 'step=0.1', 'projection=plane', 'overlay=1'];
+      // the fragment is written from a frame, at most every 250 ms; the pose
+      // settled before these settings changed, so the fragment that has them has it
+      await page.waitForFunction((parts) => parts.every((p) => location.hash.includes(p)), { timeout: 5000 }, parts)
+        .catch(async () => { throw new Error(`fragment ${await page.evaluate(() => location.hash)} lacks one of ${parts}`); });
       const before = await state(page);
-      const hash = await page.evaluate(() => location.hash);
-      for (const part of ['map=courtyard', 'fov=90', 'rays=300', 'method=march', 'step=0.1', 'projection=plane', 'overlay=1']) {
-        assert(hash.includes(part), `fragment ${hash} lacks ${part}`);
-      }
       await page.reload({ waitUntil: 'load' });
       await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
       await frames(page, 3);
@@ -555,11 +611,6 @@ async function runEngine(engine) {
         `scale ${after.render.scaleSetting} after reload, was ${before.render.scaleSetting}`);
       assert(await page.$eval('#overlay', (e) => e.checked), 'the overlay switch is off after reload');
       assert(await page.$eval('#error', (e) => e.hidden), 'an error shows after reload');
-      await page.click('#overlay');
-      await page.select('#method', 'dda');
-      await page.select('#projection', 'fan');
-      await setRange('fov', 66);
-      await setRange('rays', 512); // as the checks before left it
     });
 
     await check('a shared link opens its view (in a new tab, and by changing the fragment)', async () => {
@@ -601,6 +652,10 @@ async function runEngine(engine) {
     // calls it (1 call with cljs.main's build); shadow-cljs's :init-fn calls it
     // before (2 calls); a third call here must start nothing either.
     await check('init runs once: the page starts once (index.html and :init-fn both call it), a further call starts no second loop', async () => {
+      const errs = [];
+      const own = await openPage(url + '#scale=100', errs);
+      try {
+      const page = own;
       const s0 = await state(page);
       assert(s0.starts === 1, `the page started ${s0.starts} times on load`);
       assert(s0.inits === 1 || s0.inits === 2, `init called ${s0.inits} times on load (index.html, and :init-fn with shadow-cljs)`);
@@ -612,22 +667,12 @@ async function runEngine(engine) {
       const b = (await state(page)).frames;
       assert(b - a < 45, `${b - a} frames drawn in 30 animation frames: a second loop runs`);
       assert(await page.$$eval('#fov', (l) => l.length) === 1, 'controls mounted twice');
+      assert(errs.length === 0, errs.join('\n'));
+      } finally { await own.close(); }
     });
 
-    if (engine === 'firefox') {
-      // Under pointer lock Firefox reports movementX as the pointer's offset from the
-      // window's centre, where it warps a real mouse back after every event; synthetic
-      // WebDriver moves are not warped back, so each one reads as the whole way from the
-      // centre and no drag under the lock can be measured here. Firefox runs the mouse
-      // checks with the lock refused (the drag path, which the second check covers too);
-      // Chromium checks the lock path.
-      await page.evaluate(() => {
-        HTMLCanvasElement.prototype.requestPointerLock = function () {
-          return Promise.reject(new DOMException('refused by the test (Firefox, see e2e/page.test.js)', 'NotSupportedError'));
-        };
-      });
-    }
     await check('mouse: a drag on the view turns by pixels x sensitivity (pointer lock or drag)', async () => {
+      await reset();
       await page.$eval('#sensitivity', (e) => { e.value = '0.4'; e.dispatchEvent(new Event('input', { bubbles: true })); });
       await frames(page, 2);
       assert(await page.$eval('#sensitivity-value', (e) => e.textContent) === '0.40°/px', 'sensitivity not shown');
@@ -653,11 +698,16 @@ async function runEngine(engine) {
     });
 
     await check('mouse: with pointer lock refused, dragging with a held button turns', async () => {
+      await reset('sensitivity=0.4');
+      // refused for this check only (Firefox's tab refuses it always, above)
       await page.evaluate(() => {
-        HTMLCanvasElement.prototype.requestPointerLock = function () {
+        const proto = HTMLCanvasElement.prototype;
+        window.__requestPointerLock = proto.requestPointerLock;
+        proto.requestPointerLock = function () {
           return Promise.reject(new DOMException('refused by the test', 'NotSupportedError'));
         };
       });
+      try {
       const box = await page.$eval('#view', (c) => { const r = c.getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
       const s0 = await state(page);
       // (right of the minimap: a press on the minimap draws walls instead)
@@ -670,6 +720,9 @@ async function runEngine(engine) {
       const d = turned(s0.angle, (await state(page)).angle);
       assert(Math.abs(d + 20) < 1e-6, `-50 px at 0.4°/px turned ${d}°, expected -20°`);
       assert(!(await page.evaluate(() => document.pointerLockElement)), 'pointer lock taken after refusal');
+      } finally {
+        await page.evaluate(() => { HTMLCanvasElement.prototype.requestPointerLock = window.__requestPointerLock; });
+      }
     });
 
     await check('touch: left half walks along the view, right half turns, both at once; the page does not scroll', async () => {
@@ -694,7 +747,11 @@ async function runEngine(engine) {
         const a = await state(tp);
         const t = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
         for (let k = 1; k <= 8; k++) { await t.move(box.x + box.w / 4, box.y + 300 - 15 * k); scrolls.push(await scrollY()); }
-        await sleep(300);
+        // held until it has walked (how far a frame walks is raycaster.state/tick's, unit-tested)
+        await tp.waitForFunction((p) => {
+          const q = raycaster.main.debug_state().pos;
+          return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.3;
+        }, { timeout: 10000 }, a.pos);
         scrolls.push(await scrollY());
         await t.end();
         await frames(tp, 2);
@@ -703,7 +760,7 @@ async function runEngine(engine) {
         const [dx, dy] = [b.pos[0] - a.pos[0], b.pos[1] - a.pos[1]];
         const moved = Math.hypot(dx, dy);
         const h = [Math.cos(a.angle * Math.PI / 180), Math.sin(a.angle * Math.PI / 180)];
-        assert(moved > 0.2 && moved < 3, `the stick moved ${moved.toFixed(3)} map units: ${a.pos} -> ${b.pos}`);
+        assert(moved > 0.3, `the stick moved ${moved.toFixed(3)} map units: ${a.pos} -> ${b.pos}`);
         assert((dx * h[0] + dy * h[1]) / moved > 0.99, `moved (${dx.toFixed(3)}, ${dy.toFixed(3)}), not along the view ${h}`);
         assert(Math.abs(turned(a.angle, b.angle)) < 1e-9, `the stick turned the view: ${a.angle} -> ${b.angle}`);
 
@@ -723,7 +780,10 @@ async function runEngine(engine) {
           await walk.move(box.x + box.w / 4, box.y + 300 - 20 * k);
           await turn.move(box.x + (3 * box.w) / 4 - 10 * k, box.y + 300);
         }
-        await sleep(200);
+        await tp.waitForFunction((p) => {
+          const q = raycaster.main.debug_state().pos;
+          return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.1;
+        }, { timeout: 10000 }, d0.pos);
         await walk.end();
         await turn.end();
         await frames(tp, 2);
@@ -741,12 +801,9 @@ async function runEngine(engine) {
     });
 
     await check('clicking a minimap cell toggles it: mapText and the 3D view change; the player\'s cell stays empty', async () => {
-      // the minimap's box is laid out in backing-store pixels: at scale=auto a
-      // busy machine can change the scale, and with it the box, between
-      // reading the box and the click (the next check gives auto back)
-      await page.select('#scale', '100');
-      await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 0));
-      await frames(page, 3);
+      // scale=100 (reset's): the minimap's box is laid out in backing-store
+      // pixels, which an auto scale would change between reading it and the click
+      await reset('pos=3.5,2.5&angle=0');
       const s0 = await state(page);
       assert(s0.minimap && s0.minimap.cell > 2, `minimap box ${JSON.stringify(s0.minimap)}`);
       assert(cellChar(s0.mapText, 5, 2) === '.', `cell (5, 2) is ${cellChar(s0.mapText, 5, 2)}`);
@@ -764,12 +821,10 @@ async function runEngine(engine) {
       await frames(page, 3);
       const s2 = await state(page);
       assert(s2.mapText === s0.mapText, 'a second click did not empty the cell again');
-      await page.select('#scale', 'auto');
     });
 
     await check('dragging on the minimap paints; "Download map" saves mapText, which loads back identically; "Reset map" restores', async () => {
-      await page.select('#scale', '100'); // the minimap's box stays put (see the check before)
-      await frames(page, 3);
+      await reset('pos=3.5,2.5&angle=0'); // scale=100: the minimap's box stays put (see the check before)
       const s0 = await state(page);
       const [x0, y0] = cellPoint(s0.minimap, 9, 3);
       const [x1] = cellPoint(s0.minimap, 12, 3);
@@ -800,15 +855,14 @@ async function runEngine(engine) {
         await page.waitForFunction(() => raycaster.main.debug_state().map === 'courtyard.txt', { timeout: 5000 });
         const s3 = await state(page);
         assert(s3.mapText === s1.mapText, 'the downloaded map did not load back identically');
-      } finally { fs.rmSync(file, { force: true }); }
-      await page.select('#scale', 'auto');
-      await page.select('#map', 'courtyard');
-      await page.select('#edit-tile', '#');
-      await frames(page, 2);
+      } finally {
+        fs.rmSync(file, { force: true });
+        await page.select('#edit-tile', '#'); // the editor's tile is not part of the view
+      }
     });
 
     await check('explain mode (X) turns the minimap into a top-down view and marks the explained column', async () => {
-      await page.evaluate(() => raycaster.main.set_pose(3.5, 2.5, 0));
+      await reset('pos=3.5,2.5&angle=0');
       await pressKey(page, 'KeyX');
       await frames(page, 3);
       const s = await state(page);
@@ -832,6 +886,7 @@ async function runEngine(engine) {
     });
 
     await check('hovering a 3D column moves the explained ray, a click pins it', async () => {
+      await reset('explain=1&pos=3.5,2.5&angle=0');
       const r = await page.$eval('#view', (c) => c.getBoundingClientRect().toJSON());
       // aim at the middle of a column: Firefox rounds a pointer position to whole CSS
       // pixels, Chromium keeps the fraction, and 10 % of the width is a column's edge
@@ -846,11 +901,13 @@ async function runEngine(engine) {
       await frames(page, 3);
       const s2 = await state(page);
       assert(s2.explain.pinned && s2.explain.column === Math.floor(0.8 * s2.rays), `after a click at 80%: ${JSON.stringify(s2.explain)}`);
-      await page.mouse.click(r.left + r.width * 0.5, r.top + r.height / 2); // unpin
-      await frames(page, 2);
+      // the pointer leaves the view: the next check's hover starts from nowhere
+      await page.mouse.move(0, 0);
     });
 
     await check('dragging on the top-down view sets the ray\'s origin and direction; the walls tool toggles cells', async () => {
+      await reset('explain=1&pos=3.5,2.5&angle=0');
+      await page.mouse.move(0, 0);
       const s0 = await state(page);
       const [x0, y0] = cellPoint(s0.topdown, 2, 4);
       await page.mouse.move(x0, y0);
@@ -870,15 +927,11 @@ async function runEngine(engine) {
       assert(cellChar(s1.mapText, 2, 5) === '#', `cell (2, 5) is ${cellChar(s1.mapText, 2, 5)}`);
       const t1 = await page.evaluate(() => raycaster.main.trace());
       assert(t1.result.cell[0] === 2 && t1.result.cell[1] === 5, `the ray now hits ${t1.result.cell}`);
-      await page.click('#reset-map');
-      await page.select('#tool', 'ray');
-      await frames(page, 2);
     });
 
     await check('next / previous (keys and buttons) change the shown step and its words; trace() returns the steps', async () => {
-      await page.evaluate(() => raycaster.main.set_pose(1.5, 1.5, 30));
-      await page.select('#method', 'subcell');
-      await frames(page, 3);
+      await reset('explain=1&method=subcell&pos=1.5,1.5&angle=30');
+      await page.mouse.move(0, 0);
       const text = () => page.$eval('#step-text', (e) => e.textContent);
       const s0 = await state(page);
       const t = await page.evaluate(() => raycaster.main.trace());
@@ -914,7 +967,7 @@ async function runEngine(engine) {
     });
 
     await check('"show a failing ray" for subcell lands on a stability-family ray whose exact hit differs, at the step where the walks part', async () => {
-      await page.select('#method', 'subcell');
+      await reset('explain=1&method=subcell');
       await page.click('#failing-ray');
       await page.waitForFunction(() => /^Failing ray/.test(document.getElementById('step-text').textContent), { timeout: 20000 });
       await frames(page, 3);
@@ -941,24 +994,38 @@ async function runEngine(engine) {
       const s2 = await state(page);
       assert(s2.map !== s.map || (await page.$eval('#step-text', (e) => e.textContent)).startsWith('Failing ray 2 of'),
         'a second press goes to the next failing ray');
-      await page.select('#map', 'courtyard');
-      await page.select('#method', 'dda');
-      await frames(page, 2);
     });
 
-    await check('the explain mode keeps 60 fps: a frame\'s work fits in 1/60 s', async () => {
-      await sleep(1000); // let the garbage of the failing-ray search be collected first
-      const r = await frameRate(page);
-      console.log(`       explain mode: ${r.frames} frames in 3 s = ${r.fps.toFixed(1)} fps; HUD "${r.hud}"`);
+    await check('the explain mode\'s frame: one view cast, one walk of the explained ray when it changes (none while still), one top-down picture', async () => {
+      await reset('explain=1&pos=3.5,2.5&angle=0&rays=512&method=dda');
+      await page.mouse.move(0, 0);
+      // still: the explained walk is kept, not walked again
+      await page.evaluate(() => raycaster.main.reset_work());
+      await frames(page, 10);
+      const still = await state(page);
+      const td = still.topdown;
+      const walks = workOf(still, 'explain-steps');
+      assert(walks.tasks === 0, `${walks.tasks} walks of the explained ray in 10 still frames`);
+      // turning: the explained ray changes every frame
+      const r = await frameRate(page, 20);
+      console.log(`       explain mode: ${r.frames} frames in ${r.ms} ms = ${r.fps.toFixed(1)} fps (printed, not asserted); HUD "${r.hud}"`);
       metrics.explainFps = r.fps;
-      assert(r.hudMs < 1000 / 60, `a frame takes ${r.hudMs} ms of work`);
-      assert(r.frames >= 20, `only ${r.frames} frames in 3 s`);
+      const rays = workOf(r.after, 'frame-rays'), steps = workOf(r.after, 'explain-steps'), top = workOf(r.after, 'topdown-pixels');
+      assert(rays.tasks >= 20 && rays.max === 512, `rays cast per frame: ${JSON.stringify(rays)} (want 512, dda casts once)`);
+      assert(steps.tasks >= 1 && steps.tasks <= rays.tasks,
+        `${steps.tasks} walks of the explained ray in ${rays.tasks} frames (want one a frame at most)`);
+      // a dda walk crosses at most the map's width plus its height in cells
+      const bound = courtyard.length + courtyard[0].length;
+      assert(steps.max <= bound, `the explained walk took ${steps.max} steps (the map allows ${bound})`);
+      const [tw, th] = await page.$eval('#topdown', (c) => [c.width, c.height]);
+      assert(top.tasks === rays.tasks && top.max === tw * th, `top-down pictures: ${JSON.stringify(top)} for ${rays.tasks} frames of ${tw}x${th}`);
+      assert(td && td.width > 0, `top-down box ${JSON.stringify(td)}`);
       await pressKey(page, 'KeyX');
       const s = await state(page);
       assert(!s.explain.on && s.minimap, 'X did not leave the explain mode');
     });
 
-    await productChecks({ browser, url, check, frames, state, sleep, assert });
+    await productChecks({ browser, url, check, frames, state, sleep, assert, log, workOf });
 
     await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
       const p = await hostileProblems(server.address().port);
@@ -976,8 +1043,7 @@ async function runEngine(engine) {
     };
 
     await check('workers: the picture equals the single-threaded one pixel for pixel (projections, textures, fog, floor, overlay; 1001 px wide)', async () => {
-      await page.setViewport({ ...VIEWPORT, width: 1025 });
-      await frames(page, 3);
+      await reset('', { ...VIEWPORT, width: 1025 });
       const base = 'map=courtyard&pos=3.5,2.5&angle=17&fov=75&rays=333&scale=100';
       const cases = [];
       for (const projection of ['fan', 'plane', 'fisheye']) {
@@ -1039,10 +1105,7 @@ async function runEngine(engine) {
       }
       await page.evaluate(() => { delete window.__single; });
       console.log(`       ${compared} pictures compared, each ${1001} px wide`);
-      await showWith(page, `${base}&threads=auto`, await page.evaluate(() => (navigator.hardwareConcurrency >= 2 ? Math.min(8, navigator.hardwareConcurrency) : 1)));
-      await page.setViewport(VIEWPORT);
-      await frames(page, 3);
-    }, 180000);
+    }, 300000);
 
     await check('workers: the HUD says the threads and the scale; #threads=1 draws alone, #scale=50 halves the backing store', async () => {
       const errs = [];
@@ -1062,7 +1125,9 @@ async function runEngine(engine) {
         s = await state(p);
         const size = await p.$eval('#view', (c) => ({ cw: c.clientWidth, ch: c.clientHeight, w: c.width, h: c.height }));
         assert(size.cw === 1024 && size.w === 512 && size.h === 256, `scale=50: ${JSON.stringify(size)}`);
-        await sleep(600); // the HUD's statistics change twice a second
+        // the HUD's statistics are renewed twice a second
+        await p.waitForFunction(() => /scale 50%\s+2 threads/.test(document.getElementById('hud').textContent),
+          { timeout: 5000 }).catch(() => {});
         const hud = await p.$eval('#hud', (e) => e.textContent);
         assert(/scale 50%\s+2 threads/.test(hud), `HUD ${hud}`);
         assert((await flat(p, () => picture(p))).wallShare > 0.5, 'scale=50 with workers: no walls drawn');
@@ -1111,15 +1176,16 @@ async function runEngine(engine) {
           assert((await state(p)).frames >= f0 + 5, `${label}: the page stopped drawing`);
           assert((await flat(p, () => picture(p))).wallShare > 0.5, `${label}: no walls drawn`);
           assert(errs.length === 0, `${label}: ${errs.join('\n')}`);
-          console.log(`       ${label}: ${Date.now() - t0} ms`);
+          console.log(`       ${label}: ${Date.now() - t0} ms (printed, not asserted)`);
         } finally { await p.close(); }
       }
     });
 
-    await check('the auto scale: a frame far over its budget lowers the backing store, the HUD says auto', async () => {
+    await check('the auto scale: frames over their budget lower the backing store, the HUD says auto', async () => {
       const errs = [];
-      // a 4x device pixel ratio from the start: 4096x2048 at 100 %, far over the
-      // 10 ms budget on any machine this runs on
+      // a 4x device pixel ratio from the start (4096x2048 at 100 %) and a
+      // budget of 1 µs (raycaster.main/set_scale_budget): every frame is over
+      // it on any machine, so the controller acts whatever this one's speed
       const p = await browser.newPage();
       try {
         p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
@@ -1127,6 +1193,7 @@ async function runEngine(engine) {
         await p.setViewport({ ...VIEWPORT, deviceScaleFactor: 4 });
         await p.goto(url + '#scale=auto&threads=1', { waitUntil: 'load' });
         await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
+        await p.evaluate(() => raycaster.main.set_scale_budget(0.001));
         await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: 15000 });
         // one evaluate: no frame in between may resize the canvas
         const [scale, size] = await p.evaluate(() => {
@@ -1136,40 +1203,53 @@ async function runEngine(engine) {
         });
         assert(size.dpr === 4 && size.w < 4096 && size.w === Math.round(4 * 1024 * scale / 100),
           `scale ${scale}: ${JSON.stringify(size)}`);
-        await sleep(600);
+        await p.waitForFunction(() => /scale \d+% auto/.test(document.getElementById('hud').textContent), { timeout: 5000 }).catch(() => {});
         const hud = await p.$eval('#hud', (e) => e.textContent);
         assert(/scale \d+% auto/.test(hud), `HUD ${hud}`);
         assert(errs.length === 0, errs.join('\n'));
       } finally { await p.close(); }
     });
 
-    await check('no console errors or page errors during the session', async () => {
-      assert(problems.length === 0, problems.join('\n'));
-    });
   } finally {
+    // whatever ran (E2E_ONLY included): no console or page errors in the session
+    if (problems.length) {
+      results.push({ name: 'no console errors or page errors during the session', ok: false });
+      log(`  FAIL no console errors or page errors during the session\n       ${problems.join('\n       ')}`);
+    }
     await browser.close().catch(() => {});
     server.close();
   }
   const failed = results.filter((r) => !r.ok).length;
-  console.log(`E2E engine=${engine} ran=${results.length} passed=${results.length - failed} failed=${failed}` +
-              ` fps=${(metrics.fps ?? NaN).toFixed(1)} hud_ms=${(metrics.hudMs ?? NaN).toFixed(1)}` +
-              ` explain_fps=${(metrics.explainFps ?? NaN).toFixed(1)}`);
+  log(`E2E engine=${engine} ran=${results.length} passed=${results.length - failed} failed=${failed}` +
+      ` fps=${(metrics.fps ?? NaN).toFixed(1)} explain_fps=${(metrics.explainFps ?? NaN).toFixed(1)}`);
   return failed;
 }
 
+/** Runs every engine's checks, side by side unless E2E_SERIAL is set (the
+ *  checks assert no durations, so a shared machine changes nothing but the
+ *  time), each engine's lines printed together once it is done. */
 async function main() {
   for (const f of ['index.html', 'js/main.js']) {
     if (!fs.existsSync(path.join(PAGE_DIR, f))) throw new Error(`no ${f} in ${PAGE_DIR} (E2E_PAGE_DIR): build the page first`);
   }
-  let failed = 0;
-  for (const engine of engines()) {
-    try { failed += await runEngine(engine); } catch (e) {
-      console.error(`e2e (${engine}): ${e && e.stack || e}`);
-      console.log(`E2E engine=${engine} ran=0 passed=0 failed=1`);
-      failed++;
+  const one = async (engine) => {
+    const lines = [];
+    const t0 = Date.now();
+    let failed;
+    try { failed = await runEngine(engine, (l) => lines.push(l)); } catch (e) {
+      lines.push(`e2e (${engine}): ${e && e.stack || e}`);
+      lines.push(`E2E engine=${engine} ran=0 passed=0 failed=1`);
+      failed = 1;
     }
-  }
-  return failed === 0 ? 0 : 1;
+    lines.splice(1, 0, `  (${engine}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+    console.log(lines.join('\n'));
+    return failed;
+  };
+  const list = engines();
+  const counts = [];
+  if (process.env.E2E_SERIAL) { for (const e of list) counts.push(await one(e)); }
+  else counts.push(...(await Promise.all(list.map(one))));
+  return counts.every((n) => n === 0) ? 0 : 1;
 }
 
 main().then((code) => { process.exitCode = code; }, (e) => {

@@ -1,6 +1,6 @@
 // `node script/build.js NAME...` compiles build/NAME.edn for each NAME in one JVM.
 'use strict';
-const { spawnSync } = require('child_process');
+const { spawn, spawnSync } = require('child_process');
 const path = require('path');
 
 const root = path.join(__dirname, '..');
@@ -24,7 +24,53 @@ function build(names) {
   if (names.includes('lab')) require('./lab-assets').copyLabAssets();
 }
 
-module.exports = { build };
+/** Compiles the named builds in one JVM without blocking: resolves to
+ *  {status, warningsOnly, error} when it ends. `onLine(line)` gets each line
+ *  of the compiler's output (SLF4J's noise left out); `onDone(name, secs)`
+ *  is called as each named build is written (`app` once its worker and its
+ *  Lab bundle are written too, and the Lab's files copied), so a caller can
+ *  start what needs one build while the JVM compiles the next. */
+function buildAsync(names, { onLine = () => {}, onDone = () => {} } = {}) {
+  const all = expand(names);
+  return new Promise((resolve) => {
+    const child = spawn(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...all],
+                        { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
+    let warned = false;
+    let pending = { app: new Set(['app', 'worker', 'lab'].filter((b) => all.includes(b))) };
+    let appSecs = 0;
+    const take = (chunk) => {
+      for (const line of String(chunk).split('\n')) {
+        if (!line || /^SLF4J:/.test(line)) continue;
+        onLine(line);
+        if (/^WARNING:/.test(line)) warned = true;
+        const m = /^build (\S+): done in ([\d.]+) s/.exec(line);
+        if (!m) continue;
+        const [b, secs] = [m[1], Number(m[2])];
+        if (pending.app.has(b)) {
+          pending.app.delete(b);
+          appSecs += secs;
+          if (pending.app.size === 0) {
+            if (all.includes('lab')) require('./lab-assets').copyLabAssets();
+            onDone('app', appSecs.toFixed(1));
+          }
+        } else onDone(b, secs.toFixed(1));
+      }
+    };
+    let buf = '';
+    const lines = (d) => { buf += d; const i = buf.lastIndexOf('\n'); if (i >= 0) { take(buf.slice(0, i)); buf = buf.slice(i + 1); } };
+    child.stdout.on('data', lines);
+    child.stderr.on('data', lines);
+    child.on('error', (e) => resolve({ status: 1, error: e.message }));
+    child.on('close', (code) => {
+      if (buf) take(buf);
+      resolve({ status: code === 0 && !warned ? 0 : 1, warningsOnly: code === 0 && warned,
+                error: code === 0 ? (warned ? `build ${all.join(' ')}: the compiler printed warnings` : null)
+                                  : `build ${all.join(' ')} failed (exit ${code})` });
+    });
+  });
+}
+
+module.exports = { build, buildAsync };
 
 if (require.main === module) {
   try { build(process.argv.slice(2).length ? process.argv.slice(2) : ['app']); }

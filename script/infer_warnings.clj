@@ -10,9 +10,18 @@
 ;; reports the same untagged targets as :infer-warning {:warn-type :target}
 ;; when the warning is switched on; the externs filter is applied here. Only
 ;; files on the source paths count (not the jars'), each site once.
+;;
+;; The ClojureScript compiler is loaded only when something needs it (`cljs`):
+;; listing the files does not, so a check with nothing to analyse starts no
+;; compiler.
 (ns raycaster.script.infer-warnings
-  (:require [cljs.analyzer :as ana] [cljs.compiler :as comp] [cljs.env :as env]
-            [cljs.externs :as externs] [clojure.java.io :as io] [clojure.string :as str]))
+  (:require [clojure.java.io :as io] [clojure.string :as str]))
+
+(defn- cljs
+  "The var `sym` of the ClojureScript compiler (cljs.analyzer, cljs.env, ...),
+  its namespace loaded on first use."
+  [sym]
+  (requiring-resolve sym))
 
 (def dirs "The source folders whose files count." ["src" "test"])
 
@@ -23,7 +32,7 @@
 (def known-properties
   "Every name in the Closure default externs, at any depth (type, property)."
   (delay (letfn [(names [m] (mapcat (fn [[k v]] (cons (name k) (when (map? v) (names v)))) m))]
-           (set (names (externs/externs-map))))))
+           (set (names ((cljs 'cljs.externs/externs-map)))))))
 
 (defn- needs-hint? [form]
   (let [p (dot-property form)]
@@ -47,7 +56,7 @@
   [found warning-type env extra]
   (when (= warning-type :infer-warning)
     (when (and (= :target (:warn-type extra)) (needs-hint? (:form extra)))
-      (when-let [f (some-> ana/*cljs-file* source-path)]
+      (when-let [f (some-> @(cljs 'cljs.analyzer/*cljs-file*) source-path)]
         (swap! found conj [f (:line env) (:column env) (:form extra)])))
     true))
 
@@ -66,9 +75,11 @@
         ;; :cache-analysis lets cljs.core come from the compiler's AOT cache
         opts {:optimizations :none :infer-externs true :cache-analysis true :output-dir "out/check-shadow"}]
     (when (seq files)
-      (binding [ana/*cljs-warnings* (assoc ana/*cljs-warnings* :infer-warning true)
-                ana/*cljs-warning-handlers* [(fn [t env extra] (record! found t env extra))]]
-        (env/with-compiler-env (env/default-compiler-env opts)
-          (comp/with-core-cljs opts
-            (fn [] (doseq [f files] (ana/analyze-file (io/file f) (assoc opts :cache-analysis false))))))))
+      (let [warnings (cljs 'cljs.analyzer/*cljs-warnings*)
+            analyze-file (cljs 'cljs.analyzer/analyze-file)]
+        (with-bindings {warnings (assoc @warnings :infer-warning true)
+                        (cljs 'cljs.analyzer/*cljs-warning-handlers*) [(fn [t env extra] (record! found t env extra))]
+                        (cljs 'cljs.env/*compiler*) ((cljs 'cljs.env/default-compiler-env) opts)}
+          ((cljs 'cljs.compiler/with-core-cljs) opts
+           (fn [] (doseq [f files] (analyze-file (io/file f) (assoc opts :cache-analysis false))))))))
     (distinct @found)))

@@ -1,71 +1,49 @@
-// `npm test`: checks the test suite list, compiles the Node, Karma, page
-// and CLI builds in one JVM, checks shadow-cljs.edn statically (in a JVM of
-// its own, beside the Node and Karma unit tests), then runs the
-// Node unit tests, the Karma unit tests and the end-to-end page checks (each
-// in headless Chromium and headless Firefox; TEST_BROWSERS=chromium or
-// firefox for one), the `npm run dev` check and the CLI checks. Every stage runs
-// even when an earlier one failed (unless it has nothing to run), then one
-// summary line; exits non-zero on any failure.
+// `npm test`: eight stages, each run by `runStage` (a command, its output
+// kept, its machine-readable line read, one verdict line printed when it
+// ends), started as soon as what it needs is there:
+//
+//   1 suite   test/raycaster/test_suite.cljs lists every *-test namespace (no command)
+//   3 build   one JVM compiles the page (app, worker, lab), the unit-test
+//             bundle (test) and the command line (cli), in that order; each
+//             stage below starts when the build it needs is written
+//   6 e2e     the page checks in Chromium and Firefox side by side, then the Lab's (needs app)
+//   4 node    the unit tests under Node (needs test)
+//   5 karma   the same bundle in headless Chromium and Firefox (needs test)
+//   8 cli     the command line's checks (needs cli)
+//   2 shadow  shadow-cljs.edn against deps.edn and the sources (needs the build's record)
+//   7 dev     `npm run dev`: edit, reload, error overlay, recovery (after e2e)
+//
+// No stage asserts a duration, so stages that share the two cores change
+// each other's time, never a verdict. Every stage runs even when another
+// failed (unless what it needs failed to build), then one summary line;
+// exits non-zero on any failure.
 //
 // Quiet by default: a stage's own output is shown only when it fails.
 // TEST_VERBOSE=1 shows everything. TEST_STAGES=node,karma (any of suite,
-// shadow, build, node, karma, e2e, dev, cli) runs a subset, e.g. to skip the e2e stage;
-// TEST_BROWSERS=chromium (or firefox) runs the Karma and e2e stages in one engine.
+// shadow, build, node, karma, e2e, dev, cli) runs a subset, e.g. to skip the
+// e2e stage; TEST_BROWSERS=chromium (or firefox) runs the Karma and e2e
+// stages in one engine.
 'use strict';
 const fs = require('fs');
-const os = require('os');
 const path = require('path');
-const { spawn, spawnSync } = require('child_process');
-const { build } = require('./build');
+const { spawn } = require('child_process');
+const { buildAsync } = require('./build');
 const { engines } = require('./browser');
 
 const root = path.join(__dirname, '..');
 const verbose = !!process.env.TEST_VERBOSE;
 const only = process.env.TEST_STAGES ? new Set(process.env.TEST_STAGES.split(',')) : null;
+const want = (name) => !only || only.has(name);
 const STAGE_TIMEOUT_MS = 10 * 60 * 1000;
+const TOTAL = 8;
 const t0 = Date.now();
 let browserEngines;
 try { browserEngines = engines(); } catch (e) { console.error(`npm test: ${e.message}`); process.exit(2); }
 
 const secs = (ms) => `${(ms / 1000).toFixed(1)} s`;
+const at = () => `${secs(Date.now() - t0)}`;
 const say = (s) => console.log(`npm test: ${s}`);
 const indent = (s) => s.replace(/\s+$/, '').replace(/^/gm, '    ');
-
-/** Runs a command from the repository root; returns {status, out, ms}. */
-function run(cmd, args, env = {}) {
-  const start = Date.now();
-  const r = spawnSync(cmd, args, {
-    cwd: root, encoding: 'utf8', timeout: STAGE_TIMEOUT_MS, maxBuffer: 256 * 1024 * 1024,
-    env: { ...process.env, ...env },
-  });
-  const out = (r.stdout || '') + (r.stderr || '') +
-    (r.error ? `\n${r.error.code === 'ETIMEDOUT' ? `timed out after ${secs(STAGE_TIMEOUT_MS)}` : r.error.message}\n` : '');
-  return { status: r.error ? 1 : r.status, out, ms: Date.now() - start };
-}
-
-/** Starts `cmd args` in the background, its output and then its exit
- *  status written to files (nothing to drain while this script blocks in a
- *  spawnSync); `finishJob` waits for it. */
-function startJob(cmd, args) {
-  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-test-job-'));
-  spawn('sh', ['-c', '"$@" > "$J/out" 2>&1; echo $? > "$J/status.tmp" && mv "$J/status.tmp" "$J/status"', 'sh', cmd, ...args],
-        { cwd: root, stdio: 'ignore', env: { ...process.env, J: dir } });
-  return { dir, start: Date.now() };
-}
-
-/** Waits (synchronously, at most the stage timeout) for a `startJob` job:
- *  the same result as `run`, its time counted from the start. */
-function finishJob(job) {
-  const status = path.join(job.dir, 'status');
-  const nap = new Int32Array(new SharedArrayBuffer(4));
-  while (!fs.existsSync(status) && Date.now() - job.start < STAGE_TIMEOUT_MS) Atomics.wait(nap, 0, 0, 100);
-  const done = fs.existsSync(status);
-  const out = fs.readFileSync(path.join(job.dir, 'out'), 'utf8') +
-    (done ? '' : `\ntimed out after ${secs(STAGE_TIMEOUT_MS)}\n`);
-  const code = done ? Number(fs.readFileSync(status, 'utf8').trim()) : 1;
-  fs.rmSync(job.dir, { recursive: true, force: true });
-  return { status: code, out, ms: Date.now() - job.start };
-}
 
 /** key=value pairs of every line of `out` starting with `tag`. */
 function machineLines(out, tag) {
@@ -89,8 +67,61 @@ function perEngine(out, tag) {
   return browserEngines.map((engine) => ({ engine, kv: lines.find((kv) => kv.engine === engine) || null }));
 }
 
+/** Runs `cmd args` from the repository root; resolves to {status, out, ms}
+ *  (status 1 and a line saying so when it ran past the stage timeout). */
+function runCommand(cmd, args, env = {}) {
+  return new Promise((resolve) => {
+    const start = Date.now();
+    const child = spawn(cmd, args, { cwd: root, env: { ...process.env, ...env }, detached: true });
+    let out = '';
+    child.stdout.on('data', (d) => { out += d; });
+    child.stderr.on('data', (d) => { out += d; });
+    const timer = setTimeout(() => {
+      out += `\ntimed out after ${secs(STAGE_TIMEOUT_MS)}\n`;
+      try { process.kill(-child.pid, 'SIGKILL'); } catch { /* gone */ }
+    }, STAGE_TIMEOUT_MS);
+    child.on('error', (e) => { out += `\n${e.message}\n`; });
+    child.on('close', (code) => {
+      clearTimeout(timer);
+      resolve({ status: code === null ? 1 : code, out, ms: Date.now() - start });
+    });
+  });
+}
+
+const results = []; // {name, ok, summary}, in the order the stages ended
+
+/** The one stage runner. `stage`: {name, n, label, command: [cmd, ...args]
+ *  (or `run`, an async function resolving to {status, out}), judge(out,
+ *  status) -> {ok, detail, summary}}. Prints the stage's line when it ends
+ *  (its output too when it failed, or with TEST_VERBOSE), records its
+ *  verdict and resolves to it. */
+async function runStage(stage) {
+  const start = Date.now();
+  let r;
+  try {
+    r = stage.run ? await stage.run() : await runCommand(stage.command[0], stage.command.slice(1), stage.env);
+  } catch (e) { r = { status: 1, out: String(e && e.stack || e) }; }
+  const ms = Date.now() - start;
+  let v;
+  try { v = stage.judge(r.out, r.status); } catch (e) { v = { ok: false, detail: `could not read its output: ${e.message}` }; }
+  const ok = !!v.ok;
+  if (verbose || !ok) { const shown = (r.out || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n'); if (shown.trim()) console.log(indent(shown)); }
+  say(`[${stage.n}/${TOTAL}] ${stage.label}: ${ok ? 'ok' : 'FAILED'} in ${secs(ms)} (ended at ${at()})${v.detail ? `: ${v.detail}` : ''}`);
+  const rec = { name: stage.name, ok, summary: v.summary || `${stage.name} ${ok ? 'ok' : 'FAILED'}` };
+  results.push(rec);
+  return rec;
+}
+
+/** A stage that could not run: what it needed failed. */
+function notRun(stage, why) {
+  say(`[${stage.n}/${TOTAL}] ${stage.label}: not run (${why})`);
+  const rec = { name: stage.name, ok: false, summary: `${stage.name} not run (${why})` };
+  results.push(rec);
+  return rec;
+}
+
 // ---------------------------------------------------------------------------
-// The suite list: test/raycaster/test_suite.cljs must name every namespace
+// 1. The suite list: test/raycaster/test_suite.cljs must name every namespace
 // under test/raycaster whose name ends in -test (cljs cannot discover them).
 
 function nsName(text) {
@@ -132,188 +163,212 @@ function checkSuite() {
   return { count: testNs.size, problems };
 }
 
+const suiteStage = {
+  name: 'suite', n: 1, label: 'test/raycaster/test_suite.cljs lists every *-test namespace',
+  run: async () => {
+    const { count, problems } = checkSuite();
+    return problems.length
+      ? { status: 1, out: 'ERROR: the suite list is out of date; add these to test/raycaster/test_suite.cljs\n' +
+                          '(both the :require and `namespaces`):\n' + problems.map((p) => '  ' + p).join('\n'), count, problems }
+      : { status: 0, out: `COUNT namespaces=${count}` };
+  },
+  judge: (out, status) => {
+    const kv = machineLine(out, 'COUNT');
+    return status === 0 && kv
+      ? { ok: true, detail: `${kv.namespaces} test namespaces, all listed`, summary: `${kv.namespaces} namespaces` }
+      : { ok: false, detail: 'the suite list is out of date', summary: 'suite list out of date' };
+  },
+};
+
 // ---------------------------------------------------------------------------
+// 3. The build: one JVM, its builds in the order the stages want them.
 
-const stages = [];
-const want = (name) => !only || only.has(name);
-const record = (name, ok, summary, extra = {}) => { stages.push({ name, ok, summary, ...extra }); return ok; };
-
-function stage(name, n, total, label) { say(`[${n}/${total}] ${label} ...`); }
-
-function showFailure(out) { if (out.trim()) console.log(indent(out)); }
-
-const TOTAL = 8;
-let built = { test: false, app: false, cli: false };
-
-if (want('suite')) {
-  stage('suite', 1, TOTAL, 'checking test/raycaster/test_suite.cljs lists every *-test namespace');
-  const { count, problems } = checkSuite();
-  if (problems.length) {
-    console.log(indent('ERROR: the suite list is out of date; add these to test/raycaster/test_suite.cljs\n' +
-                       '(both the :require and `namespaces`):\n' + problems.map((p) => '  ' + p).join('\n')));
-    record('suite', false, `suite list out of date (${problems.length} problem${problems.length > 1 ? 's' : ''})`);
-  } else {
-    say(`      ${count} test namespaces, all listed`);
-    record('suite', true, `${count} namespaces`);
-  }
-}
-
-function finishShadow() {
-  if (!shadowJob) return;
-  const r = finishJob(shadowJob);
-  shadowJob = null;
-  const kv = machineLine(r.out, 'SHADOW');
-  const ok = r.status === 0 && kv && kv.problems === 0;
-  say(`[2/${TOTAL}] shadow-cljs.edn check ...`);
-  if (verbose || !ok) showFailure(r.out.split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n'));
-  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)} (beside the unit tests): ${kv ? `${kv.checks} checks, ${kv.problems} problems` : 'no SHADOW line'}`);
-  record('shadow', ok, `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}`);
-}
-
-// true once this run's build wrote out/infer-warnings.edn (script/build.clj)
-let buildRecorded = false;
-// the builds the selected stages need (one unit-test bundle, out/test.js,
-// serves Node and the browsers)
-const names = !want('build') ? [] : ['test', 'app', 'cli'].filter((b) =>
-  ({ test: ['node', 'karma'], app: ['e2e'], cli: ['cli'] })[b].some(want));
-if (names.length) {
-  stage('build', 3, TOTAL, `compiling ${names.join(', ')} (one JVM)`);
-  const start = Date.now();
-  // build() echoes the compiler's stderr; keep it unless the build fails
-  const write = process.stderr.write;
-  let captured = '';
-  if (!verbose) process.stderr.write = (s) => { captured += s; return true; };
-  let ok = false;
-  try {
-    build(names);
-    ok = true;
-  } catch (e) {
-    process.stderr.write = write;
-    showFailure(captured);
-    console.log(indent(e.message));
-    // warnings alone still produce fresh output: run the tests on it, but fail
-    if (/printed warnings/.test(e.message)) { for (const b of names) built[b] = true; buildRecorded = true; }
-    record('build', false, /printed warnings/.test(e.message) ? 'build printed warnings' : 'build failed');
-  }
-  process.stderr.write = write;
-  if (ok) {
-    for (const b of names) built[b] = true;
-    buildRecorded = true;
-    const times = [...captured.matchAll(/build (\S+): done in ([\d.]+) s/g)].map((m) => `${m[1]} ${m[2]} s`);
-    say(`      built in ${secs(Date.now() - start)} (${times.join(', ')})`);
-    record('build', true, `built in ${secs(Date.now() - start)}`);
-  }
-} else if (want('node') || want('karma') || want('e2e')) {
+// the builds the selected stages need; the page first (the e2e stage, the
+// longest, waits for it), then the unit-test bundle, then the command line
+const needs = { app: ['e2e'], test: ['node', 'karma'], cli: ['cli'] };
+const buildNames = !want('build') ? [] : ['app', 'test', 'cli'].filter((b) => needs[b].some(want));
+// per build: a promise of whether it was written (true when the build stage is skipped)
+const built = {};
+const buildTimes = [];
+let buildDone = Promise.resolve({ ok: true, recorded: false });
+if (buildNames.length) {
+  const resolvers = {};
+  for (const b of buildNames) built[b] = new Promise((r) => { resolvers[b] = r; });
+  let log = '';
+  const buildStage = {
+    name: 'build', n: 3, label: `build ${buildNames.join(', ')} (one JVM)`,
+    run: async () => {
+      const r = await buildAsync(buildNames, {
+        onLine: (l) => { log += l + '\n'; },
+        onDone: (b, s) => { buildTimes.push(`${b} ${s} s`); if (resolvers[b]) resolvers[b](true); },
+      });
+      for (const b of buildNames) resolvers[b](r.status === 0 || r.warningsOnly);
+      return { status: r.status, out: log + (r.error ? `\n${r.error}\n` : ''), warningsOnly: r.warningsOnly };
+    },
+    judge: (out, status) => {
+      const warned = /^WARNING:/m.test(out);
+      const ok = status === 0 && !warned;
+      return { ok, detail: ok ? buildTimes.join(', ') : (warned ? 'the compiler printed warnings' : 'the build failed'),
+               summary: ok ? `built ${buildNames.join(', ')}` : (warned ? 'build printed warnings' : 'build failed') };
+    },
+  };
+  say(`[3/${TOTAL}] ${buildStage.label} ...`);
+  // warnings alone still write the builds: the stages run on them, the build stage fails
+  buildDone = runStage(buildStage).then((rec) => ({ ok: rec.ok, recorded: true }));
+} else if (want('node') || want('karma') || want('e2e') || want('cli')) {
   say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
-  built = { test: true, app: true, cli: true };
+  for (const b of ['app', 'test', 'cli']) built[b] = Promise.resolve(true);
 }
-// the shadow check's JVM runs beside the Node and Karma stages (each works on
-// about one core; no test there is timed); its result is reported before the
-// page checks, which run alone
-let shadowJob = null;
-if (want('shadow')) {
-  stage('shadow', 2, TOTAL, 'checking shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj), beside the unit tests');
-  // after a build, the files it compiled come with their inference warnings
-  // in its record (script/build.clj); the check analyses only the others
-  const record = buildRecorded ? ['--built', 'out/infer-warnings.edn'] : [];
-  shadowJob = startJob(path.join(root, 'bin', 'clj'), ['-M:test', 'script/check_shadow.clj', ...record]);
-}
+
+// ---------------------------------------------------------------------------
+// The stages that run a command, and how each reads its output.
 
 let nodeCounts = null;
-if (want('node')) {
-  stage('node', 4, TOTAL, 'Node unit tests (out/test.js, script/node-tests.js)');
-  if (!built.test) record('node', false, 'node not run (build failed)');
-  else {
-    const r = run(process.execPath, ['script/node-tests.js']);
-    const kv = machineLine(r.out, 'TESTS');
+let karmaCounts = null;
+const nodeStage = {
+  name: 'node', n: 4, label: 'Node unit tests (out/test.js, script/node-tests.js)',
+  command: [process.execPath, 'script/node-tests.js'],
+  judge: (out, status) => {
+    const kv = machineLine(out, 'TESTS');
     nodeCounts = kv;
-    const ok = r.status === 0 && kv && kv.fail === 0 && kv.error === 0;
-    if (verbose || !ok) showFailure(r.out);
+    const ok = status === 0 && kv && kv.fail === 0 && kv.error === 0;
     const counts = kv ? `${kv.ran} tests/${kv.assertions} assertions` : 'no TESTS line';
     const bad = kv && (kv.fail || kv.error) ? `, ${kv.fail} failed, ${kv.error} errors` : '';
-    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${counts}${bad}${r.status !== 0 && ok ? '' : ''}`);
-    record('node', ok, `node ${counts}${ok ? ' ok' : bad || ` exit ${r.status}`}`, { ms: r.ms });
-  }
-}
+    return { ok, detail: counts + bad, summary: `node ${counts}${ok ? ' ok' : bad || ` exit ${status}`}` };
+  },
+};
 
-if (want('karma')) {
-  stage('karma', 5, TOTAL, `Karma unit tests (headless ${browserEngines.join(' and ')})`);
-  if (!built.test) record('karma', false, 'karma not run (build failed)');
-  else {
-    const r = run(process.execPath, [path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js']);
-    const rows = perEngine(r.out, 'KARMA');
-    let allOk = r.status === 0;
+const karmaStage = {
+  name: 'karma', n: 5, label: `Karma unit tests (headless ${browserEngines.join(' and ')})`,
+  command: [process.execPath, path.join('node_modules', 'karma', 'bin', 'karma'), 'start', 'karma.conf.js'],
+  judge: (out, status) => {
+    const rows = perEngine(out, 'KARMA');
+    let allOk = status === 0;
     const parts = rows.map(({ engine, kv }) => {
       let ok = !!kv && kv.failed === 0 && kv.errors === 0 && kv.ran > 0;
-      let note = '';
-      if (ok && nodeCounts && kv.ran !== nodeCounts.ran) { ok = false; note = `, but Node ran ${nodeCounts.ran}`; }
       allOk = allOk && ok;
       const counts = kv ? `${kv.ran} tests/${typeof kv.assertions === 'number' ? kv.assertions : 'unreported'} assertions` : 'no KARMA line';
       const bad = kv && (kv.failed || kv.errors) ? `, ${kv.failed} failed, ${kv.errors} errors` : '';
-      return { engine, kv, ok, text: `${engine} ${counts}${bad}${note}` };
+      return { engine, kv, ok, text: `${engine} ${counts}${bad}` };
     });
-    if (verbose || !allOk) showFailure(r.out);
-    say(`      ${allOk ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${parts.map((x) => x.text).join('; ')}`);
+    karmaCounts = parts.map((x) => x.kv);
     const ran = [...new Set(parts.map((x) => (x.kv ? x.kv.ran : '?')))].join('/');
-    record('karma', allOk, `karma ${ran}${allOk ? ' ok' : ` FAILED in ${parts.filter((x) => !x.ok).map((x) => x.engine).join(', ') || `exit ${r.status}`}`}` +
-           ` (${browserEngines.join(', ')})`, { ms: r.ms });
-  }
-}
+    return { ok: allOk, detail: parts.map((x) => x.text).join('; '),
+             summary: `karma ${ran}${allOk ? ' ok' : ` FAILED in ${parts.filter((x) => !x.ok).map((x) => x.engine).join(', ') || `exit ${status}`}`}` +
+                      ` (${browserEngines.join(', ')})` };
+  },
+};
 
-finishShadow();
-
-if (want('e2e')) {
-  stage('e2e', 6, TOTAL, `end-to-end page checks (e2e/page.test.js, ${browserEngines.join(' and ')})`);
-  if (!built.app) record('e2e', false, 'e2e not run (build failed)');
-  else {
-    const r = run(process.execPath, ['e2e/page.test.js']);
-    const rows = perEngine(r.out, 'E2E');
-    const okOf = (kv) => !!kv && kv.failed === 0 && kv.ran > 0;
-    const allOk = r.status === 0 && rows.every(({ kv }) => okOf(kv));
-    if (verbose || !allOk) showFailure(r.out);
+const okOf = (kv) => !!kv && kv.failed === 0 && kv.ran > 0;
+const pageStage = {
+  name: 'e2e', n: 6, label: `end-to-end page checks (e2e/page.test.js, ${browserEngines.join(' and ')} side by side)`,
+  command: [process.execPath, 'e2e/page.test.js'],
+  judge: (out, status) => {
+    const rows = perEngine(out, 'E2E');
+    const ok = status === 0 && rows.every(({ kv }) => okOf(kv));
     const parts = rows.map(({ engine, kv }) => `${engine} ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}` +
-      (kv ? ` (512 rays at 1024x512: ${kv.fps} fps, HUD ${kv.hud_ms} ms/frame)` : ''));
-    say(`      ${allOk ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${parts.join('; ')}`);
+      (kv ? ` (512 rays at 1024x512: ${kv.fps} fps, printed)` : ''));
     const summary = rows.map(({ engine, kv }) => `${engine} ${kv ? kv.passed : 0}${okOf(kv) ? '' : `/${kv ? kv.ran : '?'}`}`).join(', ');
-    record('e2e', allOk, `e2e ${summary}${allOk ? ' ok' : ' FAILED'}`, { ms: r.ms });
-    // the Lab panel (e2e/lab.test.js): its own line and record
-    const l = run(process.execPath, ['e2e/lab.test.js']);
-    const lk = machineLine(l.out, 'LAB');
-    const lok = l.status === 0 && lk && lk.failed === 0 && lk.ran > 0;
-    if (verbose || !lok) showFailure(l.out);
-    say(`      lab ${lok ? 'ok' : 'FAILED'} in ${secs(l.ms)}: ${lk ? `${lk.passed}/${lk.ran} checks` : 'no LAB line'}` +
-        (lk ? ` (quick form ${lk.quick_s} s, largest frame gap ${lk.max_gap_ms} ms)` : ''));
-    record('e2e', lok, `lab ${lk ? lk.passed : 0}${lok ? ' ok' : `/${lk ? lk.ran : '?'}, ${lk ? lk.failed : '?'} failed`}`, { ms: l.ms });
+    return { ok, detail: parts.join('; '), summary: `e2e ${summary}${ok ? ' ok' : ' FAILED'}` };
+  },
+};
+
+const labStage = {
+  name: 'e2e', n: 6, label: 'the Lab panel (e2e/lab.test.js)',
+  command: [process.execPath, 'e2e/lab.test.js'],
+  judge: (out, status) => {
+    const kv = machineLine(out, 'LAB');
+    const ok = status === 0 && okOf(kv);
+    return { ok, detail: kv ? `${kv.passed}/${kv.ran} checks` + (kv.quick_s !== undefined ? ` (quick form ${kv.quick_s} s, printed)` : '') : 'no LAB line',
+             summary: `lab ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}` };
+  },
+};
+
+const devStage = {
+  name: 'dev', n: 7, label: 'npm run dev: edit, reload, error overlay, recovery (e2e/dev.test.js)',
+  command: [process.execPath, 'e2e/dev.test.js'],
+  judge: (out, status) => {
+    const kv = machineLine(out, 'DEV');
+    const ok = status === 0 && okOf(kv);
+    return { ok, detail: `${kv ? `${kv.passed}/${kv.ran} checks` : 'no DEV line'}${kv && kv.rebuild_ms ? ` (edit to reloaded page: ${kv.rebuild_ms} ms, printed)` : ''}`,
+             summary: `dev ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}` };
+  },
+};
+
+const cliStage = {
+  name: 'cli', n: 8, label: 'command-line checks (e2e/cli.test.js)',
+  command: [process.execPath, 'e2e/cli.test.js'],
+  judge: (out, status) => {
+    const kv = machineLine(out, 'TESTS');
+    const ok = status === 0 && kv && kv.fail === 0 && kv.ran > 0;
+    return { ok, detail: kv ? `${kv.ran - kv.fail}/${kv.ran} checks` : 'no TESTS line',
+             summary: `cli ${kv ? kv.ran - kv.fail : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.fail : '?'} failed`}` };
+  },
+};
+
+const shadowStage = (recorded) => ({
+  name: 'shadow', n: 2, label: 'shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj)',
+  // after a build, the files it compiled come with their inference warnings
+  // in its record (script/build.clj); the check analyses only the others
+  command: [path.join(root, 'bin', 'clj'), '-M:test', 'script/check_shadow.clj', ...(recorded ? ['--built', 'out/infer-warnings.edn'] : [])],
+  judge: (out, status) => {
+    const kv = machineLine(out, 'SHADOW');
+    const ok = status === 0 && kv && kv.problems === 0;
+    return { ok, detail: kv ? `${kv.checks} checks, ${kv.problems} problems${kv.analysed !== undefined ? `, ${kv.analysed} files analysed` : ''}` : 'no SHADOW line',
+             summary: `shadow-cljs.edn ${ok ? 'ok' : 'has problems'}` };
+  },
+});
+
+/** Runs `stage` once build `b` is written (at once when the build stage is
+ *  not run), or says it could not run. */
+async function after(b, stage) {
+  if (!(await built[b])) return notRun(stage, `the ${b} build failed`);
+  return runStage(stage);
+}
+
+// ---------------------------------------------------------------------------
+// The schedule: what starts when (the list at the top of this file).
+
+async function main() {
+  const lines = [];
+  if (want('suite')) lines.push(runStage(suiteStage));
+  // the page checks, then the Lab's, then the dev server's (each drives browsers)
+  const pages = (async () => {
+    if (want('e2e')) { await after('app', pageStage); await after('app', labStage); }
+    if (want('dev')) await runStage(devStage);
+  })();
+  lines.push(pages);
+  // the unit tests: Node and the browsers at once (one core each at most)
+  if (want('node') || want('karma')) {
+    lines.push((async () => {
+      const unit = [];
+      if (want('node')) unit.push(after('test', nodeStage));
+      if (want('karma')) unit.push(after('test', karmaStage));
+      await Promise.all(unit);
+    })());
   }
-}
-
-if (want('dev')) {
-  stage('dev', 7, TOTAL, 'npm run dev: edit, reload, error overlay, recovery (e2e/dev.test.js)');
-  const r = run(process.execPath, ['e2e/dev.test.js']);
-  const kv = machineLine(r.out, 'DEV');
-  const ok = r.status === 0 && kv && kv.failed === 0 && kv.ran > 0;
-  if (verbose || !ok) showFailure(r.out);
-  say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.passed}/${kv.ran} checks` : 'no DEV line'}` +
-      `${kv && kv.rebuild_ms ? ` (edit to reloaded page: ${kv.rebuild_ms} ms)` : ''}`);
-  record('dev', ok, `dev ${kv ? kv.passed : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.failed : '?'} failed`}`, { ms: r.ms });
-}
-
-if (want('cli')) {
-  stage('cli', 8, TOTAL, 'command-line checks (e2e/cli.test.js)');
-  if (!built.cli) record('cli', false, 'cli not run (build failed)');
-  else {
-    const r = run(process.execPath, ['e2e/cli.test.js']);
-    const kv = machineLine(r.out, 'TESTS');
-    const ok = r.status === 0 && kv && kv.fail === 0 && kv.ran > 0;
-    if (verbose || !ok) showFailure(r.out);
-    say(`      ${ok ? 'ok' : 'FAILED'} in ${secs(r.ms)}: ${kv ? `${kv.ran - kv.fail}/${kv.ran} checks` : 'no TESTS line'}`);
-    record('cli', ok, `cli ${kv ? kv.ran - kv.fail : 0}${ok ? ' ok' : `/${kv ? kv.ran : '?'}, ${kv ? kv.fail : '?'} failed`}`, { ms: r.ms });
+  if (want('cli')) lines.push(after('cli', cliStage));
+  if (want('shadow')) {
+    lines.push((async () => {
+      const b = await buildDone;
+      await runStage(shadowStage(b.recorded));
+    })());
   }
+  await Promise.all(lines);
+  // the unit tests: the same suite in Node and in each browser
+  if (nodeCounts && karmaCounts) {
+    const odd = karmaCounts.filter((kv) => kv && kv.ran !== nodeCounts.ran);
+    if (odd.length) {
+      say(`Karma ran ${odd.map((kv) => `${kv.ran} tests in ${kv.engine}`).join(', ')}, but Node ran ${nodeCounts.ran}`);
+      results.push({ name: 'karma', ok: false, summary: `karma ran other tests than Node (${nodeCounts.ran})` });
+    }
+  }
+  const failed = results.filter((s) => !s.ok);
+  let shown = results.filter((s) => !['build', 'suite', 'shadow'].includes(s.name) || !s.ok);
+  if (!shown.length) shown = results;
+  console.log(`npm test: ${shown.map((s) => s.summary).join(' · ')} — ` +
+              `${failed.length ? `FAIL (${failed.map((s) => s.name).join(', ')})` : 'PASS'} in ${secs(Date.now() - t0)}`);
+  process.exitCode = failed.length ? 1 : 0;
 }
 
-const failed = stages.filter((s) => !s.ok);
-let shown = stages.filter((s) => !['build', 'suite', 'shadow'].includes(s.name) || !s.ok);
-if (!shown.length) shown = stages;
-console.log(`npm test: ${shown.map((s) => s.summary).join(' · ')} — ` +
-            `${failed.length ? `FAIL (${failed.map((s) => s.name).join(', ')})` : 'PASS'} in ${secs(Date.now() - t0)}`);
-process.exitCode = failed.length ? 1 : 0;
+main().catch((e) => { console.error(`npm test: ${e && e.stack || e}`); process.exitCode = 1; });

@@ -5,7 +5,7 @@
 
 (def empty-stats
   "Statistics before the first frame: no frames counted, averages zero."
-  {:frames 0 :stats-ts 0 :acc {}
+  {:frames 0 :stats-ts 0 :acc {} :windows 0
    :shown {:fps 0 :ms 0 :cast-ms 0 :draw-ms 0 :error-px 0 :error-texels 0}})
 
 (def window-ms
@@ -18,12 +18,13 @@
   `:error-px` `:error-texels` `:scale` `:threads`, shown as the last
   frame's). Once `window-ms`
   has passed since the window began, `:shown` becomes the window's averages
-  and `:fps` its frame rate (frames per second) and a new window begins."
-  [{:keys [frames stats-ts acc] :as st} ts sample]
+  and `:fps` its frame rate (frames per second), `:windows` (how many
+  windows have been shown) counts one more, and a new window begins."
+  [{:keys [frames stats-ts acc windows] :as st} ts sample]
   (let [acc (merge-with + acc sample)
         n (inc frames)]
     (if (>= (- ts stats-ts) window-ms)
-      (assoc st :frames 0 :stats-ts ts :acc {}
+      (assoc st :frames 0 :stats-ts ts :acc {} :windows (inc (or windows 0))
              :shown (-> (update-vals acc #(/ % n))
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
                                :error-px (:error-px sample)

@@ -61,9 +61,23 @@
 (defonce failing-search (atom {:families nil :failures {} :fail-next {} :searching nil}))
 
 (defonce work-log
-  ;; the last duration, ms, of each named piece of main-thread work (see
-  ;; `timed!`), for the end-to-end checks of frame gaps
+  ;; the longest duration, ms, of each named piece of main-thread work (see
+  ;; `timed!`), printed by the end-to-end checks beside the counts
   (atom {}))
+
+(defonce work-counts
+  ;; the work of each named kind of task, counted in its own units (cells
+  ;; parsed, bytes written, rays cast, cases judged, pixels drawn) since the
+  ;; last `reset-work`: `{k {:max n :total n :tasks n}}`, the most one task
+  ;; did, the sum and how many tasks; what the end-to-end checks bound (a
+  ;; count does not move with the machine's speed, a duration does)
+  (atom {}))
+
+(defn- counted!
+  "Records a task of kind `k` that did `n` units of work in `work-counts`."
+  [k n]
+  (swap! work-counts update k (fn [{:keys [max total tasks] :or {max 0 total 0 tasks 0}}]
+                                {:max (js/Math.max max n) :total (+ total n) :tasks (inc tasks)})))
 
 (defn- timed!
   "Calls `f` and returns what it returns; its duration in ms goes into
@@ -167,7 +181,9 @@
           n (count steps)]
       (letfn [(run [k acc]
                 (if (< k n)
-                  (let [acc (fam/add-piece acc (timed! :family #((nth steps k))))]
+                  (let [piece (timed! :family #((nth steps k)))
+                        _ (counted! :family-cases (count (:cases piece)))
+                        acc (fam/add-piece acc piece)]
                     (swap! app assoc-in [:explain :note]
                            (str "Working: building the stability families (" (inc k) " of " n ")"))
                     (js/setTimeout #(run (inc k) acc) 0))
@@ -253,6 +269,7 @@
     (letfn [(run [y]
               (if (< y h)
                 (do (timed! :map-rows #(grid/write-rows! out g y (+ y n)))
+                    (counted! :map-bytes (* (- (min h (+ y n)) y) (inc (:width g))))
                     (progress (/ y h))
                     (js/setTimeout #(run (+ y n)) 0))
                 (done out)))]
@@ -270,7 +287,10 @@
         n (piece-rows g)]
     (swap! url-writer assoc :map-enc {:grid g :data :pending})
     (-> (if (or (:edited? s) (nil? (:map-text s)))
-          (share/encode-pieces (fn [y] (when (< y h) [(timed! :map-rows #(grid/rows-bytes g y (+ y n))) (+ y n)]))
+          (share/encode-pieces (fn [y] (when (< y h)
+                                         (let [^js b (timed! :map-rows #(grid/rows-bytes g y (+ y n)))]
+                                           (counted! :map-bytes (.-length b))
+                                           [b (+ y n)])))
                                share/max-link-chars)
           (share/encode (:map-text s) share/max-link-chars))
         (.then (fn [data]
@@ -344,6 +364,7 @@
     (if (= k (:walk-key @explain-view))
       (:walk @explain-view)
       (let [w (explain/walk (:grid s) ray s (recorder))]
+        (counted! :explain-steps (:count w))
         (swap! explain-view assoc :walk w :walk-key k)
         w))))
 
@@ -362,6 +383,7 @@
         note (get-in s [:explain :note])
         l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
     (topdown/draw! tfb l (:grid s) (explain/scene s w k))
+    (counted! :topdown-pixels (* tw th))
     (.putImageData (.getContext canvas "2d") timage 0 0)
     (swap! explain-view assoc :tfb tfb :timage timage :topdown l)
     (when (not= [w k note] (:text-key @explain-view))
@@ -403,7 +425,7 @@
   (aset frame-log (mod @frame-count (.-length frame-log)) main-ms)
   (aset latency-log (mod @frame-count (.-length latency-log)) latency-ms)
   (swap! frame-count inc)
-  (swap! render-pool update :auto scale/update-auto pixel-ms))
+  (swap! render-pool update :auto scale/update-auto pixel-ms (:scale-options @render-pool)))
 
 (defn- put-minimap!
   "Draws the minimap into the page's own framebuffer `fb` and puts only the
@@ -483,6 +505,8 @@
               _ (if dda?
                   (.fill wrong 0)
                   (camera/cast-view! ref (:grid s) cam (:projection s) (assoc opts :method registry/meter-reference)))
+              _ (counted! :frame-rays (* (.-n ^cast/RayBuffer rays) (if dda? 1 2)))
+              _ (counted! :frame-pixels (* w h))
               error-px (if dda? 0 (meter/measure! rays ref wrong h))
               error-texels (if dda? 0 (meter/texel-error rays ref))
               t2 (js/performance.now)
@@ -585,14 +609,20 @@
   (minimap/minimap-view (.-width canvas) (.-height canvas) (:grid s) (get-in s [:player :pos]) (minimap-cell s)))
 
 (defn ^:export debug-state
-  "A JS snapshot of the state, for end-to-end tests: pos, angle, fov, rays
+  "A JS snapshot of the state, for scripts (the end-to-end checks, the
+  benchmark, the screenshots, the Lab): pos, angle, fov, rays
   (cast), rays_asked, method, projection, map, error, textures (boolean),
   floor (textured or flat); inits (how many times `init` was called: 1 by
   index.html, 2 when shadow-cljs's `:init-fn` called it first), starts (how
   many of those calls started the page: 1), frames
   (drawn since the page loaded); `mapText` (the current map as text: a
   getter, made only when read, since a big map takes a while), `edited`,
-  `work` (raycaster.main/work-log: the longest of each named piece of work, ms), `minimap` (its box on the page in CSS pixels and the size of a
+  `work` (raycaster.main/work-log: the longest of each named piece of work, ms),
+  `workCounts` (`work-counts`: per kind of task, the most units one task
+  did, their total and the tasks), `hudWindows` (how many times the HUD's
+  figures were renewed), `link` (the current map's encoding for the link:
+  \"pending\", \"too-big\", \"written\", or null when none was started
+  for it: a built-in map, or not yet), `minimap` (its box on the page in CSS pixels and the size of a
   cell, see `box-on-page`; null in the explain mode, which hides it),
   `topdown` (the same for the explain mode's top-down view, else null),
   `explain` (on, the shown step, the step count, the marked column, the
@@ -607,7 +637,11 @@
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
               :inits @inits :starts @starts :frames @frame-count
-              :edited (:edited? s) :work @work-log
+              :edited (:edited? s) :work @work-log :workCounts @work-counts
+              :hudWindows (:windows @hud-stats)
+              :link (let [{:keys [grid data]} (:map-enc @url-writer)]
+                      (when (identical? grid (:grid s))
+                        (cond (= :pending data) "pending" (= :too-big data) "too-big" :else "written")))
               :minimap (when (and view (not (:explain? s))) (box-on-page view (minimap-view view s)))
               :topdown (when (and (:explain? s) l)
                          (box-on-page (js/document.getElementById "topdown") l))
@@ -624,6 +658,32 @@
                          :blit (some-> p deref :blit name)
                          :canvas (when view [(.-width view) (.-height view)])})})
       (js/Object.defineProperty "mapText" #js {:get #(editor/map-text s) :enumerable true}))))
+
+(defn ^:export reset-work
+  "Forgets the work recorded so far (`work` and `workCounts` of
+  `debug-state`), so a script can count the work of what it does next."
+  []
+  (reset! work-log {})
+  (reset! work-counts {}))
+
+(defn ^:export set-scale-budget
+  "Sets the auto render scale's frame budget to `ms` (raycaster.scale's
+  `:budget`; default 10): a script that needs the controller to act
+  whatever the machine's speed sets it far below any frame's time."
+  [ms]
+  (swap! render-pool assoc :scale-options {:budget ms}))
+
+(defn ^:export open-view
+  "Sets the whole view to what URL fragment `fragment` (without its #)
+  names, as opening a link to it does (settings, pose, map, explain mode;
+  the rest at its defaults), and lets go of held keys and pointers; for
+  scripts and tests that need a stated starting point."
+  [fragment]
+  (reset! held #{})
+  (reset! pointers input/empty-input)
+  (reset! editor-press nil)
+  (js/history.replaceState nil "" (str "#" fragment))
+  (from-url! (str "#" fragment)))
 
 (defn ^:export trace
   "The explained ray's walk as plain data (JS): origin, direction, method,
@@ -699,11 +759,17 @@
   took up to 37 ms on the far family's map, a frame and more)."
   5)
 
+(def ^:private search-pieces
+  "The most pieces of `search-slice` cases one task of the search judges
+  (fewer when 8 ms are up first): a bound on a task's work that does not
+  depend on the machine's speed."
+  4)
+
 (defn- search-failures!
   "Finds the rays of `families` (the stability families) where `opts` disagree with the
   exact reference (raycaster.explain/failures, the same judgement) in
   slices across frames: pieces of `search-slice` cases, as many as fit in
-  8 ms, then the browser draws a frame. The explain mode's note says how
+  8 ms and at most `search-pieces`, then the browser draws a frame. The explain mode's note says how
   far it is. Calls `(done failures)` at the end."
   [families opts done]
   (let [jobs (vec (for [{:keys [cases] :as f} families
@@ -716,10 +782,12 @@
     (letfn [(run [k acc]
               (if (< k n)
                 (let [t0 (js/performance.now)
+                      k0 k
                       [k acc] (loop [k k acc acc]
-                                (if (and (< k n) (< (- (js/performance.now) t0) 8))
+                                (if (and (< k n) (< (- k k0) search-pieces) (< (- (js/performance.now) t0) 8))
                                   (recur (inc k) (into acc (timed! :search-piece #(piece (nth jobs k)))))
                                   [k acc]))]
+                  (counted! :search-cases (reduce (fn [m [_ a b]] (+ m (- b a))) 0 (subvec jobs k0 k)))
                   (swap! app assoc-in [:explain :note]
                          (str "Working: searching the stability families for a failing ray ("
                               (js/Math.round (/ (* 100 k) n)) "%)"))
@@ -960,10 +1028,16 @@
                            (swap! hud-stats hud/restart (js/performance.now))
                            (swap! frame-clock assoc :last-ts nil)))))
 
+(def ^:private parse-cells
+  "The most cells one task of a map's parse reads (64 rows of a 4096-wide
+  map; fewer when 8 ms are up first): a bound on a task's work that does
+  not depend on the machine's speed."
+  262144)
+
 (defn- load-file!
   "Loads map text `text` of the file called `name`: parsed in slices across
-  frames (16 rows at a time, as many as fit in 8 ms, then the browser draws
-  a frame), with a working line where it takes longer than a slice, then
+  frames (16 rows at a time, as many as fit in 8 ms and `parse-cells`, then
+  the browser draws a frame), with a working line where it takes longer than a slice, then
   loaded as raycaster.state/load-grid; a parse error goes to the error line
   and the current map stays."
   [name text]
@@ -972,10 +1046,18 @@
       (letfn [(run [job]
                 (try
                   (let [t0 (js/performance.now)
+                        y0 (:y job)
+                        w (max 1 (:width job))
+                        ;; rows a call reads: 16, fewer where 16 would pass `parse-cells`
+                        rows (max 1 (min 16 (js/Math.floor (/ parse-cells w))))
                         job (loop [job job]
-                              (if (and (not (grid/parse-done? job)) (< (- (js/performance.now) t0) 8))
-                                (recur (grid/parse-rows job 16))
-                                job))]
+                              (if (and (not (grid/parse-done? job)) (< (- (js/performance.now) t0) 8)
+                                       (<= (* (- (+ (:y job) rows) y0) w) parse-cells))
+                                (recur (grid/parse-rows job rows))
+                                job))
+                        ;; a first call always runs (a row wider than the bound included)
+                        job (if (and (== y0 (:y job)) (not (grid/parse-done? job))) (grid/parse-rows job 1) job)]
+                    (counted! :parse-cells (* (- (:y job) y0) w))
                     (if (grid/parse-done? job)
                       (let [g (grid/parse-result job)]
                         (show-status! nil)

@@ -33,3 +33,9 @@
   (let [st (run-frames hud/empty-stats 0 (/ 1000 60) 40)]
     (is (= (:shown st) (:shown (hud/restart st 99999))))
     (is (= 0 (:frames (hud/restart st 99999))))))
+
+(deftest windows-count-the-renewals
+  (testing "80 frames at 60 fps span 1.3 s: the averages were renewed twice (at 500 and 1000 ms)"
+    (is (= 2 (:windows (run-frames hud/empty-stats 0 (/ 1000 60) 80)))))
+  (testing "no frame, no window"
+    (is (= 0 (:windows hud/empty-stats)))))
