@@ -92,12 +92,14 @@ module.exports = (config) => {
     listenAddress: '127.0.0.1',
     hostname: '127.0.0.1',
     logLevel: config.LOG_WARN,
-    browserNoActivityTimeout: 30000,
+    // bounds on waiting that say "hung", not speeds: npm test runs Karma
+    // beside the build and the page checks, so a var may wait for a core
+    browserNoActivityTimeout: 120000,
     // the client answers the server's pings between test vars (the runner
     // pauses after each, raycaster.karma-runner/pause); one var alone may
     // take 5 s on a busy machine (the slowest is named on the KARMA line)
-    pingTimeout: 30000,
-    captureTimeout: 60000,
+    pingTimeout: 120000,
+    captureTimeout: 180000,
     failOnEmptyTestSuite: true,
   });
 };

@@ -747,20 +747,22 @@ async function runEngine(engine, log) {
         const a = await state(tp);
         const t = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
         for (let k = 1; k <= 8; k++) { await t.move(box.x + box.w / 4, box.y + 300 - 15 * k); scrolls.push(await scrollY()); }
-        // held until it has walked (how far a frame walks is raycaster.state/tick's, unit-tested)
-        await tp.waitForFunction((p) => {
+        // held until it has walked (how far a frame walks is raycaster.state/tick's,
+        // unit-tested); the pose of the frame that passed 0.3 map units, before
+        // a wall could turn the walk into a slide
+        const walked = await (await tp.waitForFunction((p) => {
           const q = raycaster.main.debug_state().pos;
-          return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.3;
-        }, { timeout: 10000 }, a.pos);
+          return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.3 && q;
+        }, { timeout: 10000, polling: 'raf' }, a.pos)).jsonValue();
         scrolls.push(await scrollY());
         await t.end();
         await frames(tp, 2);
         assert(scrolls.every((y) => y === 0), `the page scrolled during the drag: scrollY ${scrolls}`);
         const b = await state(tp);
-        const [dx, dy] = [b.pos[0] - a.pos[0], b.pos[1] - a.pos[1]];
+        const [dx, dy] = [walked[0] - a.pos[0], walked[1] - a.pos[1]];
         const moved = Math.hypot(dx, dy);
         const h = [Math.cos(a.angle * Math.PI / 180), Math.sin(a.angle * Math.PI / 180)];
-        assert(moved > 0.3, `the stick moved ${moved.toFixed(3)} map units: ${a.pos} -> ${b.pos}`);
+        assert(moved > 0.3, `the stick moved ${moved.toFixed(3)} map units: ${a.pos} -> ${walked}`);
         assert((dx * h[0] + dy * h[1]) / moved > 0.99, `moved (${dx.toFixed(3)}, ${dy.toFixed(3)}), not along the view ${h}`);
         assert(Math.abs(turned(a.angle, b.angle)) < 1e-9, `the stick turned the view: ${a.angle} -> ${b.angle}`);
 

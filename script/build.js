@@ -27,16 +27,19 @@ function build(names) {
 /** Compiles the named builds in one JVM without blocking: resolves to
  *  {status, warningsOnly, error} when it ends. `onLine(line)` gets each line
  *  of the compiler's output (SLF4J's noise left out); `onDone(name, secs)`
- *  is called as each named build is written (`app` once its worker and its
- *  Lab bundle are written too, and the Lab's files copied), so a caller can
+ *  is called as each build is written (`app` once its worker is written
+ *  too; `lab` once the Lab's files are copied beside it), so a caller can
  *  start what needs one build while the JVM compiles the next. */
 function buildAsync(names, { onLine = () => {}, onDone = () => {} } = {}) {
-  const all = expand(names);
+  // as `expand`, but the Lab keeps its place when it is named (last when not)
+  const all = [...new Set(names.flatMap((n) => (n === 'app' ? ['app', 'worker'] : [n]))
+    .concat(names.includes('app') ? ['lab'] : []))];
   return new Promise((resolve) => {
     const child = spawn(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...all],
                         { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
     let warned = false;
-    let pending = { app: new Set(['app', 'worker', 'lab'].filter((b) => all.includes(b))) };
+    // the page is written once the page and its worker are
+    const page = new Set(['app', 'worker'].filter((b) => all.includes(b)));
     let appSecs = 0;
     const take = (chunk) => {
       for (const line of String(chunk).split('\n')) {
@@ -46,14 +49,14 @@ function buildAsync(names, { onLine = () => {}, onDone = () => {} } = {}) {
         const m = /^build (\S+): done in ([\d.]+) s/.exec(line);
         if (!m) continue;
         const [b, secs] = [m[1], Number(m[2])];
-        if (pending.app.has(b)) {
-          pending.app.delete(b);
+        if (page.has(b)) {
+          page.delete(b);
           appSecs += secs;
-          if (pending.app.size === 0) {
-            if (all.includes('lab')) require('./lab-assets').copyLabAssets();
-            onDone('app', appSecs.toFixed(1));
-          }
-        } else onDone(b, secs.toFixed(1));
+          if (page.size === 0) onDone('app', appSecs.toFixed(1));
+        } else {
+          if (b === 'lab') require('./lab-assets').copyLabAssets();
+          onDone(b, secs.toFixed(1));
+        }
       }
     };
     let buf = '';

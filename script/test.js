@@ -3,15 +3,18 @@
 // ends), started as soon as what it needs is there:
 //
 //   1 suite   test/raycaster/test_suite.cljs lists every *-test namespace (no command)
-//   3 build   one JVM compiles the page (app, worker, lab), the unit-test
-//             bundle (test) and the command line (cli), in that order; each
-//             stage below starts when the build it needs is written
-//   6 e2e     the page checks in Chromium and Firefox side by side, then the Lab's (needs app)
+//   3 build   one JVM compiles the page and its worker (app), the unit-test
+//             bundle (test), the Lab (lab) and the command line (cli), in
+//             that order; each stage below starts when the build it needs is
+//             written
+//   6 e2e     the page checks in Chromium and Firefox side by side (needs
+//             app); the Lab's checks beside them (needs lab)
 //   4 node    the unit tests under Node (needs test)
 //   5 karma   the same bundle in headless Chromium and Firefox (needs test)
 //   8 cli     the command line's checks (needs cli)
 //   2 shadow  shadow-cljs.edn against deps.edn and the sources (needs the build's record)
-//   7 dev     `npm run dev`: edit, reload, error overlay, recovery (after e2e)
+//   7 dev     `npm run dev`: edit, reload, error overlay, recovery (once the
+//             build's JVM is done: one compiler at a time)
 //
 // No stage asserts a duration, so stages that share the two cores change
 // each other's time, never a verdict. Every stage runs even when another
@@ -184,9 +187,9 @@ const suiteStage = {
 // 3. The build: one JVM, its builds in the order the stages want them.
 
 // the builds the selected stages need; the page first (the e2e stage, the
-// longest, waits for it), then the unit-test bundle, then the command line
-const needs = { app: ['e2e'], test: ['node', 'karma'], cli: ['cli'] };
-const buildNames = !want('build') ? [] : ['app', 'test', 'cli'].filter((b) => needs[b].some(want));
+// longest, waits for it), then the unit-test bundle, the Lab, the command line
+const needs = { app: ['e2e'], test: ['node', 'karma'], lab: ['e2e'], cli: ['cli'] };
+const buildNames = !want('build') ? [] : ['app', 'test', 'lab', 'cli'].filter((b) => needs[b].some(want));
 // per build: a promise of whether it was written (true when the build stage is skipped)
 const built = {};
 const buildTimes = [];
@@ -217,7 +220,7 @@ if (buildNames.length) {
   buildDone = runStage(buildStage).then((rec) => ({ ok: rec.ok, recorded: true }));
 } else if (want('node') || want('karma') || want('e2e') || want('cli')) {
   say(`[3/${TOTAL}] build skipped (TEST_STAGES)`);
-  for (const b of ['app', 'test', 'cli']) built[b] = Promise.resolve(true);
+  for (const b of ['app', 'test', 'lab', 'cli']) built[b] = Promise.resolve(true);
 }
 
 // ---------------------------------------------------------------------------
@@ -332,12 +335,10 @@ async function after(b, stage) {
 async function main() {
   const lines = [];
   if (want('suite')) lines.push(runStage(suiteStage));
-  // the page checks, then the Lab's, then the dev server's (each drives browsers)
-  const pages = (async () => {
-    if (want('e2e')) { await after('app', pageStage); await after('app', labStage); }
-    if (want('dev')) await runStage(devStage);
-  })();
-  lines.push(pages);
+  // the page checks and the Lab's, each as soon as its build is written
+  if (want('e2e')) { lines.push(after('app', pageStage)); lines.push(after('lab', labStage)); }
+  // the dev server compiles in a JVM of its own: once the build's is done
+  if (want('dev')) lines.push(buildDone.then(() => runStage(devStage)));
   // the unit tests: Node and the browsers at once (one core each at most)
   if (want('node') || want('karma')) {
     lines.push((async () => {

@@ -269,7 +269,9 @@
     (letfn [(run [y]
               (if (< y h)
                 (do (timed! :map-rows #(grid/write-rows! out g y (+ y n)))
-                    (counted! :map-bytes (* (- (min h (+ y n)) y) (inc (:width g))))
+                    ;; the text's bytes these rows wrote: a newline after each but the map's last
+                    (counted! :map-bytes (- (* (- (min h (+ y n)) y) (inc (:width g)))
+                                            (if (>= (+ y n) h) 1 0)))
                     (progress (/ y h))
                     (js/setTimeout #(run (+ y n)) 0))
                 (done out)))]
