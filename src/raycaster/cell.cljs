@@ -7,9 +7,10 @@
   angle with the sub cell's diagonal tells which side it leaves by, and
   scaling d to that side gives the next point.
 
-  The per-axis functions return plain numbers so that `raycaster.cast` can
-  run them in its loop without allocating; the map-returning functions below
-  them are the same maths in the article's shape, for tests and the REPL.
+  The per-axis functions return plain numbers; the sub-cell walk
+  (raycaster.cast.subcell) calls `crossing-side` in its loop, without
+  allocating. The map-returning functions below them are the same maths in
+  the article's shape, for the tests and the REPL.
   All quantities are in map units (cells) and radians.")
 
 (defn parent-coord

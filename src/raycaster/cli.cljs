@@ -5,197 +5,29 @@
       cast   --map FILE --rays-from FILE|- [casting options]  NDJSON, a line a ray
       render --map FILE [camera options] [casting options] --out FILE.png
 
-  The same pure namespaces as the page (grid, cast, camera, render); options
-  are parsed by clojure.tools.cli, PNGs written by pngjs. Everything that
+  The same pure namespaces as the page (grid, cast, camera, and the frame
+  plan and its executor, raycaster.render.plan and .execute, for `render`);
+  options are declared and parsed in raycaster.cli.options (clojure.tools.cli,
+  the settings' from the settings schema), PNGs written by pngjs. Everything that
   touches Node (files, streams, the exit code) lives here. Bad input exits
   with code 2 and one line on stderr, nothing on stdout (for --rays-from,
   which streams, nothing after the chunk before the bad line)."
   (:require [clojure.string :as str]
             [clojure.tools.cli :as cli]
             [raycaster.camera :as camera]
+            [raycaster.cli.options :as options :refer [fail quoted one-line builtin-names parse-number
+                                                        option-specs parse-args settings-of]]
             [raycaster.cast :as cast]
-            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
-            [raycaster.render.minimap :as minimap]
+            [raycaster.render.execute :as execute]
             [raycaster.render.pixels :as pixels]
-            [raycaster.render.view :as view]))
+            [raycaster.render.plan :as plan]))
 
 (def ^js fs (js/require "fs"))
 (def ^js PNG
   "pngjs's PNG class (the npm package pngjs): the PNG encoder."
   (.-PNG (js/require "pngjs")))
-
-;; ---------------------------------------------------------------------------
-;; Errors
-
-(defn- fail
-  "Throws a bad-input error: the CLI prints `command: msg` and exits 2."
-  [msg]
-  (throw (ex-info msg {::bad-input true})))
-
-(def ^:private quote-limit
-  "The most characters of a rejected input an error message quotes."
-  40)
-
-(defn- quoted
-  "`s` as a JSON string for a message, cut to its first `quote-limit`
-  characters (and its length said) when longer: an error stays one short
-  line whatever the input."
-  [s]
-  (let [s (str s) n (count s)]
-    (if (> n quote-limit)
-      (str (js/JSON.stringify (subs s 0 quote-limit)) "... (" n " characters)")
-      (js/JSON.stringify s))))
-
-(defn- one-line [s] (str/replace (str s) #"\s*[\r\n]+\s*" " "))
-
-(def ^:private builtin-names (str/join ", " (map first maps/builtin)))
-
-;; ---------------------------------------------------------------------------
-;; Options, declared for clojure.tools.cli: each spec parses and checks its
-;; own value; checks that need the map or another option come after parsing.
-
-(def ^:private number-re #"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
-
-(defn parse-number
-  "The finite number `s` spells (decimal, optional exponent), else nil."
-  [s]
-  (let [s (str/trim s)]
-    (when (re-matches number-re s)
-      (let [n (js/Number s)]
-        (when (js/isFinite n) n)))))
-
-(defn- bad-value
-  "Throws from a `:parse-fn`: tools.cli turns it into that option's error,
-  which `error-line` rewrites as `--option: msg`."
-  [msg]
-  (throw (js/Error. msg)))
-
-(defn- value
-  "A `:parse-fn` that rejects an option name where a value should be (so
-  `--map --rays 5` says --map lacks its value; `--angle -90` and
-  `--rays-from -` still take theirs), then applies `f` to the string."
-  [f]
-  (fn [s]
-    (if (or (str/starts-with? s "--") (= s "-h"))
-      (bad-value "missing value")
-      (f s))))
-
-(def ^:private a-number
-  (value #(or (parse-number %) (bad-value (str "expected a number, got " (quoted %))))))
-
-(def ^:private a-whole-number
-  (value #(if (re-matches #"\s*\+?\d+\s*" %)
-            (js/parseInt % 10)
-            (bad-value (str "expected a whole number, got " (quoted %))))))
-
-(defn- in-range
-  "`:validate` pairs for a whole number in [lo, hi]."
-  [lo hi]
-  [#(>= % lo) #(str % " is too small (at least " lo ")")
-   #(<= % hi) #(str % " is too large (at most " hi ")")])
-
-(defn- one-of
-  "A `:parse-fn` for option `nm` whose value names one of `choices` (keywords)."
-  [nm choices]
-  (value #(let [k (keyword %)]
-            (if (some #{k} choices)
-              k
-              (bad-value (str "unknown " nm " " (quoted %) "; expected one of "
-                              (str/join ", " (map name choices))))))))
-
-(defn- once
-  "`:assoc-fn` of every option: a second occurrence is noted in `::twice`
-  (reported after parsing) instead of replacing the first."
-  [m k v]
-  (if (contains? m k) (update m ::twice #(or % k)) (assoc m k v)))
-
-(defn- opt
-  "An option spec vector with `once` as its assoc-fn."
-  [& spec]
-  (into (vec spec) [:assoc-fn once]))
-
-(def ^:private map-spec
-  (opt nil "--map FILE|NAME" "map file, or a built-in map name (required)" :parse-fn (value identity)))
-
-(def ^:private camera-specs
-  [(opt nil "--pos X,Y" "camera position in map units (default: the map's start)"
-        :parse-fn (value identity))
-   (opt nil "--angle DEG" "view direction, 0 = +x, 90 = +y (default 0)" :parse-fn a-number)
-   (opt nil "--fov DEG" "horizontal field of view, 0 < DEG < 180 (default 66)" :parse-fn a-number
-        :validate [#(< 0 % 180) #(str % " is not between 0 and 180 (exclusive)")])
-   (opt nil "--projection P" (str (str/join " | " (map name camera/projections)) " (default fan)")
-        :parse-fn (one-of "projection" camera/projections))])
-
-(def ^:private casting-specs
-  [(opt nil "--method M" (str (str/join " | " (map name cast/methods)) " (default " (name registry/default-method) ")") :parse-fn (one-of "method" cast/methods))
-   (opt nil "--step S" "march step in map units, >= 1e-6 (default 0.01)" :parse-fn a-number)
-   (opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
-
-(def ^:private help-spec (opt "-h" "--help" "this text"))
-
-(def option-specs
-  "Per command, the clojure.tools.cli option specs."
-  {"cast" (-> [map-spec]
-              (into camera-specs)
-              (into casting-specs)
-              (into [(opt nil "--rays N" "number of rays, 1 to 100000 (default 64)"
-                          :parse-fn a-whole-number :validate (in-range 1 100000))
-                     (opt nil "--rays-from FILE|-" "rays to cast instead of the camera's"
-                          :parse-fn (value identity))
-                     help-spec]))
-   "render" (-> [map-spec]
-                (into camera-specs)
-                (into casting-specs)
-                (into [(opt nil "--width W" "image width in pixels, 1 to 16384 (default 640)"
-                            :parse-fn a-whole-number :validate (in-range 1 16384))
-                       (opt nil "--height H" "image height in pixels, 1 to 16384 (default 400)"
-                            :parse-fn a-whole-number :validate (in-range 1 16384))
-                       (opt nil "--rays N" "rays, 1 to W (default W: one per column)"
-                            :parse-fn a-whole-number :validate (in-range 1 16384))
-                       (opt nil "--textures on|off" "textured walls, or flat colours (default on)"
-                            :parse-fn (one-of "textures" [:on :off]))
-                       (opt nil "--floor F" "textured | flat floor and ceiling (default textured)"
-                            :parse-fn (one-of "floor" [:textured :flat]))
-                       (opt nil "--scale P" "render scale, percent, 25 to 100: draw at P % of W x H, upscaled (default 100)"
-                            :parse-fn a-whole-number :validate (in-range 25 100))
-                       (opt nil "--minimap" "draw the top-down map with the rays in the corner")
-                       (opt nil "--out FILE" "the PNG file to write, - for stdout (required)"
-                            :parse-fn (value identity))
-                       help-spec]))})
-
-(defn- error-line
-  "Our one-line form of a tools.cli error message `e` for `command`:
-  `--option: problem`, or `unknown option \"--x\"; see cast --help`."
-  [command e]
-  (or (when-let [[_ o] (re-matches #"Unknown option: (\".*\")" e)]
-        (str "unknown option " o "; see " command " --help"))
-      (when-let [[_ o] (re-matches #"Missing required argument for \"(-[^\s\"]+).*" e)]
-        (str o ": missing value"))
-      ;; "Failed to validate \"--rays 0\": msg", "Error while parsing option
-      ;; \"--rays x\": Error: msg" (the quoted part is pr-str'd: \" inside)
-      (when-let [[_ o msg] (re-matches #"(?:Failed to validate|Error while parsing option) \"(-[^\s\"]+)(?:[^\"\\]|\\.)*\": (?:Error: )?(.*)" e)]
-        (str o ": " msg))
-      e))
-
-(defn parse-args
-  "The options of `args` for `command` (a key of `option-specs`) parsed by
-  clojure.tools.cli: a map of option keyword to its parsed value, flags to
-  true. Throws a bad-input error on an unknown option, a missing or bad
-  value, an option given twice or a stray argument."
-  [command args]
-  (let [specs (option-specs command)
-        flags (set (keep #(when-not (str/includes? (second %) " ") (second %)) specs))
-        flag= (some #(when-let [[_ f] (re-matches #"(--[^=]+)=.*" %)] (when (flags f) f)) args)
-        {:keys [options arguments errors]} (cli/parse-opts args specs)]
-    (cond
-      flag= (fail (str flag= ": takes no value"))
-      (seq errors) (fail (one-line (error-line command (first errors))))
-      (::twice options) (fail (str "--" (name (::twice options)) ": given twice"))
-      (seq arguments) (fail (str "unexpected argument " (quoted (first arguments))
-                                 " (options start with --)"))
-      :else options)))
 
 ;; ---------------------------------------------------------------------------
 ;; Usage
@@ -253,10 +85,12 @@ options:
 ;; Options
 
 (defn- casting
-  "The checked casting options of `opts` ({:method :step :max-distance})."
-  [opts]
-  (let [o {:method (:method opts registry/default-method)
-           :step (:step opts 0.01)
+  "The checked casting options of `opts`, parsed options of `command`
+  ({:method :step :max-distance})."
+  [command opts]
+  (let [st (settings-of command opts)
+        o {:method (:method st)
+           :step (:step st)
            :max-distance (:max-distance opts js/Infinity)}]
     (try (cast/check-options o)
          (catch ExceptionInfo e
@@ -278,12 +112,13 @@ options:
     p))
 
 (defn- view
-  "The camera and projection of `opts` on `grid`."
-  [opts grid]
-  {:camera {:pos (position opts grid)
-            :angle (:angle opts 0)
-            :fov (:fov opts 66)}
-   :projection (:projection opts :fan)})
+  "The camera and projection of `opts` (parsed options of `command`) on `grid`."
+  [command opts grid]
+  (let [st (settings-of command opts)]
+    {:camera {:pos (position opts grid)
+              :angle (:angle opts 0)
+              :fov (:fov st)}
+     :projection (:projection st)}))
 
 ;; ---------------------------------------------------------------------------
 ;; Output
@@ -329,9 +164,9 @@ options:
 
 (defn- cast-camera!
   [opts grid]
-  (let [{:keys [camera projection]} (view opts grid)
+  (let [{:keys [camera projection]} (view "cast" opts grid)
         n (:rays opts 64)
-        copts (casting opts)
+        copts (casting "cast" opts)
         _ (check-march! n grid copts)
         rays (camera/cast-view grid camera n (assoc copts :projection projection))]
     (out! (str (js/JSON.stringify
@@ -477,7 +312,7 @@ options:
       (do (when-let [o (first (filter #(contains? opts %) (sort camera-options)))]
             (fail (str "--rays-from: cannot be combined with --" (name o)
                        " (each line gives a ray's origin and direction)")))
-          (let [copts (casting opts)]
+          (let [copts (casting "cast" opts)]
             (if (= from "-")
               (stream-rays! js/process.stdin "<stdin>" grid copts k)
               (stream-rays! (.createReadStream fs from) from grid copts k))))
@@ -504,8 +339,9 @@ options:
   (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
                                                        builtin-names ")"))))
         out (or (:out opts) (fail "--out: missing (the PNG file to write, - for stdout)"))
-        {:keys [camera projection]} (view opts grid)
-        copts (casting opts)
+        {:keys [camera projection]} (view "render" opts grid)
+        copts (casting "render" opts)
+        st (settings-of "render" opts)
         w (:width opts 640)
         h (:height opts 400)
         _ (when (> (* w h) max-pixels)
@@ -513,7 +349,7 @@ options:
                        max-pixels)))
         ;; the render scale: the frame is drawn at sw x sh and upscaled, as
         ;; the page's canvas does
-        pct (:scale opts 100)
+        pct (:scale st)
         sw (max 1 (js/Math.round (/ (* w pct) 100)))
         sh (max 1 (js/Math.round (/ (* h pct) 100)))
         n (if-let [n (:rays opts)]
@@ -522,16 +358,14 @@ options:
                   :else n)
             sw)
         _ (check-march! n grid copts)
-        fb (pixels/framebuffer sw sh)
-        rays (cast/ray-buffer n)
-        ;; the floor follows one direction per pixel column, as in the page
-        cols (if (= n sw) rays (camera/aim! (cast/ray-buffer sw) camera projection))]
-    (camera/cast-view! rays grid camera projection copts)
-    (view/draw-view! fb rays {:textured-walls? (not= :off (:textures opts))
-                                :textured-floor? (not= :flat (:floor opts))
-                                :origin (:pos camera) :columns cols})
-    (when (:minimap opts)
-      (minimap/draw-minimap! fb grid rays (:pos camera)))
+        ;; the frame plan the page's frames are drawn from (raycaster.render.plan):
+        ;; no meter, no overlays; the minimap when asked
+        p (plan/plan (assoc copts :grid grid :camera camera :projection projection :width sw :height sh
+                            :rays n :settings st
+                            :minimap (when (:minimap opts) {:max-lines 128 :min-cell 1})))
+        {:keys [fb] :as bufs} (execute/buffers p nil)]
+    (execute/cast! p bufs)
+    (execute/draw! p bufs {})
     (let [^js img (PNG. #js {:width w :height h})
           ^pixels/Framebuffer fb (if (= [sw sh] [w h]) fb (pixels/upscale fb w h))
           _ (.set (.-data img) (.-bytes fb))

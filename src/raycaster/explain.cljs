@@ -2,7 +2,7 @@
   "The explain mode's pure half: which ray is explained, its walk recorded
   step by step through the renderer's own walk (`raycaster.cast/cast-traced!`),
   the step's numbers in words, the shapes the top-down view draws for it
-  (map units; `raycaster.topdown` only rasterises them), where a walk parts
+  (map units; `raycaster.render.topdown` only rasterises them), where a walk parts
   from the exact one, and the stability families' rays where a method
   fails."
   (:require [clojure.string :as str]
@@ -234,7 +234,8 @@
 ;; --- the top-down view's shapes ---------------------------------------------------
 
 (def colours
-  "The top-down view's colours, [r g b] (raycaster.cast.words/colours)."
+  "The roles of the top-down view's colours (raycaster.cast.words/colours;
+  raycaster.render.topdown/palette gives them their [r g b])."
   words/colours)
 
 (defn- step-shapes

@@ -1,7 +1,7 @@
 (ns raycaster.hud
   "The HUD's frame statistics, pure: frame timings summed over a window
   and turned into averages every 500 ms of frame time. The page keeps one
-  value of this shape (raycaster.main) and feeds it each frame.")
+  value of this shape (raycaster.page.frame) and feeds it each frame.")
 
 (def empty-stats
   "Statistics before the first frame: no frames counted, averages zero."

@@ -16,19 +16,18 @@
   A pool that fails (a worker's error, a strip not back within `timeout-ms`)
   is `:broken`: the page draws alone from then on, as it does with one
   thread or without `Worker`."
-  (:require [raycaster.camera :as camera]
-            [raycaster.cast :as cast]
-            [raycaster.cast.registry :as registry]
-            [raycaster.grid :as grid]
-            [raycaster.maps :as maps]
-            [raycaster.render.frame :as frame]
-            [raycaster.render.pixels :as pixels]))
+  (:require [raycaster.render.frame :as frame]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.settings :as settings]))
 
 (goog-define ^{:doc "The worker script's URL, relative to the page (the
   shadow-cljs build sets its own; empty: no workers, as in `npm run dev`,
   which builds none)."} worker-url "js/worker.js")
 
-(def max-threads "The most workers a pool starts." 8)
+(def max-threads
+  "The most workers a pool starts (the threads setting's upper limit,
+  raycaster.settings/threads-limits)."
+  (second settings/threads-limits))
 
 (def timeout-ms "How long a frame's strips may take before the pool is given up, ms." 2000)
 
@@ -212,89 +211,3 @@
   "The longest worker drawing time of a frame's `strips`, ms."
   [strips]
   (reduce (fn [m ^js r] (max m (.-ms r))) 0 strips))
-
-;; ---------------------------------------------------------------------------
-;; For the benchmark (bench/run.js drives it in the built page)
-
-(def ^:private bench-styles
-  {"textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
-   "flat" {:fog-distance nil :textured-walls? false :textured-floor? false}})
-
-(defn ^:export bench-frames
-  "Times `frames` whole frames of `w` x `h` pixels drawn with `threads`
-  threads (1: on the main thread alone, as the page's fallback draws;
-  more: a fresh pool, `blit` \"transfer\" or \"shared\"): the courtyard
-  map, the default method (DDA), plane projection, a ray per column, turning 3 degrees a frame,
-  `mode` \"textured\" (walls, floor, ceiling) or \"flat\", no fog. A frame
-  is timed from the start of its cast to its image being put (a 1-pixel
-  `getImageData` waits for the put). Resolves to `#js {:ms [...] :main
-  [...] :draw [...] :threads :blit}`: per frame the whole frame, the main
-  thread's share of it and the slowest strip's drawing (inside its worker;
-  with one thread, the drawing), ms, after `warm` frames not counted."
-  [w h threads frames warm mode blit]
-  (js/Promise.
-   (fn [resolve reject]
-     (let [g (grid/parse (maps/text "courtyard") "courtyard")
-           ^js canvas (js/document.createElement "canvas")
-           _ (set! (.-width canvas) w)
-           _ (set! (.-height canvas) h)
-           _ (set! (.-cssText (.-style canvas)) "position:absolute;left:0;top:0;width:64px;height:32px;")
-           _ (.append js/document.body canvas)
-           ^js ctx (.getContext canvas "2d")
-           rays (cast/ray-buffer w)
-           fb (pixels/framebuffer w h)
-           image (js/ImageData. (.-bytes ^pixels/Framebuffer fb) w h)
-           base (or (bench-styles mode) (get bench-styles "textured"))
-           opts (cast/check-options {:method registry/default-method})
-           total (+ warm frames)
-           ms #js [] main #js [] draw #js []
-           cam (fn [k] {:pos [3.5 2.5] :angle (* 3 k) :fov 66})
-           cast! (fn [k] (camera/cast-view! rays g (cam k) :plane opts)
-                   (assoc base :origin [3.5 2.5] :columns rays))
-           finish (fn [info]
-                    (.remove canvas)
-                    (resolve (clj->js (merge {:ms ms :main main :draw draw :threads threads :width w :height h :mode mode}
-                                             info))))]
-       (if (<= threads 1)
-         (do (dotimes [k total]
-               (let [t0 (js/performance.now)
-                     style (cast! k)
-                     td (js/performance.now)]
-                 (frame/draw! fb rays style {})
-                 (let [te (js/performance.now)]
-                   (.putImageData ctx image 0 0)
-                   (.getImageData ctx 0 0 1 1)
-                   (let [t1 (js/performance.now)]
-                     (when (>= k warm) (.push ms (- t1 t0)) (.push main (- t1 t0)) (.push draw (- te td)))))))
-             (finish {:blit "none"}))
-         (let [state (atom {:k 0 :t0 0 :posted 0})
-               p (atom nil)
-               next! (fn []
-                       (let [{:keys [k]} @state]
-                         (if (>= k total)
-                           (let [b (name (:blit @@p))] (stop! @p) (finish {:blit b}))
-                           (let [t0 (js/performance.now)
-                                 style (cast! k)]
-                             (post! @p w h rays rays style {} t0 nil)
-                             (swap! state assoc :t0 t0 :posted (- (js/performance.now) t0))))))
-               on-frame (fn [pool strips _ _]
-                          (let [t1 (js/performance.now)]
-                            (put! pool ctx strips)
-                            (.getImageData ctx 0 0 1 1)
-                            (let [t2 (js/performance.now)
-                                  {:keys [k t0 posted]} @state]
-                              (when (>= k warm)
-                                (.push ms (- t2 t0))
-                                (.push main (+ posted (- t2 t1)))
-                                (.push draw (draw-ms strips)))
-                              (swap! state update :k inc)
-                              ;; the next frame from a fresh task, as a page's next frame would be
-                              (js/setTimeout next! 0))))
-               wait (fn wait [tries]
-                      (cond
-                        (:broken @@p) (do (.remove canvas) (reject (js/Error. (str "pool: " (:broken @@p)))))
-                        (ready? @p (js/performance.now)) (next!)
-                        (> tries 500) (do (.remove canvas) (reject (js/Error. "pool: workers did not start")))
-                        :else (js/setTimeout #(wait (inc tries)) 10)))]
-           (reset! p (start! threads {:blit (keyword blit) :on-frame on-frame}))
-           (wait 0)))))))

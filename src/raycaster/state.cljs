@@ -4,18 +4,20 @@
   camera. The map editor's updaters are in raycaster.state.editor, the
   explain mode's in raycaster.state.explain. Controls, keys and time come
   in as data; every updater clamps what it is given."
-  (:require [raycaster.camera :as camera]
-            [raycaster.cast :as cast]
-            [raycaster.cast.registry :as registry]
-            [raycaster.grid :as grid]
+  (:require [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.player :as player]
+            [raycaster.render.plan :as plan]
+            [raycaster.settings :as settings]
             [raycaster.state.explain :as explain]))
 
 (def limits
-  "Ranges of the numeric settings: FOV in degrees, rays per frame, march step
-  in map units, mouse and touch turning in degrees per pixel."
-  {:fov [20 170] :rays [16 4096] :step [0.001 1] :zoom explain/zoom-limits :sensitivity [0.05 1]})
+  "Ranges of the numeric settings (raycaster.settings's `:limits`): FOV in
+  degrees, rays per frame, march step in map units, mouse and touch
+  turning in degrees per pixel, render scale in percent, threads; and the
+  explain mode's zoom."
+  (assoc (into {} (for [e settings/settings :when (:limits e)] [(:key e) (:limits e)]))
+         :zoom explain/zoom-limits))
 
 (defn clamp [lo hi x] (max lo (min hi x)))
 
@@ -26,36 +28,32 @@
 
 (defn initial-state
   "The state the page starts with: the first built-in map (or `map-name`),
-  the player at its start, a 66 degree fan of 256 DDA rays, turning 0.2
-  degrees per pixel of mouse or touch movement."
+  the player at its start, every setting at its default
+  (raycaster.settings/defaults: a 66 degree fan of 256 DDA rays, ...)."
   ([] (initial-state (ffirst maps/builtin)))
   ([map-name]
    (let [g (grid/parse (maps/text map-name) map-name)]
-     {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
+     (merge
+      {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
       :player (fresh-player g)
-      :fov 66 :rays 256 :max-rays 4096
-      :method registry/default-method :step 0.05 :projection :fan :fog? true :overlay? false
-      :textures? true :floor :textured
+      :max-rays 4096
       :edit-tile "#" :paint nil :edit-walls? false
       :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
-      :sensitivity 0.2 :error nil
-      ;; the render scale (raycaster.scale) and the drawing workers (raycaster.parallel)
-      :scale :auto :threads :auto})))
+      :error nil}
+      ;; every setting of raycaster.settings at its default (among them the
+      ;; render scale, raycaster.scale, and the drawing threads, raycaster.parallel)
+      settings/defaults))))
 
 (defn set-fov
   "State with the FOV set to `fov` degrees, clamped to the limits."
   [state fov]
-  (let [[lo hi] (:fov limits)]
-    (if (js/isFinite fov) (assoc state :fov (clamp lo hi fov)) state)))
+  (settings/put state :fov fov))
 
 (defn set-rays
   "State with the ray count the user asks for set to `n`, rounded and
   clamped to 16 .. the number of screen columns (`:max-rays`) at the time."
   [state n]
-  (let [[lo hi] (:rays limits)]
-    (if (js/isFinite n)
-      (assoc state :rays (clamp lo (min hi (:max-rays state)) (js/Math.round n)))
-      state)))
+  (settings/put state :rays n))
 
 (defn set-max-rays
   "State for a view `columns` pixels wide. Only the cast count follows the
@@ -70,47 +68,41 @@
   [state]
   (min (:rays state) (:max-rays state)))
 
-(defn march-step
-  "The march step, map units, the page casts `state` with: its `:step`,
-  raised when needed so one frame's rays stay within
-  raycaster.cast/page-march-budget samples (a tiny step on a big map slows
-  the page down, it never freezes it)."
-  [state]
-  (js/Math.max (:step state)
-               (cast/march-step-floor (:rays state) (:grid state) js/Infinity cast/page-march-budget)))
+(def march-step
+  "The march step, map units, the page casts a state with
+  (raycaster.settings/page-march-step)."
+  settings/page-march-step)
 
 (defn set-step
   "State with the march step set to `s` map units, clamped to the limits."
   [state s]
-  (let [[lo hi] (:step limits)]
-    (if (js/isFinite s) (assoc state :step (clamp lo hi s)) state)))
+  (settings/put state :step s))
 
 (defn set-sensitivity
   "State turning `s` degrees per pixel of mouse or touch movement, clamped to
   the limits."
   [state s]
-  (let [[lo hi] (:sensitivity limits)]
-    (if (js/isFinite s) (assoc state :sensitivity (clamp lo hi s)) state)))
+  (settings/put state :sensitivity s))
 
 (defn set-method
   "State with the casting method `m` (a keyword of `raycaster.cast/methods`);
   unknown values leave the state as it is."
   [state m]
-  (if (some #{m} cast/methods) (assoc state :method m) state))
+  (settings/put state :method m))
 
 (defn set-projection
   "State with projection `p` (a keyword of `raycaster.camera/projections`)."
   [state p]
-  (if (some #{p} camera/projections) (assoc state :projection p) state))
+  (settings/put state :projection p))
 
 (def floor-modes
   "How floor and ceiling are drawn: cast textures or flat gradients."
-  [:textured :flat])
+  (:choices (settings/entry :floor)))
 
 (defn set-textures
   "State with textured walls on (true) or flat colours (false)."
   [state on?]
-  (assoc state :textures? (boolean on?)))
+  (settings/put state :textures? on?))
 
 (defn toggle-textures
   "State with the wall textures switched on or off."
@@ -121,58 +113,57 @@
   "State with floor mode `m` (a keyword of `floor-modes`); unknown values
   leave the state as it is."
   [state m]
-  (if (some #{m} floor-modes) (assoc state :floor m) state))
+  (settings/put state :floor m))
 
 (defn toggle-floor
   "State with the floor switched between textured and flat."
   [state]
   (set-floor state (if (= :textured (:floor state)) :flat :textured)))
 
-(defn- auto-or-count
-  "State with setting `k` set to `v`: `:auto`, or a finite number rounded
-  and clamped to `lo`..`hi`; any other `v` leaves the state as it is."
-  [state k lo hi v]
-  (cond
-    (= :auto v) (assoc state k :auto)
-    (and (number? v) (js/isFinite v)) (assoc state k (clamp lo hi (js/Math.round v)))
-    :else state))
-
 (defn set-scale
   "State drawing the view at render scale `v`: `:auto` (held to the frame
   budget by raycaster.scale) or percent of the device pixels, rounded and
-  clamped to raycaster.scale/limits (25-100)."
+  clamped to raycaster.scale/limits."
   [state v]
-  (auto-or-count state :scale 25 100 v))
+  (settings/put state :scale v))
 
 (defn set-threads
   "State drawing with `v` threads: `:auto` (as many as the cores suggest,
-  raycaster.parallel/auto-threads) or a count, rounded and clamped to 1-8
-  (1: the page draws alone)."
+  raycaster.parallel/auto-threads) or a count, rounded and clamped to
+  raycaster.settings/threads-limits (1: the page draws alone)."
   [state v]
-  (auto-or-count state :threads 1 8 v))
+  (settings/put state :threads v))
+
+(defn set-fog
+  "State with the fog on (true) or off (false)."
+  [state on?]
+  (settings/put state :fog? on?))
+
+(defn set-fog-colour
+  "State with the fog's colour `rgb` ([r g b], each rounded and clamped to
+  0-255); anything else leaves the state as it is."
+  [state rgb]
+  (settings/put state :fog-colour rgb))
+
+(defn set-overlay
+  "State tinting the columns the meter finds wrong (true) or not."
+  [state on?]
+  (settings/put state :overlay? on?))
 
 (def fog-distance
-  "Where the fog is complete, map units: nothing further away is visible."
-  24)
+  "Where the fog is complete, map units (raycaster.render.plan/fog-distance)."
+  plan/fog-distance)
 
 (defn view-style
-  "The `raycaster.render` style of `state` (fog, textures, floor) for a
-  camera at `origin` [x y]."
+  "The view style of `state` (raycaster.render.plan/style) for a camera at
+  `origin` [x y]."
   [state origin]
-  {:fog-distance (when (:fog? state) fog-distance)
-   :textured-walls? (boolean (:textures? state))
-   :textured-floor? (= :textured (:floor state))
-   :origin origin})
+  (plan/style state origin))
 
-(defn max-distance
-  "The longest ray worth casting for `state`, map units: with fog on, the
-  length at which even the most corrected ray (the view's edge, where the
-  drawn distance is length times cos(FOV/2); fisheye: no correction) is
-  fully fogged; infinite without fog."
-  [state]
-  (if (:fog? state)
-    (/ fog-distance ((:edge-correction (camera/projection (:projection state))) (:fov state)))
-    js/Infinity))
+(def max-distance
+  "The longest ray worth casting for a state, map units
+  (raycaster.render.plan/max-distance: the fog's reach, or infinite)."
+  plan/max-distance)
 
 (defn load-grid
   "State with grid `g`, parsed from `text` (called `name`), as the map and

@@ -1,76 +1,57 @@
 (ns raycaster.ui
-  "The controls, declared as data and rendered as native DOM inputs. Each
-  control names the pure updater of `raycaster.state` its input goes
-  through; nothing here changes state directly."
+  "The controls, declared as data and rendered as native DOM inputs: the
+  settings' made from the settings schema (raycaster.settings), the map's
+  and the page's own written here. An input's value goes through the pure
+  updater its control names, or a button calls the effect it names (a
+  download, full screen, the failing-ray search); nothing here changes
+  state directly. The HUD's words come from the schema too."
   (:require [clojure.string :as str]
-            [raycaster.camera :as camera]
-            [raycaster.cast :as cast]
             [raycaster.cast.registry :as registry]
             [raycaster.maps :as maps]
+            [raycaster.page.tasks :as tasks]
+            [raycaster.settings :as settings]
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
             [raycaster.state.explain :as explain-state]))
 
-(def march-steps
-  "The march steps offered in the page, map units."
-  [1 0.5 0.25 0.1 0.05 0.01 0.001])
+(defn setting-control
+  "The page's control of settings schema entry `e` (raycaster.settings):
+  its `:control` with `:value` (what the input shows), `:update` (the
+  input's value through raycaster.settings/put, which clamps it like the
+  state's setter) and for a range `:min` and `:max` (a function of the
+  state: the limits, lowered by the entry's `:hi-key`)."
+  [{k :key :keys [limits hi-key choices control] :as e}]
+  (let [{:keys [kind options value]} control
+        [lo hi] limits]
+    (cond-> (assoc control
+                   :setting k
+                   :value (or value (if (= kind :range) k #(settings/control-text e (get % k))))
+                   :update #(settings/put %1 k (settings/control-value e %2)))
+      (= kind :range) (assoc :min lo :max (if hi-key #(min hi (get % hi-key hi)) (constantly hi)))
+      (= kind :select) (assoc :options (map #(settings/control-text e %) (or options choices))))))
 
 (def controls
-  "The page's controls. `:value` reads the shown value from the state,
-  `:update` is the pure updater the input's value goes through."
-  [{:id "fov" :label "FOV" :kind :range
-    :min (first (:fov state/limits)) :max (constantly (second (:fov state/limits))) :step 1
-    :value :fov :show #(str (js/Math.round %) "°")
-    :update #(state/set-fov %1 (js/parseFloat %2))}
-   {:id "rays" :label "Rays" :kind :range :min (first (:rays state/limits)) :max :max-rays :step 1
-    :value state/ray-count :show str
-    :update #(state/set-rays %1 (js/parseFloat %2))}
-   {:id "sensitivity" :label "Mouse/touch turn" :kind :range
-    :min (first (:sensitivity state/limits)) :max (constantly (second (:sensitivity state/limits)))
-    :step 0.05
-    :value :sensitivity :show #(str (.toFixed % 2) "°/px")
-    :update #(state/set-sensitivity %1 (js/parseFloat %2))}
-   {:id "method" :label "Method" :kind :select :options (map name cast/methods)
-    :value (comp name :method)
-    :update #(state/set-method %1 (keyword %2))}
-   {:id "step" :label "March step" :kind :select :options (map str march-steps)
-    :value (comp str :step)
-    :update #(state/set-step %1 (js/parseFloat %2))}
-   {:id "projection" :label "Projection" :kind :select :options (map name camera/projections)
-    :value (comp name :projection)
-    :update #(state/set-projection %1 (keyword %2))}
-   {:id "fog" :label "Fog" :kind :checkbox :value :fog?
-    :update #(assoc %1 :fog? (boolean %2))}
-   {:id "textures" :label "Textures (T)" :kind :checkbox :value :textures?
-    :update state/set-textures}
-   {:id "floor" :label "Floor (G)" :kind :select :options (map name state/floor-modes)
-    :value (comp name :floor)
-    :update #(state/set-floor %1 (keyword %2))}
-   {:id "overlay" :label "Tint wrong columns" :kind :checkbox :value :overlay?
-    :update #(assoc %1 :overlay? (boolean %2))}
-   {:id "scale" :label "Render scale" :kind :select
-    :options (cons "auto" (map str (range 100 24 -5)))
-    :value #(str (if (= :auto (:scale %)) "auto" (:scale %)))
-    :update #(state/set-scale %1 (if (= "auto" %2) :auto (js/parseInt %2 10)))}
-   {:id "threads" :label "Threads" :kind :select
-    :options (cons "auto" (map str (range 1 9)))
-    :value #(str (if (= :auto (:threads %)) "auto" (:threads %)))
-    :update #(state/set-threads %1 (if (= "auto" %2) :auto (js/parseInt %2 10)))}
-   {:id "map" :label "Map" :kind :select :options (map first maps/builtin)
-    :value :map-name
-    :update #(state/load-map %1 %2 (maps/text %2))}
-   {:id "edit-tile" :label "Wall tile" :kind :select :options editor/palette
-    :value :edit-tile
-    :update #(editor/set-edit-tile %1 %2)}
-   {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
-    :update (fn [s _] (editor/reset-map s))}
-   {:id "download-map" :label "Download map" :kind :button :effect :download}
-   {:id "edit-walls" :label "Edit walls" :title "touch the minimap to draw walls (a mouse click always does)"
-    :kind :button :pressed :edit-walls?
-    :update (fn [s _] (editor/toggle-edit-walls s))}
-   {:id "fullscreen" :label "Fullscreen (F)" :kind :button :effect :fullscreen}
-   {:id "explain-mode" :label "Explain (X)" :kind :button :pressed :explain?
-    :update (fn [s _] (explain-state/toggle-explain s))}])
+  "The page's controls: one per setting of the schema that has a
+  `:control`, then the map's and the page's own. `:value` reads the shown
+  value from the state, `:update` is the pure updater the input's value
+  goes through."
+  (into
+   (mapv setting-control (filter :control settings/settings))
+   [{:id "map" :label "Map" :kind :select :options (map first maps/builtin)
+     :value :map-name
+     :update #(state/load-map %1 %2 (maps/text %2))}
+    {:id "edit-tile" :label "Wall tile" :kind :select :options editor/palette
+     :value :edit-tile
+     :update #(editor/set-edit-tile %1 %2)}
+    {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
+     :update (fn [s _] (editor/reset-map s))}
+    {:id "download-map" :label "Download map" :kind :button :effect :download}
+    {:id "edit-walls" :label "Edit walls" :title "touch the minimap to draw walls (a mouse click always does)"
+     :kind :button :pressed :edit-walls?
+     :update (fn [s _] (editor/toggle-edit-walls s))}
+    {:id "fullscreen" :label "Fullscreen (F)" :kind :button :effect :fullscreen}
+    {:id "explain-mode" :label "Explain (X)" :kind :button :pressed :explain?
+     :update (fn [s _] (explain-state/toggle-explain s))}]))
 
 (def explain-controls
   "The explain mode's controls, shown beside the top-down view: step
@@ -113,7 +94,8 @@
     :button (el "button" (cond-> {:type "button" :id id} title (assoc :title title)) label)
     :range (el "input" {:type "range" :id id :min (str min) :step (str step)})
     :select (apply el "select" {:id id} (for [o options] (el "option" {:value o} o)))
-    :checkbox (el "input" {:type "checkbox" :id id})))
+    :checkbox (el "input" {:type "checkbox" :id id})
+    :colour (el "input" {:type "color" :id id})))
 
 (defn- input-value [^js input kind]
   (if (= kind :checkbox) (.-checked input) (.-value input)))
@@ -125,7 +107,7 @@
   [^js root cs dispatch! effects]
   (doseq [{:keys [id label kind update effect] :as c} cs]
     (let [input (input-for c)
-          event (case kind :range "input" :button "click" "change")]
+          event (case kind (:range :colour) "input" :button "click" "change")]
       (.addEventListener input event
                          (fn [_] (if effect
                                    ((get effects effect))
@@ -160,7 +142,7 @@
                                  ;; the rope's flattening about 18 ms)
                                  text (.concat text (.decode dec buf #js {:stream (< end n)}))]
                              (if (< end n)
-                               (js/Promise. (fn [ok _] (js/setTimeout #(ok (from end text)) 0)))
+                               (.then (tasks/next-task) #(from end text))
                                text))))))]
       (if (zero? n) (js/Promise.resolve "") (from 0 "")))))
 
@@ -220,24 +202,12 @@
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
   error, texels; when given, `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
-  frame. Two lines."
-  [state {:keys [fps ms cast-ms draw-ms error-px error-texels scale threads main-ms]}]
-  (str (str/join "  " (remove nil?
-                              [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
-                               (str "FOV " (js/Math.round (:fov state)) "°")
-                               (str (state/ray-count state) " rays")
-                               (name (:method state))
-                               (when (registry/param? (:method state) :step)
-                                 (let [used (state/march-step state)]
-                                   (str "step " (:step state)
-                                        (when (> used (:step state))
-                                          (str " (" (.toPrecision used 2) " for speed)")))))
-                               (name (:projection state))
-                               (if (:textures? state) "textured" "flat")
-                               (str "floor " (name (:floor state)))
-                               (when scale
-                                 (str "scale " (js/Math.round scale) "%" (when (= :auto (:scale state)) " auto")))
-                               (when threads (str threads (if (== 1 threads) " thread" " threads")))]))
+  frame. The settings' words come from their schema entries' `:hud`
+  (raycaster.settings). Two lines."
+  [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms] :as stats}]
+  (str (str/join "  " (into [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")]
+                            (keep (fn [{:keys [hud]}] (when hud (hud state stats))))
+                            settings/settings))
        "\n"
        "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
        (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))

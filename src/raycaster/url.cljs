@@ -3,18 +3,19 @@
 
       #map=maze&pos=3.5,1.5&angle=30&fov=90&rays=256&method=march&step=0.1&fog=0
 
-  Pure and driven by data: `fields` lists every setting once (its name in
+  Pure and driven by data: `fields` lists every field once (its name in
   the fragment, its kind, how to read it from the state and the clamping
   updater that writes it back); `fragment` and `restore` only walk that
-  list. Adding a setting is one line in `fields`. A fragment that does not
+  list. The settings' fields are made from the settings schema
+  (raycaster.settings: a setting's `:url`); the map, the pose and the
+  explain mode's fields are written here. A fragment that does not
   decode never breaks the page: every bad, unknown or clamped field is named
   in the message `restore` returns and the default stays for it."
   (:require [clojure.string :as str]
-            [raycaster.camera :as camera]
-            [raycaster.cast :as cast]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.player :as player]
+            [raycaster.settings :as settings]
             [raycaster.state :as state]
             [raycaster.state.explain :as explain-state]))
 
@@ -92,7 +93,10 @@
               :expected "auto or a whole number"}
    :text {:write (fn [s _] (str s))
           :read (fn [s _] s)
-          :expected "text"}})
+          :expected "text"}
+   :colour {:write (fn [rgb _] (settings/colour-hex rgb))
+            :read (fn [s _] (when (re-matches #"[0-9a-fA-F]{6}" s) (settings/parse-colour s)))
+            :expected "six hex digits RRGGBB"}})
 
 (defn- expected [f]
   (or (:expected (kinds (:kind f)))
@@ -117,28 +121,27 @@
 
 (defn- explained [s f] (when (:explain? s) (f s)))
 
-(def fields
-  "Every setting the fragment carries. Those whose `:get` gives nil (the
-  explain mode's, while it is off) are not written."
+(defn setting-field
+  "The fragment field of settings schema entry `e` (raycaster.settings):
+  its `:url` name and digits, read with its kind, set through
+  raycaster.settings/put."
+  [{k :key :keys [kind choices url]}]
+  (cond-> {:name (:name url) :kind kind :get k :set #(settings/put %1 k %2)}
+    choices (assoc :choices choices)
+    (:digits url) (assoc :digits (:digits url))))
+
+(def ^:private place-fields
+  "The map and the pose, applied first (the pose is checked on the map)."
   [{:name "map" :kind :text :get :map-name
     :check builtin-problem
     :set (fn [s v] (state/load-map s v (maps/text v)))}
    {:name "pos" :kind :pair :digits 4 :get #(get-in % [:player :pos]) :check pose-problem
     :set #(assoc-in %1 [:player :pos] %2)}
    {:name "angle" :kind :number :digits 2 :get #(get-in % [:player :angle])
-    :set #(assoc-in %1 [:player :angle] %2)}
-   {:name "fov" :kind :number :digits 2 :get :fov :set state/set-fov}
-   {:name "rays" :kind :int :get :rays :set state/set-rays}
-   {:name "method" :kind :choice :choices cast/methods :get :method :set state/set-method}
-   {:name "step" :kind :number :get :step :set state/set-step}
-   {:name "projection" :kind :choice :choices camera/projections :get :projection
-    :set state/set-projection}
-   {:name "fog" :kind :bool :get :fog? :set #(assoc %1 :fog? %2)}
-   {:name "overlay" :kind :bool :get :overlay? :set #(assoc %1 :overlay? %2)}
-   {:name "sensitivity" :kind :number :digits 3 :get :sensitivity :set state/set-sensitivity}
-   {:name "textures" :kind :bool :get :textures? :set state/set-textures}
-   {:name "floor" :kind :choice :choices state/floor-modes :get :floor :set state/set-floor}
-   ;; the explain mode: on, the explained ray (an exact origin and
+    :set #(assoc-in %1 [:player :angle] %2)}])
+
+(def ^:private explain-fields
+  [;; the explain mode: on, the explained ray (an exact origin and
    ;; direction, or a pinned column), the shown step, the zoom
    {:name "explain" :kind :bool :get #(when (:explain? %) true) :set #(assoc %1 :explain? %2)}
    {:name "ray" :kind :ray
@@ -150,9 +153,16 @@
     :set #(explain-state/explain-column %1 %2 true)}
    {:name "at" :kind :int :get (fn [s] (explained s #(get-in % [:explain :step])))
     :set (fn [s k] (if (pos? k) (assoc-in s [:explain :step] k) s))}
-   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set explain-state/set-zoom}
-   {:name "scale" :kind :auto-int :get :scale :set state/set-scale}
-   {:name "threads" :kind :auto-int :get :threads :set state/set-threads}])
+   {:name "zoom" :kind :number :digits 2 :get (fn [s] (explained s :zoom)) :set explain-state/set-zoom}])
+
+(def fields
+  "Every field the fragment carries, in the order they are applied: the
+  map and the pose, every setting of the schema that has a `:url`, the
+  explain mode's. Those whose `:get` gives nil (the explain mode's, while
+  it is off) are not written."
+  (-> place-fields
+      (into (map setting-field) (filter :url settings/settings))
+      (into explain-fields)))
 
 
 (def map-data-name

@@ -3,9 +3,10 @@
   (`raycaster.parallel`) posts it one message per frame: the frame's size,
   this worker's strip of columns, the ray data (`raycaster.render.frame/
   ray-message`), the style and the overlays, and the buffer to draw into.
-  It draws its strip with `raycaster.render.frame/draw!`, the function the
-  page and the CLI draw whole frames with, its textures generated here from
-  the same seed, and posts the strip back: the buffer itself (transferred,
+  It draws its strip with `raycaster.render.frame/draw!`, the function
+  the frame plan's executor (raycaster.render.execute) draws whole frames
+  with for the page, the CLI and the bench, its textures generated here
+  from the same seed, and posts the strip back: the buffer itself (transferred,
   no copy) or, when the buffer is a SharedArrayBuffer the page holds too,
   only that it is done. A failure is posted back as a message, never
   thrown past the handler."

@@ -8,6 +8,7 @@
             [clojure.test.check.generators :as gen]
             [clojure.test.check.properties :as prop]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
@@ -103,12 +104,16 @@
                        (or (not (:hit? g)) (> (:steps g) k))))))))))
 
 (deftest every-method-terminates-with-finite-results
+  ;; every method of the registry: a new method gets this test by registering
   (check (prop/for-all [{:keys [grid origin dir]} gen-ray
-                        method (gen/elements [:subcell :dda :march])]
-           (let [g (cast/cast-ray grid origin dir {:method method :step 0.05})]
+                        method (gen/elements registry/ids)]
+           (let [g (cast/cast-ray grid origin dir {:method method :step 0.05})
+                 w (:width grid) h (:height grid)
+                 bound (if-let [f (:max-steps (registry/method method))]
+                         (f w h 0.05)
+                         (max (cast/subcell-budget w h) (+ 2 (/ (js/Math.hypot w h) 0.05) 2)))]
              (and (js/isFinite (:length g)) (>= (:length g) 0)
-                  (<= (:steps g) (max (cast/subcell-budget (:width grid) (:height grid))
-                                      (+ 2 (/ (js/Math.hypot (:width grid) (:height grid)) 0.05) 2))))))))
+                  (<= (:steps g) bound))))))
 
 (deftest parsed-maps-keep-their-shape
   (check (prop/for-all [rows (gen/let [w (gen/choose 1 12) h (gen/choose 1 12)]

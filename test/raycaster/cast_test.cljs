@@ -149,7 +149,7 @@
         (is (not (:hit? (ray g [32.000000000000001 31.999999999999996] d m :step 0.01)))
             (str m " " d))))))
 
-;; --- issue 8: directions as given, exact decisions, the repaired seed walk ---
+;; --- directions as given, exact decisions, the repaired seed walk ---
 
 (def exact-methods [:subcell-fixed :dda])
 

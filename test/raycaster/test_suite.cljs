@@ -28,8 +28,10 @@
             [raycaster.render.overlay-test]
             [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
+            [raycaster.render.topdown-test]
             [raycaster.render.view-test]
             [raycaster.scale-test]
+            [raycaster.settings-test]
             [raycaster.share-test]
             [raycaster.stability-report-test]
             [raycaster.stability-test]
@@ -37,7 +39,6 @@
             [raycaster.state.editor-test]
             [raycaster.state.explain-test]
             [raycaster.texture-test]
-            [raycaster.topdown-test]
             [raycaster.ui-test]
             [raycaster.url-test]
             [raycaster.worker-test]))
@@ -67,8 +68,10 @@
     raycaster.render.overlay-test
     raycaster.render.palette-test
     raycaster.render.pixels-test
+    raycaster.render.topdown-test
     raycaster.render.view-test
     raycaster.scale-test
+    raycaster.settings-test
     raycaster.share-test
     raycaster.stability-report-test
     raycaster.stability-test
@@ -76,7 +79,6 @@
     raycaster.state.editor-test
     raycaster.state.explain-test
     raycaster.texture-test
-    raycaster.topdown-test
     raycaster.ui-test
     raycaster.url-test
     raycaster.worker-test])

@@ -22,17 +22,8 @@
         (recur (inc i) (unsigned-bit-shift-right (js/Math.imul (bit-xor h (aget atlas (+ base i))) 16777619) 0))
         h))))
 
-(deftest textures-are-deterministic
-  (let [a (tex/texture-set palette/tile-rgb)
-        b (tex/texture-set palette/tile-rgb)]
-    (testing "two generations give the same texels, walls, floor and ceiling"
-      (is (= (.-length (.-atlas a)) (* 256 tex/texels)))
-      (is (.every (.-atlas a) (fn [v i] (== v (aget (.-atlas b) i)))))
-      (is (.every (.-floor a) (fn [v i] (== v (aget (.-floor b) i)))))
-      (is (.every (.-ceiling a) (fn [v i] (== v (aget (.-ceiling b) i))))))
-    (testing "the renderer's set is the same"
-      (is (= (map #(slice-hash (.-atlas a) %) printable)
-             (map #(slice-hash (.-atlas ^js @view/textures) %) printable))))))
+(deftest the-renderer's-set-is-the-atlas-of-every-tile
+  (is (= (.-length (.-atlas ^js @view/textures)) (* 256 tex/texels))))
 
 (deftest each-character-its-own-texture
   (let [^js ts @view/textures

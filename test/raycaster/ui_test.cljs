@@ -37,9 +37,9 @@
     (is (= :flat (:floor (g s0))))
     (is (= :textured (:floor (g (g s0))))))
   (testing "the render style follows the switches"
-    (is (= {:fog-distance 24 :textured-walls? true :textured-floor? true :origin [1 2]}
+    (is (= {:fog-distance 24 :fog [40 42 52] :textured-walls? true :textured-floor? true :origin [1 2]}
            (state/view-style s0 [1 2])))
-    (is (= {:fog-distance nil :textured-walls? false :textured-floor? false :origin [1 2]}
+    (is (= {:fog-distance nil :fog [40 42 52] :textured-walls? false :textured-floor? false :origin [1 2]}
            (state/view-style (-> s0 state/toggle-textures state/toggle-floor (assoc :fog? false)) [1 2])))))
 
 (deftest every-option-a-control-offers-is-accepted

@@ -16,8 +16,8 @@
   (into {} (map (fn [f] [(:name f) ((:get f) s)]) url/fields)))
 
 (deftest the-defaults-spell-every-field
-  (is (= (str "map=courtyard&pos=3.5,2.5&angle=0&fov=66&rays=256&method=dda&step=0.05"
-              "&projection=fan&fog=1&overlay=0&sensitivity=0.2&textures=1&floor=textured"
+  (is (= (str "map=courtyard&pos=3.5,2.5&angle=0&fov=66&rays=256&sensitivity=0.2&method=dda&step=0.05"
+              "&projection=fan&fog=1&fogcolour=282a34&textures=1&floor=textured&overlay=0"
               "&scale=auto&threads=auto")
          (url/fragment s0))))
 

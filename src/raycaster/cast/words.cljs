@@ -2,7 +2,7 @@
   "What the explain mode's text and shapes are made of, shared by the
   casting methods' namespaces (each tells its own steps: its `:words` and
   `:shapes`) and raycaster.explain: numbers and points in words, what a cell
-  holds, and the top-down view's colours."
+  holds, and the roles of the top-down view's colours."
   (:require [raycaster.grid :as grid]))
 
 (defn fmt
@@ -33,11 +33,11 @@
         :else "empty"))
 
 (def colours
-  "The top-down view's colours, [r g b]."
-  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :rest [110 100 60]
-   :parent [90 140 255] :sub [80 240 255] :diagonal [80 240 255] :step [255 255 255]
-   :cand-x [255 120 220] :cand-y [120 255 140] :exact [60 255 60] :end [255 255 255]
-   :wall-jump [255 60 60]})
+  "The roles a step's shapes give as their `:rgb` (`(:parent colours)` is
+  `:parent`): the cast layer names what a shape is, the top-down view
+  (raycaster.render.topdown/palette) chooses its colour."
+  (into {} (map (juxt identity identity))
+        [:player :view :ray :rest :parent :sub :diagonal :step :cand-x :cand-y :exact :end :wall-jump]))
 
 (defn along
   "The point at length `l` along unit `[ux uy]` from `origin`."

@@ -60,21 +60,34 @@
                                 nil nil nil nil nil nil nil nil nil))]
     [rays cols]))
 
+(def style-fields
+  "The view style's keys a worker gets (those raycaster.render.plan/style
+  gives), each `[key js-name to-js from-js]`: how it travels in a strip
+  message; a nil value arrives as nil (fog off), except a nil colour,
+  which is left out (the view's default colour). `style-message` and `message-style` only walk this list; a new
+  style key of the plan is one line here."
+  [[:fog-distance "fog" #(if % % -1) #(when (>= % 0) %)]
+   [:fog "fogRgb" #(when % (into-array %)) #(when % (vec %))]
+   [:textured-walls? "walls" boolean boolean]
+   [:textured-floor? "floor" boolean boolean]
+   [:origin "origin" #(into-array (or % [0 0])) vec]])
+
 (defn style-message
-  "The parts of a view `style` (`raycaster.render.view/default-style`'s
-  keys, as `raycaster.state/view-style` gives them) a worker needs, as a JS
-  object: fog distance (-1 for none), the two texture switches, the origin."
-  [{:keys [fog-distance textured-walls? textured-floor? origin]}]
-  (let [[ox oy] origin]
-    #js {:fog (if fog-distance fog-distance -1)
-         :walls (boolean textured-walls?) :floor (boolean textured-floor?)
-         :ox (or ox 0) :oy (or oy 0)}))
+  "The parts of a view `style` (the frame plan's `:style`,
+  raycaster.render.plan/style) a worker needs, as a JS object: the keys of
+  `style-fields`."
+  [style]
+  (let [m #js {}]
+    (doseq [[k js-name to-js] style-fields]
+      (aset m js-name (to-js (get style k))))
+    m))
 
 (defn message-style
   "The view style of a `style-message` object `m`, its floor directions
   from RayBuffer `columns` (nil: the rays')."
   [^js m columns]
-  {:fog-distance (when (>= (.-fog m) 0) (.-fog m))
-   :textured-walls? (.-walls m) :textured-floor? (.-floor m)
-   :origin [(.-ox m) (.-oy m)]
-   :columns columns})
+  (into {:columns columns}
+        (for [[k js-name _ from-js] style-fields
+              :let [v (from-js (aget m js-name))]
+              :when (or (some? v) (not= k :fog))]
+          [k v])))

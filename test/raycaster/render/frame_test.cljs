@@ -60,7 +60,9 @@
           textures? [true false]
           floor [:textured :flat]
           fog? [true false]]
-    (let [s (-> (state/initial-state) (assoc :fog? fog? :textures? textures? :floor floor))
+    ;; a fog colour of its own: the workers must get it with the style
+    (let [s (-> (state/initial-state) (assoc :fog? fog? :textures? textures? :floor floor)
+                (state/set-fog-colour [200 10 90]))
           [rays cols] (cast-frame n w projection)
           style (assoc (state/view-style s [1.5 2.5]) :columns cols)
           marks {}

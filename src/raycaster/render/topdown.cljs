@@ -1,8 +1,9 @@
-(ns raycaster.topdown
+(ns raycaster.render.topdown
   "The explain mode's large top-down view, drawn into its own framebuffer:
   the map with its cell grid, the player, and the shapes of a scene (shaded
   rectangles, lines and points in map units) that `raycaster.explain`
-  computes. Only rasterising happens here."
+  computes, their colours named by role (`palette`). Only rasterising
+  happens here."
   (:require [raycaster.grid :as grid]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]))
@@ -36,12 +37,27 @@
 (defn- px [{:keys [scale ox]} mx] (- (* mx scale) ox))
 (defn- py [{:keys [scale oy]} my] (- (* my scale) oy))
 
-(defn- colour [[r g b]] (pixels/rgb r g b))
+(def palette
+  "The top-down view's colours, [r g b], by the role a scene's shape names
+  in its `:rgb` (raycaster.cast.words/colours: the casting methods name
+  roles, this view picks the colours)."
+  {:player [255 80 80] :view [120 110 70] :ray [250 230 120] :rest [110 100 60]
+   :parent [90 140 255] :sub [80 240 255] :diagonal [80 240 255] :step [255 255 255]
+   :cand-x [255 120 220] :cand-y [120 255 140] :exact [60 255 60] :end [255 255 255]
+   :wall-jump [255 60 60]})
+
+(defn- rgb-of
+  "A shape's `:rgb`: a role of `palette` or [r g b] itself."
+  [c]
+  (if (keyword? c) (palette c [255 255 255]) c))
+
+(defn- colour [c] (let [[r g b] (rgb-of c)] (pixels/rgb r g b)))
 
 (defn- blend-rect!
   "Mixes `[r g b]` into the pixels [x0, x1) x [y0, y1) at opacity `a`."
-  [^pixels/Framebuffer fb x0 y0 x1 y1 [r g b] a]
-  (let [w (.-width fb) px (.-pixels fb)
+  [^pixels/Framebuffer fb x0 y0 x1 y1 c a]
+  (let [[r g b] (rgb-of c)
+        w (.-width fb) px (.-pixels fb)
         x0 (max 0 (js/Math.floor x0)) y0 (max 0 (js/Math.floor y0))
         x1 (min w (js/Math.ceil x1)) y1 (min (.-height fb) (js/Math.ceil y1))
         k (- 1 a)]
@@ -91,7 +107,8 @@
 (defn draw!
   "Draws the top-down view of `grid` into framebuffer `fb` with layout `l`
   (see `layout`): floor, walls in their colours, grid lines, then the
-  `scene`'s `:rects` ({:x :y :w :h :rgb [r g b] :alpha a}, map units),
+  `scene`'s `:rects` ({:x :y :w :h :rgb :alpha a}, map units; `:rgb` a
+  role of `palette` or [r g b]),
   `:lines` ({:from [x y] :to [x y] :rgb :width}) and `:points` ({:at [x y]
   :rgb :size}, size in pixels), in that order. Returns `fb`."
   [^pixels/Framebuffer fb l grid scene]

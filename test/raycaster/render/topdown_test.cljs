@@ -1,11 +1,11 @@
-(ns raycaster.topdown-test
+(ns raycaster.render.topdown-test
   "The explain mode's top-down view: its layout, segment clipping, and the
   pixels it draws."
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]
             [raycaster.test-util :as u :refer [delta=]]
-            [raycaster.topdown :as topdown]))
+            [raycaster.render.topdown :as topdown]))
 
 (deftest layout-fits-small-maps-and-scrolls-big-ones
   (let [l (topdown/layout 200 100 u/box [2.5 2.5])]

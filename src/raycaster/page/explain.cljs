@@ -1,0 +1,64 @@
+(ns raycaster.page.explain
+  "The explain mode on the page: the explained ray's walk (recast only
+  when what it depends on changes), the top-down view drawn from it
+  (raycaster.explain's scene, raycaster.render.topdown's pixels), the step's words
+  and the panel shown or hidden."
+  (:require [raycaster.cast :as cast]
+            [raycaster.explain :as explain]
+            [raycaster.page.core :as core]
+            [raycaster.render.pixels :as pixels]
+            [raycaster.state.explain :as explain-state]
+            [raycaster.render.topdown :as topdown]))
+
+;; the explain view: the step recorder, the explained walk and its key, the
+;; top-down framebuffer, ImageData and layout, the step text's key
+(defonce explain-view (atom {:rec nil :walk nil :walk-key nil :tfb nil :timage nil :topdown nil :text-key nil}))
+
+(defn show-explain!
+  "Shows or hides the explain panel (and widens the page for it)."
+  [on?]
+  (let [^js panel (js/document.getElementById "explain")]
+    (when (= on? (.-hidden panel))
+      (set! (.-hidden panel) (not on?))
+      (.toggle (.-classList (js/document.querySelector "main")) "explaining" on?))))
+
+(defn recorder
+  "The explain mode's step recorder, made once: room for 32768 steps (a
+  march with a fine step on a big map may take more; those are counted,
+  not stored)."
+  []
+  (or (:rec @explain-view)
+      (let [r (cast/step-buffer 32768)] (swap! explain-view assoc :rec r) r)))
+
+(defn explained-walk
+  "The walk of the explained ray of state `s` for this frame's `rays`,
+  recast only when the map, the ray, the method or the step changed."
+  [s rays]
+  (let [ray (explain/ray-of s rays)
+        k [(:grid s) (:origin ray) (:dir ray) (:column ray) (:method s) (:step s)]]
+    (if (= k (:walk-key @explain-view))
+      (:walk @explain-view)
+      (let [w (explain/walk (:grid s) ray s (recorder))]
+        (swap! explain-view assoc :walk w :walk-key k)
+        w))))
+
+(defn draw-topdown!
+  "Draws the top-down view of state `s` and walk `w` (raycaster.explain)
+  at the shown step into its canvas, and keeps its layout for the pointer
+  handlers; the step's words go into #step-text."
+  [s w]
+  (let [^js canvas (js/document.getElementById "topdown")
+        [tw th] (core/fit-canvas! canvas)
+        {:keys [^pixels/Framebuffer tfb timage]} @explain-view
+        [tfb timage] (if (and tfb (= tw (.-width tfb)) (= th (.-height tfb)))
+                       [tfb timage]
+                       (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
+        k (explain-state/shown-step s)
+        note (get-in s [:explain :note])
+        l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
+    (topdown/draw! tfb l (:grid s) (explain/scene s w k))
+    (.putImageData (.getContext canvas "2d") timage 0 0)
+    (swap! explain-view assoc :tfb tfb :timage timage :topdown l)
+    (when (not= [w k note] (:text-key @explain-view))
+      (swap! explain-view assoc :text-key [w k note])
+      (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
