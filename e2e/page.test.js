@@ -745,15 +745,21 @@ async function runEngine(engine, log) {
         await tp.evaluate(() => raycaster.main.set_pose(1.5, 5.5, 340));
         await frames(tp, 2);
         const a = await state(tp);
+        // the pose of the first frame past 0.3 map units, recorded in the page
+        // (a frame walks at most 0.3: raycaster.state/tick, unit-tested), before a
+        // wall could turn the walk into a slide, however slowly the moves arrive
+        await tp.evaluate((p) => {
+          window.__walked = null;
+          const f = () => {
+            const q = raycaster.main.debug_state().pos;
+            if (Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.3) window.__walked = q; else requestAnimationFrame(f);
+          };
+          requestAnimationFrame(f);
+        }, a.pos);
         const t = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
         for (let k = 1; k <= 8; k++) { await t.move(box.x + box.w / 4, box.y + 300 - 15 * k); scrolls.push(await scrollY()); }
-        // held until it has walked (how far a frame walks is raycaster.state/tick's,
-        // unit-tested); the pose of the frame that passed 0.3 map units, before
-        // a wall could turn the walk into a slide
-        const walked = await (await tp.waitForFunction((p) => {
-          const q = raycaster.main.debug_state().pos;
-          return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.3 && q;
-        }, { timeout: 10000, polling: 'raf' }, a.pos)).jsonValue();
+        // held until it has walked
+        const walked = await (await tp.waitForFunction(() => window.__walked, { timeout: 10000 })).jsonValue();
         scrolls.push(await scrollY());
         await t.end();
         await frames(tp, 2);
