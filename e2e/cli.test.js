@@ -532,6 +532,62 @@ check('directions are walked as given: huge, subnormal, tiny next to large', () 
   assert.ok(tiny.hit && tiny.cell[0] === 2, `faces column 2, the cell before x = 3: ${tiny.cell}`);
 });
 
+// The largest map's text (raycaster.grid/max-text-bytes): a byte-order mark
+// and 4096 rows of 4096 cells ended by \r\n.
+const MAX_MAP_BYTES = 3 + 4096 * (4096 + 2);
+
+/** Writes about `mb` MB of rows of 4096 '.' to `file` quickly: one buffer of 256 rows (1 MiB and a
+ *  line ends) written again and again. */
+function bigMapFile(file, mb) {
+  const row = Buffer.from('.'.repeat(4096) + '\n');
+  const block = Buffer.alloc(256 * row.length);
+  for (let at = 0; at < block.length; at += row.length) row.copy(block, at);
+  const fd = fs.openSync(file, 'w');
+  try { for (let i = 0; i < mb; i++) fs.writeSync(fd, block); } finally { fs.closeSync(fd); }
+}
+
+/** `cli` under /usr/bin/time -v: {status, stdout, stderr (the CLI's, time's report removed), peakRssMB}. */
+function timedCli(args) {
+  const r = spawnSync('/usr/bin/time', ['-v', process.execPath, cliScript, ...args],
+                      { cwd: root, input: '', encoding: 'utf8', timeout: 120000 });
+  if (r.error) throw r.error;
+  const at = r.stderr.search(/(Command exited with non-zero status \d+\n)?\tCommand being timed:/);
+  const rss = /Maximum resident set size \(kbytes\): (\d+)/.exec(r.stderr);
+  return { status: r.status, stdout: r.stdout, stderr: at >= 0 ? r.stderr.slice(0, at) : r.stderr,
+           peakRssMB: rss ? Number(rss[1]) / 1024 : NaN };
+}
+
+check('a map file larger than the largest map is refused after reading its bound, not whole: 300 MB and 20 MB', (t) => {
+  if (!fs.existsSync('/usr/bin/time')) { t.skip('needs /usr/bin/time (GNU time)'); return; }
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'raycaster-cli-big-'));
+  try {
+    const results = [];
+    for (const mb of [20, 300]) {
+      const file = path.join(dir, `big-${mb}.txt`);
+      bigMapFile(file, mb);
+      for (const command of ['cast', 'render']) {
+        const r = timedCli([command, '--map', file, ...(command === 'render' ? ['--out', path.join(dir, 'x.png')] : [])]);
+        const what = `${command} on ${mb} MB`;
+        assert.equal(r.status, 2, `exit code for ${what}: ${r.status} (${r.stderr})`);
+        assert.equal(r.stdout, '', `no stdout for ${what}`);
+        assert.match(r.stderr, /^[^\n]+\n$/, `one stderr line for ${what}: ${JSON.stringify(r.stderr.slice(0, 300))}`);
+        const m = new RegExp(`^${command}: --map: "[^"]*big-${mb}\\.txt"(\\.\\.\\. \\(\\d+ characters\\))? is larger than the largest map ` +
+                             `\\(4096x4096 cells: at most ${MAX_MAP_BYTES} bytes\\); refused after reading (\\d+) bytes$`).exec(r.stderr.trimEnd());
+        assert.ok(m, `message for ${what}: ${r.stderr}`);
+        // what it read: one byte past the bound, whatever the file's size
+        assert.equal(Number(m[2]), MAX_MAP_BYTES + 1, `bytes read for ${what}`);
+        results.push({ what, peakRssMB: r.peakRssMB });
+      }
+      fs.rmSync(file);
+    }
+    console.log(`# peak RSS of a refused map file (/usr/bin/time -v): ${results.map((r) => `${r.what} ${r.peakRssMB.toFixed(0)} MB`).join(', ')}`);
+    // a generous bound: a process that read the 300 MB file whole would
+    // hold at least the file
+    for (const r of results) assert.ok(r.peakRssMB < 300, `${r.what}: peak RSS ${r.peakRssMB.toFixed(0)} MB`);
+    assert.ok(!fs.existsSync(path.join(dir, 'x.png')), 'no PNG written');
+  } finally { fs.rmSync(dir, { recursive: true, force: true }); }
+});
+
 check('bad input: exit 2, one line on stderr, nothing on stdout', async () => {
   // three commands at a time (each is a Node start-up and a bundle load,
   // most of a case's time); the results are checked in the cases' order

@@ -19,6 +19,7 @@ const { serve } = require('../script/serve');
 const { launch, engines, downloadDir } = require('../script/browser');
 const { hostileProblems } = require('./hostile');
 const { productChecks } = require('./product');
+const { hostileLinkChecks } = require('./hostile_link');
 
 const root = path.join(__dirname, '..');
 // Firefox runs every check but these, the stated subset issue 19 allows
@@ -959,6 +960,7 @@ async function runEngine(engine) {
     });
 
     await productChecks({ browser, url, check, frames, state, sleep, assert });
+    await hostileLinkChecks({ browser, url, check, frames, state, assert });
 
     await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
       const p = await hostileProblems(server.address().port);

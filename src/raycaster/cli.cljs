@@ -237,16 +237,45 @@ options:
 ;; ---------------------------------------------------------------------------
 ;; Maps
 
+(def ^:private read-chunk
+  "Bytes of a map file read at a time."
+  (* 64 1024))
+
+(defn- read-bounded
+  "The bytes (a Buffer) of the file at `path`, but at most `limit` + 1 of
+  them: read `read-chunk` bytes at a time through a file descriptor, so a
+  file longer than `limit` bytes gives `limit` + 1 bytes, whatever its
+  size, and is never read whole. Throws as fs does (ENOENT, EISDIR, ...)."
+  [path limit]
+  (let [fd (.openSync fs path "r")]
+    (try
+      (loop [parts #js [] total 0]
+        (let [want (min read-chunk (- (inc limit) total))
+              ^js buf (when (pos? want) (js/Buffer.allocUnsafe want))
+              k (if buf (.readSync fs fd buf 0 want nil) 0)]
+          (if (zero? k)
+            (js/Buffer.concat parts total)
+            ;; deliberate mutation: collecting the chunks read
+            (do (.push parts (.subarray buf 0 k))
+                (recur parts (+ total k))))))
+      (finally (.closeSync fs fd)))))
+
 (defn load-map
-  "The grid of `--map` value `spec`: a file path, else a built-in map name."
+  "The grid of `--map` value `spec`: a file path, else a built-in map name.
+  A file longer than the largest map's text (grid/max-text-bytes) is
+  refused once that many bytes and one more are read."
   [spec]
-  (let [text (try (.readFileSync fs spec "utf8")
-                  (catch :default e
-                    (or (when (= "ENOENT" (.-code ^js e)) (maps/text spec))
-                        (fail (str "--map: cannot read " (quoted spec) " ("
-                                   (one-line (.-message ^js e)) "); built-in maps: "
-                                   builtin-names)))))]
-    (try (grid/parse text spec)
+  (let [^js bs (try (read-bounded spec grid/max-text-bytes)
+                    (catch :default e
+                      (or (when (= "ENOENT" (.-code ^js e)) (some-> (maps/text spec) js/Buffer.from))
+                          (fail (str "--map: cannot read " (quoted spec) " ("
+                                     (one-line (.-message ^js e)) "); built-in maps: "
+                                     builtin-names)))))
+        n (.-length bs)]
+    (when (> n grid/max-text-bytes)
+      (fail (str "--map: " (quoted spec) " is larger than the largest map (" grid/max-size "x" grid/max-size
+                 " cells: at most " grid/max-text-bytes " bytes); refused after reading " n " bytes")))
+    (try (grid/parse (.toString bs "utf8") spec)
          (catch ExceptionInfo e (fail (one-line (ex-message e)))))))
 
 ;; ---------------------------------------------------------------------------

@@ -16,6 +16,14 @@
   "Largest width or height a map may have, in cells."
   4096)
 
+(def max-text-bytes
+  "The most bytes of text a map of at most `max-size` x `max-size` cells
+  can take: a UTF-8 byte-order mark (3 bytes) and `max-size` rows of
+  `max-size` cells, each ended by \\r\\n (2 bytes). Readers of untrusted
+  text (a link's map, a map file) stop past it: whatever follows cannot
+  make a map the parser accepts, bar empty lines at the end."
+  (+ 3 (* max-size (+ max-size 2))))
+
 (def empty-code 0)
 
 (defn- parse-error

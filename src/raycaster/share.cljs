@@ -4,7 +4,12 @@
   5, no padding), so an uploaded or edited map travels in the URL
   fragment. Both directions are asynchronous (they return promises) and
   run off the frame: the page asks for an encoding and writes the link
-  once it is there (raycaster.main/write-url!).")
+  once it is there (raycaster.main/write-url!).
+
+  A link is untrusted: `decode` refuses a text longer than the page ever
+  writes before inflating it, and stops inflating once the bytes pass the
+  largest map the page accepts, so no link makes the page hold more."
+  (:require [raycaster.grid :as grid]))
 
 (def max-link-chars
   "The longest encoded map a link carries, characters of base64url (about
@@ -41,18 +46,6 @@
       ;; deliberate mutation: filling the fresh array
       (dotimes [i (.-length bin)] (aset out i (.charCodeAt bin i)))
       out)))
-
-(defn- through
-  "A promise of the bytes of Uint8Array `bs` piped through transform
-  stream `ts`."
-  [^js bs ^js ts]
-  (let [^js w (.getWriter (.-writable ts))
-        ignore (fn [_] nil)]
-    ;; a bad input fails the read side below; the write side's promises
-    ;; fail with it and are only caught here (else: unhandled rejections)
-    (.catch (.write w bs) ignore)
-    (.catch (.close w) ignore)
-    (-> (js/Response. (.-readable ts)) (.arrayBuffer) (.then #(js/Uint8Array. %)))))
 
 (defn supported?
   "True when this browser (or Node) has CompressionStream with raw DEFLATE."
@@ -133,13 +126,143 @@
               [(.subarray text i end) end]))))
       limit))))
 
-(defn decode
-  "A promise of the map text encoded by `encode` in `s`; it rejects with an
-  error saying what is wrong when `s` is not base64url or not raw DEFLATE
-  of UTF-8 text."
+(def max-map-bytes
+  "The most bytes `decode` inflates before it gives up: the largest map
+  text the page accepts (raycaster.grid/max-text-bytes)."
+  grid/max-text-bytes)
+
+(def ^:private inflate-piece
+  "Compressed bytes handed to the decompressor at a time. The decompressor
+  runs a piece when the reader asks for more, so at most one piece's output
+  is inflated past what `decode` has read: DEFLATE inflates at most about
+  1032:1 (a 258-byte match in two bits, RFC 1951 section 3.2.5), so about
+  1 MiB a piece."
+  1024)
+
+(def max-inflate-overshoot
+  "An upper bound on the bytes `decode` reads past `max-map-bytes` before
+  it stops (one read of the decompressor's output, itself at most one
+  piece's inflation): 1032 bytes per compressed byte of `inflate-piece`."
+  (* 1032 inflate-piece))
+
+(def ^:private yield-bytes
+  "Inflated bytes `decode` reads between two tasks (a setTimeout between
+  them), so the page draws frames while a big map decompresses."
+  (* 512 1024))
+
+(defonce ^:private last-stats
+  ;; what the last `decode` did, for `last-decode` (tests read it)
+  (atom nil))
+
+(defn ^:export last-decode
+  "What the last `decode` did, as JS {chars, inflated, outcome}: the
+  characters of its text, the inflated bytes it read from the
+  decompressor, and how it ended (\"ok\", \"too-long\", \"empty\",
+  \"not-base64url\", \"not-deflate\", \"cut\", \"not-utf8\", \"too-big\"),
+  or null before the first; `outcome` is \"reading\" while it runs."
+  []
+  (clj->js @last-stats))
+
+(defn- base64url-problem
+  "Why text `s` is not base64url, or nil when it is: its first character
+  that is not one (quoted, with its place) or a length no base64 text has."
   [s]
-  (if-let [bs (base64url->bytes s)]
-    (-> (through bs (js/DecompressionStream. "deflate-raw"))
-        (.then #(.decode (js/TextDecoder. "utf-8" #js {:fatal true}) %))
-        (.catch (fn [_] (js/Promise.reject (js/Error. "not a compressed map (the link is cut or altered)")))))
-    (js/Promise.reject (js/Error. "not base64url text (the link is cut or altered)"))))
+  (let [i (.search s #"[^A-Za-z0-9_-]")]
+    (cond
+      (>= i 0) (str "not base64url: " (js/JSON.stringify (.charAt s i)) " at character " (inc i)
+                    " (the link is altered)")
+      (= 1 (mod (count s) 4)) (str "not base64url: no base64 text is " (count s)
+                                   " characters long (the link is cut or altered)"))))
+
+(defn decode
+  "A promise of the map text encoded by `encode` in `s`. It rejects, with
+  an `ex-info` whose message says what is wrong in a line and whose data
+  has `:problem` (a string, as `last-decode`'s outcome) and `:inflated`,
+  when `s` is longer than `max-chars` characters (default
+  `max-link-chars`; then nothing is decoded), empty, not base64url, not
+  raw DEFLATE, cut short, not UTF-8 text, or when it inflates past
+  `max-bytes` bytes (default `max-map-bytes`): the decompressor is then
+  cancelled, having inflated at most `max-inflate-overshoot` bytes more.
+  The compressed bytes go to the decompressor `inflate-piece` at a time
+  and are inflated only as they are read; the reader yields a task every
+  `yield-bytes`, so frames go on."
+  ([s] (decode s {}))
+  ([s {:keys [max-chars max-bytes] :or {max-chars max-link-chars max-bytes max-map-bytes}}]
+   (let [n (count s)
+         stats! (fn [outcome inflated] (reset! last-stats {:chars n :inflated inflated :outcome outcome}))
+         fail (fn [problem inflated msg]
+                (stats! problem inflated)
+                (js/Promise.reject (ex-info msg {:problem problem :inflated inflated})))
+         ignore (fn [_] nil)]
+     (stats! "reading" 0)
+     (cond
+       (not (string? s)) (fail "not-base64url" 0 "not base64url: no text")
+       (> n max-chars) (fail "too-long" 0 (str n " characters, longer than any link the page writes ("
+                                               max-chars "): not decompressed"))
+       (zero? n) (fail "empty" 0 "empty: no map in it (the link is cut)")
+       :else
+       (if-let [p (base64url-problem s)]
+         (fail "not-base64url" 0 p)
+         (let [^js bs (base64url->bytes s)
+               ^js ds (js/DecompressionStream. "deflate-raw")
+               ^js w (.getWriter (.-writable ds))
+               ^js r (.getReader (.-readable ds))
+               ;; every piece is queued at once (they are at most
+               ;; `max-chars` of text); the stream transforms one only when
+               ;; the reader below has taken the output of the one before.
+               ;; Each write's promise says whether its piece inflated: a
+               ;; failure after all did is a stream that ends early
+               writes (loop [i 0 acc #js []]
+                        (if (< i (.-length bs))
+                          (do (.push acc (.then (.write w (.subarray bs i (+ i inflate-piece)))
+                                                (constantly true) (constantly false)))
+                              (recur (+ i inflate-piece) acc))
+                          acc))
+               _ (.catch (.close w) ignore)
+               ^js text-decoder (js/TextDecoder. "utf-8" #js {:fatal true})
+               parts #js []
+               stop! (fn [] (.catch (.cancel r) ignore))
+               not-utf8 "the map in it is not UTF-8 text (the link is altered)"]
+           (letfn [(step [inflated since]
+                     (-> (.read r)
+                         (.then
+                          (fn [^js res]
+                            (if (.-done res)
+                              (if-let [tail (try (.decode text-decoder) (catch :default _ nil))]
+                                (do (stats! "ok" inflated)
+                                    (.push parts tail)
+                                    (.join parts ""))
+                                (fail "not-utf8" inflated not-utf8))
+                              (let [^js v (.-value res)
+                                    k (.-length v)
+                                    inflated (+ inflated k)]
+                                (if (> inflated max-bytes)
+                                  (do (stop!)
+                                      (fail "too-big" inflated
+                                            (str "the link's map is larger than " grid/max-size "x" grid/max-size
+                                                 " cells (more than " max-bytes " bytes once decompressed)")))
+                                  (if-let [t (try (.decode text-decoder v #js {:stream true})
+                                                  (catch :default _ nil))]
+                                    (do (.push parts t)
+                                        (if (>= (+ since k) yield-bytes)
+                                          (js/Promise. (fn [resolve] (js/setTimeout #(resolve (step inflated 0)) 0)))
+                                          (step inflated (+ since k))))
+                                    (do (stop!) (fail "not-utf8" inflated not-utf8)))))))
+                          ;; the stream failed: bad data in a piece, or none
+                          ;; left where the compressed map goes on. In the
+                          ;; browsers a piece's write fails when its data is
+                          ;; bad, and only the close when the data ends early
+                          ;; (the Streams standard's transform and flush);
+                          ;; Node's writes succeed once queued, but its error
+                          ;; is zlib's, whose code says which (Z_BUF_ERROR:
+                          ;; more input was needed)
+                          (fn [^js e]
+                            (-> (js/Promise.all writes)
+                                (.then (fn [oks]
+                                         (if (if-let [code (when (some? e) (.-code e))]
+                                               (= "Z_BUF_ERROR" code)
+                                               (.every oks #(true? %)))
+                                           (fail "cut" inflated "the compressed map ends early (the link is cut)")
+                                           (fail "not-deflate" inflated
+                                                 "not DEFLATE-compressed data (the link is altered)")))))))))]
+             (step 0 0))))))))

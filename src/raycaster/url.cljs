@@ -208,6 +208,20 @@
             {:pairs [] :problems []}
             (remove str/blank? (str/split s #"&")))))
 
+(defn- without-source
+  "Error text `e` of a field whose value `v` named the source (a map's
+  parse error, `v:line:column: problem`) said once: the problem's label
+  already names the value, so its place reads `line L, column C: problem`;
+  other mentions of `v` are cut to `quote-limit` characters."
+  [e v]
+  (let [e (str e) v (str v) prefix (str v ":")]
+    (if (str/starts-with? e prefix)
+      (let [rest (subs e (count prefix))]
+        (if-let [[_ line column problem] (re-matches #"(\d+):(\d+): ([^\n]*)" rest)]
+          (str "line " line ", column " column ": " problem)
+          (str/trim rest)))
+      (str/replace e v (clip v)))))
+
 (defn- apply-field
   "[state problems] after applying text `v` of field `f`."
   [[s problems] f v]
@@ -221,7 +235,7 @@
         (let [s' ((:set f) s x)
               got ((:get f) s')]
           (cond
-            (:error s') [s (conj problems (str label ": " (str/replace (:error s') (str v) (clip v))))]
+            (:error s') [s (conj problems (str label ": " (without-source (:error s') v)))]
             (and (some? got) (not= (write got f) (write x f)))
             [s' (conj problems (str label ": out of range, using " (clip (write got f))))]
             :else [s' problems]))))))
@@ -252,7 +266,9 @@
   in a wall); those keep `base`'s value. An empty fragment gives `base`.
   `opts`: `:map-text`, the text the fragment's `mapz` decoded to (the
   caller decodes it, raycaster.share/decode is asynchronous), or
-  `:map-problem`, why it did not decode; `:resolve-map`, see `map-field`."
+  `:map-problem`, why it did not decode: then that is the one problem
+  said of the map, and `map`, `pos` and `angle` (which belong to the map
+  that did not come) are not applied; `:resolve-map`, see `map-field`."
   ([base s] (restore base s fields {}))
   ([base s fields] (restore base s fields {}))
   ([base s fields {:keys [map-text map-problem resolve-map]}]
@@ -272,8 +288,9 @@
                       (cond-> map-problem
                         (conj (str map-data-name "=" (clip (second (last (by-name map-data-name))))
                                    ": " map-problem))))]
-     (let [[s problems] (reduce (fn [acc f]
-                                  (if-let [[_ v] (last (by-name (:name f)))]
+     (let [skipped (if map-problem #{"map" "pos" "angle"} #{})
+           [s problems] (reduce (fn [acc f]
+                                  (if-let [[_ v] (when-not (skipped (:name f)) (last (by-name (:name f))))]
                                     (apply-field acc f v)
                                     acc))
                                 [base problems] fields)]

@@ -32,13 +32,100 @@
                      (is (re-matches #"[A-Za-z0-9_-]+" s))
                      (is (< (count s) (count text)) "compressed is shorter")
                      (share/decode s)))
-            (.then (fn [t] (is (= text t))))
-            (.then (fn [_] (share/decode "not!base64")))
-            (.then (fn [_] (is false "bad text decoded"))
-                   (fn [e] (is (re-find #"not base64url" (ex-message e)))))
-            (.then (fn [_] (share/decode "AAAA")))
-            (.then (fn [_] (is false "bytes that are not deflate decoded"))
-                   (fn [e] (is (re-find #"not a compressed map" (ex-message e)))))
+            (.then (fn [t]
+                     (is (= text t))
+                     (let [st (share/last-decode)]
+                       (is (= "ok" (.-outcome st)))
+                       (is (= (count text) (.-inflated st)) "the bytes inflated are counted (the maze is ASCII)"))))
+            (.catch (fn [e] (is false (str e))))
+            (.finally done))))))
+
+(defn- refusal
+  "A promise of [problem message inflated] of `(share/decode s opts)`'s
+  rejection, or of [:decoded text] when it decodes."
+  ([s] (refusal s {}))
+  ([s opts]
+   (-> (share/decode s opts)
+       (.then (fn [t] [:decoded t])
+              (fn [e] [(:problem (ex-data e)) (ex-message e) (:inflated (ex-data e))])))))
+
+(deftest each-bad-link-says-what-is-wrong
+  (if-not (share/supported?)
+    (is false "CompressionStream with deflate-raw is missing")
+    (async done
+      (-> (js/Promise.all
+           #js [(refusal (.repeat "A" (inc share/max-link-chars)))
+                (refusal "")
+                (refusal "not!base64")
+                (refusal "AAAAA")
+                ;; the compressed map less its last 3 bytes: the stream
+                ;; ends early
+                (-> (share/encode "#@.#\n#..#\n####") (.then #(refusal (subs % 0 (- (count %) 4)))))
+                ;; the first block's type set to 3, which RFC 1951 reserves
+                (-> (share/encode "#@.#\n#..#\n####")
+                    (.then (fn [s] (let [bs (share/base64url->bytes s)]
+                                     (aset bs 0 (bit-or (aget bs 0) 6))
+                                     (refusal (share/bytes->base64url bs))))))
+                ;; "#@" then 0xFF 0xFE: no UTF-8 text has those bytes
+                (-> (share/encode (js/Uint8Array. #js [35 64 255 254 10])) (.then refusal))
+                ;; a multi-byte sequence cut at the end
+                (-> (share/encode (js/Uint8Array. #js [35 64 46 0xE2 0x82])) (.then refusal))])
+          (.then (fn [results]
+                   (let [[too-long empty bad-char bad-length cut altered not-utf8 cut-utf8] (vec results)]
+                     (is (= ["too-long" (str (inc share/max-link-chars) " characters, longer than any link the page writes ("
+                                             share/max-link-chars "): not decompressed") 0]
+                            too-long))
+                     (is (= ["empty" "empty: no map in it (the link is cut)" 0] empty))
+                     (is (= ["not-base64url" "not base64url: \"!\" at character 4 (the link is altered)" 0] bad-char))
+                     (is (= ["not-base64url" "not base64url: no base64 text is 5 characters long (the link is cut or altered)" 0]
+                            bad-length))
+                     (is (= ["cut" "the compressed map ends early (the link is cut)"] (take 2 cut)) (pr-str cut))
+                     (is (= ["not-deflate" "not DEFLATE-compressed data (the link is altered)"] (take 2 altered))
+                         (pr-str altered))
+                     (is (= ["not-utf8" "the map in it is not UTF-8 text (the link is altered)"] (take 2 not-utf8))
+                         (pr-str not-utf8))
+                     (is (= "not-utf8" (first cut-utf8)) (pr-str cut-utf8))
+                     (doseq [[_ m] results]
+                       (is (not (re-find #"[\r\n]" m)) "one line")
+                       (is (< (count m) 160) m)))))
+          (.catch (fn [e] (is false (str e))))
+          (.finally done)))))
+
+(deftest decoding-stops-past-the-largest-map
+  (if-not (share/supported?)
+    (is false "CompressionStream with deflate-raw is missing")
+    (async done
+      (let [;; the largest map's text: a byte-order mark, then 4096 rows of
+            ;; 4096 cells ended by \r\n
+            row (str (.repeat "." grid/max-size) "\r\n")
+            largest (str "\uFEFF" (.repeat row grid/max-size))
+            no-link-limit {:max-chars js/Infinity}]
+        (is (= grid/max-text-bytes share/max-map-bytes (.-length (.encode (js/TextEncoder.) largest))))
+        (-> (share/encode largest)
+            (.then #(refusal % no-link-limit))
+            (.then (fn [[what text]]
+                     (is (= :decoded what) "the largest map's text decodes")
+                     (is (= (dec (count largest)) (count text)) "all of it, less the byte-order mark the decoder drops")
+                     (is (= grid/max-text-bytes (.-inflated (share/last-decode))))
+                     (share/encode (str largest "."))))
+            (.then #(refusal % no-link-limit))
+            (.then (fn [[problem msg inflated]]
+                     (is (= "too-big" problem) "one byte more is refused")
+                     (is (= (str "the link's map is larger than 4096x4096 cells (more than "
+                                 grid/max-text-bytes " bytes once decompressed)")
+                            msg))
+                     (is (< grid/max-text-bytes inflated (+ grid/max-text-bytes share/max-inflate-overshoot 1)))
+                     (is (= {:outcome "too-big" :inflated inflated}
+                            {:outcome (.-outcome (share/last-decode)) :inflated (.-inflated (share/last-decode))}))
+                     ;; 10 MB of rows 5,000 cells wide, and a bound of
+                     ;; 100,000 bytes: the decompressor stops past it
+                     (share/encode (.repeat (str (.repeat "." 5000) "\n") 2000))))
+            (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
+            (.then (fn [[problem _ inflated]]
+                     (is (= "too-big" problem))
+                     (is (< 100000 inflated (+ 100000 share/max-inflate-overshoot 1))
+                         (str inflated " bytes inflated for a 100,000-byte bound"))))
+            (.catch (fn [e] (is false (str e))))
             (.finally done))))))
 
 (deftest a-long-text-is-compressed-in-pieces

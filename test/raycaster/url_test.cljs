@@ -132,10 +132,27 @@
     (testing "the mapz text is read back"
       (is (= "ENCODED" (url/map-data f)))
       (is (nil? (url/map-data (url/fragment s0)))))
-    (testing "without the decoded text the name alone is not a built-in map: a problem, defaults kept"
-      (let [{s' :state :keys [problems]} (url/restore s0 f url/fields {:map-problem "not a compressed map"})]
+    (testing "without the decoded text: that one problem, the map and its pose keep their defaults"
+      (let [{s' :state :keys [problems]} (url/restore s0 f url/fields {:map-problem "not DEFLATE-compressed data"})]
         (is (= "courtyard" (:map-name s')))
-        (is (some #(str/starts-with? % "mapz=ENCODED: not a compressed map") problems) (pr-str problems))))
+        (is (= (:player s0) (:player s')) "the pose of the map that did not come is not applied")
+        (is (= ["mapz=ENCODED: not DEFLATE-compressed data"] problems))
+        (is (= "Link: mapz=ENCODED: not DEFLATE-compressed data (defaults used for those)" (url/message problems)))))
+    (testing "a long mapz is quoted to 40 characters"
+      (let [m (url/message (:problems (url/restore s0 (str "map=x&mapz=" (.repeat "Q" 100000)) url/fields
+                                                   {:map-problem "100000 characters, too long"})))]
+        (is (= (str "Link: mapz=" (.repeat "Q" 40) "...: 100000 characters, too long (defaults used for those)") m))))
+    (testing "a map error names its source once, with its line and column"
+      (doseq [[what fragment map-text expected]
+              [["4,097 rows, no map name" "mapz=E" (str/join "\n" (repeat 4097 "#"))
+                "map=shared map: line 4097, column 1: the map has more than 4096 rows"]
+               ["a ragged row of a named map" "map=my%20upload.txt&mapz=E" "#####\n#@.#\n#####"
+                "map=my upload.txt: line 2, column 5: ragged row: 4 columns, expected 5 like line 1"]
+               ["a byte that is not a tile" "map=m&mapz=E" "####\n#@\u00e9#\n####"
+                "map=m: line 2, column 3: character U+00E9 is not a tile (use printable ASCII)"]]]
+        (let [{:keys [problems]} (url/restore s0 fragment url/fields {:map-text map-text})]
+          (is (= [expected] problems) what)
+          (is (= (str "Link: " expected " (defaults used for those)") (url/message problems)) what))))
     (testing "mapz without map: a shared map"
       (is (= "shared map" (:map-name (:state (url/restore s0 "mapz=E" url/fields {:map-text text}))))))))
 
