@@ -571,11 +571,11 @@ check('a map file larger than the largest map is refused after reading its bound
         assert.equal(r.status, 2, `exit code for ${what}: ${r.status} (${r.stderr})`);
         assert.equal(r.stdout, '', `no stdout for ${what}`);
         assert.match(r.stderr, /^[^\n]+\n$/, `one stderr line for ${what}: ${JSON.stringify(r.stderr.slice(0, 300))}`);
-        const m = new RegExp(`^${command}: --map: "[^"]*big-${mb}\\.txt"(\\.\\.\\. \\(\\d+ characters\\))? is larger than the largest map ` +
+        const m = new RegExp(`^${command}: ${file.replace(/[.\\/]/g, '\\$&')}: larger than the largest map ` +
                              `\\(4096x4096 cells: at most ${MAX_MAP_BYTES} bytes\\); refused after reading (\\d+) bytes$`).exec(r.stderr.trimEnd());
         assert.ok(m, `message for ${what}: ${r.stderr}`);
         // what it read: one byte past the bound, whatever the file's size
-        assert.equal(Number(m[2]), MAX_MAP_BYTES + 1, `bytes read for ${what}`);
+        assert.equal(Number(m[1]), MAX_MAP_BYTES + 1, `bytes read for ${what}`);
         results.push({ what, peakRssMB: r.peakRssMB });
       }
       fs.rmSync(file);

@@ -68,6 +68,15 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
       // an engine may refuse a URL this long (Firefox's limit is 1 MB of
       // URL): then the page never sees the link
       const set = await page.evaluate((f) => {
+        // the longest gap between animation frames from here to the message
+        // (printed, not asserted: it is this machine's load as much as the page's)
+        window.__gaps = { max: 0, on: true };
+        let last = performance.now();
+        const tick = (t) => {
+          window.__gaps.max = Math.max(window.__gaps.max, t - last); last = t;
+          if (window.__gaps.on) requestAnimationFrame(tick);
+        };
+        requestAnimationFrame(tick);
         try { location.hash = f; } catch (e) { return { refused: String(e && e.message || e) }; }
         return { length: location.hash.length };
       }, `${extra}mapz=${mapz}`);
@@ -82,11 +91,12 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
       }, { timeout: 20000, polling: 50 });
       const s = await state(page);
       const decoded = await page.evaluate(() => raycaster.share.last_decode());
+      const maxGapMs = await page.evaluate(() => { window.__gaps.on = false; return window.__gaps.max; });
       await frames(page, 5);
       const f1 = (await state(page)).frames;
       const heapAfter = await heapMB(page);
       const text = await page.$eval('#error', (e) => (e.hidden ? null : e.textContent));
-      return { error: s.error, shown: text, map: s.map, decoded, framesBefore: f0, framesAfter: f1, heapBefore, heapAfter, hashLength: set.length };
+      return { error: s.error, shown: text, map: s.map, decoded, framesBefore: f0, framesAfter: f1, heapBefore, heapAfter, hashLength: set.length, maxGapMs };
     } finally { await page.close(); }
   };
 
@@ -123,7 +133,8 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
         return;
       }
       console.log(`       ${mapz.length}-character mapz (${(inflated / 1e6).toFixed(0)} MB of rows 5000 cells wide once inflated; ` +
-                  `location.hash ${r.hashLength} characters): inflated ${r.decoded.inflated} bytes; ${heapLine(r)}; "${r.error}"`);
+                  `location.hash ${r.hashLength} characters): inflated ${r.decoded.inflated} bytes; ${heapLine(r)}; ` +
+                  `longest frame gap ${r.maxGapMs.toFixed(0)} ms; "${r.error}"`);
       checkLine(r, what);
       // the page may not have taken the whole fragment (an engine's URL
       // limit): whatever it took is refused by its length
@@ -143,7 +154,7 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
       `the bomb is ${mapz.length} characters for ${inflated} bytes`);
     const r = await tryLink(mapz);
     console.log(`       ${mapz.length}-character mapz (${(inflated / 1e6).toFixed(1)} MB once inflated): inflated ${r.decoded.inflated} bytes ` +
-                `(bound ${MAX_MAP_BYTES}); ${heapLine(r)}; "${r.error}"`);
+                `(bound ${MAX_MAP_BYTES}); ${heapLine(r)}; longest frame gap ${r.maxGapMs.toFixed(0)} ms; "${r.error}"`);
     checkLine(r, 'the bomb');
     assert(r.decoded.outcome === 'too-big', `the decoder's outcome is ${r.decoded.outcome}`);
     assert(r.decoded.inflated > MAX_MAP_BYTES && r.decoded.inflated <= MAX_MAP_BYTES + MAX_OVERSHOOT,

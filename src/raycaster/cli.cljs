@@ -273,7 +273,8 @@ options:
                                      builtin-names)))))
         n (.-length bs)]
     (when (> n grid/max-text-bytes)
-      (fail (str "--map: " (quoted spec) " is larger than the largest map (" grid/max-size "x" grid/max-size
+      ;; named as a parse error names it (`FILE:LINE:COLUMN: problem`)
+      (fail (str spec ": larger than the largest map (" grid/max-size "x" grid/max-size
                  " cells: at most " grid/max-text-bytes " bytes); refused after reading " n " bytes")))
     (try (grid/parse (.toString bs "utf8") spec)
          (catch ExceptionInfo e (fail (one-line (ex-message e)))))))

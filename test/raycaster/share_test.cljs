@@ -117,9 +117,9 @@
                      (is (< grid/max-text-bytes inflated (+ grid/max-text-bytes share/max-inflate-overshoot 1)))
                      (is (= {:outcome "too-big" :inflated inflated}
                             {:outcome (.-outcome (share/last-decode)) :inflated (.-inflated (share/last-decode))}))
-                     ;; 10 MB of rows 5,000 cells wide, and a bound of
+                     ;; 1 MB of rows 5,000 cells wide, and a bound of
                      ;; 100,000 bytes: the decompressor stops past it
-                     (share/encode (.repeat (str (.repeat "." 5000) "\n") 2000))))
+                     (share/encode (.repeat (str (.repeat "." 5000) "\n") 200))))
             (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
             (.then (fn [[problem _ inflated]]
                      (is (= "too-big" problem))
