@@ -34,6 +34,9 @@ function repeatedRows(width, rows, rowsPerSegment) {
   return { bytes: Buffer.concat([...Array(n).fill(seg), Buffer.from([3, 0])]), inflated: n * unit.length };
 }
 
+// Each check opens its own page (10-20 s on a loaded host, Firefox the
+// slower): the checks' time limits (60-120 s) catch a hang, not a speed.
+
 async function hostileLinkChecks({ browser, url, check, frames, state, assert }) {
   const open = async () => {
     const page = await browser.newPage();
@@ -56,48 +59,55 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
     } catch (_) { return null; } finally { await cdp.detach().catch(() => {}); }
   };
 
-  /** Opens a page, measures its heap, sets the fragment to `mapz=<mapz>`
-   *  (and `extra`), waits for the link's message; returns it, the decoder's
-   *  count, the frames drawn around it and the heap before and after. */
+  /** On `page`, sets the fragment to `mapz=<mapz>` (after `extra`), waits
+   *  for the link's message (one other than the page shows now); returns
+   *  it, the decoder's count, the frames drawn around it and (Chromium) the
+   *  heap before and after. */
+  const linkOn = async (page, mapz, extra = '') => {
+    await frames(page, 3);
+    const heapBefore = await heapMB(page);
+    const s0 = await state(page);
+    const f0 = s0.frames;
+    // an engine may refuse a URL this long (Firefox's limit is 1 MB of
+    // URL): then the page never sees the link
+    const set = await page.evaluate((f) => {
+      // the longest gap between animation frames from here to the message
+      // (printed, not asserted: it is this machine's load as much as the page's)
+      window.__gaps = { max: 0, on: true };
+      let last = performance.now();
+      const tick = (t) => {
+        window.__gaps.max = Math.max(window.__gaps.max, t - last); last = t;
+        if (window.__gaps.on) requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+      try { location.hash = f; } catch (e) { return { refused: String(e && e.message || e) }; }
+      return { length: location.hash.length };
+    }, `${extra}mapz=${mapz}`);
+    if (set.refused) {
+      await frames(page, 5);
+      return { refused: set.refused, decoded: await page.evaluate(() => raycaster.share.last_decode()),
+               error: (await state(page)).error, framesBefore: f0, framesAfter: (await state(page)).frames };
+    }
+    await page.waitForFunction((n, before) => {
+      const d = raycaster.share.last_decode();
+      const e = raycaster.main.debug_state().error || '';
+      return d && d.chars === n && d.outcome !== 'reading' && /^Link: /.test(e) && e !== before;
+    }, { timeout: 20000, polling: 50 }, mapz.length, s0.error || '');
+    const s = await state(page);
+    const decoded = await page.evaluate(() => raycaster.share.last_decode());
+    const maxGapMs = await page.evaluate(() => { window.__gaps.on = false; return window.__gaps.max; });
+    await frames(page, 5);
+    const f1 = (await state(page)).frames;
+    const heapAfter = await heapMB(page);
+    const text = await page.$eval('#error', (e) => (e.hidden ? null : e.textContent));
+    return { error: s.error, shown: text, map: s.map, decoded, framesBefore: f0, framesAfter: f1, heapBefore, heapAfter,
+             hashLength: set.length, maxGapMs };
+  };
+
+  /** `linkOn` on a page of its own. */
   const tryLink = async (mapz, extra = '') => {
     const page = await open();
-    try {
-      await frames(page, 3);
-      const heapBefore = await heapMB(page);
-      const f0 = (await state(page)).frames;
-      // an engine may refuse a URL this long (Firefox's limit is 1 MB of
-      // URL): then the page never sees the link
-      const set = await page.evaluate((f) => {
-        // the longest gap between animation frames from here to the message
-        // (printed, not asserted: it is this machine's load as much as the page's)
-        window.__gaps = { max: 0, on: true };
-        let last = performance.now();
-        const tick = (t) => {
-          window.__gaps.max = Math.max(window.__gaps.max, t - last); last = t;
-          if (window.__gaps.on) requestAnimationFrame(tick);
-        };
-        requestAnimationFrame(tick);
-        try { location.hash = f; } catch (e) { return { refused: String(e && e.message || e) }; }
-        return { length: location.hash.length };
-      }, `${extra}mapz=${mapz}`);
-      if (set.refused) {
-        await frames(page, 5);
-        return { refused: set.refused, decoded: await page.evaluate(() => raycaster.share.last_decode()),
-                 error: (await state(page)).error, framesBefore: f0, framesAfter: (await state(page)).frames };
-      }
-      await page.waitForFunction(() => {
-        const d = raycaster.share.last_decode();
-        return d && d.outcome !== 'reading' && /^Link: /.test(raycaster.main.debug_state().error || '');
-      }, { timeout: 20000, polling: 50 });
-      const s = await state(page);
-      const decoded = await page.evaluate(() => raycaster.share.last_decode());
-      const maxGapMs = await page.evaluate(() => { window.__gaps.on = false; return window.__gaps.max; });
-      await frames(page, 5);
-      const f1 = (await state(page)).frames;
-      const heapAfter = await heapMB(page);
-      const text = await page.$eval('#error', (e) => (e.hidden ? null : e.textContent));
-      return { error: s.error, shown: text, map: s.map, decoded, framesBefore: f0, framesAfter: f1, heapBefore, heapAfter, hashLength: set.length, maxGapMs };
-    } finally { await page.close(); }
+    try { return await linkOn(page, mapz, extra); } finally { await page.close(); }
   };
 
   const checkLine = (r, what) => {
@@ -162,9 +172,9 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
     assert(new RegExp(`^Link: mapz=[A-Za-z0-9_-]{40}\\.\\.\\.: the link's map is larger than 4096x4096 cells ` +
                       `\\(more than ${MAX_MAP_BYTES} bytes once decompressed\\) \\(defaults used for those\\)$`).test(r.error), r.error);
     checkHeap(r, 'the bomb');
-  }, 60000);
+  }, 90000);
 
-  // each bad mapz its own check (a page each): the message is its own
+  // bad mapz texts and bad maps: each message its own
   const good = zlib.deflateRawSync(Buffer.from('#####\n#@..#\n#...#\n#####\n'), { level: 9 });
   const goodZ = b64url(good);
   // a cut: the first half of the text (a length base64 allows)
@@ -185,15 +195,19 @@ async function hostileLinkChecks({ browser, url, check, frames, state, assert })
     ['a map of 4097 rows', b64url(zlib.deflateRawSync(Buffer.from('#@#\n'.repeat(4097)))), '', 'ok',
      /^Link: map=shared map: line 4097, column 1: the map has more than 4096 rows \(defaults used for those\)$/],
   ];
-  for (const [what, mapz, extra, outcome, re] of cases) {
-    await check(`hostile link: ${what} says so in one line`, async () => {
-      const r = await tryLink(mapz, extra);
-      console.log(`       ${what}: inflated ${r.decoded.inflated} bytes; "${r.error}"`);
-      checkLine(r, what);
-      assert(r.decoded.outcome === outcome, `${what}: the decoder's outcome is ${r.decoded.outcome}, expected ${outcome}`);
-      assert(re.test(r.error), `${what}: ${r.error}`);
-    });
-  }
+  await check('hostile link: a cut, an altered, a non-UTF-8, a non-base64url mapz and two bad maps each say so in their own line', async () => {
+    // one page, the links one after the other (each replaces the last)
+    const page = await open();
+    try {
+      for (const [what, mapz, extra, outcome, re] of cases) {
+        const r = await linkOn(page, mapz, extra);
+        console.log(`       ${what}: inflated ${r.decoded.inflated} bytes; "${r.error}"`);
+        checkLine(r, what);
+        assert(r.decoded.outcome === outcome, `${what}: the decoder's outcome is ${r.decoded.outcome}, expected ${outcome}`);
+        assert(re.test(r.error), `${what}: ${r.error}`);
+      }
+    } finally { await page.close(); }
+  }, 120000);
 }
 
 module.exports = { hostileLinkChecks };
