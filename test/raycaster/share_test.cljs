@@ -95,22 +95,30 @@
   (if-not (share/supported?)
     (is false "CompressionStream with deflate-raw is missing")
     (async done
-      (let [;; the largest map's text: a byte-order mark, then 4096 rows of
-            ;; 4096 cells ended by \r\n
+      (let [;; the largest map's text: a byte-order mark (one character,
+            ;; three bytes of UTF-8), then 4096 rows of 4096 cells ended by
+            ;; \r\n; and one byte more
             row (str (.repeat "." grid/max-size) "\r\n")
-            largest (str "\uFEFF" (.repeat row grid/max-size))
-            no-link-limit {:max-chars js/Infinity}]
-        (is (= grid/max-text-bytes share/max-map-bytes (.-length (.encode (js/TextEncoder.) largest))))
-        (-> (share/encode largest)
-            (.then #(refusal % no-link-limit))
+            one-more (str "\uFEFF" (.repeat row grid/max-size) ".")
+            no-link-limit {:max-chars js/Infinity}
+            ;; the same edge at a small bound: 100,000 bytes of rows
+            small (.repeat (str (.repeat "." 999) "\n") 100)]
+        (is (= grid/max-text-bytes share/max-map-bytes (+ 2 (dec (count one-more)))))
+        (-> (share/encode small)
+            (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
             (.then (fn [[what text]]
-                     (is (= :decoded what) "the largest map's text decodes")
-                     (is (= (dec (count largest)) (count text)) "all of it, less the byte-order mark the decoder drops")
-                     (is (= grid/max-text-bytes (.-inflated (share/last-decode))))
-                     (share/encode (str largest "."))))
+                     (is (= [:decoded small] [what text]) "exactly the bound decodes")
+                     (is (= 100000 (.-inflated (share/last-decode))))
+                     (share/encode (str small "."))))
+            (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
+            (.then (fn [[problem _ inflated]]
+                     (is (= "too-big" problem) "one byte more is refused")
+                     (is (= 100001 inflated))
+                     ;; the default bound: the largest map's text and a byte
+                     (share/encode one-more)))
             (.then #(refusal % no-link-limit))
             (.then (fn [[problem msg inflated]]
-                     (is (= "too-big" problem) "one byte more is refused")
+                     (is (= "too-big" problem) "one byte more than the largest map is refused")
                      (is (= (str "the link's map is larger than 4096x4096 cells (more than "
                                  grid/max-text-bytes " bytes once decompressed)")
                             msg))
