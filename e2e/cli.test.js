@@ -194,6 +194,19 @@ check('every method and projection works', () => {
   assert.deepEqual(cells('subcell'), cells('dda'));
 });
 
+check('faces answers every ray as dda does and says how many it walked', () => {
+  for (const projection of ['fan', 'plane', 'fisheye']) {
+    const args = ['--map', courtyard, '--projection', projection, '--rays', '640', '--angle', '20'];
+    const d = castJson([...args, '--method', 'dda']);
+    const f = castJson([...args, '--method', 'faces']);
+    assert.deepEqual(Object.keys(f), ['map', 'camera', 'method', 'projection', 'rays', 'walked', 'filled']);
+    assert.deepEqual(f.rays, d.rays, `${projection}: the same rays as dda`);
+    assert.ok(Number.isInteger(f.walked) && f.walked >= 1 && f.walked < 640, `${projection}: walked ${f.walked}`);
+    assert.equal(f.walked + f.filled, 640);
+    assert.ok(!('walked' in d), 'dda walks every ray and says nothing');
+  }
+});
+
 check('a ray that leaves an open map misses, with nulls', () => {
   const j = castJson(['--map', openField, '--angle', '-90', '--rays', '1']);
   assert.deepEqual(j.camera.pos, [10.5, 4.5]);

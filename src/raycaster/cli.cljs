@@ -333,15 +333,19 @@ options:
         n (:rays opts 64)
         copts (casting opts)
         _ (check-march! n grid copts)
-        rays (camera/cast-view grid camera n (assoc copts :projection projection))]
-    (out! (str (js/JSON.stringify
-                #js {"map" #js {"width" (:width grid) "height" (:height grid)}
-                     "camera" #js {"pos" (pair (:pos camera))
-                                   "angle" (:angle camera) "fov" (:fov camera)}
-                     "method" (name (:method copts))
-                     "projection" (name projection)
-                     "rays" (into-array (map-indexed (fn [i r] (ray-json r i)) rays))})
-               "\n"))))
+        rays (camera/cast-view grid camera n (assoc copts :projection projection))
+        ;; a method that walks fewer rays than it answers says how many
+        stats (when-let [f (:frame-stats (registry/method (:method copts)))] (f))
+        j #js {"map" #js {"width" (:width grid) "height" (:height grid)}
+               "camera" #js {"pos" (pair (:pos camera))
+                             "angle" (:angle camera) "fov" (:fov camera)}
+               "method" (name (:method copts))
+               "projection" (name projection)
+               "rays" (into-array (map-indexed (fn [i r] (ray-json r i)) rays))}]
+    (when stats
+      (unchecked-set j "walked" (:walked stats))
+      (unchecked-set j "filled" (:filled stats)))
+    (out! (str (js/JSON.stringify j) "\n"))))
 
 (defn- parse-ray-line
   "The ray of line `raw` (its 1-based number `line`) of `source` on `grid`:

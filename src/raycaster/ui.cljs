@@ -220,7 +220,8 @@
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
   error, texels; when given, `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
-  frame. Two lines."
+  frame; for a method with `:frame-stats` (raycaster.cast.registry), the
+  rays its last frame walked and filled. Two lines."
   [state {:keys [fps ms cast-ms draw-ms error-px error-texels scale threads main-ms]}]
   (str (str/join "  " (remove nil?
                               [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")
@@ -239,6 +240,11 @@
                                  (str "scale " (js/Math.round scale) "%" (when (= :auto (:scale state)) " auto")))
                                (when threads (str threads (if (== 1 threads) " thread" " threads")))]))
        "\n"
-       "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
+       "cast " (.toFixed cast-ms 2) " ms  "
+       ;; a method that walks fewer rays than it answers (its registry
+       ;; entry's :frame-stats, the last frame cast) says how many
+       (when-let [f (:frame-stats (registry/by-id (:method state)))]
+         (let [{:keys [walked filled]} (f)] (str "walked " walked " filled " filled "  ")))
+       "draw " (.toFixed draw-ms 2) " ms  "
        (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))
        "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))

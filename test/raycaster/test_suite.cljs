@@ -11,6 +11,7 @@
             [raycaster.cast.registry-test]
             [raycaster.cast.dda-f32-test]
             [raycaster.cast.dda-fixed-test]
+            [raycaster.cast.faces-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
@@ -50,6 +51,7 @@
     raycaster.cast.registry-test
     raycaster.cast.dda-f32-test
     raycaster.cast.dda-fixed-test
+    raycaster.cast.faces-test
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test

@@ -35,12 +35,15 @@
   - `:exact-fallback?` true when directions of
     raycaster.cast/exact-fallback? are handed to the rational reference
     (nothing recorded); `:max-steps` `(fn [w h step])` the most steps a
-    ray may report."
+    ray may report; `:frame-stats` `(fn [])`, optional: what the last
+    `:cast-all!` walked and filled (`:walked`, `:filled`, ...), for a method
+    that answers more rays than it walks."
   (:refer-clojure :exclude [methods])
   (:require [clojure.string :as str]
             [raycaster.cast.dda :as dda]
             [raycaster.cast.dda-f32 :as dda-f32]
             [raycaster.cast.dda-fixed :as dda-fixed]
+            [raycaster.cast.faces :as faces]
             [raycaster.cast.march :as march]
             [raycaster.cast.subcell :as subcell]))
 
@@ -51,7 +54,8 @@
    dda/dda
    march/march
    dda-f32/dda-f32
-   dda-fixed/dda-fixed])
+   dda-fixed/dda-fixed
+   faces/faces])
 
 (def ids
   "The methods' ids, in registry order."
