@@ -202,13 +202,19 @@
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
   error, texels; when given, `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
-  frame. The settings' words come from their schema entries' `:hud`
-  (raycaster.settings). Two lines."
+  frame; for a method with `:frame-stats` (raycaster.cast.registry), the
+  rays its last frame walked and filled. The settings' words come from
+  their schema entries' `:hud` (raycaster.settings). Two lines."
   [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms] :as stats}]
   (str (str/join "  " (into [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")]
                             (keep (fn [{:keys [hud]}] (when hud (hud state stats))))
                             settings/settings))
        "\n"
-       "cast " (.toFixed cast-ms 2) " ms  draw " (.toFixed draw-ms 2) " ms  "
+       "cast " (.toFixed cast-ms 2) " ms  "
+       ;; a method that walks fewer rays than it answers (its registry
+       ;; entry's :frame-stats, the last frame cast) says how many
+       (when-let [f (:frame-stats (registry/by-id (:method state)))]
+         (let [{:keys [walked filled]} (f)] (str "walked " walked " filled " filled "  ")))
+       "draw " (.toFixed draw-ms 2) " ms  "
        (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))
        "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))
