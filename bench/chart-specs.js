@@ -15,6 +15,28 @@ const ERROR_FLOOR = 1e-17;
 /** The floor that zero texel errors are drawn at (log axis). */
 const TEXEL_FLOOR = 1e-12;
 
+/** A point's samples spreading wider than this share of its median get an
+ *  error bar from their min to their max (raycaster.lab.measure/wide-spread). */
+const WIDE_SPREAD = 0.2;
+
+/** The spread fields of cost entry `c` for a row: min and max ns per ray and
+ *  whether (max - min) / median is wider than WIDE_SPREAD. */
+function spreadFields(c) {
+  const s = c.ns_per_ray;
+  const ok = s && Number.isFinite(s.min) && Number.isFinite(s.max) && s.median > 0;
+  return { nsMin: ok ? s.min : s.median, nsMax: ok ? s.max : s.median,
+           wide: ok && (s.max - s.min) / s.median > WIDE_SPREAD };
+}
+
+/** The error-bar layer of a chart whose rows have `field` on y: a rule from
+ *  nsMin to nsMax at each wide point. */
+function spreadBars(field) {
+  return { transform: [{ filter: 'datum.wide' }],
+           mark: { type: 'rule', strokeWidth: 1.5 },
+           encoding: { x: { field: 'nsMin', type: 'quantitative' }, x2: { field: 'nsMax' },
+                       y: { field, type: 'quantitative' }, color: { field: 'method', type: 'nominal' } } };
+}
+
 const base = { $schema: 'https://vega.github.io/schema/vega-lite/v5.json', background: 'white',
                config: { font: 'sans-serif', view: { stroke: '#ddd' } } };
 
@@ -27,19 +49,22 @@ function speedAccuracy(r) {
     // the step trade-off, and give the share of wrong-cell rays in the label
     const wrong = a.wrong_cell_share > 0 ? ` (${(100 * a.wrong_cell_share).toFixed(1)}% wrong cell)` : '';
     return { label: c.label + wrong, method: c.method, step: c.step, ns: c.ns_per_ray.median,
-             err: Math.max(ERROR_FLOOR, a.max_error_right_cell), zero: a.max_error_right_cell === 0 };
+             err: Math.max(ERROR_FLOOR, a.max_error_right_cell), zero: a.max_error_right_cell === 0,
+             ...spreadFields(c) };
   });
   return {
     ...base,
     title: { text: 'Speed against accuracy (plane projection, fixed scenes)',
              subtitle: [`ns per ray (median) vs max distance error of the rays that hit the right cell;`,
-                        `zero errors drawn at ${ERROR_FLOOR}`] },
+                        `zero errors drawn at ${ERROR_FLOOR}`,
+                        `a bar spans the samples' min-max where wider than ${100 * WIDE_SPREAD} % of the median`] },
     width: 560, height: 360, data: { values: rows },
     layer: [
       { transform: [{ filter: "datum.method === 'march'" }],
         mark: { type: 'line', color: '#999', strokeDash: [4, 3] },
         encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'err', type: 'quantitative' },
                     order: { field: 'step', type: 'quantitative' } } },
+      spreadBars('err'),
       { mark: { type: 'point', filled: true, size: 70 },
         encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
                     y: { field: 'err', type: 'quantitative', scale: { type: 'log' },
@@ -59,19 +84,21 @@ function texelError(r) {
     const a = r.accuracy.find((x) => x.label === c.label && x.projection === 'plane');
     const t = a.max_texel_error;
     return { label: c.label, method: c.method, step: c.step, ns: c.ns_per_ray.median,
-             texels: Math.max(TEXEL_FLOOR, t === undefined ? NaN : t) };
+             texels: Math.max(TEXEL_FLOOR, t === undefined ? NaN : t), ...spreadFields(c) };
   }).filter((x) => Number.isFinite(x.texels));
   return {
     ...base,
     title: { text: 'Texture error against speed (plane projection, fixed scenes)',
              subtitle: [`ns per ray (median) vs max |u - u_exact| x 64 texels over the rays that hit the right cell;`,
-                        `zero drawn at ${TEXEL_FLOOR}`] },
+                        `zero drawn at ${TEXEL_FLOOR}`,
+                        `a bar spans the samples' min-max where wider than ${100 * WIDE_SPREAD} % of the median`] },
     width: 560, height: 360, data: { values: rows },
     layer: [
       { transform: [{ filter: "datum.method === 'march'" }],
         mark: { type: 'line', color: '#999', strokeDash: [4, 3] },
         encoding: { x: { field: 'ns', type: 'quantitative' }, y: { field: 'texels', type: 'quantitative' },
                     order: { field: 'step', type: 'quantitative' } } },
+      spreadBars('texels'),
       { mark: { type: 'point', filled: true, size: 70 },
         encoding: { x: { field: 'ns', type: 'quantitative', scale: { type: 'log' }, title: 'ns per ray (log)' },
                     y: { field: 'texels', type: 'quantitative', scale: { type: 'log' },
@@ -96,7 +123,7 @@ async function toSVG(vega, vegaLite, spec) {
   return out;
 }
 
-return { ERROR_FLOOR, TEXEL_FLOOR, base, speedAccuracy, texelError, toSVG };
+return { ERROR_FLOOR, TEXEL_FLOOR, WIDE_SPREAD, base, speedAccuracy, texelError, toSVG };
 }));
 
 // Started as a Web Worker (the Lab panel does, so that compiling and drawing

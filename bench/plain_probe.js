@@ -7,7 +7,8 @@
 // cljs walk's first. Prints a table and writes bench/results/plain-probe.json;
 // exits 1 when a variant disagrees with the cljs walk.
 //
-//   node bench/plain_probe.js [--samples 15] [--min-ms 20] [--warm-ms 150] [--no-build]
+//   node bench/plain_probe.js [--samples 15] [--min-ms 20] [--no-build]
+// (each timed function warms up first under raycaster.lab.warmup/rule)
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -23,14 +24,13 @@ const opt = (name, dflt) => {
 };
 const SAMPLES = Number(opt('samples', 15));
 const MIN_MS = Number(opt('min-ms', 20));
-const WARM_MS = Number(opt('warm-ms', 150));
-for (const [k, v] of [['samples', SAMPLES], ['min-ms', MIN_MS], ['warm-ms', WARM_MS]]) {
+for (const [k, v] of [['samples', SAMPLES], ['min-ms', MIN_MS]]) {
   if (!(Number.isInteger(v) && v >= 1)) {
     console.error(`plain_probe: --${k} must be a positive integer, got ${opt(k)}`);
     process.exit(2);
   }
 }
-const known = new Set(['--samples', '--min-ms', '--warm-ms', '--no-build']);
+const known = new Set(['--samples', '--min-ms', '--no-build']);
 for (let i = 0; i < args.length; i++) {
   if (!known.has(args[i])) { console.error(`plain_probe: unknown option ${args[i]}`); process.exit(2); }
   if (args[i] !== '--no-build') i++;
@@ -60,7 +60,7 @@ async function main() {
     page.on('pageerror', (e) => console.error(`bench page error: ${e.message}`));
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda && window.plainVariants);
-    res = snake(await page.evaluate((a, b, c) => window.raycaster.bench.plain_probe(a, b, c), MIN_MS, SAMPLES, WARM_MS));
+    res = snake(await page.evaluate((a, b) => window.raycaster.bench.plain_probe(a, b), MIN_MS, SAMPLES));
     res.chromium = await browser.version();
   } finally {
     await browser.close();

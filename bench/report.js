@@ -25,6 +25,20 @@ function num(x, digits = 2) {
 const ms = (x) => num(x, 2);
 const pct = (x) => (x === 0 ? '0 %' : x < 0.001 ? `${(100 * x).toFixed(3)} %` : `${(100 * x).toFixed(1)} %`);
 const spread = (s, f = num) => `${f(s.median)} (${f(s.min)}–${f(s.max)})`;
+/** Spreads wider than this share of the median are marked (raycaster.lab.measure/wide-spread). */
+const WIDE_SPREAD = 0.2;
+/** A cost figure: median (min–max), ⚠ when the spread is wider than WIDE_SPREAD. */
+const costCell = (c) => spread(c.ns_per_ray, (x) => num(x, 1)) +
+  ((c.ns_per_ray.max - c.ns_per_ray.min) / c.ns_per_ray.median > WIDE_SPREAD ? ' ⚠' : '');
+/** A warm-up's rounds (raycaster.lab.warmup/summary), * when it had not settled; – for results without one. */
+const warmUpRounds = (w) => (w ? `${w.rounds}${w.settled ? '' : '*'}` : '–');
+/** The warm-up rule of results `r` (raycaster.lab.warmup/rule, from the page) in words. */
+function warmUpText(r) {
+  const w = r.page && r.page.warm_up_rule;
+  if (!w) return 'a warm-up';
+  return `an untimed warm-up in rounds of at least ${w.round_ms} ms of whole passes, until two consecutive rounds ` +
+    `agree within ${pct(w.tolerance)} (at least ${w.min_rounds}, at most ${w.max_rounds} rounds; the same in the quick run)`;
+}
 const table = (head, rows) => [`| ${head.join(' | ')} |`, `|${head.map(() => '---').join('|')}|`,
                                ...rows.map((r) => `| ${r.join(' | ')} |`)].join('\n');
 
@@ -341,7 +355,7 @@ function markdown(r) {
     `${r.page.poses_per_scene} seeded camera poses per map (in empty cells, random angle), FOV ${r.page.fov}°, ` +
     `${r.page.rays_per_view} rays per pose, ${views.length * r.page.rays_per_view} rays per pass.`,
     '- Cost: `raycaster.camera/cast-view!` (aim plus cast, the real hot path) into a reused `ray-buffer`, ' +
-    `timed with performance.now around repeated passes over every pose; after ${r.config.warmMs} ms of warm-up ` +
+    `timed with performance.now around repeated passes over every pose; after ${warmUpText(r)}, ` +
     `each sample lasts at least ${r.config.costMinMs} ms, ${r.config.costSamples} samples; median and min–max. ` +
     'ns per step divides by the sum of the `steps` field.',
     '- Accuracy: the same directions (read from the buffer after aiming) cast by `raycaster.exact/cast-exact`. ' +
@@ -364,9 +378,13 @@ function markdown(r) {
   const variants = [...new Set(r.cost.map((c) => c.label))];
   const projections = (r.page && r.page.projections) || ['fan', 'plane', 'fisheye'];
   const cost = (l, pj) => r.cost.find((c) => c.label === l && c.projection === pj);
-  p('## Cost', '', 'ns per ray, median (min–max) of the samples; M rays/s and ns per grid step from the median.', '',
-    table(['method', ...projections.map((pj) => `${pj} ns/ray`), 'plane M rays/s', 'plane steps/ray', 'plane ns/step'],
-          variants.map((l) => [l, ...projections.map((pj) => spread(cost(l, pj).ns_per_ray, (x) => num(x, 1))),
+  p('## Cost', '', 'ns per ray, median (min–max) of the samples; M rays/s and ns per grid step from the median; ' +
+    'warm-up: the untimed rounds each figure ran first, per projection (a * marks one that had not settled when ' +
+    `the rounds ran out); a spread (max − min over the median) wider than ${pct(WIDE_SPREAD)} is marked ⚠.`, '',
+    table(['method', ...projections.map((pj) => `${pj} ns/ray`), 'warm-up rounds', 'plane M rays/s', 'plane steps/ray',
+           'plane ns/step'],
+          variants.map((l) => [l, ...projections.map((pj) => costCell(cost(l, pj))),
+                               projections.map((pj) => warmUpRounds(cost(l, pj).warm_up)).join(' / '),
                                num(cost(l, 'plane').rays_per_s / 1e6), num(cost(l, 'plane').steps / cost(l, 'plane').rays, 1),
                                num(cost(l, 'plane').ns_per_step.median, 2)])));
 
@@ -478,10 +496,10 @@ function markdown(r) {
     '`bench/page/plain-dda.js`, a hand-written DDA (typed arrays in and out, same start-cell and length rules), ' +
     `on the same directions and tiles (plane projection, every pose, ${pj.rays} rays). ` +
     `Same results: max length difference ${pj.check.max_diff} (must be ≤ 1e-12), ${pj.check.cell_mismatch} cell mismatches.`, '',
-    table(['loop', 'ns/ray median (min–max)', 'JS speed ÷ this'], [
-      ['plain JS', spread(pj.js_ns_per_ray, (x) => num(x, 1)), '1'],
-      ['cljs, cast loop (`raycaster.cast/cast-all!`: the registry entry\'s loop over the rays, the walk inlined; `cast-view!` without aiming)', spread(pj.cljs_cast_ns_per_ray, (x) => num(x, 1)), num(pj.ratio_cast)],
-      ['cljs, `cast-view!` (aiming included)', spread(pj.cljs_view_ns_per_ray, (x) => num(x, 1)), num(pj.ratio_view)],
+    table(['loop', 'ns/ray median (min–max)', 'warm-up rounds', 'JS speed ÷ this'], [
+      ['plain JS', spread(pj.js_ns_per_ray, (x) => num(x, 1)), warmUpRounds(pj.warm_up && pj.warm_up.js), '1'],
+      ['cljs, cast loop (`raycaster.cast/cast-all!`: the registry entry\'s loop over the rays, the walk inlined; `cast-view!` without aiming)', spread(pj.cljs_cast_ns_per_ray, (x) => num(x, 1)), warmUpRounds(pj.warm_up && pj.warm_up.cljs_cast), num(pj.ratio_cast)],
+      ['cljs, `cast-view!` (aiming included)', spread(pj.cljs_view_ns_per_ray, (x) => num(x, 1)), warmUpRounds(pj.warm_up && pj.warm_up.cljs_view), num(pj.ratio_view)],
     ]),
     `Ratio cljs ÷ JS speed (cast loop): ${num(pj.ratio_cast)} (per-sample ${num(pj.ratio_cast_spread.min)}–` +
     `${num(pj.ratio_cast_spread.max)}); target ${JS_RATIO_TARGET}: ${target(pj.ratio_cast, JS_RATIO_TARGET, 'higher')}.`);

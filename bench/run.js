@@ -35,8 +35,8 @@ const FULL = {
   steps: [1, 0.5, 0.25, 0.1, 0.05, 0.01, 0.001],
   widths: [320, 640, 1280, 1920, 3840],
   fovs: [60, 90, 120, 150],
-  costSamples: 9, costMinMs: 20, warmMs: 150,
-  frameSamples: 9, frameMinMs: 60, frameWarm: 16,
+  costSamples: 9, costMinMs: 20,
+  frameSamples: 9, frameMinMs: 60,
   compareSamples: 11, compareMinMs: 25,
   longRays: 600, allocFrames: 64, allocRepeats: 2,
   bigSizes: [250, 1000, 3000], bigSamples: 7, bigMinMs: 20, pageMs: 3000,
@@ -48,8 +48,8 @@ const QUICKCFG = {
   steps: [1, 0.1, 0.01],
   widths: [320, 1920],
   fovs: [60, 150],
-  costSamples: 3, costMinMs: 8, warmMs: 40,
-  frameSamples: 3, frameMinMs: 20, frameWarm: 4,
+  costSamples: 3, costMinMs: 8,
+  frameSamples: 3, frameMinMs: 20,
   compareSamples: 3, compareMinMs: 8,
   longRays: 120, allocFrames: 16, allocRepeats: 1,
   bigSizes: [250, 1000], bigSamples: 3, bigMinMs: 8, pageMs: 1500,
@@ -145,11 +145,13 @@ async function measure() {
     results.cost = [];
     for (const v of variants()) {
       for (const p of PROJECTIONS) {
-        const r = await call('cost', v.method, v.step || 0, p, CFG.costMinMs, CFG.costSamples, CFG.warmMs);
+        const r = await call('cost', v.method, v.step || 0, p, CFG.costMinMs, CFG.costSamples);
         results.cost.push({ label: v.label, ...r });
       }
       const plane = results.cost.find((c) => c.label === v.label && c.projection === 'plane');
-      log(`  ${v.label}: ${plane.ns_per_ray.median.toFixed(1)} ns/ray (plane)`);
+      log(`  ${v.label}: ${plane.ns_per_ray.median.toFixed(1)} ns/ray (plane; samples ` +
+          `${plane.ns_per_ray.min.toFixed(1)}-${plane.ns_per_ray.max.toFixed(1)}, warm-up ${plane.warm_up.rounds} rounds` +
+          `${plane.warm_up.settled ? '' : ', not settled'})`);
     }
 
     log(`stage 3/${STAGES}: accuracy against the exact reference ...`);
@@ -181,14 +183,16 @@ async function measure() {
     results.frames = await frameStages(call);
 
     log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
-    results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+    results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples);
     results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
-    log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop), ` +
+    log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop; per sample ` +
+        `${results.plain_js.ratio_cast_spread.min.toFixed(2)}-${results.plain_js.ratio_cast_spread.max.toFixed(2)}, warm-up ` +
+        `${results.plain_js.warm_up.cljs_cast.rounds} and ${results.plain_js.warm_up.js.rounds} rounds), ` +
         `max length difference ${results.plain_js.check.max_diff}`);
 
     log(`stage 7/${STAGES} (b): the step recorder, off and on ...`);
     results.recorder = await call('recorder_cost', METHODS.map((m) => m.id), 0.05,
-                                  CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+                                  CFG.compareMinMs, CFG.compareSamples);
     for (const r of results.recorder) {
       log(`  ${r.method}: renderer ${r.renderer_ns_per_ray.median.toFixed(1)}, off ${r.off_ns_per_ray.median.toFixed(1)}, ` +
           `on ${r.on_ns_per_ray.median.toFixed(1)} ns/ray; ${r.mismatched_rays} rays differ`);
@@ -242,11 +246,11 @@ async function frameStages(call) {
   const out = [];
   for (const mode of FRAME_MODES) {
     for (const w of CFG.widths) {
-      const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+      const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs);
       const stages = {};
       for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
       out.push({ width: w, height: r.height, rays: r.rays, mode,
-                 frames_per_sample: r.samples.map((s) => s.frames), stages });
+                 frames_per_sample: r.samples.map((s) => s.frames), stages, warm_up: r.warm_up });
       log(`  ${mode} ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
     }
   }
@@ -274,7 +278,7 @@ async function otherEngine(engine) {
     const out = { browser: await browser.version(), page: await call('info') };
     log(`  ${out.browser}, timer resolution ${out.page.timer_resolution_ms} ms`);
     out.frames = await frameStages(call);
-    out.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples, CFG.warmMs);
+    out.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples);
     out.plain_js.ratio_cast_spread = summary(out.plain_js.ratio_cast_samples);
     log(`  cljs/JS = ${out.plain_js.ratio_cast.toFixed(2)} (cast loop), max length difference ${out.plain_js.check.max_diff}`);
     await page.close();
@@ -576,4 +580,6 @@ async function main() {
   log('done');
 }
 
-main().catch((e) => { console.error(`bench: ${e.stack || e.message}`); process.exit(1); });
+// the forms' configurations, for bench/forms_compare.js; run as a script, the bench
+module.exports = { FULL, QUICKCFG };
+if (require.main === module) main().catch((e) => { console.error(`bench: ${e.stack || e.message}`); process.exit(1); });

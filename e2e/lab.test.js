@@ -2,7 +2,10 @@
 // Chromium. Builds nothing: run `node script/build.js app` first (npm test
 // does; it builds the Lab's bundle and files with the page). Prints one line
 // per check and a machine-readable last line:
-//   LAB ran=<n> passed=<n> failed=<n> quick_s=<f> max_gap_ms=<f> lab_gap_ms=<f>
+//   LAB ran=<n> passed=<n> failed=<n> quick_s=<f> max_gap_ms=<f> lab_gap_ms=<f> frames=<n> slices=<n>
+//       max_overrun_rays=<n>
+// The checks assert counts (methods, rays, warm-up rounds, frames drawn),
+// never durations: the durations (the run, frame gaps, slices) are printed.
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output.
 'use strict';
 const fs = require('fs');
@@ -15,7 +18,6 @@ const root = path.join(__dirname, '..');
 // a fixed small size: the canvas at 640 x 320, the quick form at 64 rays a view
 const VIEWPORT = { width: 800, height: 900, deviceScaleFactor: 1 };
 const RAYS = 64;
-const GAP_LIMIT_MS = 100;
 const RUN_TIMEOUT_MS = 120000;
 
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
@@ -98,7 +100,7 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
     });
 
     let quick = null;
-    await check(`the quick form at ${RAYS} rays a view: every registry method, finite figures, frames keep coming`, async () => {
+    await check(`the quick form at ${RAYS} rays a view: every registry method, finite figures, the page draws on`, async () => {
       await page.$eval('#lab-rays', (e, n) => { e.value = String(n); }, RAYS);
       await recordGaps(page);
       const framesBefore = (await page.evaluate(() => raycaster.main.debug_state())).frames;
@@ -139,8 +141,60 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       assert(dda.wrong_cell_share === 0 && dda.max_error < 1e-9, `dda against the exact walk: ${JSON.stringify(dda)}`);
       assert(quick.current.map && quick.current.pos.length === 2, `current view: ${JSON.stringify(quick.current).slice(0, 200)}`);
       assert(quick.machine.cores > 0 && /Chrome/.test(quick.machine.user_agent), `machine ${JSON.stringify(quick.machine)}`);
-      assert(framesAfter - framesBefore >= 10, `only ${framesAfter - framesBefore} frames drawn during the run`);
-      assert(gaps.max < GAP_LIMIT_MS, `largest gap between frames ${gaps.max.toFixed(1)} ms (limit ${GAP_LIMIT_MS})`);
+      // the game goes on: the page's own frame counter moved during the run
+      figures.frames = framesAfter - framesBefore;
+      assert(framesAfter > framesBefore, `the page drew no frame during the run (${framesBefore} -> ${framesAfter})`);
+      // the Lab's slices are bounded in work: past its deadline a slice casts
+      // one step at most (a chunk of chunk_rays for a cost, a view part or 32
+      // exact rays for an accuracy), whatever the machine's speed
+      const lab = quick.lab;
+      figures.slices = lab.slices;
+      figures.max_overrun_rays = lab.max_overrun_rays;
+      const stages = 2 * 2 * labels.length;
+      assert(Number.isInteger(lab.slices) && lab.slices >= stages, `slices ${lab.slices} for ${stages} stages`);
+      assert(lab.frames === lab.slices, `the Lab counted ${lab.frames} frames and ${lab.slices} slices: one slice a frame`);
+      const bound = Math.max(lab.chunk_rays, lab.ray_chunk, lab.exact_chunk);
+      assert(lab.chunk_rays > 0 && lab.max_overrun_rays > 0 && lab.max_overrun_rays <= bound,
+             `a slice cast ${lab.max_overrun_rays} rays past its deadline (bound ${bound})`);
+      assert(lab.max_slice_rays >= lab.max_overrun_rays && lab.rays >= lab.max_slice_rays,
+             `rays: ${lab.rays} in all, ${lab.max_slice_rays} the most in a slice`);
+      console.log(`     work: ${lab.slices} slices, ${lab.rays} rays, at most ${lab.max_slice_rays} in a slice, ` +
+                  `at most ${lab.max_overrun_rays} past a slice's deadline (bound ${bound})`);
+    });
+
+    await check('every figure of the quick run says its warm-up rounds and its spread', async () => {
+      assert(quick, 'no quick run');
+      const rule = quick.config.warm;
+      assert(rule && rule.min_rounds >= 2 && rule.max_rounds >= rule.min_rounds && rule.tolerance > 0 && rule.round_ms > 0,
+             `config.warm ${JSON.stringify(rule)}`);
+      const rounds = [];
+      for (const part of [quick, quick.current]) {
+        for (const c of part.cost) {
+          const w = c.warm_up;
+          assert(w && Number.isInteger(w.rounds) && w.rounds >= rule.min_rounds && w.rounds <= rule.max_rounds,
+                 `${c.label}: warm-up ${JSON.stringify(w)}`);
+          assert(typeof w.settled === 'boolean', `${c.label}: settled ${w.settled}`);
+          assert(Array.isArray(w.ns_per_ray) && w.ns_per_ray.length === w.rounds && w.per_unit_ms.length === w.rounds,
+                 `${c.label}: a figure per warm-up round`);
+          const s = c.ns_per_ray;
+          assert(s.n === quick.config.samples && c.ms_per_pass.length === s.n, `${c.label}: ${s.n} samples`);
+          assert(s.min <= s.q1 && s.q1 <= s.median && s.median <= s.q3 && s.q3 <= s.max, `${c.label}: spread ${JSON.stringify(s)}`);
+          assert(Number.isFinite(c.spread) && Math.abs(c.spread - (s.max - s.min) / s.median) < 1e-9, `${c.label}: spread ${c.spread}`);
+          rounds.push(`${c.label} ${w.rounds}${w.settled ? '' : '*'}`);
+        }
+      }
+      // the table shows both; the note beside it counts the wide ones
+      const rows = await page.$$eval('#lab-results-table tbody tr', (rs) => rs.map((r) => [r.dataset.warmUp, r.children[1].textContent]));
+      assert(rows.length === quick.cost.length, `${rows.length} rows`);
+      quick.cost.forEach((c, i) => {
+        assert(rows[i][0] === `${c.warm_up.rounds}${c.warm_up.settled ? '' : '*'}`, `${c.label}: row warm-up ${rows[i][0]}`);
+        assert(/\(.+–.+\)/.test(rows[i][1]), `${c.label}: row ns/ray ${rows[i][1]}`);
+      });
+      const wide = [quick, quick.current].flatMap((p) => p.cost).filter((c) => c.spread > 0.2).length;
+      const note = await page.$eval('#lab-trust', (e) => [e.dataset.wide, e.textContent]);
+      assert(Number(note[0]) === wide, `the note counts ${note[0]} wide figures, the JSON ${wide}`);
+      assert(wide === 0 ? /Every figure/.test(note[1]) : /Too wide to trust/.test(note[1]), `note: ${note[1]}`);
+      console.log(`     warm-up rounds: ${rounds.join(', ')}; ${wide} figures spread over 20 %`);
     });
 
     await check('the chart has a mark per method; the table a row per method', async () => {
@@ -193,9 +247,10 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       await sleep(700);
       const s2 = await status(page);
       assert(s2.fraction === s1.fraction && s2.stage === s1.stage, `still moving: ${JSON.stringify(s1)} then ${JSON.stringify(s2)}`);
+      // the game goes on: its frame counter moves again (awaited, not timed)
       const frames1 = (await page.evaluate(() => raycaster.main.debug_state())).frames;
-      await sleep(300);
-      assert((await page.evaluate(() => raycaster.main.debug_state())).frames > frames1, 'the game stopped');
+      await page.waitForFunction((f) => raycaster.main.debug_state().frames > f, { timeout: 30000, polling: 50 }, frames1)
+        .catch(() => { throw new Error(`the game stopped at frame ${frames1}`); });
       const r = await page.evaluate(() => raycaster.main.lab_results());
       assert(JSON.stringify(r) === JSON.stringify(quick), 'lab_results() changed by a cancelled run');
       assert(!(await page.$eval('#lab-quick', (b) => b.disabled)), 'Quick run still disabled');
@@ -218,7 +273,9 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
   }
   const failed = results.filter((r) => !r.ok).length;
   const f = (x) => (x === undefined ? 'nan' : x.toFixed(1));
+  const n = (x) => (x === undefined ? 'nan' : String(x));
   console.log(`LAB ran=${results.length} passed=${results.length - failed} failed=${failed} ` +
-              `quick_s=${f(figures.quick_s)} max_gap_ms=${f(figures.max_gap_ms)} lab_gap_ms=${f(figures.lab_gap_ms)}`);
+              `quick_s=${f(figures.quick_s)} max_gap_ms=${f(figures.max_gap_ms)} lab_gap_ms=${f(figures.lab_gap_ms)} ` +
+              `frames=${n(figures.frames)} slices=${n(figures.slices)} max_overrun_rays=${n(figures.max_overrun_rays)}`);
   process.exit(failed ? 1 : 0);
 })();

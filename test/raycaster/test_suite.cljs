@@ -21,6 +21,7 @@
             [raycaster.input-test]
             [raycaster.lab.measure-test]
             [raycaster.lab.run-test]
+            [raycaster.lab.warmup-test]
             [raycaster.meter-test]
             [raycaster.parallel-test]
             [raycaster.render.frame-test]
@@ -60,6 +61,7 @@
     raycaster.input-test
     raycaster.lab.measure-test
     raycaster.lab.run-test
+    raycaster.lab.warmup-test
     raycaster.meter-test
     raycaster.parallel-test
     raycaster.render.frame-test

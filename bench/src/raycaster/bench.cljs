@@ -13,6 +13,7 @@
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.lab.measure :as measure]
+            [raycaster.lab.warmup :as warmup]
             [raycaster.meter :as meter]
             [raycaster.render.minimap :as minimap]
             [raycaster.render.pixels :as pixels]
@@ -45,12 +46,13 @@
   "Times `cast-view!` of every fixed view with `method` (a registry name;
   `step` for march) under `projection` (`raycaster.lab.measure/cost-task`
   run to the end, the Lab's measurement). Each sample casts all the views
-  `reps` times and lasts at least `min-ms`."
-  [method step projection min-ms samples warm-ms]
+  `reps` times and lasts at least `min-ms`, after the warm-up of
+  `raycaster.lab.warmup/rule` (the result's `:warm-up` says how many rounds)."
+  [method step projection min-ms samples]
   (clj->js (measure/run-to-end! (measure/cost-task @views {:method method :step step
                                                     :projection (keyword projection)
                                                     :rays rays-per-view :min-ms min-ms
-                                                    :samples samples :warm-ms warm-ms}))))
+                                                    :samples samples}))))
 
 ;; --- accuracy ------------------------------------------------------------------
 
@@ -215,10 +217,13 @@
   (`draw-floor!`; empty for flat walls over a flat floor, whose walls pass
   paints whole rows), walls (`draw-walls!`), minimap (`draw-minimap!`),
   blit (`putImageData` then a 1-pixel `getImageData`, which waits for the
-  put to complete). A sample draws every fixed view once (or more frames,
-  to last `min-ms`); returns per sample {frames, cast, columns, floor,
-  walls, minimap, blit, total} in ms per frame."
-  [w mode samples min-ms warm-frames]
+  put to complete). First a warm-up of `raycaster.lab.warmup/rule`, in
+  rounds of whole passes over the fixed views, until a pass's time settles;
+  then each sample draws every fixed view once (or more frames, to last
+  `min-ms`). Returns per sample {frames, cast, columns, floor, walls,
+  minimap, blit, total} in ms per frame, and the warm-up (`:warm-up`,
+  `raycaster.lab.warmup/summary`, ms per pass)."
+  [w mode samples min-ms]
   (let [{:keys [fb rays ^js ctx image] :as s} (frame-setup w)
         vs @views
         nv (count vs)
@@ -249,8 +254,8 @@
                  (aset acc 4 (+ (aget acc 4) (- t5 t4)))
                  (aset acc 5 (+ (aget acc 5) (- t6 t5)))
                  (aset acc 6 (+ (aget acc 6) (- t6 t0)))))]
-    (dotimes [k warm-frames] (one! (mod k nv)))
-    (let [res (vec (for [_ (range samples)]
+    (let [wu (warmup/warm-up! #(dotimes [k nv] (one! k)) now)
+          res (vec (for [_ (range samples)]
                      (do (.fill acc 0)
                          (let [t0 (now)
                                frames (loop [k 0]
@@ -262,7 +267,8 @@
                                  (map (fn [key i] [key (/ (aget acc i) frames)])
                                       frame-stage-keys (range 7)))))))]
       (frame-teardown s)
-      (clj->js {:width w :height frame-height :rays w :mode mode :samples res}))))
+      (clj->js {:width w :height frame-height :rays w :mode mode :samples res
+                :warm-up (warmup/summary wu)}))))
 
 ;; --- big open maps -----------------------------------------------------------------
 
@@ -294,10 +300,10 @@
                     f #(camera/cast-view! buf g cam :fan opts)
                     _ (f)
                     steps (sum-steps buf)
-                    reps (calibrate f 50 min-ms)
+                    {:keys [reps warm-up]} (calibrate f min-ms)
                     ms (vec (repeatedly samples #(sample f reps)))
                     med (:median (stats ms))]
-                {:fog fog? :max-distance (:max-distance opts) :ms-per-frame (stats ms)
+                {:fog fog? :max-distance (:max-distance opts) :ms-per-frame (stats ms) :warm-up warm-up
                  :steps-per-ray (/ steps big-rays) :ns-per-step (/ (* med 1e6) steps)}))]
     (clj->js {:size n :rays big-rays :parse-ms parse-ms :fog-off (run false) :fog-on (run true)})))
 
@@ -318,8 +324,9 @@
   tiles (plane projection, every fixed view). Checks that both return the
   same lengths (to 1e-12) and cells, then times, interleaved: cljs cast loop
   (`raycaster.cast/cast-all!`, `cast-view!` without aiming), plain JS,
-  and cljs `cast-view!` (aim included)."
-  [min-ms samples warm-ms]
+  and cljs `cast-view!` (aim included), each warmed up first
+  (`raycaster.lab.measure/calibrate`: `:warm-up` per timed function)."
+  [min-ms samples]
   (let [avs (aimed-views)
         out-len (js/Float64Array. rays-per-view)
         out-cell (js/Int32Array. rays-per-view)
@@ -348,16 +355,17 @@
                                rays-per-view js/Infinity out-len out-cell)))
         f-view #(doseq [[v _] avs]
                   (camera/cast-view! view-buf (:grid v) (:cam v) :plane frame-opts))
-        r-cljs (calibrate f-cljs warm-ms min-ms)
-        r-js (calibrate f-js warm-ms min-ms)
-        r-view (calibrate f-view warm-ms min-ms)
+        c-cljs (calibrate f-cljs min-ms)
+        c-js (calibrate f-js min-ms)
+        c-view (calibrate f-view min-ms)
         ts (vec (for [_ (range samples)]
-                  [(sample f-cljs r-cljs) (sample f-js r-js) (sample f-view r-view)]))
+                  [(sample f-cljs (:reps c-cljs)) (sample f-js (:reps c-js)) (sample f-view (:reps c-view))]))
         nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]
     (clj->js {:rays rays :check check
               :cljs-cast-ns-per-ray (nsr 0) :js-ns-per-ray (nsr 1) :cljs-view-ns-per-ray (nsr 2)
               :ratio-cast (/ (:median (nsr 1)) (:median (nsr 0)))
               :ratio-view (/ (:median (nsr 1)) (:median (nsr 2)))
+              :warm-up {:cljs-cast (:warm-up c-cljs) :js (:warm-up c-js) :cljs-view (:warm-up c-view)}
               ;; per-sample ratios, for their spread
               :ratio-cast-samples (mapv #(/ (nth % 1) (nth % 0)) ts)})))
 
@@ -454,8 +462,8 @@
   interleaved, the order rotated each round: `samples` samples of at least
   `min-ms` each. Returns per variant ns per ray (median and spread) and the
   median over rounds of plainDda's time over the variant's (1 = as fast as
-  plainDda)."
-  [min-ms samples warm-ms]
+  plainDda). Each is warmed up first (`raycaster.lab.measure/calibrate`)."
+  [min-ms samples]
   (let [^js pv js/plainVariants
         _ (set! (.. pv -hooks -compareCrossingsBig) exact/compare-crossings-big)
         _ (set! (.. pv -hooks -exactInto) js-exact-into!)
@@ -500,7 +508,8 @@
                              (reduce (fn [acc [[v b] jb]] (variant-check acc jb b (:width (:grid v)) outs))
                                      zero vjs))))
                      entries)
-        reps (mapv #(calibrate (:f %) warm-ms min-ms) entries)
+        cals (mapv #(calibrate (:f %) min-ms) entries)
+        reps (mapv :reps cals)
         ne (count entries)
         ;; ms per call, [round][entry]; the order rotated by round
         ts (vec (for [r (range samples)]
@@ -513,6 +522,7 @@
     (clj->js {:rays rays :views (count avs) :samples samples :min-ms min-ms
               :variants (vec (for [[k {:keys [name outs adds]}] (map-indexed vector entries)]
                                {:name name :outputs outs :adds adds :check (nth checks k)
+                                :warm-up (:warm-up (nth cals k))
                                 :ns-per-ray (nsr k)
                                 :speed-vs-plain (:median (stats (mapv #(/ (nth % 0) (nth % k)) ts)))}))})))
 
@@ -526,8 +536,9 @@
   `cast-into!` (recorder off: the walk `defwalk` compiles without its
   `rec!` forms) and through `cast-traced!` into one reused StepBuffer
   (recorder on). Also checks that the traced walks return the same lengths,
-  cells and step counts as the renderer's."
-  [methods step min-ms samples warm-ms]
+  cells and step counts as the renderer's. Each timed function is warmed up
+  first (`raycaster.lab.measure/calibrate`)."
+  [methods step min-ms samples]
   (let [avs (aimed-views)
         rec (cast/step-buffer 65536)
         rays (* rays-per-view (count avs))
@@ -565,16 +576,18 @@
                            (let [[x y] (:pos (:cam v))] (cljs-cast-only! b (:grid v) x y opts)))
                   f-off #(per-ray! false)
                   f-on #(per-ray! true)
-                  r-all (calibrate f-all warm-ms min-ms)
-                  r-off (calibrate f-off warm-ms min-ms)
-                  r-on (calibrate f-on warm-ms min-ms)
+                  c-all (calibrate f-all min-ms)
+                  c-off (calibrate f-off min-ms)
+                  c-on (calibrate f-on min-ms)
+                  r-all (:reps c-all) r-off (:reps c-off) r-on (:reps c-on)
                   ts (vec (for [_ (range samples)]
                             [(sample f-all r-all) (sample f-off r-off) (sample f-on r-on)]))
                   nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]]
         {:method m :step (when (stepped? m) step) :rays rays :mismatched-rays mismatch
          :renderer-ns-per-ray (nsr 0) :off-ns-per-ray (nsr 1) :on-ns-per-ray (nsr 2)
          :off-over-renderer (/ (:median (nsr 1)) (:median (nsr 0)))
-         :on-over-off (/ (:median (nsr 2)) (:median (nsr 1)))})))))
+         :on-over-off (/ (:median (nsr 2)) (:median (nsr 1)))
+         :warm-up {:renderer (:warm-up c-all) :off (:warm-up c-off) :on (:warm-up c-on)}})))))
 
 ;; --- allocation ----------------------------------------------------------------------
 
@@ -698,7 +711,7 @@
           (let [^cast/RayBuffer b (aim (cast/ray-buffer k))
                 f #(cast/cast-all! b grid ox oy (keyword method) step js/Infinity)
                 _ (f)
-                reps (calibrate f 20 min-ms)
+                reps (:reps (calibrate f min-ms))
                 ms (reduce min (for [_ (range samples)] (sample f reps)))
                 acc (volatile! {:wrong 0 :len 0 :texel 0 :col 0 :by-length {}})]
             (dotimes [i k]
@@ -749,5 +762,7 @@
                               :pos (:pos cam) :angle (:angle cam)})
                            @views)
               :timer-resolution-ms res
+              ;; the warm-up every timed figure runs first
+              :warm-up-rule warmup/rule
               :cross-origin-isolated (boolean (.-crossOriginIsolated js/window))
               :user-agent (.-userAgent js/navigator)})))

@@ -10,7 +10,9 @@
   work until `deadline` (a `performance.now` time, ms; `##Inf` runs it to
   the end) and returns true once the task is done; `:fraction` `(fn [])`
   how far it is, 0 to 1; `:result` `(fn [])` its figures (a map) once
-  done. Work is done in units (one camera view cast, or a chunk of exact
+  done; `:work` `(fn [])` a JS array of the rays it has cast so far and the
+  rays of its last step (the work between two looks at the clock: the work
+  a slice can do past its deadline). Work is done in units (one camera view cast, or a chunk of exact
   rays), never cut: a slice ends at the first unit boundary past its
   deadline, so the longest unit bounds a slice's overrun.
 
@@ -23,6 +25,7 @@
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
+            [raycaster.lab.warmup :as warmup]
             [raycaster.maps :as maps]
             [raycaster.meter :as meter]
             [raycaster.texture :as tex]))
@@ -115,32 +118,30 @@
     {:median (quantile s 0.5) :q1 (quantile s 0.25) :q3 (quantile s 0.75)
      :min (first s) :max (peek s) :n (count s)}))
 
-(defn calibrate
-  "Warms `f` up for `warm-ms` (at least 4 calls), then returns how many calls
-  make one sample of at least `min-ms`."
-  [f warm-ms min-ms]
-  (let [t0 (now)]
-    (loop [i 0] (f) (when (or (< i 3) (< (- (now) t0) warm-ms)) (recur (inc i)))))
-  (let [t0 (now)]
-    (loop [i 1]
-      (f)
-      (let [dt (- (now) t0)]
-        (if (< dt (max 2 (/ min-ms 4)))
-          (recur (inc i))
-          (max 1 (js/Math.ceil (/ (* 1.1 min-ms) (/ dt i)))))))))
-
-(defn sample
-  "ms per call of `f`, one sample of `reps` calls."
-  [f reps]
-  (let [t0 (now)]
-    (dotimes [_ reps] (f))
-    (/ (- (now) t0) reps)))
-
 (defn- reps-for
   "Calls of a `per-call-ms` function that make a sample of at least `min-ms`
   (`calibrate`'s rule)."
   [per-call-ms min-ms]
   (max 1 (js/Math.ceil (/ (* 1.1 min-ms) per-call-ms))))
+
+(defn calibrate
+  "Warms `f` (a thunk) up under `raycaster.lab.warmup/rule` (rounds of calls
+  until the ms per call settles), then sizes a sample: `{:reps :warm-up}`,
+  reps the calls that make one sample of at least `min-ms` by the settled
+  (last round's) ms per call, warm-up `raycaster.lab.warmup/summary`.
+  `clock` (a thunk of ms) is `now` unless given."
+  ([f min-ms] (calibrate f min-ms now))
+  ([f min-ms clock]
+   (let [w (warmup/warm-up! f clock)]
+     {:reps (reps-for (peek (:per-unit w)) min-ms) :warm-up (warmup/summary w)})))
+
+(defn sample
+  "ms per call of `f`, one sample of `reps` calls (`clock` as in `calibrate`)."
+  ([f reps] (sample f reps now))
+  ([f reps clock]
+   (let [t0 (clock)]
+     (dotimes [_ reps] (f))
+     (/ (- (clock) t0) reps))))
 
 ;; --- tasks -----------------------------------------------------------------------
 
@@ -185,31 +186,57 @@
            (cast/cast-all! (nth subs j) (:grid v) x y method step max-distance))))
      np subs]))
 
+(defn relative-spread
+  "The relative spread of `stats` (a `stats` value): (max - min) / median,
+  0 for one sample."
+  [{:keys [median min max]}]
+  (if (pos? median) (/ (- max min) median) 0))
+
+(def wide-spread
+  "A figure whose samples spread wider than this share of their median
+  (`relative-spread`) is flagged: the Lab says so beside its table, the chart draws
+  its min-max."
+  0.2)
+
+(def default-chunk-rays
+  "Rays a sliced cost task casts at most between two looks at the clock:
+  a slice's work past its deadline is at most this many rays (a whole view
+  when a view has more)."
+  2048)
+
 (defn cost-task
   "A task timing `cast-view!` of every view of `vs` ({:grid :cam}) with
   `method` (a name; `step` for the march) under `projection` (keyword),
-  `rays` rays a view: a count pass (steps), a warm-up of `warm-ms` (at
-  least 4 passes), a calibration (passes making a sample of at least
-  `min-ms`, `calibrate`'s rule) and `samples` samples of that many passes.
-  A slice may cut a pass or a sample between views, or within a view cut
-  into parts of `ray-chunk` rays (optional; the parts share one aim and
-  one buffer, so they cast what `cast-view!` casts); a sample's time is the
-  sum of its timed chunks (one chunk when run to the end, as the bench
+  `rays` rays a view: a count pass (steps), a warm-up under `warm`
+  (`raycaster.lab.warmup/rule` unless given; rounds of whole passes, until
+  the ms per pass settles), then `samples` samples of the passes that make
+  at least `min-ms` by the settled time (`calibrate`'s rule). A slice may
+  cut a pass or a sample between views, or within a view cut into parts
+  of `ray-chunk` rays (optional; the parts share one aim and one buffer,
+  so they cast what `cast-view!` casts); a round's or a sample's time is
+  the sum of its timed chunks (one chunk when run to the end, as the bench
   does). Result: `{:method :step :projection :rays :steps :reps
-  :ms-per-pass :ns-per-ray :ns-per-step :rays-per-s}`, ms and ns, the
-  `ns-` figures `stats` of the samples."
-  [vs {:keys [method step projection rays min-ms samples warm-ms ray-chunk]}]
+  :ms-per-pass :ns-per-ray :ns-per-step :rays-per-s :spread :warm-up}`, ms
+  and ns, the `ns-` figures `stats` of the samples, `:spread` the
+  ns-per-ray's `relative-spread`, `:warm-up` `raycaster.lab.warmup/summary` (its
+  per-unit figures ms per pass) with each round's `:ns-per-ray`."
+  [vs {:keys [method step projection rays min-ms samples ray-chunk warm chunk-rays]}]
   (let [nv (count vs)
+        rule (or warm warmup/rule)
         opts (method-opts method step)
         buf (cast/ray-buffer rays)
         [cast-part! np subs] (view-caster buf ray-chunk projection opts)
         ;; units: parts of views, `nu` a pass
         nu (* nv np)
         total-rays (* rays nv)
+        ;; rays a unit casts (at most), and the units a sliced chunk may hold
+        unit-rays (.-n ^cast/RayBuffer (first subs))
+        max-units (max 1 (js/Math.floor (/ (or chunk-rays default-chunk-rays) unit-rays)))
         ;; the scratch, mutated as the task goes (see the ns doc)
-        ;; (keys as the fields `.-warm-ms` etc. are munged: warm_ms)
-        ^js st #js {:phase 0 :k 0 :steps 0 :warm_ms 0 :cal_ms 0 :reps 0
-                :sample_k 0 :sample_ms 0 :done false}
+        ;; (keys as the fields `.-round-ms` etc. are munged: round_ms)
+        ^js st #js {:phase 0 :k 0 :steps 0 :round_ms 0 :round_k 0 :reps 0
+                :sample_k 0 :sample_ms 0 :done false :rays 0 :last_rays 0}
+        warm-up (volatile! (warmup/start))
         ms-per-pass #js []
         ;; each view's time, ms, as last seen: views differ by orders of
         ;; magnitude (a fine march down a long corridor), so a slice is
@@ -222,6 +249,8 @@
         chunk! (fn [n]
                  (let [k0 (.-k st) t0 (now)]
                    (loop [j 0] (when (< j n) (unit! (+ k0 j)) (recur (inc j))))
+                   (set! (.-last-rays st) (* n unit-rays))
+                   (set! (.-rays st) (+ (.-rays st) (* n unit-rays)))
                    (let [dt (- (now) t0)
                          ;; the chunk's views scaled to its time (a chunk too quick
                          ;; for the clock, 0 ms, counts as 5 us)
@@ -231,13 +260,15 @@
                      (set! (.-k st) (+ k0 n))
                      dt)))
         ;; views to cast now: up to `left` (the phase's next boundary), as
-        ;; many as fit before `deadline` by their last times (one at least)
+        ;; many as fit before `deadline` by their last times (one at least),
+        ;; at most `max-units` of them when sliced: a slice's work past its
+        ;; deadline is one chunk at most, however wrong the times
         fit (fn [left deadline]
               (if (== deadline ##Inf)
                 left
-                (let [room (- deadline (now)) k0 (.-k st)]
+                (let [room (- deadline (now)) k0 (.-k st) cap (min left max-units)]
                   (loop [n 1 acc (aget est (mod k0 nu))]
-                    (if (and (< n left) (<= (+ acc (aget est (mod (+ k0 n) nu))) room))
+                    (if (and (< n cap) (<= (+ acc (aget est (mod (+ k0 n) nu))) room))
                       (recur (inc n) (+ acc (aget est (mod (+ k0 n) nu))))
                       n)))))
         pass-left (fn [] (- nu (mod (.-k st) nu)))
@@ -246,23 +277,25 @@
                   ;; 0: one pass counting the steps
                   0 (let [t0 (now)]
                         (unit! (.-k st))
+                        (set! (.-last-rays st) unit-rays)
+                        (set! (.-rays st) (+ (.-rays st) unit-rays))
                         (aset est (.-k st) (max 0.005 (- (now) t0)))
                         (set! (.-steps st) (+ (.-steps st) (sum-steps (nth subs (mod (.-k st) np)))))
                         (set! (.-k st) (inc (.-k st)))
                         (when (== (.-k st) nu) (set! (.-k st) 0) (set! (.-phase st) 1)))
-                  ;; 1: warm-up, a pass at a time when run to the end
-                  1 (do (set! (.-warm-ms st) (+ (.-warm-ms st) (chunk! (fit (pass-left) deadline))))
-                        (when (and (zero? (mod (.-k st) nu)) (>= (.-k st) (* 4 nu))
-                                   (>= (.-warm-ms st) warm-ms))
-                          (set! (.-k st) 0) (set! (.-phase st) 2)))
-                  ;; 2: calibration over whole passes
-                  2 (do (set! (.-cal-ms st) (+ (.-cal-ms st) (chunk! (fit (pass-left) deadline))))
-                        (when (zero? (mod (.-k st) nu))
-                          (when (>= (.-cal-ms st) (max 2 (/ min-ms 4)))
-                            (set! (.-reps st) (reps-for (/ (.-cal-ms st) (/ (.-k st) nu)) min-ms))
-                            (set! (.-k st) 0) (set! (.-phase st) 3))))
-                  ;; 3: samples of reps passes each
-                  3 (let [len (* (.-reps st) nu)
+                  ;; 1: warm-up rounds of whole passes lasting round-ms, until
+                  ;; the ms per pass settles (or the rounds run out)
+                  1 (let [n (fit (pass-left) deadline)]
+                      (set! (.-round-ms st) (+ (.-round-ms st) (chunk! n)))
+                      (set! (.-round-k st) (+ (.-round-k st) n))
+                      (when (and (zero? (mod (.-k st) nu)) (>= (.-round-ms st) (:round-ms rule)))
+                        (vswap! warm-up warmup/add-round (/ (.-round-k st) nu) (.-round-ms st) rule)
+                        (set! (.-round-ms st) 0) (set! (.-round-k st) 0)
+                        (when (warmup/done? @warm-up rule)
+                          (set! (.-reps st) (reps-for (peek (:per-unit @warm-up)) min-ms))
+                          (set! (.-k st) 0) (set! (.-phase st) 2))))
+                  ;; 2: samples of reps passes each
+                  2 (let [len (* (.-reps st) nu)
                           left (- len (.-sample-k st))
                           n (fit left deadline)
                           dt (chunk! n)]
@@ -280,29 +313,32 @@
                      (step! deadline)
                      (when (< (now) deadline) (recur))))
                  (.-done st))
+     :work (fn [] #js [(.-rays st) (.-last-rays st)])
      :fraction (fn []
                  (if (.-done st)
                    1
                    (case (.-phase st)
                      0 (* 0.1 (/ (.-k st) nu))
-                     1 (+ 0.1 (* 0.3 (min 1 (/ (.-warm-ms st) (max 1 warm-ms)))))
-                     2 0.4
-                     3 (+ 0.45 (* 0.55 (/ (+ (.-length ms-per-pass)
+                     1 (+ 0.1 (* 0.35 (min 1 (/ (:rounds @warm-up) (max 1 (:max-rounds rule))))))
+                     2 (+ 0.45 (* 0.55 (/ (+ (.-length ms-per-pass)
                                               (/ (.-sample-k st) (max 1 (* (.-reps st) nu))))
                                            samples))))))
      :result (fn []
                (let [ms (vec ms-per-pass)
                      steps (.-steps st)
-                     ns-ray (mapv #(/ (* % 1e6) total-rays) ms)]
+                     ns-ray (stats (mapv #(/ (* % 1e6) total-rays) ms))]
                  {:method method :step (when (stepped? method) step) :projection (name projection)
                   :rays total-rays :steps steps :reps (.-reps st) :ms-per-pass ms
-                  :ns-per-ray (stats ns-ray)
+                  :ns-per-ray ns-ray
                   :ns-per-step (stats (mapv #(/ (* % 1e6) steps) ms))
-                  :rays-per-s (/ 1e9 (:median (stats ns-ray)))}))}))
+                  :rays-per-s (/ 1e9 (:median ns-ray))
+                  :spread (relative-spread ns-ray)
+                  :warm-up (assoc (warmup/summary @warm-up)
+                                  :ns-per-ray (mapv #(/ (* % 1e6) total-rays) (:per-unit @warm-up)))}))}))
 
 ;; --- the exact reference ---------------------------------------------------------
 
-(def ^:private exact-chunk "Exact rays per unit of work." 32)
+(def exact-chunk "Exact rays per unit of work of `exact-task`." 32)
 
 (defonce ^:private exact-cache
   ;; scene key -> the reference of `exact-task`; the bench's scenes are kept,
@@ -324,7 +360,7 @@
         buf (cast/ray-buffer rays)
         out (volatile! [])
         cur (volatile! [])
-        ^js st #js {:u 0 :ms 0 :done (some? cached)}]
+        ^js st #js {:u 0 :ms 0 :done (some? cached) :rays 0 :last_rays 0}]
     {:advance! (fn [deadline]
                  (loop []
                    (when-not (.-done st)
@@ -335,7 +371,10 @@
                            {:keys [grid cam]} (nth vs vi)
                            o (:pos cam)]
                        (when (zero? c) (camera/aim! buf cam projection) (vreset! cur []))
-                       (let [dx (.-dir-x buf) dy (.-dir-y buf)]
+                       (let [dx (.-dir-x buf) dy (.-dir-y buf)
+                             n (- (min rays (* (inc c) exact-chunk)) (* c exact-chunk))]
+                         (set! (.-last-rays st) n)
+                         (set! (.-rays st) (+ (.-rays st) n))
                          (doseq [i (range (* c exact-chunk) (min rays (* (inc c) exact-chunk)))]
                            (let [e (exact/cast-exact grid o [(aget dx i) (aget dy i)])]
                              (vswap! cur conj {:length (:length e) :cell (:cell e) :hit? (:hit? e)
@@ -354,6 +393,7 @@
                      (when (< (now) deadline) (recur))))
                  (.-done st))
      :done? (fn [] (.-done st))
+     :work (fn [] #js [(.-rays st) (.-last-rays st)])
      :fraction (fn [] (if (.-done st) 1 (/ (.-u st) (* nv per-view))))
      :result (fn [] {:ms (.-ms st) :reference (get @exact-cache k)})}))
 
@@ -411,28 +451,36 @@
   (let [ex (exact-task vs scene-key projection rays)
         opts (method-opts method step)
         buf (cast/ray-buffer rays)
-        [cast-part! np] (view-caster buf ray-chunk projection opts)
+        [cast-part! np subs] (view-caster buf ray-chunk projection opts)
         nv (count vs)
         nu (* nv np)
         acc (volatile! {:n 0 :sum 0 :max 0 :max-same 0 :wrong 0 :col 0 :sum-col 0 :both 0
                         :texel 0 :sum-texel 0 :right 0})
-        ^js st #js {:k 0 :done false}]
+        ;; rays of this task's own casts; the last step's rays (own or the reference's)
+        ^js st #js {:k 0 :done false :rays 0 :last_rays 0}]
     {:advance! (fn [deadline]
                  (let [had-ref? ((:done? ex))]
                    ;; the reference first (a unit at least); then views, one at least
                    ;; when the reference was already there
-                   (when (or had-ref? ((:advance! ex) deadline))
+                   (when (or had-ref?
+                             (let [done? ((:advance! ex) deadline)]
+                               (set! (.-last-rays st) (aget ((:work ex)) 1))
+                               done?))
                      (let [reference (:reference ((:result ex)))]
                        (loop [first? had-ref?]
                          (when (and (not (.-done st)) (or first? (< (now) deadline)))
-                           (let [k (.-k st) vi (quot k np) j (mod k np)]
+                           (let [k (.-k st) vi (quot k np) j (mod k np)
+                                 n (.-n ^cast/RayBuffer (nth subs j))]
                              (cast-part! (nth vs vi) j)
+                             (set! (.-last-rays st) n)
+                             (set! (.-rays st) (+ (.-rays st) n))
                              (when (== j (dec np))
                                (view-accuracy! acc buf (nth reference vi) rays))
                              (set! (.-k st) (inc k))
                              (when (== (inc k) nu) (set! (.-done st) true)))
                            (recur false))))))
                  (.-done st))
+     :work (fn [] #js [(+ (.-rays st) (aget ((:work ex)) 0)) (.-last-rays st)])
      :fraction (fn [] (if (.-done st) 1 (+ (* 0.8 ((:fraction ex))) (* 0.2 (/ (.-k st) nu)))))
      :result (fn []
                (let [{:keys [n sum max max-same wrong col sum-col both texel sum-texel right]} @acc]

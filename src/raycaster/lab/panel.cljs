@@ -87,6 +87,58 @@
         (< (js/Math.abs x) 1e-3) (.toExponential x 1)
         :else (.toFixed x digits)))
 
+(defn- spread-of
+  "The relative spread of cost entry `c` (JS): its `spread`, or (max - min)
+  / median of its ns/ray for results saved without one."
+  [^js c]
+  (let [^js s (.-ns_per_ray c)]
+    (cond (number? (.-spread c)) (.-spread c)
+          (and s (pos? (.-median s))) (/ (- (.-max s) (.-min s)) (.-median s))
+          :else 0)))
+
+(defn- wide? [^js c] (> (spread-of c) measure/wide-spread))
+
+(defn- cost-text
+  "A cost entry's ns/ray as the table shows it: median (min–max), a ⚠ when
+  the spread is wide."
+  [^js c]
+  (let [^js s (.-ns_per_ray c)]
+    (str (fmt (.-median s) 1) " (" (fmt (.-min s) 1) "–" (fmt (.-max s) 1) ")"
+         (when (wide? c) " ⚠"))))
+
+(defn- warm-text
+  "A cost entry's warm-up rounds, * when they ran out before the time
+  settled; – for results without a warm-up."
+  [^js c]
+  (if-let [^js w (.-warm_up c)]
+    (str (.-rounds w) (when-not (.-settled w) "*"))
+    "–"))
+
+(defn- trust-note
+  "The words beside the table of `r` (JS results): which figures spread
+  too wide to trust (or whose warm-up did not settle), or that none does."
+  [^js r]
+  (let [^js cur (.-current r)
+        costs (filter #(= "plane" (.-projection ^js %))
+                      (concat (array-seq (.-cost r)) (when cur (array-seq (.-cost cur)))))
+        wide (filter wide? costs)
+        cold (filter (fn [^js c] (let [^js w (.-warm_up c)] (and w (not (.-settled w))))) costs)
+        names (fn [cs] (str/join ", " (distinct (map (fn [^js c] (str (.-label c) " ("
+                                                                   (fmt (* 100 (spread-of c)) 0) " %)"))
+                                                       cs))))]
+    (el "p" {:id "lab-trust" :class "lab-note" :data-wide (str (count wide)) :data-unsettled (str (count cold))
+             :text (str (if (seq wide)
+                          (str "⚠ Too wide to trust: " (count wide) " figure" (when (> (count wide) 1) "s")
+                               " spread over more than " (fmt (* 100 measure/wide-spread) 0)
+                               " % of the median between samples: " (names wide)
+                               ". Another program took the processor while they were measured; run again, "
+                               "or use the full form (more and longer samples).")
+                          (str "Every figure's samples lie within " (fmt (* 100 measure/wide-spread) 0)
+                               " % of its median."))
+                        (when (seq cold)
+                          (str " The warm-up of " (str/join ", " (distinct (map #(.-label ^js %) cold)))
+                               " ran out of rounds before its time settled (marked *).")))})))
+
 (defn- find-by [^js arr label]
   (when arr (.find arr (fn [^js x] (and (= label (.-label x)) (= "plane" (.-projection x)))))))
 
@@ -101,12 +153,13 @@
         (el "thead" {}
             (el "tr" {}
                 (el "th" {:text "method"})
-                (el "th" {:text "ns/ray (yours)"})
+                (el "th" {:text "ns/ray (yours): median (min–max)"})
+                (el "th" {:text "warm-up rounds"})
                 (el "th" {:text "ns/ray (reference)"})
                 (el "th" {:text "max error, right cell"})
                 (el "th" {:text "wrong cell"})
                 (el "th" {:text "max texel error"})
-                (when cur (el "th" {:text "current view: ns/ray"}))
+                (when cur (el "th" {:text "current view: ns/ray, median (min–max)"}))
                 (when cur (el "th" {:text "current view: max error"}))
                 (when cur (el "th" {:text "current view: wrong cell"}))))
         (apply el "tbody" {}
@@ -116,14 +169,16 @@
                            ^js rc (when ref (find-by (.-cost ref) l))
                            ^js cc (when cur (find-by (.-cost cur) l))
                            ^js ca (when cur (find-by (.-accuracy cur) l))]]
-                 (el "tr" {:data-method l}
+                 (el "tr" (cond-> {:data-method l :data-warm-up (warm-text c)}
+                            (wide? c) (assoc :class "lab-wide"))
                      (cell l)
-                     (cell (fmt (.. c -ns_per_ray -median) 1))
+                     (cell (cost-text c))
+                     (cell (warm-text c))
                      (cell (if rc (fmt (.. rc -ns_per_ray -median) 1) "–"))
                      (cell (fmt (some-> a .-max_error_right_cell) 2))
                      (cell (if a (str (fmt (* 100 (.-wrong_cell_share a)) 1) " %") "–"))
                      (cell (fmt (some-> a .-max_texel_error) 2))
-                     (when cur (cell (if cc (fmt (.. cc -ns_per_ray -median) 1) "–")))
+                     (when cur (cell (if cc (cost-text cc) "–")))
                      (when cur (cell (fmt (some-> ca .-max_error_right_cell) 2)))
                      (when cur (cell (if ca (str (fmt (* 100 (.-wrong_cell_share ca)) 1) " %") "–")))))))))
 
@@ -175,7 +230,7 @@
                       (machine-text source r)
                       (if ref (machine-text "Reference run (bench/results/latest.json)" ref)
                           (el "div" {:class "lab-machine" :text "Reference run: loading …"})))
-    (.replaceChildren (by-id "lab-table-box") (table r ref))
+    (.replaceChildren (by-id "lab-table-box") (trust-note r) (table r ref))
     (set! (.-disabled (by-id "lab-svg")) true)
     (-> (draw-into! "lab-chart-yours" r)
         (.then (fn [svg]
@@ -235,7 +290,15 @@
               :lab {:form (name (:form config)) :duration-ms (- (measure/now) started)
                     :max-frame-gap-ms gap :max-frame-gap-stage gap-stage
                     :longest-slice-ms slice :longest-slice-stage slice-stage
-                    :frames frames :slice-ms slice-ms}
+                    :frames frames :slice-ms slice-ms
+                    ;; the run's work in counts: slices, rays cast, the most
+                    ;; one slice cast and cast past its deadline (at most
+                    ;; one step: chunk-rays for a cost, a view part or an
+                    ;; exact chunk for an accuracy)
+                    :slices (:slices run) :rays (:rays run)
+                    :max-slice-rays (:max-slice-rays run) :max-overrun-rays (:max-overrun-rays run)
+                    :chunk-rays measure/default-chunk-rays :ray-chunk (:ray-chunk config)
+                    :exact-chunk measure/exact-chunk}
               :page {:fov measure/fov :rays-per-view (:rays config)
                      :poses-per-scene measure/poses-per-scene
                      :views (measure/view-summary @measure/views)

@@ -6,16 +6,19 @@
   `label`) plus the current map and pose's figures under `current`."
   (:require [clojure.string :as str]
             [raycaster.cast.registry :as registry]
-            [raycaster.lab.measure :as measure]))
+            [raycaster.lab.measure :as measure]
+            [raycaster.lab.warmup :as warmup]))
 
 (def forms
-  "The Lab's forms: march steps, rays a view, samples, ms a sample, warm-up
-  ms (the full form is `npm run bench`'s configuration), and the rays a
-  unit of work casts (a view is cast in parts of `:ray-chunk` rays, so that
-  a fine march's long view does not hold a frame back)."
-  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm-ms 20 :ray-chunk 64}
+  "The Lab's forms: march steps, rays a view, samples, ms a sample (the full
+  form is `npm run bench`'s configuration), the warm-up rule (the same in
+  both: `raycaster.lab.warmup/rule`; the quick form is quick by its fewer
+  and shorter samples, not by a shorter warm-up), and the rays a unit of
+  work casts (a view is cast in parts of `:ray-chunk` rays, so that a fine
+  march's long view does not hold a frame back)."
+  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm warmup/rule :ray-chunk 64}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
-          :samples 9 :min-ms 20 :warm-ms 150 :ray-chunk 64}})
+          :samples 9 :min-ms 20 :warm warmup/rule :ray-chunk 64}})
 
 (def projection
   "The projection of every Lab measurement (the chart's)."
@@ -43,7 +46,7 @@
   :make}`; `:make` a thunk giving the task."
   [c bench-views current current-key]
   (let [vs (measure/variants (:steps c))
-        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm-ms :ray-chunk])
+        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm :ray-chunk])
                             :method (:method v) :step (or (:step v) 0) :projection projection))]
     (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
                                  current (conj [:current current current-key]))
@@ -67,7 +70,7 @@
   (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))]
                                      (with-label s r))))]
     (merge info
-           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm-ms :ray-chunk])
+           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm :ray-chunk])
             :cost (pick :bench :cost)
             :accuracy (pick :bench :accuracy)}
            (when current-info

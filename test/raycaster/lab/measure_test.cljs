@@ -1,7 +1,8 @@
 (ns raycaster.lab.measure-test
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.cast.registry :as registry]
-            [raycaster.lab.measure :as m]))
+            [raycaster.lab.measure :as m]
+            [raycaster.lab.warmup :as warmup]))
 
 (defn- finite? [x] (and (number? x) (js/isFinite x)))
 
@@ -35,7 +36,10 @@
     (is (every? #(nil? (:step %)) (remove #(= "march" (:method %)) vs)) "no step for the others")
     (is (= (count (set (map :label vs))) (count vs)) "labels unique")))
 
-(def ^:private cost-opts {:method "dda" :step 0 :projection :plane :rays 16 :min-ms 1 :samples 3 :warm-ms 0})
+(def ^:private cost-opts
+  ;; a short warm-up (rounds of 1 ms, at most 6): the tests count, they do not time
+  {:method "dda" :step 0 :projection :plane :rays 16 :min-ms 1 :samples 3
+   :warm (assoc warmup/rule :round-ms 1 :max-rounds 6)})
 
 (deftest cost-run-to-the-end
   (let [r (m/run-to-end! (m/cost-task @few-views cost-opts))]
@@ -58,6 +62,22 @@
       (is (= (:rays whole) (:rays r)))
       (is (= 3 (count (:ms-per-pass r))))
       (is (every? finite? (vals (:ns-per-ray r)))))))
+
+(deftest sliced-work-is-counted
+  (testing "every step of a slice casts at most chunk-rays rays; all rays counted"
+    (let [t (m/cost-task @few-views (assoc cost-opts :rays 64 :ray-chunk 8 :chunk-rays 24))
+          steps (loop [acc [] calls 0]
+                  ;; deadlines 20 ms ahead: chunks as big as the cap allows
+                  (let [done? ((:advance! t) (+ (m/now) 20))
+                        ^js w ((:work t))
+                        acc (conj acc (aget w 1))]
+                    (if (or done? (> calls 100000)) acc (recur acc (inc calls)))))
+          ^js w ((:work t))
+          r ((:result t))]
+      (is (every? #(<= % 24) steps) "a step: at most 3 parts of 8 rays")
+      (is (some #(= 24 %) steps) "chunks fill up to the cap")
+      (is (= 0 (mod (aget w 0) 8)) "whole parts")
+      (is (>= (aget w 0) (* 128 (+ 1 (:rounds (:warm-up r)) (* 3 (:reps r))))) "the count pass, warm-up rounds and samples"))))
 
 (deftest march-step-is-kept
   (let [r (m/run-to-end! (m/cost-task @few-views (assoc cost-opts :method "march" :step 0.25 :samples 1)))]

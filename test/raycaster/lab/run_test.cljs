@@ -36,7 +36,7 @@
   (is (= 1 (run/fraction (run/start [])))))
 
 (deftest a-small-quick-run
-  (let [c (assoc (plan/form-config :quick 16) :min-ms 1 :warm-ms 0 :samples 2)
+  (let [c (assoc (plan/form-config :quick 16) :min-ms 1 :samples 2 :warm (assoc (:warm (plan/form-config :quick 16)) :round-ms 1 :max-rounds 6))
         bench-views (vec (take 2 @measure/views))
         cur (plan/current-scene (:grid (peek @measure/views)) {:pos [2.5 2.5] :angle 30 :fov 66})
         stages (plan/stages c bench-views cur "current test")
@@ -46,6 +46,15 @@
         labels (set (map :label (measure/variants (:steps c))))]
     (is (run/finished? end))
     (is (= 16 (:rays c)) "the rays asked for")
+    (testing "the run counts its work: rays cast, the most a slice cast past its deadline"
+      (is (pos? (:slices end)))
+      (is (pos? (:rays end)))
+      (is (<= (:max-overrun-rays end) (:max-slice-rays end) (:rays end)))
+      (is (<= (:max-overrun-rays end) measure/default-chunk-rays)))
+    (testing "every cost figure says how its warm-up went and how far its samples spread"
+      (doseq [x (concat (:cost res) (get-in res [:current :cost]))]
+        (is (<= 2 (get-in x [:warm-up :rounds]) 6) (:label x))
+        (is (number? (:spread x)) (:label x))))
     (testing "every registry method on both scenes, cost and accuracy"
       (is (= (set (map name registry/ids)) (set (map :method (:cost res)))))
       (doseq [k [:cost :accuracy]]

@@ -1,0 +1,121 @@
+// `node script/lab-forms.js`: the Lab's quick and full forms one after the
+// other in one page of the built app (resources/public; `node script/build.js
+// app` first), in each engine of TEST_BROWSERS (default both), while the game
+// runs: per method, both forms' ns/ray (median and min-max, warm-up rounds)
+// side by side and full / quick. Prints a table per engine and writes
+// bench/results/lab-forms.json. Figures are this machine's at the time.
+//
+//   node script/lab-forms.js [--fragment 'rays=16&scale=25&threads=1'] [--forms quick,full] [--out FILE]
+//
+// --fragment sets the page's view (its URL fragment) while the Lab measures:
+// a small one makes the running game's own work small, to see how much the
+// game slows the Lab.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const os = require('os');
+const { serve } = require('./serve');
+const { launch, engines } = require('./browser');
+
+const root = path.join(__dirname, '..');
+const args = process.argv.slice(2);
+const opt = (name, dflt) => { const i = args.indexOf(`--${name}`); return i >= 0 ? args[i + 1] : dflt; };
+const known = new Set(['--fragment', '--forms', '--out']);
+for (let i = 0; i < args.length; i += 2) {
+  if (!known.has(args[i]) || args[i + 1] === undefined) {
+    console.error(`lab-forms: unknown option or missing value: ${args[i]} (known: ${[...known].join(', ')})`);
+    process.exit(2);
+  }
+}
+const FRAGMENT = opt('fragment', '');
+const FORMS = opt('forms', 'quick,full').split(',');
+for (const f of FORMS) if (!['quick', 'full'].includes(f)) { console.error(`lab-forms: --forms: unknown form "${f}"`); process.exit(2); }
+const OUT = opt('out', path.join(root, 'bench', 'results', 'lab-forms.json'));
+const RUN_TIMEOUT_MS = 45 * 60 * 1000;
+
+/** One Lab run of `form` in `page`: its results and the page's frames drawn meanwhile. */
+async function labRun(page, form) {
+  const before = await page.evaluate(() => [raycaster.main.debug_state().frames, raycaster.main.lab_results()]);
+  const t0 = Date.now();
+  await page.click(form === 'quick' ? '#lab-quick' : '#lab-full');
+  // a new result object: its date differs from the last one's
+  await page.waitForFunction((d) => { const r = raycaster.main.lab_results(); return r && r.date !== d; },
+                             { timeout: RUN_TIMEOUT_MS, polling: 500 }, before[1] && before[1].date);
+  const [frames, r] = await page.evaluate(() => [raycaster.main.debug_state().frames, raycaster.main.lab_results()]);
+  return { form, seconds: (Date.now() - t0) / 1000, page_frames: frames - before[0], results: r };
+}
+
+const fmt = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : '–');
+const cell = (c) => (c ? `${fmt(c.ns_per_ray.median)} (${fmt(c.ns_per_ray.min)}–${fmt(c.ns_per_ray.max)}) w${c.warm_up.rounds}${c.warm_up.settled ? '' : '*'}` : '–');
+
+async function engineRun(engine, server) {
+  const browser = await launch(engine, engine === 'chromium'
+    ? ['--disable-renderer-backgrounding', '--disable-background-timer-throttling', '--disable-backgrounding-occluded-windows']
+    : []);
+  try {
+    const page = await browser.newPage();
+    page.setDefaultTimeout(RUN_TIMEOUT_MS);
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.setViewport({ width: 1280, height: 800, deviceScaleFactor: 1 });
+    await page.goto(`http://127.0.0.1:${server.address().port}/${FRAGMENT ? `#${FRAGMENT}` : ''}`);
+    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 3);
+    await page.focus('#view');
+    await page.keyboard.press('KeyB');
+    await page.waitForFunction(() => window.raycaster.lab && document.getElementById('lab-quick'), { timeout: 60000 });
+    const runs = [];
+    for (const form of FORMS) {
+      console.log(`lab-forms: ${engine}: ${form} form ...`);
+      const r = await labRun(page, form);
+      console.log(`lab-forms: ${engine}: ${form} form done in ${r.seconds.toFixed(1)} s, ${r.page_frames} page frames`);
+      runs.push(r);
+    }
+    if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
+    return { engine, browser: await browser.version(), fragment: FRAGMENT, runs };
+  } finally { await browser.close(); }
+}
+
+/** Per method (plane, bench scenes): each form's cost entry, and full / quick. */
+function compare(er) {
+  const by = Object.fromEntries(er.runs.map((r) => [r.form, r.results]));
+  const labels = [...new Set(er.runs.flatMap((r) => r.results.cost.map((c) => c.label)))];
+  const find = (form, l) => by[form] && by[form].cost.find((c) => c.label === l && c.projection === 'plane');
+  return labels.map((l) => {
+    const q = find('quick', l), f = find('full', l);
+    return { label: l, quick: q && { ns_per_ray: q.ns_per_ray, spread: q.spread, warm_up_rounds: q.warm_up.rounds, settled: q.warm_up.settled },
+             full: f && { ns_per_ray: f.ns_per_ray, spread: f.spread, warm_up_rounds: f.warm_up.rounds, settled: f.warm_up.settled },
+             full_over_quick: q && f ? f.ns_per_ray.median / q.ns_per_ray.median : null };
+  });
+}
+
+(async () => {
+  const server = await serve(path.join(root, 'resources', 'public'));
+  const out = { date: new Date().toISOString(), cores: os.cpus().length, load_average_at_start: os.loadavg(), engines: {} };
+  try {
+    for (const engine of engines()) {
+      const er = await engineRun(engine, server);
+      const rows = compare(er);
+      out.engines[engine] = { browser: er.browser, fragment: er.fragment,
+                              runs: er.runs.map((r) => ({ form: r.form, seconds: r.seconds, page_frames: r.page_frames,
+                                                          lab: r.results.lab, config: r.results.config })),
+                              methods: rows, results: Object.fromEntries(er.runs.map((r) => [r.form, r.results])) };
+      console.log(`\n${engine} (${er.browser})${FRAGMENT ? `, page #${FRAGMENT}` : ''}: ns/ray, median (min–max) wN = warm-up rounds`);
+      console.log(`${'method'.padEnd(14)} ${'quick'.padEnd(30)} ${'full'.padEnd(30)} full/quick`);
+      for (const r of rows) {
+        const q = r.quick && { ns_per_ray: r.quick.ns_per_ray, warm_up: { rounds: r.quick.warm_up_rounds, settled: r.quick.settled } };
+        const f = r.full && { ns_per_ray: r.full.ns_per_ray, warm_up: { rounds: r.full.warm_up_rounds, settled: r.full.settled } };
+        console.log(`${r.label.padEnd(14)} ${cell(q).padEnd(30)} ${cell(f).padEnd(30)} ${fmt(r.full_over_quick, 2)}`);
+      }
+      const ratios = rows.map((r) => r.full_over_quick).filter(Number.isFinite);
+      if (ratios.length) {
+        const worst = Math.max(...ratios.map((x) => Math.max(x, 1 / x)));
+        out.engines[engine].worst_factor = worst;
+        console.log(`worst quick/full disagreement: x${worst.toFixed(2)} (${worst <= 1.5 ? 'within' : 'OUTSIDE'} 1.5x)`);
+      }
+    }
+  } finally { server.close(); }
+  out.load_average_at_end = os.loadavg();
+  fs.mkdirSync(path.dirname(OUT), { recursive: true });
+  fs.writeFileSync(OUT, JSON.stringify(out, null, 1) + '\n');
+  console.log(`lab-forms: wrote ${path.relative(root, OUT)}`);
+})().catch((e) => { console.error(`lab-forms: ${e.stack || e.message}`); process.exit(1); });
