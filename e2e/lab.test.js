@@ -158,6 +158,9 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
              `a slice cast ${lab.max_overrun_rays} rays past its deadline (bound ${bound})`);
       assert(lab.max_slice_rays >= lab.max_overrun_rays && lab.rays >= lab.max_slice_rays,
              `rays: ${lab.rays} in all, ${lab.max_slice_rays} the most in a slice`);
+      // the page holds its drawing while a method is timed (cost stages), draws during the accuracy stages
+      assert(lab.held_frames > 0 && lab.held_frames < lab.frames, `held ${lab.held_frames} of ${lab.frames} frames`);
+      console.log(`     the page held its drawing ${lab.held_frames} of the Lab's ${lab.frames} frames`);
       console.log(`     work: ${lab.slices} slices, ${lab.rays} rays, at most ${lab.max_slice_rays} in a slice, ` +
                   `at most ${lab.max_overrun_rays} past a slice's deadline (bound ${bound})`);
     });

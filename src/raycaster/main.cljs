@@ -467,7 +467,8 @@
                                              (input/intents in (:sensitivity %))))))
         pool (pool-for! s ctx)
         ;; a frame still with the workers: this callback only moves the player
-        draw? (or (nil? pool) (not (parallel/busy? pool t0)))
+        ;; (nor while the Lab times a method: raycaster.lab.loader/holding?)
+        draw? (and (or (nil? pool) (not (parallel/busy? pool t0))) (not (lab/holding?)))
         pool (when (and pool (parallel/ready? pool t0)) pool)]
     (when draw?
       (let [{:keys [rays ref wrong cols fb image]} (buffers-for (state/ray-count s) w h)

@@ -46,3 +46,10 @@
   (or before the Lab was opened)."
   []
   (when-let [a (api)] (call a "results")))
+
+(defn holding?
+  "True while the Lab times a method and asks the page not to draw (its
+  frames and its workers would share the processor with the timing); false
+  when the Lab is not loaded. Read once a frame by raycaster.main."
+  []
+  (if-let [a (api)] (true? (call a "holding")) false))

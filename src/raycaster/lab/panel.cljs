@@ -21,6 +21,11 @@
   "Measurement time per animation frame, ms."
   10)
 
+(def hold-ms
+  "How long after its last slice a run still holds the page's drawing, ms:
+  a run that stopped slicing (an error) lets the game draw again."
+  500)
+
 ;; The panel's effects-side scratch (the page's state atom stays in
 ;; raycaster.main): the run under way, the last results, what is shown.
 (defonce lab (atom {:run nil :results nil :shown nil :reference nil :worker nil :pending {}
@@ -282,7 +287,7 @@
 (defn- finish!
   "Turns the finished run into the results and shows them."
   []
-  (let [{:keys [run config started current gap frames gap-stage slice slice-stage]} (:run @lab)
+  (let [{:keys [run config started current gap frames gap-stage slice slice-stage held-frames]} (:run @lab)
         info {:machine {:user-agent (.-userAgent js/navigator)
                         :cores (.-hardwareConcurrency js/navigator)
                         :device-pixel-ratio (.-devicePixelRatio js/window)}
@@ -291,6 +296,8 @@
                     :max-frame-gap-ms gap :max-frame-gap-stage gap-stage
                     :longest-slice-ms slice :longest-slice-stage slice-stage
                     :frames frames :slice-ms slice-ms
+                    ;; the frames the page did not draw: the Lab timed a method
+                    :held-frames held-frames
                     ;; the run's work in counts: slices, rays cast, the most
                     ;; one slice cast and cast past its deadline (at most
                     ;; one step: chunk-rays for a cost, a view part or an
@@ -315,6 +322,12 @@
     (set! (.-disabled (by-id "lab-json")) false)
     (show! r "Your browser")))
 
+(defn- timing?
+  "True when the stage `run` is at times a method (a cost stage): the page
+  holds its drawing meanwhile (`holding`)."
+  [run]
+  (and (not (run/finished? run)) (= :cost (:kind (nth (:stages run) (:i run))))))
+
 (defn- frame!
   "One animation frame of a run: notes the gap since the last, measures
   for `slice-ms`, shows the progress; asks for the next frame."
@@ -327,13 +340,15 @@
           took (- (measure/now) t0)]
       ;; a run's runs are values whose tasks carry scratch: keep only the new one
       (swap! lab update :run
-             #(cond-> (-> % (assoc :run r :last-ts ts) (update :frames inc))
+             #(cond-> (-> % (assoc :run r :last-ts ts :sliced-at (measure/now)) (update :frames inc)
+                          (update :held-frames + (if (timing? r) 1 0)))
                 (> gap (:gap %)) (assoc :gap gap :gap-stage stage)
                 (> took (:slice %)) (assoc :slice took :slice-stage stage)))
       (if (run/finished? r)
         (finish!)
         (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
-                                                 (inc (:i r)) " of " (count (:stages r)) ")"))
+                                                 (inc (:i r)) " of " (count (:stages r)) ")"
+                                                 (when (timing? r) "; the view holds still while a method is timed")))
             (js/requestAnimationFrame frame!))))))
 
 (defn- start!
@@ -349,7 +364,7 @@
                               (when cur (plan/current-scene (:grid cur) (:cam cur))) k)]
       (swap! lab assoc :cancelled false
              :run {:run (run/start stages) :config config :started (measure/now) :current cur
-                   :gap 0 :slice 0 :frames 0 :last-ts nil})
+                   :gap 0 :slice 0 :frames 0 :held-frames 0 :last-ts nil})
       (set-running! true)
       (set-progress! 0 "Starting …")
       (js/requestAnimationFrame frame!))))
@@ -408,7 +423,9 @@
      (el "p" {:class "lab-help"
               :text (str "Runs the benchmark's measurement (npm run bench's own code) here, every casting method "
                          "on the bench's fixed scenes and on your current map and pose, a slice per frame: "
-                         "the game keeps running. Quick: a few seconds; full: the bench's configuration.")})
+                         "the game keeps running (its view holds still while a method is timed, so that "
+                         "drawing it does not share the processor with the timing). Quick: a few seconds; "
+                         "full: the bench's configuration.")})
      (el "div" {:class "lab-actions"}
          (button "lab-quick" "Quick run" #(start! :quick))
          (button "lab-full" "Full run" #(start! :full))
@@ -458,6 +475,15 @@
   content), or null before one finishes."
   []
   (some-> (:results @lab) js/JSON.stringify js/JSON.parse))
+
+(defn ^:export holding
+  "True while a run times a method (a cost stage) and has sliced within the
+  last `hold-ms`: the page does not draw meanwhile (raycaster.main asks
+  through raycaster.lab.loader/holding?), so that its frames and workers do
+  not share the processor with the timing. Accuracy stages let it draw."
+  []
+  (let [{:keys [run sliced-at]} (:run @lab)]
+    (boolean (and run sliced-at (< (- (measure/now) sliced-at) hold-ms) (timing? run)))))
 
 (defn ^:export status
   "The run's state for scripts: running, cancelled, the stage, the

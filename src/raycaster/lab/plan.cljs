@@ -16,7 +16,7 @@
   and shorter samples, not by a shorter warm-up), and the rays a unit of
   work casts (a view is cast in parts of `:ray-chunk` rays, so that a fine
   march's long view does not hold a frame back)."
-  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 3 :min-ms 5 :warm warmup/rule :ray-chunk 64}
+  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
           :samples 9 :min-ms 20 :warm warmup/rule :ray-chunk 64}})
 
