@@ -124,13 +124,16 @@
   too wide to trust (or whose warm-up did not settle), or that none does."
   [^js r]
   (let [^js cur (.-current r)
-        costs (filter #(= "plane" (.-projection ^js %))
-                      (concat (array-seq (.-cost r)) (when cur (array-seq (.-cost cur)))))
-        wide (filter wide? costs)
-        cold (filter (fn [^js c] (let [^js w (.-warm_up c)] (and w (not (.-settled w))))) costs)
-        names (fn [cs] (str/join ", " (distinct (map (fn [^js c] (str (.-label c) " ("
+        ;; [where, entry]: the bench scenes' figures, then the current view's
+        costs (filter #(= "plane" (.-projection ^js (second %)))
+                      (concat (map #(vector "" %) (array-seq (.-cost r)))
+                              (when cur (map #(vector "current view " %) (array-seq (.-cost cur))))))
+        wide (filter #(wide? (second %)) costs)
+        cold (filter (fn [[_ ^js c]] (let [^js w (.-warm_up c)] (and w (not (.-settled w))))) costs)
+        label (fn [[where ^js c]] (str where (.-label c)))
+        names (fn [cs] (str/join ", " (map (fn [[_ ^js c :as x]] (str (label x) " ("
                                                                    (fmt (* 100 (spread-of c)) 0) " %)"))
-                                                       cs))))]
+                                           cs)))]
     (el "p" {:id "lab-trust" :class "lab-note" :data-wide (str (count wide)) :data-unsettled (str (count cold))
              :text (str (if (seq wide)
                           (str "⚠ Too wide to trust: " (count wide) " figure" (when (> (count wide) 1) "s")
@@ -141,7 +144,7 @@
                           (str "Every figure's samples lie within " (fmt (* 100 measure/wide-spread) 0)
                                " % of its median."))
                         (when (seq cold)
-                          (str " The warm-up of " (str/join ", " (distinct (map #(.-label ^js %) cold)))
+                          (str " The warm-up of " (str/join ", " (map label cold))
                                " ran out of rounds before its time settled (marked *).")))})))
 
 (defn- find-by [^js arr label]
