@@ -22,6 +22,7 @@
             [raycaster.input-test]
             [raycaster.lab.measure-test]
             [raycaster.lab.run-test]
+            [raycaster.lab.warmup-test]
             [raycaster.meter-test]
             [raycaster.parallel-test]
             [raycaster.render.frame-test]
@@ -63,6 +64,7 @@
     raycaster.input-test
     raycaster.lab.measure-test
     raycaster.lab.run-test
+    raycaster.lab.warmup-test
     raycaster.meter-test
     raycaster.parallel-test
     raycaster.render.frame-test

@@ -21,6 +21,11 @@
   "Measurement time per animation frame, ms."
   10)
 
+(def hold-ms
+  "How long after its last slice a run still holds the page's drawing, ms:
+  a run that stopped slicing (an error) lets the game draw again."
+  500)
+
 ;; The panel's effects-side scratch (the page's state atom stays in
 ;; raycaster.main): the run under way, the last results, what is shown.
 (defonce lab (atom {:run nil :results nil :shown nil :reference nil :worker nil :pending {}
@@ -87,6 +92,61 @@
         (< (js/Math.abs x) 1e-3) (.toExponential x 1)
         :else (.toFixed x digits)))
 
+(defn- spread-of
+  "The relative spread of cost entry `c` (JS): its `spread`, or (max - min)
+  / median of its ns/ray for results saved without one."
+  [^js c]
+  (let [^js s (.-ns_per_ray c)]
+    (cond (number? (.-spread c)) (.-spread c)
+          (and s (pos? (.-median s))) (/ (- (.-max s) (.-min s)) (.-median s))
+          :else 0)))
+
+(defn- wide? [^js c] (> (spread-of c) measure/wide-spread))
+
+(defn- cost-text
+  "A cost entry's ns/ray as the table shows it: median (min–max), a ⚠ when
+  the spread is wide."
+  [^js c]
+  (let [^js s (.-ns_per_ray c)]
+    (str (fmt (.-median s) 1) " (" (fmt (.-min s) 1) "–" (fmt (.-max s) 1) ")"
+         (when (wide? c) " ⚠"))))
+
+(defn- warm-text
+  "A cost entry's warm-up rounds, * when they ran out before the time
+  settled; – for results without a warm-up."
+  [^js c]
+  (if-let [^js w (.-warm_up c)]
+    (str (.-rounds w) (when-not (.-settled w) "*"))
+    "–"))
+
+(defn- trust-note
+  "The words beside the table of `r` (JS results): which figures spread
+  too wide to trust (or whose warm-up did not settle), or that none does."
+  [^js r]
+  (let [^js cur (.-current r)
+        ;; [where, entry]: the bench scenes' figures, then the current view's
+        costs (filter #(= "plane" (.-projection ^js (second %)))
+                      (concat (map #(vector "" %) (array-seq (.-cost r)))
+                              (when cur (map #(vector "current view " %) (array-seq (.-cost cur))))))
+        wide (filter #(wide? (second %)) costs)
+        cold (filter (fn [[_ ^js c]] (let [^js w (.-warm_up c)] (and w (not (.-settled w))))) costs)
+        label (fn [[where ^js c]] (str where (.-label c)))
+        names (fn [cs] (str/join ", " (map (fn [[_ ^js c :as x]] (str (label x) " ("
+                                                                   (fmt (* 100 (spread-of c)) 0) " %)"))
+                                           cs)))]
+    (el "p" {:id "lab-trust" :class "lab-note" :data-wide (str (count wide)) :data-unsettled (str (count cold))
+             :text (str (if (seq wide)
+                          (str "⚠ Too wide to trust: " (count wide) " figure" (when (> (count wide) 1) "s")
+                               " spread over more than " (fmt (* 100 measure/wide-spread) 0)
+                               " % of the median between samples: " (names wide)
+                               ". Another program took the processor while they were measured; run again, "
+                               "or use the full form (more and longer samples).")
+                          (str "Every figure's samples lie within " (fmt (* 100 measure/wide-spread) 0)
+                               " % of its median."))
+                        (when (seq cold)
+                          (str " The warm-up of " (str/join ", " (map label cold))
+                               " ran out of rounds before its time settled (marked *).")))})))
+
 (defn- find-by [^js arr label]
   (when arr (.find arr (fn [^js x] (and (= label (.-label x)) (= "plane" (.-projection x)))))))
 
@@ -101,12 +161,13 @@
         (el "thead" {}
             (el "tr" {}
                 (el "th" {:text "method"})
-                (el "th" {:text "ns/ray (yours)"})
+                (el "th" {:text "ns/ray (yours): median (min–max)"})
+                (el "th" {:text "warm-up rounds"})
                 (el "th" {:text "ns/ray (reference)"})
                 (el "th" {:text "max error, right cell"})
                 (el "th" {:text "wrong cell"})
                 (el "th" {:text "max texel error"})
-                (when cur (el "th" {:text "current view: ns/ray"}))
+                (when cur (el "th" {:text "current view: ns/ray, median (min–max)"}))
                 (when cur (el "th" {:text "current view: max error"}))
                 (when cur (el "th" {:text "current view: wrong cell"}))))
         (apply el "tbody" {}
@@ -116,14 +177,16 @@
                            ^js rc (when ref (find-by (.-cost ref) l))
                            ^js cc (when cur (find-by (.-cost cur) l))
                            ^js ca (when cur (find-by (.-accuracy cur) l))]]
-                 (el "tr" {:data-method l}
+                 (el "tr" (cond-> {:data-method l :data-warm-up (warm-text c)}
+                            (wide? c) (assoc :class "lab-wide"))
                      (cell l)
-                     (cell (fmt (.. c -ns_per_ray -median) 1))
+                     (cell (cost-text c))
+                     (cell (warm-text c))
                      (cell (if rc (fmt (.. rc -ns_per_ray -median) 1) "–"))
                      (cell (fmt (some-> a .-max_error_right_cell) 2))
                      (cell (if a (str (fmt (* 100 (.-wrong_cell_share a)) 1) " %") "–"))
                      (cell (fmt (some-> a .-max_texel_error) 2))
-                     (when cur (cell (if cc (fmt (.. cc -ns_per_ray -median) 1) "–")))
+                     (when cur (cell (if cc (cost-text cc) "–")))
                      (when cur (cell (fmt (some-> ca .-max_error_right_cell) 2)))
                      (when cur (cell (if ca (str (fmt (* 100 (.-wrong_cell_share ca)) 1) " %") "–")))))))))
 
@@ -175,7 +238,7 @@
                       (machine-text source r)
                       (if ref (machine-text "Reference run (bench/results/latest.json)" ref)
                           (el "div" {:class "lab-machine" :text "Reference run: loading …"})))
-    (.replaceChildren (by-id "lab-table-box") (table r ref))
+    (.replaceChildren (by-id "lab-table-box") (trust-note r) (table r ref))
     (set! (.-disabled (by-id "lab-svg")) true)
     (-> (draw-into! "lab-chart-yours" r)
         (.then (fn [svg]
@@ -227,7 +290,7 @@
 (defn- finish!
   "Turns the finished run into the results and shows them."
   []
-  (let [{:keys [run config started current gap frames gap-stage slice slice-stage]} (:run @lab)
+  (let [{:keys [run config started current gap frames gap-stage slice slice-stage held-frames]} (:run @lab)
         info {:machine {:user-agent (.-userAgent js/navigator)
                         :cores (.-hardwareConcurrency js/navigator)
                         :device-pixel-ratio (.-devicePixelRatio js/window)}
@@ -235,7 +298,17 @@
               :lab {:form (name (:form config)) :duration-ms (- (measure/now) started)
                     :max-frame-gap-ms gap :max-frame-gap-stage gap-stage
                     :longest-slice-ms slice :longest-slice-stage slice-stage
-                    :frames frames :slice-ms slice-ms}
+                    :frames frames :slice-ms slice-ms
+                    ;; the frames the page did not draw: the Lab timed a method
+                    :held-frames held-frames
+                    ;; the run's work in counts: slices, rays cast, the most
+                    ;; one slice cast and cast past its deadline (at most
+                    ;; one step: chunk-rays for a cost, a view part or an
+                    ;; exact chunk for an accuracy)
+                    :slices (:slices run) :rays (:rays run)
+                    :max-slice-rays (:max-slice-rays run) :max-overrun-rays (:max-overrun-rays run)
+                    :chunk-rays measure/default-chunk-rays :ray-chunk (:ray-chunk config)
+                    :exact-chunk measure/exact-chunk}
               :page {:fov measure/fov :rays-per-view (:rays config)
                      :poses-per-scene measure/poses-per-scene
                      :views (measure/view-summary @measure/views)
@@ -252,6 +325,12 @@
     (set! (.-disabled (by-id "lab-json")) false)
     (show! r "Your browser")))
 
+(defn- timing?
+  "True when the stage `run` is at times a method (a cost stage): the page
+  holds its drawing meanwhile (`holding`)."
+  [run]
+  (and (not (run/finished? run)) (= :cost (:kind (nth (:stages run) (:i run))))))
+
 (defn- frame!
   "One animation frame of a run: notes the gap since the last, measures
   for `slice-ms`, shows the progress; asks for the next frame."
@@ -264,13 +343,15 @@
           took (- (measure/now) t0)]
       ;; a run's runs are values whose tasks carry scratch: keep only the new one
       (swap! lab update :run
-             #(cond-> (-> % (assoc :run r :last-ts ts) (update :frames inc))
+             #(cond-> (-> % (assoc :run r :last-ts ts :sliced-at (measure/now)) (update :frames inc)
+                          (update :held-frames + (if (timing? r) 1 0)))
                 (> gap (:gap %)) (assoc :gap gap :gap-stage stage)
                 (> took (:slice %)) (assoc :slice took :slice-stage stage)))
       (if (run/finished? r)
         (finish!)
         (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
-                                                 (inc (:i r)) " of " (count (:stages r)) ")"))
+                                                 (inc (:i r)) " of " (count (:stages r)) ")"
+                                                 (when (timing? r) "; the view holds still while a method is timed")))
             (js/requestAnimationFrame frame!))))))
 
 (defn- start!
@@ -286,7 +367,7 @@
                               (when cur (plan/current-scene (:grid cur) (:cam cur))) k)]
       (swap! lab assoc :cancelled false
              :run {:run (run/start stages) :config config :started (measure/now) :current cur
-                   :gap 0 :slice 0 :frames 0 :last-ts nil})
+                   :gap 0 :slice 0 :frames 0 :held-frames 0 :last-ts nil})
       (set-running! true)
       (set-progress! 0 "Starting …")
       (js/requestAnimationFrame frame!))))
@@ -345,7 +426,9 @@
      (el "p" {:class "lab-help"
               :text (str "Runs the benchmark's measurement (npm run bench's own code) here, every casting method "
                          "on the bench's fixed scenes and on your current map and pose, a slice per frame: "
-                         "the game keeps running. Quick: a few seconds; full: the bench's configuration.")})
+                         "the game keeps running (its view holds still while a method is timed, so that "
+                         "drawing it does not share the processor with the timing). Quick: a few seconds; "
+                         "full: the bench's configuration.")})
      (el "div" {:class "lab-actions"}
          (button "lab-quick" "Quick run" #(start! :quick))
          (button "lab-full" "Full run" #(start! :full))
@@ -395,6 +478,15 @@
   content), or null before one finishes."
   []
   (some-> (:results @lab) js/JSON.stringify js/JSON.parse))
+
+(defn ^:export holding
+  "True while a run times a method (a cost stage) and has sliced within the
+  last `hold-ms`: the page does not draw meanwhile (raycaster.main asks
+  through raycaster.lab.loader/holding?), so that its frames and workers do
+  not share the processor with the timing. Accuracy stages let it draw."
+  []
+  (let [{:keys [run sliced-at]} (:run @lab)]
+    (boolean (and run sliced-at (< (- (measure/now) sliced-at) hold-ms) (timing? run)))))
 
 (defn ^:export status
   "The run's state for scripts: running, cancelled, the stage, the

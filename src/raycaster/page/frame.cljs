@@ -7,6 +7,7 @@
   for the benchmark and the HUD."
   (:require [raycaster.hud :as hud]
             [raycaster.input :as input]
+            [raycaster.lab.loader :as lab]
             [raycaster.page.core :as core :refer [app]]
             [raycaster.page.explain :as page-explain]
             [raycaster.page.input :as page-input]
@@ -179,7 +180,8 @@
                                              (input/intents in (:sensitivity %))))))
         pool (pool-for! s ctx)
         ;; a frame still with the workers: this callback only moves the player
-        draw? (or (nil? pool) (not (parallel/busy? pool t0)))
+        ;; (nor while the Lab times a method: raycaster.lab.loader/holding?)
+        draw? (and (or (nil? pool) (not (parallel/busy? pool t0))) (not (lab/holding?)))
         pool (when (and pool (parallel/ready? pool t0)) pool)]
     (when draw? (draw-frame! ctx s w h pct pool ts))
     (swap! frames assoc :last-ts ts)
