@@ -19,7 +19,9 @@
   (assoc (into {} (for [e settings/settings :when (:limits e)] [(:key e) (:limits e)]))
          :zoom explain/zoom-limits))
 
-(defn clamp [lo hi x] (max lo (min hi x)))
+(def clamp
+  "`x` within [lo, hi] (raycaster.settings/clamp)."
+  settings/clamp)
 
 (defn fresh-player
   "The player at the start of grid `g`: `{:pos [x y] :angle 0}`."
@@ -35,11 +37,11 @@
    (let [g (grid/parse (maps/text map-name) map-name)]
      (merge
       {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
-      :player (fresh-player g)
-      :max-rays 4096
-      :edit-tile "#" :paint nil :edit-walls? false
-      :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
-      :error nil}
+       :player (fresh-player g)
+       :max-rays 4096
+       :edit-tile "#" :paint nil :edit-walls? false
+       :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
+       :error nil}
       ;; every setting of raycaster.settings at its default (among them the
       ;; render scale, raycaster.scale, and the drawing threads, raycaster.parallel)
       settings/defaults))))
