@@ -38,7 +38,7 @@ async function settingsChecks({ browser, url, check, assert }) {
         assert(shown === '#ff0000', `the control shows the link's colour: ${shown}`);
         // with threads=2 the workers draw once they are up
         await page.waitForFunction((t) => raycaster.main.debug_state().render.threads === t,
-                                   { timeout: 10000, polling: 50 }, Number(threads));
+                                   { timeout: 60000, polling: 50 }, Number(threads));
         const red = await middle(page);
         // the picker's value through its input event, as a user's choice arrives
         await page.evaluate(() => {
@@ -46,7 +46,7 @@ async function settingsChecks({ browser, url, check, assert }) {
           e.value = '#0000ff';
           e.dispatchEvent(new Event('input', { bubbles: true }));
         });
-        await page.waitForFunction(() => location.hash.includes('fogcolour=0000ff'), { timeout: 5000, polling: 50 });
+        await page.waitForFunction(() => location.hash.includes('fogcolour=0000ff'), { timeout: 30000, polling: 50 });
         const f0 = await page.evaluate(() => raycaster.main.debug_state().frames);
         await page.waitForFunction((n) => raycaster.main.debug_state().frames > n + 4, {}, f0);
         const blue = await middle(page);

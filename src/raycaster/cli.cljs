@@ -18,6 +18,7 @@
             [raycaster.cli.options :as options :refer [fail quoted one-line builtin-names parse-number
                                                         option-specs parse-args settings-of]]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.render.execute :as execute]
