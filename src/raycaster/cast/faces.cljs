@@ -11,10 +11,12 @@
   writes, once the span is proven.
 
   The proof (why nothing nearer hides in a filled span). Let ray a (walked,
-  or filled earlier) and ray b reach the face's line L at P_a and P_b, and
-  let the rays between them in the buffer turn strictly from d_a to d_b, by
-  less than a half turn (checked per column with floating cross products
-  whose sign is certain: a margin of 2^-48 of their terms). Each such ray
+  or filled earlier) and ray b reach the face's line L at P_a and P_b. The
+  frame's rays turn one way, column after column (checked once per frame
+  with floating cross products whose sign is certain: a margin of 2^-48 of
+  their terms), and every ray of the span crosses L the way ray a does, so
+  all lie in an open half-plane of directions, where turning one way is
+  monotone: each ray between a and b turns strictly between them. Each such ray
   reaches L strictly between P_a and P_b, and its path from the origin O lies
   in the closed triangle O P_a P_b. Every cell dda visits on that path
   contains a point of the path in its closed square (a crossing's cell, and
@@ -54,8 +56,7 @@
   are dda's: the explain mode's trace of a column is dda's walk.
   `frame-stats` reads what the last frame walked and filled."
   (:require [raycaster.cast.core :refer [side-x side-y]]
-            [raycaster.cast.dda :as dda])
-  (:require-macros [raycaster.cast :refer [hit! miss!]]))
+            [raycaster.cast.dda :as dda]))
 
 ;; --- what the last frame did ---------------------------------------------------
 
@@ -119,20 +120,24 @@
   certainly (the cross product's sign beyond its rounding); -1 for
   clockwise; 0 otherwise (walk every ray)."
   [^raycaster.cast/RayBuffer b n]
-  (let [dxs (.-dir-x b) dys (.-dir-y b)
-        ok (fn [x y] (let [m (js/Math.max (js/Math.abs x) (js/Math.abs y))]
-                       (and (<= m two-500) (>= m two-m500))))]
-    (if (or (< n 3) (not (ok (aget dxs 0) (aget dys 0))))
+  (let [dxs (.-dir-x b) dys (.-dir-y b)]
+    (if (< n 3)
       0
-      (loop [k 1 o 0]
+      ;; k = 0 checks the first direction's range alone
+      (loop [k 0 o 0]
         (if (>= k n)
           o
-          (let [ax (aget dxs (dec k)) ay (aget dys (dec k)) bx (aget dxs k) by (aget dys k)
-                p (* ax by) q (* ay bx) cr (- p q) m (* two-m48 (+ (js/Math.abs p) (js/Math.abs q)))
-                s (cond (> cr m) 1 (< cr (- m)) -1 :else 0)]
-            (if (and (ok bx by) (not (zero? s)) (or (zero? o) (== s o)))
-              (recur (inc k) s)
-              0)))))))
+          (let [bx (aget dxs k) by (aget dys k)
+                big (js/Math.max (js/Math.abs bx) (js/Math.abs by))
+                s (if (zero? k)
+                    2
+                    (let [ax (aget dxs (dec k)) ay (aget dys (dec k))
+                          p (* ax by) q (* ay bx) cr (- p q) m (* two-m48 (+ (js/Math.abs p) (js/Math.abs q)))]
+                      (cond (> cr m) 1 (< cr (- m)) -1 :else 0)))]
+            (cond (not (and (<= big two-500) (>= big two-m500))) 0
+                  (== s 2) (recur 1 0)
+                  (and (not (zero? s)) (or (zero? o) (== s o))) (recur (inc k) s)
+                  :else 0)))))))
 
 (defn- classify!
   "Reads the face of walked ray `i` of `b` into `face`; false when its
@@ -216,18 +221,25 @@
                     :else false)))))
 
 (defn- advance!
-  "Writes into slots `a`+1 .. `kmax` of `b`, while each ray turns on from
-  ray `a` (by less than a half turn, sign certain), crosses the face's
-  line L (`face`) away from a lattice corner, within the face's run and
-  the maximum distance, the answer dda's walk gives when nothing nearer
-  stands in front: the crossing of L, its cell, tile, side, length,
-  distance and steps. Returns the last slot written (a when none), its
-  sign negated when it stopped before `kmax` because the next ray leaves
-  the face. Deliberate mutation: the writes are tentative until `prove!`."
-  [^raycaster.cast/RayBuffer b tiles w ox oy max-dist orient a kmax credit budget-box]
-  (let [axis (aget face 0) l-line (aget face 1) s (aget face 2) fc (aget face 3) wall? (== 1 (aget face 4))
-        dxs (.-dir-x b) dys (.-dir-y b)
-        ax (aget dxs a) ay (aget dys a)
+  "Writes into slots `a`+1 .. `kmax` of `b` (a fan: see fan-orientation),
+  while each ray crosses the face's line L (`face`) the way ray `a` does,
+  away from a lattice corner, within the face's run (followed while the
+  frame's cells checked stay below `credit` plus `per-column` a column)
+  and the maximum distance, the answer dda's walk gives when nothing
+  nearer stands in front: the crossing of L, its cell, tile, side,
+  length, distance and steps. Returns the last slot written (a when
+  none), its sign negated when it stopped before `kmax` because the next
+  ray leaves the face; the span's credit (`per-column` a column) in
+  `budget-box`. Deliberate mutation: the writes are tentative until the
+  span's scan proves them (a column left unproven is answered again)."
+  [^raycaster.cast/RayBuffer b tiles w ox oy max-dist a kmax credit budget-box]
+  (let [ax0 (== 0 (aget face 0)) l-line (aget face 1) s (aget face 2) fc (aget face 3) wall? (== 1 (aget face 4))
+        dxs (.-dir-x b) dys (.-dir-y b) corr (.-corr b) dist (.-dist b)
+        lens (.-len b) hxs (.-hit-x b) hys (.-hit-y b) cxs (.-cell-x b) cys (.-cell-y b)
+        tls (.-tile b) sds (.-side b) sts (.-steps b)
+        ;; the coordinates across and along L, and L's distance across
+        ou (if ax0 ox oy) ov (if ax0 oy ox) du (- l-line ou) aov (js/Math.abs ov)
+        side (if ax0 side-x side-y)
         ;; dda's start cell per sign of the direction
         cxp (js/Math.floor ox) cxn (- (js/Math.ceil ox) 1)
         cyp (js/Math.floor oy) cyn (- (js/Math.ceil oy) 1)]
@@ -235,32 +247,39 @@
       (if (> k kmax)
         (do (aset budget-box 0 budget) kmax)
         (let [gx (aget dxs k) gy (aget dys k)
-              p (* ax gy) q (* ay gx) cr (* orient (- p q))
-              gu (if (== axis 0) gx gy) gv (if (== axis 0) gy gx)
-              ou (if (== axis 0) ox oy) ov (if (== axis 0) oy ox)
-              t (/ (- l-line ou) gu)
-              v (+ ov (* gv t))
+              gu (if ax0 gx gy) gv (if ax0 gy gx)
+              ;; dda's last step: the crossed line's own parameter
+              t (/ du gu)
+              gvt (* gv t)
+              v (+ ov gvt)
               r (js/Math.floor v)
               f (- v r)
-              m (* two-m44 (+ (js/Math.abs ov) (js/Math.abs (* gv t))))
-              norm (js/Math.sqrt (+ (* gx gx) (* gy gy)))
-              l (* t norm)
-              cx (if (== axis 0) fc r) cy (if (== axis 0) r fc)
-              ;; dda's steps: one a cell, from its start cell to the hit's
-              steps (+ (js/Math.abs (- cx (if (< gx 0) cxn cxp)))
-                       (js/Math.abs (- cy (if (< gy 0) cyn cyp))))]
-          (if (and (> cr (* two-m48 (+ (js/Math.abs p) (js/Math.abs q))))
-                   (if (> s 0) (> gu 0) (< gu 0))
+              m (* two-m44 (+ aov (js/Math.abs gvt)))]
+          ;; the fan turns one way (fan-orientation) and each of these rays
+          ;; crosses L the way ray a does, so they lie in an open half-plane
+          ;; and each turns strictly between ray a and the span's last
+          (if (and (if (> s 0) (> gu 0) (< gu 0))
                    (> f m) (> (- 1 f) m)
-                   (<= l max-dist)
-                   ;; following the face is paid from the same credit as the scan
-                   (extend-run! tiles w r (+ credit budget per-column)))
-            (let [hx (if (== axis 0) l-line v) hy (if (== axis 0) v l-line)]
-              (if wall?
-                (hit! b k l hx hy cx cy (aget tiles (+ (* cy w) cx)) (if (== axis 0) side-x side-y) steps)
-                (miss! b k l hx hy steps))
-              (aset (.-dist b) k (* l (aget (.-corr b) k)))
-              (recur (inc k) (+ budget per-column)))
+                   (or (and (>= r (aget face 5)) (<= r (aget face 6)))
+                       ;; following the face is paid from the same credit as the scan
+                       (extend-run! tiles w r (+ credit budget per-column))))
+            (let [norm (js/Math.sqrt (+ (* gx gx) (* gy gy)))
+                  l (* t norm)]
+              (if (<= l max-dist)
+                (let [cx (if ax0 fc r) cy (if ax0 r fc)
+                      ;; dda's steps: one a cell, from its start cell to the hit's
+                      steps (+ (js/Math.abs (- cx (if (< gx 0) cxn cxp)))
+                               (js/Math.abs (- cy (if (< gy 0) cyn cyp))))
+                      hx (if ax0 l-line v) hy (if ax0 v l-line)]
+                  ;; what hit! / miss! write, into the arrays bound once
+                  (aset lens k l) (aset hxs k hx) (aset hys k hy)
+                  (if wall?
+                    (do (aset cxs k cx) (aset cys k cy) (aset tls k (aget tiles (+ (* cy w) cx))) (aset sds k side))
+                    (do (aset cxs k -1) (aset cys k -1) (aset tls k -1) (aset sds k 2)))
+                  (aset sts k steps)
+                  (aset dist k (* l (aget corr k)))
+                  (recur (inc k) (+ budget per-column)))
+                (do (aset budget-box 0 budget) (- (dec k)))))
             (do (aset budget-box 0 budget) (- (dec k)))))))))
 
 (defn- edge-extent!
@@ -386,7 +405,7 @@
             (if (and fresh (not (classify! b a w h ox oy max-dist)))
               (do (walk-one (inc a)) (recur (inc a) 4 true saved))
               (let [kmax (js/Math.min (dec n) (+ a g))
-                    e (advance! b tiles w ox oy max-dist orient a kmax
+                    e (advance! b tiles w ox oy max-dist a kmax
                                 (+ saved (* per-column (inc a))) budget-box)
                     c (js/Math.abs e)
                     ended? (neg? e)]
