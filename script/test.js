@@ -79,13 +79,18 @@ function runCommand(cmd, args, env = {}) {
     let out = '';
     child.stdout.on('data', (d) => { out += d; });
     child.stderr.on('data', (d) => { out += d; });
+    // past the stage timeout: SIGTERM first (puppeteer closes the browsers it
+    // launched, which live in process groups of their own), SIGKILL 10 s on
+    let killer = null;
     const timer = setTimeout(() => {
       out += `\ntimed out after ${secs(STAGE_TIMEOUT_MS)}\n`;
-      try { process.kill(-child.pid, 'SIGKILL'); } catch { /* gone */ }
+      try { process.kill(-child.pid, 'SIGTERM'); } catch { /* gone */ }
+      killer = setTimeout(() => { try { process.kill(-child.pid, 'SIGKILL'); } catch { /* gone */ } }, 10000);
     }, STAGE_TIMEOUT_MS);
     child.on('error', (e) => { out += `\n${e.message}\n`; });
     child.on('close', (code) => {
       clearTimeout(timer);
+      if (killer) clearTimeout(killer);
       resolve({ status: code === null ? 1 : code, out, ms: Date.now() - start });
     });
   });
