@@ -59,13 +59,18 @@ function buildAsync(names, { onLine = () => {}, onDone = () => {} } = {}) {
         }
       }
     };
-    let buf = '';
-    const lines = (d) => { buf += d; const i = buf.lastIndexOf('\n'); if (i >= 0) { take(buf.slice(0, i)); buf = buf.slice(i + 1); } };
-    child.stdout.on('data', lines);
-    child.stderr.on('data', lines);
+    // whole lines of each stream (a line cut between two chunks is kept until its end)
+    const bufs = { out: '', err: '' };
+    const lines = (k) => (d) => {
+      bufs[k] += d;
+      const i = bufs[k].lastIndexOf('\n');
+      if (i >= 0) { take(bufs[k].slice(0, i)); bufs[k] = bufs[k].slice(i + 1); }
+    };
+    child.stdout.on('data', lines('out'));
+    child.stderr.on('data', lines('err'));
     child.on('error', (e) => resolve({ status: 1, error: e.message }));
     child.on('close', (code) => {
-      if (buf) take(buf);
+      for (const k of ['out', 'err']) if (bufs[k]) take(bufs[k]);
       resolve({ status: code === 0 && !warned ? 0 : 1, warningsOnly: code === 0 && warned,
                 error: code === 0 ? (warned ? `build ${all.join(' ')}: the compiler printed warnings` : null)
                                   : `build ${all.join(' ')} failed (exit ${code})` });

@@ -34,7 +34,7 @@
                      (share/decode s)))
             (.then (fn [t]
                      (is (= text t))
-                     (let [st (share/last-decode)]
+                     (let [^js st (share/last-decode)]
                        (is (= "ok" (.-outcome st)))
                        (is (= (count text) (.-inflated st)) "the bytes inflated are counted (the maze is ASCII)"))))
             (.catch (fn [e] (is false (str e))))
@@ -108,7 +108,7 @@
             (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
             (.then (fn [[what text]]
                      (is (= [:decoded small] [what text]) "exactly the bound decodes")
-                     (is (= 100000 (.-inflated (share/last-decode))))
+                     (is (= 100000 (.-inflated ^js (share/last-decode))))
                      (share/encode (str small "."))))
             (.then #(refusal % (assoc no-link-limit :max-bytes 100000)))
             (.then (fn [[problem _ inflated]]
@@ -124,7 +124,7 @@
                             msg))
                      (is (< grid/max-text-bytes inflated (+ grid/max-text-bytes share/max-inflate-overshoot 1)))
                      (is (= {:outcome "too-big" :inflated inflated}
-                            {:outcome (.-outcome (share/last-decode)) :inflated (.-inflated (share/last-decode))}))
+                            {:outcome (.-outcome ^js (share/last-decode)) :inflated (.-inflated ^js (share/last-decode))}))
                      ;; 1 MB of rows 5,000 cells wide, and a bound of
                      ;; 100,000 bytes: the decompressor stops past it
                      (share/encode (.repeat (str (.repeat "." 5000) "\n") 200))))
