@@ -43,7 +43,7 @@ const FULL = {
   precisionSizes: [16, 64, 256, 1024, 4096, 16384, 65536], precisionMinMs: 20, precisionSamples: 5,
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
   parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
-  floorSizes: [[1920, 1080], [1024, 512]], durationFrames: 120,
+  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 16, durationFrames: 120,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -57,7 +57,7 @@ const QUICKCFG = {
   precisionSizes: [16, 4096, 65536], precisionMinMs: 8, precisionSamples: 2,
   parallelSizes: [[640, 320], [1920, 1080]],
   parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
-  floorSizes: [[1920, 1080], [1024, 512]], durationFrames: 30,
+  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 8, durationFrames: 30,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 // the registries' lists, read from the bench page (raycaster.cast.registry,
@@ -188,7 +188,7 @@ async function measure() {
     results.floor_loop = [];
     for (const [w, h] of CFG.floorSizes) {
       const r = await page.evaluate((w, h, n, ms, k) => plainFloorBench(w, h, n, ms, k),
-                                    w, h, CFG.frameSamples, CFG.frameMinMs, CFG.frameWarm);
+                                    w, h, CFG.frameSamples, CFG.frameMinMs, CFG.floorWarm);
       results.floor_loop.push({ width: w, height: h, loop: summary(r.loop_ms), blit: summary(r.blit_ms) });
       log(`  ${w}x${h}: loop ${summary(r.loop_ms).median.toFixed(2)} ms, putImageData ${summary(r.blit_ms).median.toFixed(2)} ms`);
     }
