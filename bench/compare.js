@@ -79,4 +79,13 @@ function snake(v) {
   return v;
 }
 
-module.exports = { root, options, git, head, buildBundle, runAndSave, snake };
+/** Quartiles of the samples `xs`: {median, q1, q3, min, max, n}, the bench's
+ *  summary of a figure. */
+function summary(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  const q = (p) => { const i = p * (s.length - 1), lo = Math.floor(i), hi = Math.ceil(i);
+                     return s[lo] + (i - lo) * (s[hi] - s[lo]); };
+  return { median: q(0.5), q1: q(0.25), q3: q(0.75), min: s[0], max: s[s.length - 1], n: s.length };
+}
+
+module.exports = { root, options, git, head, buildBundle, runAndSave, snake, summary };

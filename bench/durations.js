@@ -9,16 +9,10 @@ const fs = require('fs');
 const path = require('path');
 const { serve } = require('../script/serve');
 const { watchGaps, markGap, stopGaps, randomMapFile } = require('../e2e/gaps');
+const { summary } = require('./compare');
 
 const root = path.join(__dirname, '..');
 
-/** Quartiles of `xs` (the bench's summary shape). */
-function summary(xs) {
-  const s = [...xs].sort((a, b) => a - b);
-  const q = (p) => { const i = p * (s.length - 1), lo = Math.floor(i), hi = Math.ceil(i);
-                     return s[lo] + (i - lo) * (s[hi] - s[lo]); };
-  return { median: q(0.5), q1: q(0.25), q3: q(0.75), min: s[0], max: s[s.length - 1], n: s.length };
-}
 
 /** Opens the page at `fragment` in a new tab of `browser` (1280x1000, the
  *  e2e checks' viewport: a 1024x512 view) once it has drawn. */
@@ -116,4 +110,4 @@ async function durations(browser, cfg) {
   } finally { server.close(); }
 }
 
-module.exports = { durations, summary };
+module.exports = { durations };

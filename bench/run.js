@@ -18,7 +18,7 @@ const os = require('os');
 const path = require('path');
 const { execSync, spawnSync } = require('child_process');
 const { engines } = require('../script/browser');
-const { snake } = require('./compare');
+const { snake, summary } = require('./compare');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -93,12 +93,6 @@ function median(xs) {
   return (s[Math.floor(m)] + s[Math.ceil(m)]) / 2;
 }
 
-function summary(xs) {
-  const s = [...xs].sort((a, b) => a - b);
-  const q = (p) => { const i = p * (s.length - 1), lo = Math.floor(i), hi = Math.ceil(i);
-                     return s[lo] + (i - lo) * (s[hi] - s[lo]); };
-  return { median: q(0.5), q1: q(0.25), q3: q(0.75), min: s[0], max: s[s.length - 1], n: s.length };
-}
 
 function git(cmd) {
   try { return execSync(`git ${cmd}`, { cwd: root, encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim(); }

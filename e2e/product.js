@@ -50,10 +50,7 @@ function mapFile(name, text) {
   return file;
 }
 
-/** The work counts of kind `k` in a debug state: {max, total, tasks}. */
-const workOf = (s, k) => (s.workCounts && s.workCounts[k]) || { max: 0, total: 0, tasks: 0 };
-
-async function productChecks({ browser, url, check, frames, state, sleep, assert, log }) {
+async function productChecks({ browser, url, check, frames, state, sleep, assert, log, workOf }) {
   const console = { log };
   const open = async (viewport, fragment = '') => {
     const page = await browser.newPage();
