@@ -2,14 +2,23 @@
   "The grid map: parsing the plain-text format, and looking up tiles.
 
   Format: one row per line. `.` or `0` is an empty cell, `@` an empty cell
-  where the player starts, any other printable ASCII character a wall whose
-  character picks its colour. Conventions used across the project: x grows to
-  the right (columns), y grows down (rows), cell (i, j) covers
-  [i, i+1) x [j, j+1) in map units.
+  where the player starts, `|` a door whose leaf is the plane x = i + 0.5 of
+  its cell (it separates the cell's west from its east), `-` a door whose
+  leaf is y = j + 0.5, a lowercase letter `a`-`z` a thing (a sprite standing
+  at the centre of an otherwise empty cell), any other printable ASCII
+  character a wall whose character picks its colour. Conventions used
+  across the project: x grows to the right (columns), y grows down (rows),
+  cell (i, j) covers [i, i+1) x [j, j+1) in map units.
 
-  A grid is a map `{:width W :height H :tiles t :start [x y] :name s}` where
-  `t` is a row-major `Uint8Array` of char codes (tiles are ASCII), 0 for an
-  empty cell."
+  A grid is a map `{:width W :height H :tiles t :start [x y] :name s
+  :doors d :things th}` where `t` is a row-major `Uint8Array` of char codes
+  (tiles are ASCII), 0 for an empty cell and for a thing's cell, a door's
+  code for a door cell; `d` is `{:cells c}`, `c` an `Int32Array` of the
+  door cells' indices (y * W + x) in increasing order; `th` is `{:cells c
+  :kinds k}`, the things' cell indices in increasing order and their
+  letters' char codes (a `Uint8Array`). A thing's cell is empty to the
+  walks; doors and things are looked up by binary search (`door-index`,
+  `thing-at`)."
   (:require [clojure.string :as str]))
 
 (def max-size
@@ -25,6 +34,24 @@
   (+ 3 (* max-size (+ max-size 2))))
 
 (def empty-code 0)
+
+(def door-x-code
+  "Tile code of `|`, a door whose leaf is the plane x = i + 0.5 of its cell."
+  124)
+
+(def door-y-code
+  "Tile code of `-`, a door whose leaf is the plane y = j + 0.5 of its cell."
+  45)
+
+(defn door-code?
+  "True when tile code `t` is a door's (`|` or `-`)."
+  [t]
+  (or (== t door-x-code) (== t door-y-code)))
+
+(defn thing-code?
+  "True when char code `c` is a thing's letter, `a` to `z`."
+  [c]
+  (and (>= c 97) (<= c 122)))
 
 (defn- parse-error
   "Throws a one-line error naming the map source, line and column (1-based)."
@@ -110,14 +137,18 @@
     (when (> width max-size)
       (parse-error source 1 (inc max-size) (str "the map has more than " max-size " columns")))
     {:source source :text text :end end :pos 0 :width width :height height
-     :tiles (js/Uint8Array. (* width height)) :y 0 :start nil :empties 0}))
+     :tiles (js/Uint8Array. (* width height)) :y 0 :start nil :empties 0
+     ;; the job's own growing lists (deliberate mutation, as the tiles),
+     ;; in reading order, so already sorted by cell index
+     :door-cells #js [] :thing-cells #js [] :thing-kinds #js []}))
 
 (defn parse-rows
   "The parse `job` (of `parser`) after up to `n` more rows (js/Infinity:
   all): their cells are written into the job's tile array (deliberate
   mutation: the array is the job's own until `parse-result`). Throws
   `source:line:column: problem` as `parse` does."
-  [{:keys [source text end pos width height tiles y start empties] :as job} n]
+  [{:keys [source text end pos width height tiles y start empties door-cells thing-cells thing-kinds]
+    :as job} n]
   (let [last-row (min height (+ y n))]
     (loop [y y, pos pos, start start, empties empties]
       (if (< y last-row)
@@ -141,8 +172,14 @@
                                                     (inc (second start)) ", column "
                                                     (inc (first start)) ")")))
                                 (recur (inc x) [x y] (inc empties)))
-                        (do (aset tiles (+ (* y width) x) (.charCodeAt c 0))
-                            (recur (inc x) start empties))))
+                        (let [code (.charCodeAt c 0) at (+ (* y width) x)]
+                          (if (thing-code? code)
+                            ;; a thing stands in an empty cell
+                            (do (.push thing-cells at) (.push thing-kinds code)
+                                (recur (inc x) start (inc empties)))
+                            (do (aset tiles at code)
+                                (when (door-code? code) (.push door-cells at))
+                                (recur (inc x) start empties))))))
                     [start empties]))]
             (when (not= n width)
               (parse-error source (inc y) (inc (min n width))
@@ -163,10 +200,12 @@
 
 (defn parse-result
   "The grid of a finished parse `job`; throws when the map has no empty cell."
-  [{:keys [source width height tiles start empties]}]
+  [{:keys [source width height tiles start empties door-cells thing-cells thing-kinds]}]
   (when (zero? empties)
     (parse-error source 1 1 "the map has no empty cell"))
-  {:width width :height height :tiles tiles :start start :name source})
+  {:width width :height height :tiles tiles :start start :name source
+   :doors {:cells (js/Int32Array.from door-cells)}
+   :things {:cells (js/Int32Array.from thing-cells) :kinds (js/Uint8Array.from thing-kinds)}})
 
 (defn parse
   "Parses map text into a grid (see the namespace docstring). `source` names
@@ -193,11 +232,77 @@
     (aget (:tiles grid) (+ (* y (:width grid)) x))))
 
 (defn solid?
-  "True when cell (x, y) is a wall. Cells off the map are not solid: rays
-  leave the map instead of hitting them."
+  "True when cell (x, y) is a wall or a door (whatever its leaf's state: a
+  door's cell is the walks' business). Cells off the map are not solid:
+  rays leave the map instead of hitting them. A thing's cell is not solid."
   [grid x y]
   (let [t (tile grid x y)]
     (and (some? t) (not= t empty-code))))
+
+(defn- sorted-index
+  "The index of `v` in `arr`, a typed array in increasing order, or -1;
+  a binary search (at most 32 steps)."
+  [^js arr v]
+  (loop [lo 0, hi (dec (.-length arr))]
+    (if (> lo hi)
+      -1
+      (let [mid (bit-shift-right (+ lo hi) 1)
+            m (aget arr mid)]
+        (cond (< m v) (recur (inc mid) hi)
+              (> m v) (recur lo (dec mid))
+              :else mid)))))
+
+(defn- lower-bound
+  "The first index of `arr` (increasing) whose value is at least `v`."
+  [^js arr v]
+  (loop [lo 0, hi (.-length arr)]
+    (if (< lo hi)
+      (let [mid (bit-shift-right (+ lo hi) 1)]
+        (if (< (aget arr mid) v) (recur (inc mid) hi) (recur lo mid)))
+      lo)))
+
+(def ^:private no-cells (js/Int32Array. 0))
+
+(defn door-cells
+  "The door cells' indices (y * width + x) of `grid`, an `Int32Array` in
+  increasing order (empty for a grid made without doors)."
+  [grid]
+  (or (:cells (:doors grid)) no-cells))
+
+(defn door-index
+  "The position of cell (x, y)'s door in `(door-cells grid)`, or -1 when
+  the cell holds no door (or lies off the map)."
+  [grid x y]
+  (if (in-bounds? grid x y)
+    (sorted-index (door-cells grid) (+ (* y (:width grid)) x))
+    -1))
+
+(defn thing-count
+  "The number of things on `grid`."
+  [grid]
+  (if-let [c (:cells (:things grid))] (.-length c) 0))
+
+(defn thing-at
+  "The char code of the thing's letter standing in cell (x, y), or nil."
+  [grid x y]
+  (when (in-bounds? grid x y)
+    (let [{:keys [cells kinds]} (:things grid)]
+      (when cells
+        (let [k (sorted-index cells (+ (* y (:width grid)) x))]
+          (when (>= k 0) (aget kinds k)))))))
+
+(defn each-thing!
+  "Calls `(f k cx cy code)` for every thing of `grid` in cell order: its
+  position k in the things' arrays, its cell, its letter's char code.
+  Returns nil."
+  [grid f]
+  (let [{:keys [cells kinds]} (:things grid) w (:width grid)]
+    (when cells
+      (loop [k 0]
+        (when (< k (.-length cells))
+          (let [c (aget cells k)]
+            (f k (mod c w) (quot c w) (aget kinds k)))
+          (recur (inc k)))))))
 
 (defn each-wall!
   "Calls `(f cx cy t)` for every wall cell (tile code t, 0 < t < 128) of
@@ -262,20 +367,28 @@
   (let [w (:width grid) h (:height grid) tiles (:tiles grid)
         [sx sy] (:start grid)
         sx (if (some? sx) sx -1) sy (if (some? sy) sy -1)
-        y1 (min h y1)]
-    ;; deliberate mutation: filling the caller's byte array
-    (loop [y (max 0 y0)]
+        y1 (min h y1)
+        y0 (max 0 y0)
+        {:keys [^js cells ^js kinds]} (:things grid)
+        cells (or cells no-cells)
+        nthings (.-length cells)]
+    ;; deliberate mutation: filling the caller's byte array. The things are
+    ;; in cell order, so one index k follows the cells as they are written.
+    (loop [y y0, k (lower-bound cells (* y0 w))]
       (when (< y y1)
-        (let [row (* y w) at (- (* y (inc w)) base)]
-          (loop [x 0]
-            (when (< x w)
-              (let [t (aget tiles (+ row x))]
-                (aset out (+ at x) (cond (pos? t) t
-                                         (and (== x sx) (== y sy)) 64 ; @
-                                         :else 46))) ; .
-              (recur (inc x))))
-          (when (< (inc y) h) (aset out (+ at w) 10)))
-        (recur (inc y))))
+        (let [row (* y w) at (- (* y (inc w)) base)
+              k (loop [x 0, k k]
+                  (if (< x w)
+                    (let [t (aget tiles (+ row x))
+                          thing? (and (< k nthings) (== (aget cells k) (+ row x)))]
+                      (aset out (+ at x) (cond thing? (aget kinds k)
+                                               (pos? t) t
+                                               (and (== x sx) (== y sy)) 64 ; @
+                                               :else 46)) ; .
+                      (recur (inc x) (if thing? (inc k) k)))
+                    k))]
+          (when (< (inc y) h) (aset out (+ at w) 10))
+          (recur (inc y) k))))
     out))
 
 (defn write-rows!
@@ -307,7 +420,7 @@
 (defn to-text
   "The map text of `grid` in the format `parse` reads: `.` for an empty
   cell, `@` for the start cell (when the grid has one and it is empty), the
-  tile character of every wall; rows joined by newlines, no final newline.
+  tile character of every wall and door, the letter of every thing; rows joined by newlines, no final newline.
   `(parse (to-text g))` gives back the same tiles and start. Made from
   `to-bytes` (every tile is printable ASCII)."
   [grid]
@@ -315,27 +428,77 @@
 
 (defn- settable?
   "True when cell (x, y) is on `grid` and `code` is a tile (a char code of a
-  printable non-space ASCII wall character, or `empty-code`)."
+  printable non-space ASCII wall, door or thing character, or
+  `empty-code`)."
   [grid x y code]
   (and (in-bounds? grid x y)
        (or (= code empty-code)
            (and (> code 32) (< code 127) (not (#{46 48 64} code)))))) ; not . 0 @
 
+(defn- without-at
+  "A copy of typed array `arr` without its element at `k` (a new array of
+  the same type)."
+  [^js arr k]
+  (let [out (new (.-constructor arr) (dec (.-length arr)))]
+    (.set out (.subarray arr 0 k))
+    (.set out (.subarray arr (inc k)) k)
+    out))
+
+(defn- with-at
+  "A copy of typed array `arr` with `v` inserted at `k`."
+  [^js arr k v]
+  (let [out (new (.-constructor arr) (inc (.-length arr)))]
+    (.set out (.subarray arr 0 k))
+    (aset out k v)
+    (.set out (.subarray arr k) (inc k))
+    out))
+
+(defn- with-cell-lists
+  "`grid`'s door and thing lists after cell index `at` takes char code
+  `code`: the cell leaves both lists, then joins the doors when `code` is
+  a door's, the things when it is a thing's. Work linear in the lists'
+  lengths, and only when the cell was or becomes a door or a thing."
+  [grid at code]
+  (let [dc (door-cells grid)
+        {:keys [cells kinds]} (:things grid)
+        tc (or cells no-cells)
+        tk (or kinds (js/Uint8Array. 0))
+        di (sorted-index dc at)
+        ti (sorted-index tc at)]
+    (if (and (neg? di) (neg? ti) (not (door-code? code)) (not (thing-code? code)))
+      grid
+      (let [doors? (or (>= di 0) (door-code? code))
+            things? (or (>= ti 0) (thing-code? code))
+            dc (if (neg? di) dc (without-at dc di))
+            [tc tk] (if (neg? ti) [tc tk] [(without-at tc ti) (without-at tk ti)])
+            dc (if (door-code? code) (with-at dc (lower-bound dc at) at) dc)
+            [tc tk] (if (thing-code? code)
+                      (let [k (lower-bound tc at)] [(with-at tc k at) (with-at tk k code)])
+                      [tc tk])]
+        ;; a changed door list drops the doors' open fractions
+        ;; (raycaster.door): every door is closed until the world sets them
+        (cond-> grid
+          doors? (assoc :doors {:cells dc})
+          things? (assoc :things {:cells tc :kinds tk}))))))
+
 (defn- put-into
   "`grid` with `tiles` as its tiles, cell (x, y) of them set to `code`
-  (deliberate mutation of `tiles`); a start cell that becomes a wall is no
-  longer the start."
+  (deliberate mutation of `tiles`; a thing's letter leaves the tile empty
+  and joins the things), its door and thing lists following; a start cell
+  that becomes a wall, a door or a thing is no longer the start."
   [grid ^js tiles x y code]
-  (aset tiles (+ (* y (:width grid)) x) code)
-  (cond-> (assoc grid :tiles tiles)
-    (and (pos? code) (= [x y] (:start grid))) (assoc :start nil)))
+  (let [at (+ (* y (:width grid)) x)]
+    (aset tiles at (if (thing-code? code) empty-code code))
+    (cond-> (with-cell-lists (assoc grid :tiles tiles) at code)
+      (and (pos? code) (= [x y] (:start grid))) (assoc :start nil))))
 
 (defn with-tile
-  "A new grid like `grid` with cell (x, y) set to tile `code` (a char code
-  of a printable non-space ASCII wall character, or `empty-code`); `grid`
-  itself is not changed (its tiles are copied: width * height work).
-  A start cell that becomes a wall is no longer the start. Cells off the
-  map, or codes that are not tiles, leave the grid as it is."
+  "A new grid like `grid` with cell (x, y) set to `code` (a char code of a
+  printable non-space ASCII wall, door or thing character, or
+  `empty-code`); `grid` itself is not changed (its tiles are copied: width
+  * height work). A start cell that becomes a wall, a door or a thing is
+  no longer the start. Cells off the map, or codes that are not tiles,
+  leave the grid as it is."
   [grid x y code]
   (if (settable? grid x y code)
     (put-into grid (js/Uint8Array. (:tiles grid)) x y code)
@@ -343,9 +506,10 @@
 
 (defn with-tile!
   "Like `with-tile`, but writes the cell into the tiles of `grid` in place
-  (constant work) and returns a new grid map sharing them (`:edits`, the
-  count of such writes, one more), so caches keyed on the grid see a new
-  grid. Every grid that shares those
+  (constant work for a wall or an empty cell; linear in the number of doors
+  or things when a door or a thing comes or goes) and returns a new grid
+  map sharing them (`:edits`, the count of such writes, one more), so
+  caches keyed on the grid see a new grid. Every grid that shares those
   tiles changes with it: only for tiles the caller made and owns (the map
   editor's copy, raycaster.state.editor)."
   [grid x y code]

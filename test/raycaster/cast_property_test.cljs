@@ -118,14 +118,16 @@
 (deftest parsed-maps-keep-their-shape
   (check (prop/for-all [rows (gen/let [w (gen/choose 1 12) h (gen/choose 1 12)]
                                (gen/vector (gen/fmap #(apply str %)
-                                                     (gen/vector (gen/elements ["." "0" "1" "#" "A" "z"]) w))
+                                                     (gen/vector (gen/elements ["." "0" "1" "#" "A" "z" "|" "-"]) w))
                                            h))]
            (let [text (str/join "\n" (update rows 0 #(str "." (subs % 1))))
-                 g (grid/parse text "p")]
+                 g (grid/parse text "p")
+                 at (fn [x y] (subs (nth (str/split-lines text) y) x (inc x)))]
              (and (= (count rows) (:height g)) (= (count (first rows)) (:width g))
-                  (every? (fn [[x y]] (= (grid/solid? g x y)
-                                         (not (#{"." "0"} (subs (nth (str/split-lines text) y) x (inc x))))))
-                          (for [y (range (:height g)) x (range (:width g))] [x y])))))))
+                  ;; a thing (z) stands in an empty cell; doors are solid to the grid
+                  (every? (fn [[x y]] (= (grid/solid? g x y) (not (#{"." "0" "z"} (at x y)))))
+                          (for [y (range (:height g)) x (range (:width g))] [x y]))
+                  (= (grid/to-text g) (str/replace text "0" ".")))))))
 
 (deftest ragged-rows-are-reported-where-they-are
   (check (prop/for-all [w (gen/choose 2 10) h (gen/choose 2 10) bad gen/nat]

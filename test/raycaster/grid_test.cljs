@@ -165,14 +165,16 @@
       (is (identical? g (grid/with-tile! g 2 1 32)) "space is not a tile"))))
 
 (deftest a-parse-in-steps-gives-the-same-grid-and-errors
-  (let [text "#####\n#@..#\n#.1.#\n#...#\n#####\n"
+  (let [text "#####\n#@.|#\n#.1.#\n#a.b#\n#####\n"
         whole (grid/parse text "t")
         stepped (loop [job (grid/parser text "t") k 0]
                   (if (grid/parse-done? job)
                     (do (is (= 5 k) "one row a step") (grid/parse-result job))
                     (recur (grid/parse-rows job 1) (inc k))))]
-    (is (= (dissoc whole :tiles) (dissoc stepped :tiles)))
-    (is (= (vec (array-seq (:tiles whole))) (vec (array-seq (:tiles stepped))))))
+    (is (= (dissoc whole :tiles :doors :things) (dissoc stepped :tiles :doors :things)))
+    (is (= (vec (array-seq (:tiles whole))) (vec (array-seq (:tiles stepped)))))
+    (is (= [8] (vec (grid/door-cells whole)) (vec (grid/door-cells stepped))))
+    (is (= (grid/to-text whole) (grid/to-text stepped) "#####\n#@.|#\n#.1.#\n#a.b#\n#####")))
   (testing "progress"
     (let [job (grid/parser "#.#\n#.#\n#.#\n#.#" "t")]
       (is (= 0 (grid/parse-progress job)))
@@ -181,3 +183,51 @@
     (let [job (grid/parse-rows (grid/parser "#.#\n#.#\n#.\n#.#" "t") 2)]
       (is (= "t:3:3: ragged row: 2 columns, expected 3 like line 1"
              (try (grid/parse-rows job 1) nil (catch :default e (ex-message e))))))))
+
+(deftest doors-and-things-parse-into-their-lists
+  (let [g (grid/parse "#####\n#@|a#\n#-.b#\n#####" "t")]
+    (testing "a door keeps its character as its tile and joins the door cells in cell order"
+      (is (= grid/door-x-code (grid/tile g 2 1)))
+      (is (= grid/door-y-code (grid/tile g 1 2)))
+      (is (grid/solid? g 2 1) "a door's cell is the walks' business, not empty")
+      (is (= [7 11] (vec (grid/door-cells g))))
+      (is (= 0 (grid/door-index g 2 1)))
+      (is (= 1 (grid/door-index g 1 2)))
+      (is (= -1 (grid/door-index g 2 2)))
+      (is (= -1 (grid/door-index g 9 9)) "off the map"))
+    (testing "a thing's cell is empty to the walks; its letter is in the things"
+      (is (= 0 (grid/tile g 3 1)))
+      (is (not (grid/solid? g 3 1)))
+      (is (nil? (grid/position-problem g 3.5 1.5)))
+      (is (= 2 (grid/thing-count g)))
+      (is (= (.charCodeAt "a" 0) (grid/thing-at g 3 1)))
+      (is (= (.charCodeAt "b" 0) (grid/thing-at g 3 2)))
+      (is (nil? (grid/thing-at g 2 2)))
+      (let [seen (atom [])]
+        (grid/each-thing! g (fn [k x y c] (swap! seen conj [k x y (js/String.fromCharCode c)])))
+        (is (= [[0 3 1 "a"] [1 3 2 "b"]] @seen))))
+    (testing "the text round-trips doors and things"
+      (is (= "#####\n#@|a#\n#-.b#\n#####" (grid/to-text g)))
+      (is (= "#@|a#\n" (.decode (js/TextDecoder.) (grid/rows-bytes g 1 2)))))
+    (testing "a map of only things and doors has its things as its empty cells"
+      (is (= 1 (grid/thing-count (grid/parse "|a" "t"))))
+      (is (= "t:1:1: the map has no empty cell" (ex-message (try (grid/parse "|-" "t") (catch :default e e))))))))
+
+(deftest with-tile-places-and-removes-doors-and-things
+  (let [g (grid/parse "#####\n#@..#\n#...#\n#####" "t")
+        code #(.charCodeAt % 0)
+        g1 (-> g (grid/with-tile 2 1 (code "|")) (grid/with-tile 3 2 (code "p")) (grid/with-tile 1 2 (code "-")))]
+    (is (= "#####\n#@|.#\n#-.p#\n#####" (grid/to-text g1)))
+    (is (= [7 11] (vec (grid/door-cells g1))) "in cell order whatever the order of the edits")
+    (is (= 0 (.-length (grid/door-cells g))) "the original grid has no doors")
+    (let [g2 (-> g1 (grid/with-tile 2 1 grid/empty-code) (grid/with-tile 3 2 (code "#")))]
+      (is (= "#####\n#@..#\n#-.##\n#####" (grid/to-text g2)))
+      (is (= [11] (vec (grid/door-cells g2))))
+      (is (= 0 (grid/thing-count g2))))
+    (testing "a thing on the start cell takes its place; the start is gone"
+      (is (nil? (:start (grid/with-tile g 1 1 (code "a"))))))
+    (testing "in place, as the editor writes"
+      (let [e (grid/with-tile! (grid/with-tile g 2 2 grid/empty-code) 2 2 (code "l"))]
+        (is (= (code "l") (grid/thing-at e 2 2)))
+        (is (= 0 (grid/tile e 2 2)))
+        (is (= 1 (:edits e)))))))

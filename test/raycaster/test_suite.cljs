@@ -17,6 +17,7 @@
             [raycaster.fuzz-test]
             [raycaster.explain-test]
             [raycaster.families-test]
+            [raycaster.door-test]
             [raycaster.grid-test]
             [raycaster.hud-test]
             [raycaster.input-test]
@@ -59,6 +60,7 @@
     raycaster.fuzz-test
     raycaster.explain-test
     raycaster.families-test
+    raycaster.door-test
     raycaster.grid-test
     raycaster.hud-test
     raycaster.input-test
