@@ -61,12 +61,13 @@ const courtyard = fs.readFileSync(path.join(root, 'resources', 'maps', 'courtyar
 function assert(cond, msg) { if (!cond) throw new Error(msg); }
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-/** Resolves after `n` animation frames of the page in which it also drew `n`
- *  frames (with workers a frame may take more than one animation frame: the
+/** Resolves after `n` animation frames of the page in which it also showed `n`
+ *  frames, drawn or still (with workers a frame may take more than one animation frame: the
  *  last one drawn then started after whatever the caller changed before). */
 const frames = (page, n = 3) => page.evaluate((n) => new Promise((resolve) => {
-  const drawn = () => (window.raycaster && raycaster.main && raycaster.main.frames_drawn
-    ? raycaster.main.frames_drawn() : null);
+  // frames that show their state: drawn, or still (nothing changed, nothing redrawn)
+  const drawn = () => (window.raycaster && raycaster.main && raycaster.main.frames_shown
+    ? raycaster.main.frames_shown() : null);
   const start = drawn();
   let k = 0;
   const step = () => {
@@ -1206,7 +1207,11 @@ async function runEngine(engine, log) {
         await p.goto(url + '#scale=auto&threads=1', { waitUntil: 'load' });
         await p.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state);
         await p.evaluate(() => raycaster.main.set_scale_budget(0.001));
+        // turning: a still view is not redrawn, so it has no frame over any budget
+        await p.focus('#view');
+        await p.keyboard.down('KeyD');
         await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: 15000 });
+        await p.keyboard.up('KeyD');
         // one evaluate: no frame in between may resize the canvas
         const [scale, size] = await p.evaluate(() => {
           const c = document.getElementById('view');

@@ -31,8 +31,28 @@
                                :error-texels (:error-texels sample)
                                ;; the render scale and the threads: the last frame's
                                :scale (:scale sample)
-                               :threads (:threads sample))))
+                               :threads (:threads sample)
+                               :still? false)))
       (assoc st :frames n :acc acc))))
+
+(defn add-still
+  "Statistics `st` with one more still frame at time `ts` (ms): a frame
+  whose picture did not change, so nothing was cast or drawn and nothing
+  is timed. The window's clock runs on: a window of still frames only
+  keeps the shown averages of the last drawn frames, with `:fps` 0 and
+  `:still?` true (the HUD says the view is still); `:windows` counts it."
+  [{:keys [frames stats-ts windows] :as st} ts]
+  (if (>= (- ts stats-ts) window-ms)
+    (if (pos? frames)
+      ;; drawn frames in this window: its averages, as a drawn frame ends it
+      (-> st
+          (update :shown merge (update-vals (:acc st) #(/ % frames))
+                  {:fps (/ (* 1000 frames) (max 1 (- ts stats-ts))) :still? false})
+          (assoc :frames 0 :stats-ts ts :acc {} :windows (inc (or windows 0))))
+      (-> st
+          (update :shown assoc :fps 0 :still? true)
+          (assoc :stats-ts ts :windows (inc (or windows 0)))))
+    st))
 
 (defn restart
   "Statistics `st` counting again from time `ts` (ms): the frames of a

@@ -74,9 +74,17 @@
 ;; Exports for the end-to-end checks, the benchmark, the Lab and scripts
 
 (defn ^:export frames-drawn
-  "How many frames the page has drawn since it loaded; for the benchmark."
+  "How many frames the page has drawn since it loaded (cast and drawn, not
+  the still frames that drew nothing); for the benchmark."
   []
   (:count @frame/frames))
+
+(defn ^:export frames-shown
+  "How many frame callbacks since the page loaded left the canvas showing
+  their state: frames drawn and still frames (the view unchanged since the
+  last one drawn); what a check waits on to see a state on the canvas."
+  []
+  (let [{:keys [count still]} @frame/frames] (+ count still)))
 
 (defn ^:export frame-times
   "The main thread's time, in ms, for each of the page's last drawn frames
@@ -109,7 +117,8 @@
   floor (textured or flat); inits (how many times `init` was called: 1 by
   index.html, 2 when shadow-cljs's `:init-fn` called it first), starts (how
   many of those calls started the page: 1), frames
-  (drawn since the page loaded); `mapText` (the current map as text: a
+  (shown since the page loaded, drawn or still: `frames-shown`),
+  framesDrawn (of them, the frames cast and drawn: `frames-drawn`); `mapText` (the current map as text: a
   getter, made only when read, since a big map takes a while), `edited`,
   `work` (raycaster.page.core/work-log: the longest of each named piece of work, ms),
   `workCounts` (raycaster.page.core/work-counts: per kind of task, the most
@@ -130,7 +139,7 @@
               :fov (:fov s) :rays (state/ray-count s) :rays_asked (:rays s) :method (name (:method s))
               :projection (name (:projection s)) :map (:map-name s) :error (:error s)
               :textures (:textures? s) :floor (name (:floor s))
-              :inits @inits :starts @starts :frames (:count @frame/frames)
+              :inits @inits :starts @starts :frames (frames-shown) :framesDrawn (frames-drawn)
               :edited (:edited? s) :work @core/work-log :workCounts @core/work-counts
               :hudWindows (:windows (:hud @frame/frames))
               :link (let [{:keys [grid data]} (:map-enc @link/url-writer)]

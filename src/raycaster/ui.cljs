@@ -202,11 +202,16 @@
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
   error, texels; when given, `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
-  frame; for a method with `:frame-stats` (raycaster.cast.registry), the
+  frame; `:still?` when the view has not changed for a while (it is not
+  redrawn: the timings are the last drawn frames'); for a method with
+  `:frame-stats` (raycaster.cast.registry), the
   rays its last frame walked and filled. The settings' words come from
   their schema entries' `:hud` (raycaster.settings). Two lines."
-  [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms] :as stats}]
-  (str (str/join "  " (into [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")]
+  [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms still?] :as stats}]
+  ;; a still view is not redrawn: its timings are the last drawn frames'
+  (str (str/join "  " (into (if still?
+                              ["still (not redrawn)" (str "last " (.toFixed ms 1) " ms")]
+                              [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")])
                             (keep (fn [{:keys [hud]}] (when hud (hud state stats))))
                             settings/settings))
        "\n"

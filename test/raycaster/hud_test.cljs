@@ -39,3 +39,25 @@
     (is (= 2 (:windows (run-frames hud/empty-stats 0 (/ 1000 60) 80)))))
   (testing "no frame, no window"
     (is (= 0 (:windows hud/empty-stats)))))
+
+(deftest still-frames-keep-the-last-drawn-figures
+  (let [drawn (run-frames hud/empty-stats 0 (/ 1000 60) 40)
+        w0 (:windows drawn)
+        ;; then a still view: 100 callbacks that draw nothing
+        still (reduce (fn [st k] (hud/add-still st (+ 700 (* k (/ 1000 60))))) drawn (range 100))]
+    (testing "the windows go on renewing, so the HUD says the view is still"
+      (is (> (:windows still) w0))
+      (is (true? (get-in still [:shown :still?])))
+      (is (= 0 (get-in still [:shown :fps]))))
+    (testing "the last drawn frames' timings stay shown"
+      (is (= 2 (get-in still [:shown :ms]))))
+    (testing "a drawn frame after a still spell counts as drawn again"
+      (let [again (run-frames still 3000 (/ 1000 60) 40)]
+        (is (false? (get-in again [:shown :still?])))
+        (is (pos? (get-in again [:shown :fps])))))
+    (testing "a window with drawn and still frames shows the drawn frames' averages"
+      (let [mixed (-> hud/empty-stats (hud/add-frame 600 {:ms 1}) ; ends the first window
+                      (hud/add-frame 700 {:ms 4}) (hud/add-still 800)
+                      (hud/add-frame 900 {:ms 6}) (hud/add-still 1200))]
+        (is (= 5 (get-in mixed [:shown :ms])))
+        (is (false? (get-in mixed [:shown :still?])))))))

@@ -15,8 +15,24 @@
 (defonce ^:private finished? (atom false))
 (defonce ^:private started (atom {:vars 0 :last nil}))
 
+(defonce ^:private var-times (atom []))
+
 (defmethod test/report [::test/default :begin-test-var] [{:keys [var]}]
-  (swap! started #(-> % (update :vars inc) (assoc :last (symbol (:ns (meta var)) (:name (meta var)))))))
+  (swap! started #(-> % (update :vars inc)
+                      (assoc :last (symbol (:ns (meta var)) (:name (meta var))) :t0 (js/Date.now)))))
+
+(defmethod test/report [::test/default :end-test-var] [{:keys [var]}]
+  (swap! var-times conj [(- (js/Date.now) (:t0 @started)) (symbol (:ns (meta var)) (:name (meta var)))]))
+
+(defn- print-slowest
+  "With TEST_PROFILE set, the 20 slowest tests and their milliseconds
+  (printed, never asserted: what to look at when the suite grows slow)."
+  []
+  (when js/process.env.TEST_PROFILE
+    (let [times @var-times]
+      (println (str "slowest tests (of " (count times) ", " (reduce + (map first times)) " ms in all):"))
+      (doseq [[ms v] (take 20 (sort-by (comp - first) times))]
+        (println (str "  " ms " ms  " v))))))
 
 (defmethod test/report [::test/default :begin-test-ns] [m]
   (swap! ran-namespaces conj (:ns m))
@@ -30,6 +46,7 @@
     (when (seq extra)
       (println "ERROR: namespaces that ran but are not in raycaster.test-suite/namespaces:"
                (str/join " " extra)))
+    (print-slowest)
     (println (str "TESTS ran=" test " assertions=" (+ pass fail error)
                   " fail=" fail " error=" error))
     (reset! finished? true)

@@ -66,7 +66,11 @@
       (is (str/ends-with? line1 "fan  flat  floor flat"))
       (is (str/ends-with? line2 "error vs dda 0.0 px 12.50 texels"))))
   (is (not (str/includes? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0}) "step"))
-      "the march step shows only for the march"))
+      "the march step shows only for the march")
+  (testing "a still view says so in place of the frame rate"
+    (let [[line1] (str/split-lines (ui/hud-text s0 {:fps 0 :ms 3 :cast-ms 0 :draw-ms 0 :error-px 0 :still? true}))]
+      (is (str/starts-with? line1 "still (not redrawn)  last 3.0 ms"))
+      (is (not (str/includes? line1 "fps"))))))
 
 (deftest a-file-is-read-a-piece-at-a-time
   (async done

@@ -27,11 +27,13 @@
 (defonce latency-log (js/Float64Array. 240))
 
 (defonce ^{:doc "The frame loop's holder: `:count` frames drawn since the page loaded,
+  `:still` frames not drawn because the view was still (see `frame!`),
+  `:drawn-key` what the picture on the canvas was drawn from,
   `:last-ts` the last callback's time and `:prev-ms` its duration, `:hud` the
   HUD's statistics (raycaster.hud), `:buffers` the plan's reused buffers
   (raycaster.render.execute/buffers)."}
   frames
-  (atom {:count 0 :last-ts nil :prev-ms 0 :hud hud/empty-stats :buffers nil}))
+  (atom {:count 0 :still 0 :drawn-key nil :last-ts nil :prev-ms 0 :hud hud/empty-stats :buffers nil}))
 
 ;; the drawing workers (raycaster.parallel) and the render scale (raycaster.scale):
 ;; the pool, how strips reach the canvas, the auto scale's controller, the scale
@@ -137,12 +139,11 @@
                 nil))))
 
 (defn- draw-frame!
-  "Draws the frame of state `s` on `ctx`, `w` x `h` at scale `pct`, through
-  `pool` when one is ready: its plan cast, the explained walk and the
+  "Draws plan `p` of state `s` on `ctx`, `w` x `h` at scale `pct`, through
+  `pool` when one is ready: the plan cast, the explained walk and the
   top-down view in the explain mode, the plan drawn here or posted."
-  [^js ctx s w h pct pool ts]
-  (let [p (plan/page-plan s w h (minimap-cell s))
-        bufs (:buffers (swap! frames update :buffers #(execute/buffers p % true)))
+  [^js ctx s p w h pct pool ts]
+  (let [bufs (:buffers (swap! frames update :buffers #(execute/buffers p % true)))
         tc (js/performance.now)
         {:keys [cast-ms error-px error-texels]} (execute/cast! p bufs)
         t2 (js/performance.now)
@@ -182,8 +183,19 @@
         ;; a frame still with the workers: this callback only moves the player
         ;; (nor while the Lab times a method: raycaster.lab.loader/holding?)
         draw? (and (or (nil? pool) (not (parallel/busy? pool t0))) (not (lab/holding?)))
-        pool (when (and pool (parallel/ready? pool t0)) pool)]
-    (when draw? (draw-frame! ctx s w h pct pool ts))
+        pool (when (and pool (parallel/ready? pool t0)) pool)
+        p (when draw? (plan/page-plan s w h (minimap-cell s)))
+        ;; a still view: the plan (what is cast and drawn, pure data), the
+        ;; scale and the threads that would draw it are those of the picture
+        ;; on the canvas, so this frame would draw the same pixels again; it
+        ;; draws nothing. The explain mode always draws (its top-down view
+        ;; follows the pointer and the shown step).
+        k (when draw? [p pct (when pool (:n @pool))])
+        still? (and draw? (not (:explain? s)) (= k (:drawn-key @frames)))]
+    (cond
+      still? (swap! frames #(-> % (update :still inc) (update :hud hud/add-still ts)))
+      draw? (do (draw-frame! ctx s p w h pct pool ts)
+                (swap! frames assoc :drawn-key k)))
     (swap! frames assoc :last-ts ts)
     (ui/sync! s)
     (link/write-url! s ts)
