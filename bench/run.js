@@ -12,6 +12,8 @@
 //   npm run bench -- --report-only  regenerate docs and charts from latest.json
 //   npm run bench -- --parallel-only  only the frames-in-parallel stage (builds the
 //                                   page), merged into latest.json, then the docs
+//   npm run bench -- --things-only  only the things-and-doors stage (builds the bench
+//                                   page), merged into latest.json (not with --quick)
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -26,6 +28,7 @@ const QUICK = args.includes('--quick');
 const NO_BUILD = args.includes('--no-build');
 const REPORT_ONLY = args.includes('--report-only');
 const PARALLEL_ONLY = args.includes('--parallel-only');
+const THINGS_ONLY = args.includes('--things-only');
 
 const T0 = Date.now();
 const elapsed = () => `${((Date.now() - T0) / 1000).toFixed(1)} s`;
@@ -44,6 +47,7 @@ const FULL = {
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
   parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
   floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 16, durationFrames: 120,
+  thingsSamples: 11,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -58,6 +62,7 @@ const QUICKCFG = {
   parallelSizes: [[640, 320], [1920, 1080]],
   parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
   floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 8, durationFrames: 30,
+  thingsSamples: 3,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 // the registries' lists, read from the bench page (raycaster.cast.registry,
@@ -187,6 +192,8 @@ async function measure() {
       log(`  ${w}x${h}: loop ${summary(r.loop_ms).median.toFixed(2)} ms, putImageData ${summary(r.blit_ms).median.toFixed(2)} ms`);
     }
 
+    results.things = await thingsStage(call);
+
     log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
     results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples);
     results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
@@ -251,6 +258,33 @@ async function measure() {
     results.engines[engine] = await otherEngine(engine);
   }
   return results;
+}
+
+/** Stage 6 (c): the halls map's frame at 1920x1080 textured with its things
+ *  and doors against the same view without them (raycaster.bench/things-cost). */
+async function thingsStage(call) {
+  log(`stage 6/${STAGES} (c): things and doors: halls at 1920x1080 textured, against the map without them ...`);
+  const r = await call('things_cost', 1920, 1080, CFG.thingsSamples, CFG.frameMinMs);
+  log(`  ${r.things_in_view} things and ${r.doors_in_view} doors in view (doors drawn as walls by today's walks): ` +
+      `${r.things_ms.median.toFixed(2)} ms against ${r.bare_ms.median.toFixed(2)} ms bare, ratio ${r.ratio.toFixed(3)} ` +
+      `(rounds ${Math.min(...r.ratios).toFixed(3)}-${Math.max(...r.ratios).toFixed(3)}; target <= ${r.target}: ` +
+      `${r.ratio <= r.target ? 'met' : 'MISSED'})`);
+  return r;
+}
+
+/** The bench page in headless Chromium for one stage: runs `f(call)`, closes. */
+async function onBenchPage(f) {
+  const { serve } = require('../script/serve');
+  const { launch } = require('../script/browser');
+  const server = await serve(path.join(__dirname, 'page'));
+  const browser = await launch('chromium', ['--disable-renderer-backgrounding', '--disable-background-timer-throttling']);
+  try {
+    const page = await browser.newPage();
+    page.setDefaultTimeout(600000);
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.raycaster && window.raycaster.bench);
+    return await f((fn, ...a) => page.evaluate((g, xs) => window.raycaster.bench[g](...xs), fn, a).then(snake));
+  } finally { await browser.close(); server.close(); }
 }
 
 /** Stage 6's frame stages on the bench page (`call` runs a raycaster.bench fn there). */
@@ -538,6 +572,16 @@ async function main() {
   let results;
   if (REPORT_ONLY) {
     results = JSON.parse(fs.readFileSync(latest, 'utf8'));
+  } else if (THINGS_ONLY) {
+    if (!NO_BUILD) { log('compiling the bench page (build/bench.edn) ...'); require('../script/build').build(['bench']); }
+    const things = await onBenchPage(thingsStage);
+    if (!QUICK && fs.existsSync(latest)) {
+      results = JSON.parse(fs.readFileSync(latest, 'utf8'));
+      results.things = { ...things, date: new Date().toISOString(), git: { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') } };
+      fs.writeFileSync(latest, JSON.stringify(results, null, 1) + '\n');
+      log(`merged into ${path.relative(root, latest)}`);
+    }
+    return;
   } else if (PARALLEL_ONLY) {
     results = JSON.parse(fs.readFileSync(latest, 'utf8'));
     if (!NO_BUILD) { log('compiling the page and its worker (build/app.edn, build/worker.edn) ...'); require('../script/build').build(['app']); }

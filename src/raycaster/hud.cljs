@@ -15,7 +15,7 @@
 (defn add-frame
   "Statistics `st` with one more frame at time `ts` (ms, the frame's
   requestAnimationFrame time) and its timings `sample` (ms per stage, and
-  `:error-px` `:error-texels` `:scale` `:threads`, shown as the last
+  `:error-px` `:error-texels` `:thing-px` `:scale` `:threads`, shown as the last
   frame's). Once `window-ms`
   has passed since the window began, `:shown` becomes the window's averages
   and `:fps` its frame rate (frames per second), `:windows` (how many
@@ -29,6 +29,7 @@
                         (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
                                :error-px (:error-px sample)
                                :error-texels (:error-texels sample)
+                               :thing-px (:thing-px sample)
                                ;; the render scale and the threads: the last frame's
                                :scale (:scale sample)
                                :threads (:threads sample))))

@@ -1,7 +1,9 @@
 (ns raycaster.meter
   "The live accuracy meter: the rays of one method against DDA on the same
-  directions, as column-height error in pixels."
+  directions, as column-height error in pixels, and the pixels of things
+  the method's wall depths show or hide wrongly."
   (:require [raycaster.cast :as cast]
+            [raycaster.render.sprites :as sprites]
             [raycaster.texture :as tex]))
 
 (defn column-height
@@ -62,3 +64,39 @@
           (recur (inc i) (js/Math.max worst (* tex/size (js/Math.abs (- (ray-u rays i) (ray-u reference i))))))
           (recur (inc i) worst))
         worst))))
+
+(defn thing-pixels!
+  "The thing pixels a method draws wrongly: the first `n` records of
+  `records` (raycaster.render.sprites/prepare!'s) drawn, as the sprite
+  pass draws them, once over the walls of RayBuffer `rays` (the method's)
+  and once over those of `reference`, in a `width` x `height` frame whose
+  columns look along RayBuffer `cols` (one ray per column), things at
+  `fog-distance` or further (nil: none) hidden. Per column and thing, when
+  one wall hides the thing's column and the other does not, its opaque
+  pixels there count and the column's ray is flagged in `wrong` (a
+  Uint8Array, one slot per ray). Returns the count (a pixel that two
+  things both get wrong counts twice)."
+  [records n ^cast/RayBuffer cols ^cast/RayBuffer rays ^cast/RayBuffer reference wrong width height fog-distance]
+  (let [dir-x (.-dir-x cols) dir-y (.-dir-y cols) corr (.-corr cols)
+        nr (.-n rays)
+        far (if fog-distance (+ fog-distance 0) js/Infinity)
+        out (js/Float64Array. 1)]
+    (loop [i 0 total 0]
+      (if (< i n)
+        (let [o (* i sprites/fields)
+              xb (aget records (+ o 5))]
+          (recur (inc i)
+                 (loop [x (aget records (+ o 4)) total total]
+                   (if (<= x xb)
+                     (let [depth (sprites/column-depth records o dir-x dir-y corr x out)]
+                       (if (and (> depth 0) (< depth far)
+                                (not= (sprites/wall-nearer? rays x width depth)
+                                      (sprites/wall-nearer? reference x width depth)))
+                         (let [px (sprites/opaque-rows records o height depth (aget out 0))]
+                           (when (pos? px)
+                             ;; deliberate mutation: the flags buffer
+                             (aset wrong (js/Math.floor (/ (* x nr) width)) 1))
+                           (recur (inc x) (+ total px)))
+                         (recur (inc x) total)))
+                     total))))
+        total))))

@@ -21,7 +21,7 @@
 ;; ---------------------------------------------------------------------------
 ;; Deterministic noise
 
-(defn- hash2
+(defn hash2
   "A pseudo-random number in [0, 1) for integer lattice point (x, y) and
   `salt`: a 32-bit integer hash (multiply-xorshift, as in Wang's and
   Jenkins' integer hashes)."
@@ -49,7 +49,7 @@
         c (hash2 (w ix) (w (inc iy)) salt) d (hash2 (w (inc ix)) (w (inc iy)) salt)]
     (+ (* (- 1 fy) (+ a (* fx (- b a)))) (* fy (+ c (* fx (- d c)))))))
 
-(defn- fractal
+(defn fractal
   "Three octaves of `value-noise`, in [0, 1)."
   [x y salt]
   (/ (+ (* 4 (value-noise x y 16 salt)) (* 2 (value-noise x y 8 (+ salt 1)))

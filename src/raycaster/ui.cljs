@@ -200,12 +200,14 @@
   milliseconds per frame `:ms` (all), `:cast-ms` (the method's cast),
   `:draw-ms` (drawing and blit); `:error-px` the meter's worst column-height
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
-  error, texels; when given, `:scale` the render scale drawn at (percent),
+  error, texels; when given, `:thing-px` the things' pixels the method's
+  wall depths draw differently from the reference's (raycaster.meter/
+  thing-pixels!), `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
   frame; for a method with `:frame-stats` (raycaster.cast.registry), the
   rays its last frame walked and filled. The settings' words come from
   their schema entries' `:hud` (raycaster.settings). Two lines."
-  [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms] :as stats}]
+  [state {:keys [fps ms cast-ms draw-ms error-px error-texels thing-px main-ms] :as stats}]
   (str (str/join "  " (into [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")]
                             (keep (fn [{:keys [hud]}] (when hud (hud state stats))))
                             settings/settings))
@@ -217,4 +219,5 @@
          (let [{:keys [walked filled]} (f)] (str "walked " walked " filled " filled "  ")))
        "draw " (.toFixed draw-ms 2) " ms  "
        (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))
-       "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))
+       "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"
+       (when thing-px (str ", things " (js/Math.round thing-px) " px"))))

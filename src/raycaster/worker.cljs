@@ -12,7 +12,8 @@
   thrown past the handler."
   (:require [raycaster.render.frame :as frame]
             [raycaster.render.pixels :as pixels]
-            [raycaster.render.view :as view]))
+            [raycaster.render.view :as view]
+            [raycaster.things :as things]))
 
 ;; The strip framebuffer, reused while the geometry stays (its scratch
 ;; arrays; its image is rewrapped around each frame's buffer).
@@ -62,12 +63,14 @@
 (defn ^:export start
   "Listens for frames (once, however often it is called: shadow-cljs's
   `:init-fn` and the load below may both call it); generates the textures
-  at once, so that the first textured frame does not wait for them. Posts
+  (the walls' and the things') at once, so that the first frame does not
+  wait for them. Posts
   `#js {:ready true}`."
   []
   (when (compare-and-set! started false true)
     (.addEventListener js/self "message" on-message)
     @view/textures
+    @things/textures
     (js/postMessage #js {:ready true})))
 
 ;; cljs.main's :webworker build runs this file's top level: start when it

@@ -2,7 +2,9 @@
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.grid]
             [raycaster.meter :as meter]
+            [raycaster.render.sprites]
             [raycaster.test-util :as u :refer [delta=]]))
 
 (def room
@@ -63,3 +65,28 @@
       (aset (.-cell-x other) 0 99)
       (aset (.-hit-y other) 0 -50)
       (is (= 0 (meter/texel-error other ref))))))
+
+(deftest thing-pixels-count-what-a-wrong-wall-distance-shows-or-hides
+  ;; a lamp 5 units ahead, a wall at 6: the reference shows the lamp; a
+  ;; method whose walls are at 4 in the lamp's columns hides it
+  (let [g (raycaster.grid/parse (str "#########\n" "#@....l.#\n" "#########") "lamp")
+        cam {:pos [1.5 1.5] :angle 0 :fov 66}
+        w 64 h 240
+        rays (raycaster.cast/ray-buffer w) ref (raycaster.cast/ray-buffer w)
+        opts (raycaster.cast/check-options {:method :dda})
+        sp (raycaster.render.sprites/sprites)]
+    (raycaster.camera/cast-view! rays g cam :fan opts)
+    (raycaster.camera/cast-view! ref g cam :fan opts)
+    (let [n (raycaster.render.sprites/prepare! sp g cam 0 w js/Infinity)
+          wrong (js/Uint8Array. w)]
+      (is (= 1 n))
+      (is (zero? (meter/thing-pixels! (.-records sp) n rays rays ref wrong w h nil)) "the same walls: nothing wrong")
+      (is (every? zero? (array-seq wrong)))
+      (dotimes [i w] (aset (.-dist rays) i 4))
+      (let [px (meter/thing-pixels! (.-records sp) n rays rays ref wrong w h nil)
+            flagged (filterv #(== 1 (aget wrong %)) (range w))]
+        (is (< 10 px) (str px " lamp pixels hidden wrongly"))
+        (is (seq flagged))
+        (is (every? #(< 26 % 38) flagged) (str "only the lamp's columns: " flagged)))
+      (testing "fogged out: nothing counts"
+        (is (zero? (meter/thing-pixels! (.-records sp) n rays rays ref (js/Uint8Array. w) w h 3)))))))

@@ -31,6 +31,7 @@
             [raycaster.render.overlay-test]
             [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
+            [raycaster.render.sprites-test]
             [raycaster.render.topdown-test]
             [raycaster.render.view-test]
             [raycaster.scale-test]
@@ -42,6 +43,7 @@
             [raycaster.state.editor-test]
             [raycaster.state.explain-test]
             [raycaster.texture-test]
+            [raycaster.things-test]
             [raycaster.ui-test]
             [raycaster.url-test]
             [raycaster.worker-test]))
@@ -74,6 +76,7 @@
     raycaster.render.overlay-test
     raycaster.render.palette-test
     raycaster.render.pixels-test
+    raycaster.render.sprites-test
     raycaster.render.topdown-test
     raycaster.render.view-test
     raycaster.scale-test
@@ -85,6 +88,7 @@
     raycaster.state.editor-test
     raycaster.state.explain-test
     raycaster.texture-test
+    raycaster.things-test
     raycaster.ui-test
     raycaster.url-test
     raycaster.worker-test])

@@ -65,6 +65,8 @@
                                                        :error-texels 12.5}))]
       (is (str/ends-with? line1 "fan  flat  floor flat"))
       (is (str/ends-with? line2 "error vs dda 0.0 px 12.50 texels"))))
+  (is (str/ends-with? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0 :thing-px 37.2}) "texels, things 37 px")
+      "the things' wrong pixels, when the frame measured them")
   (is (not (str/includes? (ui/hud-text s0 {:fps 1 :ms 1 :cast-ms 0 :draw-ms 0 :error-px 0}) "step"))
       "the march step shows only for the march"))
 

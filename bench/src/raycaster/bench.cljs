@@ -14,10 +14,15 @@
             [raycaster.grid :as grid]
             [raycaster.lab.measure :as measure]
             [raycaster.lab.warmup :as warmup]
+            [raycaster.maps :as maps]
             [raycaster.meter :as meter]
+            [raycaster.render.execute :as execute]
             [raycaster.render.minimap :as minimap]
             [raycaster.render.pixels :as pixels]
+            [raycaster.render.plan :as plan]
+            [raycaster.render.sprites :as sprites]
             [raycaster.render.view :as view]
+            [raycaster.settings :as settings]
             [raycaster.state :as state]
             [raycaster.texture :as tex]
             [clojure.string :as str])
@@ -269,6 +274,63 @@
       (frame-teardown s)
       (clj->js {:width w :height frame-height :rays w :mode mode :samples res
                 :warm-up (warmup/summary wu)}))))
+
+;; --- things and doors ----------------------------------------------------------------
+
+(def things-pose
+  "The camera of `things-cost` on the built-in map halls: at the great
+  hall's east end looking west across its things (how many show is
+  measured, not assumed)."
+  {:pos [28.9 5.5] :angle 180 :fov 120})
+
+(defn- bare-text
+  "Map text `text` with its things and doors replaced by empty cells."
+  [text]
+  (str/replace text #"[a-z|-]" "."))
+
+(defn ^:export things-cost
+  "The cost of things and doors in a frame: the built-in map halls at
+  `w` x `h`, one ray per column, DDA, plane projection, the page's
+  settings with textured walls, floor and ceiling, no meter, against the
+  same view of the map with its things and doors replaced by empty cells,
+  each frame cast and drawn through the frame plan and its executor on
+  the main thread (raycaster.render.execute). Both warmed up
+  (`raycaster.lab.warmup/rule`), then `samples` rounds, each a sample of
+  the bare frame and one of the frame with things, alternating (a sample
+  lasts at least `min-ms`). Returns ms per frame of each, the ratio of
+  each round (things / bare) and their median, the things drawn
+  (`:things-in-view`, raycaster.render.sprites/prepare!'s count) and the
+  map's door cells in the view's columns (drawn as walls by today's
+  walks)."
+  [w h samples min-ms]
+  (let [text (maps/text "halls")
+        g (grid/parse text "halls") g0 (grid/parse (bare-text text) "halls-bare")
+        plan-of (fn [grid] (plan/plan {:grid grid :camera things-pose :projection :plane :width w :height h
+                                       :rays w :method :dda :max-distance (plan/max-distance (assoc settings/defaults :fov (:fov things-pose) :projection :plane))
+                                       :settings {:textures? true :floor :textured}}))
+        p1 (plan-of g) p0 (plan-of g0)
+        b1 (execute/buffers p1 nil) b0 (execute/buffers p0 nil)
+        f1 (fn [] (execute/cast! p1 b1) (execute/draw! p1 b1 {}))
+        f0 (fn [] (execute/cast! p0 b0) (execute/draw! p0 b0 {}))
+        _ (f1)
+        n (.-n ^sprites/Sprites (:sprites b1))
+        ^js rays (:rays b1)
+        doors (count (into #{} (keep (fn [i] (let [t (aget (.-tile rays) i)]
+                                               (when (grid/door-code? t)
+                                                 [(aget (.-cell-x rays) i) (aget (.-cell-y rays) i)]))))
+                           (range (.-n rays))))
+        c1 (calibrate f1 min-ms)
+        c0 (calibrate f0 min-ms)
+        reps (max (:reps c1) (:reps c0))
+        rounds (vec (for [_ (range samples)]
+                      (let [a (sample f0 reps) b (sample f1 reps)] [a b])))
+        ratios (mapv (fn [[a b]] (/ b a)) rounds)]
+    (clj->js {:width w :height h :map "halls" :pose things-pose :projection "plane"
+              :things-in-view n :doors-in-view doors :things-on-map (grid/thing-count g)
+              :doors-on-map (.-length (grid/door-cells g))
+              :bare-ms (stats (mapv first rounds)) :things-ms (stats (mapv second rounds))
+              :ratios ratios :ratio (:median (stats ratios)) :target 1.15
+              :warm-up {:things (:warm-up c1) :bare (:warm-up c0)} :reps reps})))
 
 ;; --- big open maps -----------------------------------------------------------------
 

@@ -144,13 +144,15 @@
   (let [p (plan/page-plan s w h (minimap-cell s))
         bufs (:buffers (swap! frames update :buffers #(execute/buffers p % true)))
         tc (js/performance.now)
-        {:keys [cast-ms error-px error-texels]} (execute/cast! p bufs)
+        {:keys [cast-ms error-px error-texels thing-px]} (execute/cast! p bufs)
         t2 (js/performance.now)
         ;; the frame's work in counts: rays cast (the meter's reference too), pixels drawn
         _ (core/counted! :frame-rays (* (.-n ^js (:rays bufs)) (if (:meter p) 2 1)))
         _ (core/counted! :frame-pixels (* w h))
         walk (when (:explain? s) (page-explain/explained-walk s (:rays bufs)))
-        sample {:cast-ms cast-ms :error-px error-px :error-texels error-texels :scale pct}]
+        sample (cond-> {:cast-ms cast-ms :error-px error-px :error-texels error-texels :scale pct}
+                 ;; the meter's thing pixels, on a map with things
+                 (:things p) (assoc :thing-px thing-px))]
     (when walk
       (swap! app explain-state/sync-trace (:count walk))
       (page-explain/draw-topdown! @app walk))

@@ -13,14 +13,16 @@
             [raycaster.parallel :as parallel]
             [raycaster.render.frame :as frame]
             [raycaster.render.minimap :as minimap]
-            [raycaster.render.pixels :as pixels]))
+            [raycaster.render.pixels :as pixels]
+            [raycaster.render.sprites :as sprites]))
 
 (defn buffers
   "The buffers a `plan` needs, those of `old` (a value of this function,
-  or nil) kept where their sizes fit: `{:rays :ref :wrong :cols :fb}`, the
-  method's RayBuffer, the meter's reference RayBuffer and wrong-column flags
-  (Uint8Array), a RayBuffer aimed per screen column for the floor, the
-  framebuffer. With `image?` also `:image`, an ImageData over the
+  or nil) kept where their sizes fit: `{:rays :ref :wrong :cols :sprites
+  :fb}`, the method's RayBuffer, the meter's reference RayBuffer and
+  wrong-column flags (Uint8Array), a RayBuffer aimed per screen column for
+  the floor and the things, the things' scratch (raycaster.render.sprites),
+  the framebuffer. With `image?` also `:image`, an ImageData over the
   framebuffer's bytes (the page's, the bench's)."
   ([plan old] (buffers plan old false))
   ([{:keys [width height] {n :rays} :cast} old image?]
@@ -29,30 +31,49 @@
          fresh-cols? (not (and cols (== width (.-n cols))))
          fresh-fb? (not (and fb (== width (.-width fb)) (== height (.-height fb))))]
      (cond-> (or old {})
+       (nil? (:sprites old)) (assoc :sprites (sprites/sprites))
        fresh-rays? (assoc :rays (cast/ray-buffer n) :ref (cast/ray-buffer n) :wrong (js/Uint8Array. n))
        fresh-cols? (assoc :cols (cast/ray-buffer width))
        fresh-fb? (as-> b (let [fb (pixels/framebuffer width height)]
                            (cond-> (assoc b :fb fb)
                              image? (assoc :image (js/ImageData. (.-bytes fb) width height)))))))))
 
+(defn- sprite-columns
+  "The RayBuffer aimed once per screen column that `plan`'s things are
+  drawn along: the rays when there is one per column, else `:cols` aimed."
+  [{:keys [width camera projection]} {:keys [^cast/RayBuffer rays cols]}]
+  (if (== width (.-n rays)) rays (camera/aim! cols camera projection)))
+
 (defn cast!
   "Casts the rays of `plan` into `bufs` (`buffers`): the method's, and when
   the plan meters them the reference's on the same directions, comparing
-  the two (raycaster.meter: the wrong-column flags, the worst errors).
-  Returns `{:error-px :error-texels :cast-ms}`: the worst column-height
-  error in pixels and texture error in texels (0 without a meter), and
-  the method's cast time, ms."
-  [{:keys [grid camera projection height meter] copts :cast} {:keys [rays ref wrong]}]
+  the two (raycaster.meter: the wrong-column flags, the worst errors); with
+  things, which may show (raycaster.render.sprites/prepare!) and, metered,
+  the thing pixels the method's wall depths draw differently from the
+  reference's (raycaster.meter/thing-pixels!, their rays flagged wrong).
+  Returns `{:error-px :error-texels :thing-px :cast-ms}`: the worst
+  column-height error in pixels, texture error in texels, thing pixels
+  wrong (0 without a meter), and the method's cast time, ms."
+  [{:keys [grid camera projection width height meter things] copts :cast :as plan}
+   {:keys [rays ref wrong ^sprites/Sprites sprites] :as bufs}]
   (let [t0 (js/performance.now)]
     (camera/cast-view! rays grid camera projection copts)
-    (let [t1 (js/performance.now)]
+    (let [t1 (js/performance.now)
+          n (if things
+              (sprites/prepare! sprites grid camera (:code (camera/projection projection)) width
+                                (:max-distance copts))
+              (do (set! (.-n sprites) 0) 0))]
       (if meter
         (do (camera/cast-view! ref grid camera projection (assoc copts :method (:method meter)))
             {:error-px (meter/measure! rays ref wrong height)
              :error-texels (meter/texel-error rays ref)
+             :thing-px (if (pos? n)
+                         (meter/thing-pixels! (.-records sprites) n (sprite-columns plan bufs) rays ref wrong
+                                              width height (get-in plan [:style :fog-distance]))
+                         0)
              :cast-ms (- t1 t0)})
         (do (.fill wrong 0)
-            {:error-px 0 :error-texels 0 :cast-ms (- t1 t0)})))))
+            {:error-px 0 :error-texels 0 :thing-px 0 :cast-ms (- t1 t0)})))))
 
 (defn floor-columns
   "The RayBuffer whose directions `plan`'s textured floor follows: the
@@ -90,9 +111,12 @@
   strips are back). Returns `:posted`, or `:drawn` when it drew here (no
   pool, or posting failed)."
   [plan bufs {:keys [mark pool started info]}]
-  (let [cols (floor-columns plan bufs)
+  (let [^sprites/Sprites sp (:sprites bufs)
+        n (if sp (.-n sp) 0)
+        cols (or (floor-columns plan bufs) (when (pos? n) (sprite-columns plan bufs)))
         m (marks plan bufs mark)
-        {:keys [width height style]} plan]
+        {:keys [width height]} plan
+        style (assoc (:style plan) :things (when (pos? n) {:records (.-records sp) :n n}))]
     (if (and pool (parallel/post! pool width height (:rays bufs) cols style m started info))
       :posted
       (do (frame/draw! (:fb bufs) (:rays bufs) (assoc style :columns cols) m)

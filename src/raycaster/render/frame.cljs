@@ -9,6 +9,7 @@
   (:require [raycaster.cast :as cast]
             [raycaster.render.overlay :as overlay]
             [raycaster.render.pixels :as pixels]
+            [raycaster.render.sprites :as sprites]
             [raycaster.render.view :as view]))
 
 (defn split
@@ -27,11 +28,16 @@
 (defn draw!
   "Draws into `fb` (a whole frame or a strip, `raycaster.render.pixels`) the
   3D view of the cast RayBuffer `rays` with `style`
-  (`raycaster.render.view/draw-view!`), then the overlays of `marks`:
+  (`raycaster.render.view/draw-view!`), the things of its `:things`
+  (`{:records :n}`, raycaster.render.sprites/prepare!'s, drawn along the
+  directions of its `:columns`, or of `rays` when nil) over it, then the
+  overlays of `marks`:
   `:wrong` (ray flags, a Uint8Array of the ray count) tints those columns,
   `:mark` (a ray index) outlines that ray's columns. Returns `fb`."
   [fb ^cast/RayBuffer rays style {:keys [wrong mark]}]
   (view/draw-view! fb rays style)
+  (when-let [{:keys [records n]} (:things style)]
+    (when (pos? n) (sprites/draw! fb rays (or (:columns style) rays) records n style)))
   (when wrong (overlay/tint-columns! fb wrong (.-n rays)))
   (when mark (overlay/mark-column! fb mark (.-n rays)))
   fb)
@@ -70,7 +76,10 @@
    [:fog "fogRgb" #(when % (into-array %)) #(when % (vec %))]
    [:textured-walls? "walls" boolean boolean]
    [:textured-floor? "floor" boolean boolean]
-   [:origin "origin" #(into-array (or % [0 0])) vec]])
+   [:origin "origin" #(into-array (or % [0 0])) vec]
+   ;; the frame's things: a copy of the records in use (the scratch is reused)
+   [:things "things" #(when (and % (pos? (:n %))) (let [^js r (:records %)] (.slice r 0 (* (:n %) sprites/fields))))
+    (fn [^js a] (when a {:records a :n (/ (.-length a) sprites/fields)}))]])
 
 (defn style-message
   "The parts of a view `style` (the frame plan's `:style`,

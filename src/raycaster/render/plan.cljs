@@ -18,10 +18,14 @@
   - `:style` the view style (raycaster.render.view/default-style's keys);
   - `:overlays` `{:wrong? :mark?}`: tint the columns the meter finds wrong,
     outline the explained ray's columns;
+  - `:things` true when the grid has things: the sprite pass
+    (raycaster.render.sprites) draws them after the walls, and the meter
+    counts the thing pixels its reference would draw differently;
   - `:minimap` `{:max-lines :min-cell}` or nil.
   A new render pass is its code in the renderer and its key here."
   (:require [raycaster.camera :as camera]
             [raycaster.cast.registry :as registry]
+            [raycaster.grid :as grid]
             [raycaster.settings :as settings]))
 
 (def fog-distance
@@ -67,6 +71,7 @@
      :floor (when (:textured-floor? st) (if (== rays width) :rays :columns))
      :style st
      :overlays {:wrong? (boolean (and meter? (:overlay? s))) :mark? (boolean mark?)}
+     :things (pos? (grid/thing-count grid))
      :minimap minimap}))
 
 (defn page-plan

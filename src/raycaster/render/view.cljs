@@ -64,13 +64,13 @@
   [h y]
   (/ h (- (+ (* 2 y) 1) h)))
 
-(defn- fog-alpha
+(defn fog-alpha
   "The fog's weight, 0..256, at distance `d` for the fog factor `k` (1 /
   fog distance, 0 for none)."
   [d k]
   (js/Math.min 256 (js/Math.round (* 256 (js/Math.min 1 (* d k))))))
 
-(defn- blend
+(defn blend
   "Pixel `p` blended towards the fog, `a` of 256; `fog-rb`, `fog-g` the fog
   colour's red-blue and green channels premultiplied by `a`. Returns the
   pixel as a signed 32-bit integer (the same bits)."
@@ -115,7 +115,7 @@
   (let [[top bottom v0 vstep] (wall-span h d)]
     (mapv (fn [y] (clamp-texel (wall-v y v0 vstep))) (range top bottom))))
 
-(defn- fog-parts
+(defn fog-parts
   "The fog colour of `style` as [red-blue green] lanes (see `blend`)."
   [{[fr fg fb] :fog}]
   [(bit-or fr (bit-shift-left fb 16)) (bit-shift-left fg 8)])
