@@ -478,6 +478,24 @@ function markdown(r) {
            `${target(pf.ms.median, PAGE_TARGET_MS, 'lower')}.` : '');
   }
 
+  // things and doors
+  if (r.things) {
+    const t = r.things;
+    p('## Things and doors', '',
+      `The built-in map ${t.map} (${t.things_on_map} things, ${t.doors_on_map} doors) at ${t.width}×${t.height}, ` +
+      `one ray per column, DDA, ${t.projection} projection, the page's settings with textured walls, floor and ceiling, ` +
+      `drawn through the frame plan on the main thread, at pos ${t.pose.pos.join(', ')}, angle ${t.pose.angle}°, ` +
+      `FOV ${t.pose.fov}°: ${t.things_in_view} things and ${t.doors_in_view} doors in view, against the same view ` +
+      'of the map with its things and doors replaced by empty cells (`raycaster.bench/things-cost`; ' +
+      'doors are drawn as walls by the walks of this commit). Alternating rounds; the ratio is the median of ' +
+      'the rounds\' ratios.', '',
+      table(['frame', 'ms (median)', 'min–max'],
+            [['bare', ms(t.bare_ms.median), `${ms(t.bare_ms.min)}–${ms(t.bare_ms.max)}`],
+             ['things and doors', ms(t.things_ms.median), `${ms(t.things_ms.min)}–${ms(t.things_ms.max)}`]]), '',
+      `Ratio ${num(t.ratio, 3)} (rounds ${num(Math.min(...t.ratios), 3)}–${num(Math.max(...t.ratios), 3)}); ` +
+      `target ≤ ${t.target}: ${t.ratio <= t.target ? 'met' : 'missed'}.`);
+  }
+
   // big maps
   if (r.big_maps && r.big_maps.length) {
     p('## Big open maps', '',
