@@ -4,7 +4,11 @@
 // workers draw the built-in halls' things exactly as the main thread does.
 // Each check opens its own tab.
 'use strict';
+const fs = require('fs');
+const path = require('path');
 const zlib = require('zlib');
+
+const HALLS = fs.readFileSync(path.join(__dirname, '..', 'resources', 'maps', 'halls.txt'), 'utf8');
 
 /** The `mapz=` value of map text `text` (raw DEFLATE, base64url: raycaster.share). */
 const mapz = (text) => zlib.deflateRawSync(Buffer.from(text)).toString('base64url');
@@ -43,45 +47,47 @@ async function thingsChecks({ browser, url, check, frames, state, assert }) {
       return s.render.threads === t && s.frames >= n;
     }, { timeout: 60000, polling: 50 }, threads, f0 + 2);
   };
-  /** The canvas's pixels outside the minimap (which draws the map, things
-   *  included, and is not the sprite pass), as {w, h, px: [..RGBA]}. */
-  const picture = (page) => page.evaluate(() => {
+  /** Keeps the canvas's pixels outside the minimap (which draws the map,
+   *  things included, and is not the sprite pass) in the page as `key`
+   *  (pictures stay in the page: only the columns that differ travel). */
+  const keep = (page, key) => page.evaluate((key) => {
     const v = document.getElementById('view');
     const d = v.getContext('2d').getImageData(0, 0, v.width, v.height).data;
     const m = raycaster.main.debug_state().minimap;
     if (m) {
       for (let y = Math.max(0, Math.floor(m.y)); y < Math.min(v.height, Math.ceil(m.y + m.height)); y++) {
-        for (let x = Math.max(0, Math.floor(m.x)); x < Math.min(v.width, Math.ceil(m.x + m.width)); x++) {
-          d.fill(0, 4 * (y * v.width + x), 4 * (y * v.width + x) + 4);
-        }
+        d.fill(0, 4 * (y * v.width + Math.max(0, Math.floor(m.x))), 4 * (y * v.width + Math.min(v.width, Math.ceil(m.x + m.width))));
       }
     }
-    return { w: v.width, h: v.height, px: Array.from(d) };
-  });
-  /** The columns where pictures `a` and `b` differ. */
-  const changedColumns = (a, b) => {
+    (window.__things = window.__things || {})[key] = { w: v.width, px: d };
+    return v.width;
+  }, key);
+  /** The columns where the kept pictures `a` and `b` differ (in the page). */
+  const changedColumns = (page, a, b) => page.evaluate((a, b) => {
+    const p = window.__things[a], q = window.__things[b];
+    if (p.px.length !== q.px.length) return [-1];
     const cols = new Set();
-    for (let i = 0; i < a.px.length; i += 4) {
-      if (a.px[i] !== b.px[i] || a.px[i + 1] !== b.px[i + 1] || a.px[i + 2] !== b.px[i + 2]) cols.add((i / 4) % a.w);
+    for (let i = 0; i < p.px.length; i += 4) {
+      if (p.px[i] !== q.px[i] || p.px[i + 1] !== q.px[i + 1] || p.px[i + 2] !== q.px[i + 2]) cols.add((i / 4) % p.w);
     }
     return [...cols].sort((x, y) => x - y);
-  };
+  }, a, b);
 
   const view = 'pos=2.5,2.5&angle=0&fov=66&projection=plane&scale=100&textures=1&floor=textured&threads=1';
   await check('things: a thing behind a pillar is not drawn, the same thing in the open is', async () => {
     const page = await open(`${view}&mapz=${mapz(noThings(BEHIND))}`);
     try {
-      const pictureOf = async (text) => { await drawn(page, `${view}&mapz=${mapz(text)}`, 1, text); return picture(page); };
-      const hiddenWith = await pictureOf(BEHIND);
-      const hiddenWithout = await pictureOf(noThings(BEHIND));
-      const behind = changedColumns(hiddenWith, hiddenWithout);
+      const pictureOf = async (key, text) => { await drawn(page, `${view}&mapz=${mapz(text)}`, 1, text); return keep(page, key); };
+      await pictureOf('behind', BEHIND);
+      await pictureOf('behind-none', noThings(BEHIND));
+      const behind = await changedColumns(page, 'behind', 'behind-none');
       assert(behind.length === 0, `behind the pillar the lamp changes columns ${behind.slice(0, 10).join(', ')}`);
-      const openWith = await pictureOf(OPEN);
-      const openWithout = await pictureOf(noThings(OPEN));
-      const shown = changedColumns(openWith, openWithout);
-      const mid = openWith.w / 2;
+      const w = await pictureOf('open', OPEN);
+      await pictureOf('open-none', noThings(OPEN));
+      const shown = await changedColumns(page, 'open', 'open-none');
+      const mid = w / 2;
       assert(shown.length > 0, 'in the open the lamp changes no pixel');
-      assert(shown.every((x) => Math.abs(x - mid) < openWith.w * 0.05),
+      assert(shown.every((x) => Math.abs(x - mid) < w * 0.05),
         `in the open the lamp shows in columns ${shown[0]}-${shown[shown.length - 1]}, not around the centre ${mid}`);
     } finally { await page.close(); }
   });
@@ -93,16 +99,19 @@ async function thingsChecks({ browser, url, check, frames, state, assert }) {
                    'projection=fisheye&textures=1&floor=flat&fog=1&rays=301'];
     const page = await open(`${base}&threads=1`);
     try {
-      const single = [];
-      for (const c of cases) { await drawn(page, `${base}&${c}&threads=1`, 1); single.push(await picture(page)); }
-      const alone = await page.evaluate(() => raycaster.main.debug_state().render);
-      for (const [i, c] of cases.entries()) {
+      for (const c of cases) { await drawn(page, `${base}&${c}&threads=1`, 1); await keep(page, `1 ${c}`); }
+      // the things are in those pictures: the first without them differs
+      const bare = noThings(HALLS);
+      await drawn(page, `${base.replace('map=halls', `mapz=${mapz(bare)}`)}&${cases[0]}&threads=1`, 1, bare);
+      await keep(page, 'bare');
+      const shown = await changedColumns(page, `1 ${cases[0]}`, 'bare');
+      assert(shown.length > 50, `the halls' things change only ${shown.length} columns`);
+      for (const c of cases) {
         await drawn(page, `${base}&${c}&threads=3`, 3);
-        const got = await picture(page);
-        const diff = changedColumns(single[i], got);
+        await keep(page, `3 ${c}`);
+        const diff = await changedColumns(page, `1 ${c}`, `3 ${c}`);
         assert(diff.length === 0, `${c}: 3 threads differ from 1 in columns ${diff.slice(0, 10).join(', ')}`);
       }
-      assert(alone, 'no render state');
     } finally { await page.close(); }
   });
 }
