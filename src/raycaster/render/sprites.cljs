@@ -209,10 +209,28 @@
   "Scratch for `column-depth`'s texture u (deliberate mutation, reused)."
   (js/Float64Array. 1))
 
+(def ^:private fixed-one
+  "1 in the 16.16 fixed point a thing column's texture row steps in."
+  65536)
+
+(defn ^number fixed-v
+  "The texture row at the centre of screen row `y` of a thing column whose
+  unclipped top edge is `yt` and texels per pixel `vstep`, in 16.16 fixed
+  point (at least 0): where the column's stepping starts. Each further row
+  adds `fixed-step`; the texel row is the integer part, at most 63 (at
+  most 0.005 texel off per 1000 rows)."
+  [y yt vstep]
+  (js/Math.max 0 (js/Math.floor (* (- (+ y 0.5) yt) vstep fixed-one))))
+
+(defn ^number fixed-step
+  "`vstep` texels per pixel in 16.16 fixed point (see `fixed-v`)."
+  [vstep]
+  (js/Math.round (* vstep fixed-one)))
+
 (defn opaque-rows
   "How many pixels of frame column `x` the record at offset `o` of
   `records` would paint (opaque texels) in a view `h` pixels tall, given
-  its `depth` there and texture `u`."
+  its `depth` there and texture `u`: the rows and texels `draw!` uses."
   [records o h depth u]
   (let [kind (aget records (+ o 3))
         atlas @things/textures
@@ -222,11 +240,13 @@
         sh (* (aget things/heights kind) col-h)
         yt (- yb sh)
         vstep (/ tex/size sh)
+        st (fixed-step vstep)
+        y0 (js/Math.max 0 (js/Math.ceil (- yt 0.5)))
         y1 (js/Math.min h (js/Math.ceil (- yb 0.5)))]
-    (loop [y (js/Math.max 0 (js/Math.ceil (- yt 0.5))) cnt 0]
+    (loop [y y0 vf (fixed-v y0 yt vstep) cnt 0]
       (if (< y y1)
-        (let [v (js/Math.min tex/mask (js/Math.max 0 (js/Math.floor (* (- (+ y 0.5) yt) vstep))))]
-          (recur (inc y) (if (== 0 (aget atlas (+ base v))) cnt (inc cnt))))
+        (recur (inc y) (+ vf st)
+               (if (== 0 (aget atlas (+ base (js/Math.min tex/mask (bit-shift-right vf 16))))) cnt (inc cnt)))
         cnt))))
 
 (defn draw!
@@ -268,14 +288,17 @@
                         y1 (js/Math.min h (js/Math.ceil (- yb 0.5)))
                         a (view/fog-alpha depth fog-k)
                         arb (* a frb) ag (* a fgg)
-                        col (- x x0)]
-                    (loop [y (js/Math.max 0 (js/Math.ceil (- yt 0.5)))]
-                      (when (< y y1)
-                        (let [v (js/Math.min tex/mask (js/Math.max 0 (js/Math.floor (* (- (+ y 0.5) yt) vstep))))
-                              p (aget atlas (+ base v))]
+                        y0 (js/Math.max 0 (js/Math.ceil (- yt 0.5)))
+                        st (fixed-step vstep)
+                        end (+ (* y1 w) (- x x0))]
+                    ;; down the column, the texture row stepped in fixed
+                    ;; point (half the time of a floor per pixel)
+                    (loop [i (+ (* y0 w) (- x x0)) vf (fixed-v y0 yt vstep)]
+                      (when (< i end)
+                        (let [p (aget atlas (+ base (js/Math.min tex/mask (bit-shift-right vf 16))))]
                           (when-not (== p 0)
-                            (aset all (+ (* y w) col) (if (> a 0) (view/blend p a arb ag) p))))
-                        (recur (inc y)))))))
+                            (aset all i (if (> a 0) (view/blend p a arb ag) p))))
+                        (recur (+ i w) (+ vf st)))))))
               (recur (inc x))))
           (recur (inc i)))))
     fb))
