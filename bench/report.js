@@ -491,9 +491,11 @@ function markdown(r) {
       'the rounds\' ratios.', '',
       table(['frame', 'ms (median)', 'min–max'],
             [['bare', ms(t.bare_ms.median), `${ms(t.bare_ms.min)}–${ms(t.bare_ms.max)}`],
+             ...(t.doors_ms ? [['doors only (things removed)', ms(t.doors_ms.median), `${ms(t.doors_ms.min)}–${ms(t.doors_ms.max)}`]] : []),
              ['things and doors', ms(t.things_ms.median), `${ms(t.things_ms.min)}–${ms(t.things_ms.max)}`]]), '',
       `Ratio ${num(t.ratio, 3)} (rounds ${num(Math.min(...t.ratios), 3)}–${num(Math.max(...t.ratios), 3)}); ` +
-      `target ≤ ${t.target}: ${t.ratio <= t.target ? 'met' : 'missed'}.`);
+      `target ≤ ${t.target}: ${t.ratio <= t.target ? 'met' : 'missed'}.` +
+      (t.sprite_ratio ? ` Against the doors alone (the sprite pass's share): ${num(t.sprite_ratio, 3)}.` : ''));
   }
 
   // big maps

@@ -268,7 +268,8 @@ async function thingsStage(call) {
   log(`  ${r.things_in_view} things and ${r.doors_in_view} doors in view (doors drawn as walls by today's walks): ` +
       `${r.things_ms.median.toFixed(2)} ms against ${r.bare_ms.median.toFixed(2)} ms bare, ratio ${r.ratio.toFixed(3)} ` +
       `(rounds ${Math.min(...r.ratios).toFixed(3)}-${Math.max(...r.ratios).toFixed(3)}; target <= ${r.target}: ` +
-      `${r.ratio <= r.target ? 'met' : 'MISSED'})`);
+      `${r.ratio <= r.target ? 'met' : 'MISSED'}); against the doors alone (${r.doors_ms.median.toFixed(2)} ms): ` +
+      `${r.sprite_ratio.toFixed(3)}, the sprite pass's share`);
   return r;
 }
 

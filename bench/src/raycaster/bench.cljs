@@ -284,34 +284,39 @@
   {:pos [28.9 5.5] :angle 180 :fov 120})
 
 (defn- bare-text
-  "Map text `text` with its things and doors replaced by empty cells."
-  [text]
-  (str/replace text #"[a-z|-]" "."))
+  "Map text `text` with the characters matching `re` (things, doors)
+  replaced by empty cells."
+  [text re]
+  (str/replace text re "."))
 
 (defn ^:export things-cost
   "The cost of things and doors in a frame: the built-in map halls at
   `w` x `h`, one ray per column, DDA, plane projection, the page's
   settings with textured walls, floor and ceiling, no meter, against the
-  same view of the map with its things and doors replaced by empty cells,
-  each frame cast and drawn through the frame plan and its executor on
-  the main thread (raycaster.render.execute). Both warmed up
+  same view of the map with its things and doors replaced by empty cells
+  (`bare`), and of the map with only its things removed (`doors`: what
+  the sprite pass alone costs), each frame cast and drawn through the
+  frame plan and its executor on the main thread
+  (raycaster.render.execute). All three warmed up
   (`raycaster.lab.warmup/rule`), then `samples` rounds, each a sample of
-  the bare frame and one of the frame with things, alternating (a sample
-  lasts at least `min-ms`). Returns ms per frame of each, the ratio of
-  each round (things / bare) and their median, the things drawn
+  every frame in turn (a sample lasts at least `min-ms`). Returns ms per
+  frame of each, the ratio of each round (things and doors / bare) and
+  their median, the same against the doors-only map, the things drawn
   (`:things-in-view`, raycaster.render.sprites/prepare!'s count) and the
-  map's door cells in the view's columns (drawn as walls by today's
-  walks)."
+  door cells the view's rays end in (drawn as walls by today's walks)."
   [w h samples min-ms]
   (let [text (maps/text "halls")
-        g (grid/parse text "halls") g0 (grid/parse (bare-text text) "halls-bare")
+        g (grid/parse text "halls")
         plan-of (fn [grid] (plan/plan {:grid grid :camera things-pose :projection :plane :width w :height h
-                                       :rays w :method :dda :max-distance (plan/max-distance (assoc settings/defaults :fov (:fov things-pose) :projection :plane))
+                                       :rays w :method :dda
+                                       :max-distance (plan/max-distance (assoc settings/defaults :fov (:fov things-pose) :projection :plane))
                                        :settings {:textures? true :floor :textured}}))
-        p1 (plan-of g) p0 (plan-of g0)
-        b1 (execute/buffers p1 nil) b0 (execute/buffers p0 nil)
-        f1 (fn [] (execute/cast! p1 b1) (execute/draw! p1 b1 {}))
-        f0 (fn [] (execute/cast! p0 b0) (execute/draw! p0 b0 {}))
+        frame-of (fn [grid]
+                   (let [p (plan-of grid) b (execute/buffers p nil)]
+                     [b (fn [] (execute/cast! p b) (execute/draw! p b {}))]))
+        [b1 f1] (frame-of g)
+        [_ f0] (frame-of (grid/parse (bare-text text #"[a-z|-]") "halls-bare"))
+        [_ fd] (frame-of (grid/parse (bare-text text #"[a-z]") "halls-doors"))
         _ (f1)
         n (.-n ^sprites/Sprites (:sprites b1))
         ^js rays (:rays b1)
@@ -319,18 +324,20 @@
                                                (when (grid/door-code? t)
                                                  [(aget (.-cell-x rays) i) (aget (.-cell-y rays) i)]))))
                            (range (.-n rays))))
-        c1 (calibrate f1 min-ms)
-        c0 (calibrate f0 min-ms)
-        reps (max (:reps c1) (:reps c0))
+        cs (mapv #(calibrate % min-ms) [f1 f0 fd])
+        reps (apply max (map :reps cs))
         rounds (vec (for [_ (range samples)]
-                      (let [a (sample f0 reps) b (sample f1 reps)] [a b])))
-        ratios (mapv (fn [[a b]] (/ b a)) rounds)]
+                      (let [a (sample f0 reps) d (sample fd reps) b (sample f1 reps)] [a b d])))
+        ratios (mapv (fn [[a b _]] (/ b a)) rounds)
+        door-ratios (mapv (fn [[_ b d]] (/ b d)) rounds)]
     (clj->js {:width w :height h :map "halls" :pose things-pose :projection "plane"
               :things-in-view n :doors-in-view doors :things-on-map (grid/thing-count g)
               :doors-on-map (.-length (grid/door-cells g))
               :bare-ms (stats (mapv first rounds)) :things-ms (stats (mapv second rounds))
+              :doors-ms (stats (mapv peek rounds))
               :ratios ratios :ratio (:median (stats ratios)) :target 1.15
-              :warm-up {:things (:warm-up c1) :bare (:warm-up c0)} :reps reps})))
+              :sprite-ratios door-ratios :sprite-ratio (:median (stats door-ratios))
+              :warm-up (zipmap [:things :bare :doors] (map :warm-up cs)) :reps reps})))
 
 ;; --- big open maps -----------------------------------------------------------------
 
