@@ -393,6 +393,28 @@ check('render: --rays, --minimap, --out -', () => {
   assert.deepEqual(pa.pixel(150, 50), pb.pixel(150, 50), 'the view outside the minimap is unchanged');
 });
 
+check('render draws things: a lamp in the open changes the centre columns, behind a wall pillar nothing', () => {
+  // the camera at (2.5, 2.5) looking along +x at a lamp at (7, 2); in the
+  // second map a wall pillar at (4, 2) stands between them
+  const open = ['##########', '#........#', '#.@....l.#', '#........#', '##########'].join('\n') + '\n';
+  const behind = open.replace('#.@....l.#', '#.@.#..l.#');
+  const pic = (name, text) => {
+    const file = path.join(tmp, name);
+    fs.writeFileSync(file, text);
+    return decodePng(ok(['render', '--map', file, '--width', '120', '--height', '80', '--projection', 'plane',
+                         '--out', '-'], { binary: true }));
+  };
+  const changed = (a, b) => {
+    const cols = new Set();
+    for (let y = 0; y < 80; y++) for (let x = 0; x < 120; x++) if (a.pixel(x, y).join() !== b.pixel(x, y).join()) cols.add(x);
+    return [...cols].sort((x, y) => x - y);
+  };
+  const shown = changed(pic('open.txt', open), pic('open-bare.txt', open.replace('l', '.')));
+  assert.ok(shown.length > 0 && shown.every((x) => Math.abs(x - 60) < 8), `the lamp in the open changes columns ${shown}`);
+  assert.deepEqual(changed(pic('behind.txt', behind), pic('behind-bare.txt', behind.replace('l', '.'))), [],
+                   'behind the pillar the lamp changes nothing');
+});
+
 check('render --scale 50: the frame drawn at half the size, each pixel repeated 2x2', () => {
   const args = ['render', '--map', courtyard, '--angle', '20', '--textures', 'on', '--floor', 'textured'];
   const half = decodePng(ok([...args, '--width', '48', '--height', '30', '--out', '-'], { binary: true }));
