@@ -13,7 +13,8 @@
 //   npm run bench -- --parallel-only  only the frames-in-parallel stage (builds the
 //                                   page), merged into latest.json, then the docs
 //   npm run bench -- --things-only  only the things-and-doors stage (builds the bench
-//                                   page), merged into latest.json (not with --quick)
+//                                   page): bench/results/things.json (the full run keeps
+//                                   it in latest.json and docs/bench.md)
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -576,12 +577,11 @@ async function main() {
   } else if (THINGS_ONLY) {
     if (!NO_BUILD) { log('compiling the bench page (build/bench.edn) ...'); require('../script/build').build(['bench']); }
     const things = await onBenchPage(thingsStage);
-    if (!QUICK && fs.existsSync(latest)) {
-      results = JSON.parse(fs.readFileSync(latest, 'utf8'));
-      results.things = { ...things, date: new Date().toISOString(), git: { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') } };
-      fs.writeFileSync(latest, JSON.stringify(results, null, 1) + '\n');
-      log(`merged into ${path.relative(root, latest)}`);
-    }
+    const out = path.join(resultsDir, 'things.json');
+    fs.writeFileSync(out, JSON.stringify({ ...things, quick: QUICK, date: new Date().toISOString(),
+                                           load_average: os.loadavg().map((x) => +x.toFixed(2)),
+                                           git: { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') } }, null, 1) + '\n');
+    log(`wrote ${path.relative(root, out)}`);
     return;
   } else if (PARALLEL_ONLY) {
     results = JSON.parse(fs.readFileSync(latest, 'utf8'));
