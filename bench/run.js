@@ -48,7 +48,7 @@ const FULL = {
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
   parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
   floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 16, durationFrames: 120,
-  thingsSamples: 11,
+  thingsSamples: 31, thingsMinMs: 250,
 };
 const QUICKCFG = {
   steps: [1, 0.1, 0.01],
@@ -63,7 +63,7 @@ const QUICKCFG = {
   parallelSizes: [[640, 320], [1920, 1080]],
   parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
   floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 8, durationFrames: 30,
-  thingsSamples: 3,
+  thingsSamples: 5, thingsMinMs: 40,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
 // the registries' lists, read from the bench page (raycaster.cast.registry,
@@ -265,7 +265,7 @@ async function measure() {
  *  and doors against the same view without them (raycaster.bench/things-cost). */
 async function thingsStage(call) {
   log(`stage 6/${STAGES} (c): things and doors: halls at 1920x1080 textured, against the map without them ...`);
-  const r = await call('things_cost', 1920, 1080, CFG.thingsSamples, CFG.frameMinMs);
+  const r = await call('things_cost', 1920, 1080, CFG.thingsSamples, CFG.thingsMinMs);
   log(`  ${r.things_in_view} things and ${r.doors_in_view} doors in view (doors drawn as walls by today's walks): ` +
       `${r.things_ms.median.toFixed(2)} ms against ${r.bare_ms.median.toFixed(2)} ms bare, ratio ${r.ratio.toFixed(3)} ` +
       `(rounds ${Math.min(...r.ratios).toFixed(3)}-${Math.max(...r.ratios).toFixed(3)}; target <= ${r.target}: ` +
