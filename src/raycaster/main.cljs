@@ -22,7 +22,8 @@
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
             [raycaster.state.explain :as explain-state]
-            [raycaster.ui :as ui]))
+            [raycaster.ui :as ui]
+            [raycaster.world :as world]))
 
 ;; calls of `init`, and how many of them started the page (the guard keeps it at 1)
 (defonce ^:private inits (atom 0))
@@ -120,7 +121,10 @@
   cell, see raycaster.page.frame/box-on-page; null in the explain mode, which hides it),
   `topdown` (the same for the explain mode's top-down view, else null),
   `explain` (on, the shown step, the step count, the marked column, the
-  tool)."
+  tool), `doors` (every door of the map in cell order: its cell `x`, `y`,
+  its open fraction `open` 0 to 1 and its `phase`, raycaster.world),
+  `facingDoor` (the position in `doors` of the door the player faces
+  within reach, or null) and `hint` (raycaster.state/door-hint)."
   []
   (let [s @app
         ^js view (js/document.getElementById "view")
@@ -139,6 +143,10 @@
               :minimap (when (and view (not (:explain? s))) (frame/box-on-page view (frame/minimap-view view s)))
               :topdown (when (and (:explain? s) l)
                          (frame/box-on-page (js/document.getElementById "topdown") l))
+              :doors (map (fn [{[x y] :cell :keys [open phase]}] {:x x :y y :open open :phase (name phase)})
+                          (world/door-states (world/align (:world s) (:grid s))))
+              :facingDoor (peek (:facing s))
+              :hint (state/door-hint s)
               :explain {:on (:explain? s) :step (explain-state/shown-step s) :count (:count ex)
                         :column (get-in @page-explain/explain-view [:walk :ray :column]) :tool (name (:tool s))
                         :pinned (:pinned? ex)}
@@ -197,6 +205,6 @@
   "Puts the player at (x, y), map units, facing `angle` degrees; for scripts
   (the screenshot, the benchmark). Ignored when the position is not free."
   [x y angle]
-  (swap! app (fn [s] (if (raycaster.player/blocked? (:grid s) x y)
+  (swap! app (fn [s] (if (raycaster.player/blocked? (state/cast-grid s) x y)
                        s
                        (assoc s :player {:pos [x y] :angle angle})))))

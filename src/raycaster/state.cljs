@@ -9,7 +9,8 @@
             [raycaster.player :as player]
             [raycaster.render.plan :as plan]
             [raycaster.settings :as settings]
-            [raycaster.state.explain :as explain]))
+            [raycaster.state.explain :as explain]
+            [raycaster.world :as world]))
 
 (def limits
   "Ranges of the numeric settings (raycaster.settings's `:limits`): FOV in
@@ -37,7 +38,7 @@
    (let [g (grid/parse (maps/text map-name) map-name)]
      (merge
       {:grid g :map-name map-name :map-text (maps/text map-name) :edited? false :edit-tiles nil
-       :player (fresh-player g)
+       :player (fresh-player g) :world (world/fresh g)
        :max-rays 4096
        :edit-tile "#" :paint nil :edit-walls? false
        :explain? false :tool :ray :zoom 1 :explain explain/fresh-explain
@@ -172,7 +173,8 @@
   the player at its start, the error cleared."
   [state name text g]
   (assoc state :grid g :loaded-grid g :map-name name :map-text text :edited? false :edit-tiles nil
-         :player (fresh-player g) :explain explain/fresh-explain :error nil))
+         :player (fresh-player g) :world (world/fresh g) :facing nil
+         :explain explain/fresh-explain :error nil))
 
 (defn load-map
   "State with the map parsed from `text` (called `name` in messages) and the
@@ -207,31 +209,73 @@
         len (js/Math.hypot a b)]
     (if (> len 1) [(/ a len) (/ b len)] [a b])))
 
+(defn cast-grid
+  "The grid of `state` as the walks, the renderer and the collision see it:
+  its doors at the world's open fractions (raycaster.world/cast-grid)."
+  [state]
+  (world/cast-grid (:world state) (:grid state)))
+
+(defn use-door
+  "State after the player uses what they face: the door they face within
+  reach opens (raycaster.world/use-door); anything else changes nothing."
+  [state]
+  (let [{:keys [pos angle]} (:player state)]
+    (update state :world #(world/use-door (world/align % (:grid state)) pos angle))))
+
+(defn- with-facing
+  "State with `:facing` `[pos angle grid k]`: k the door the player faces
+  within reach (raycaster.world/facing-door) or nil, walked again only when
+  the pose or the grid changed."
+  [state]
+  (let [{:keys [pos angle]} (:player state)
+        g (:grid state)
+        [fpos fangle fgrid] (:facing state)]
+    (if (and (identical? g fgrid) (= pos fpos) (= angle fangle))
+      state
+      (assoc state :facing [pos angle g (world/facing-door g pos angle)]))))
+
+(defn door-hint
+  "A short hint when the player faces a door within reach that is closed or
+  closing (the keys that open it), else nil."
+  [state]
+  (when-let [k (peek (:facing state))]
+    (let [w (:world state)]
+      (when (and (identical? (:grid state) (:base w))
+                 (#{:closed :closing} (:phase (nth (:doors w) k nil))))
+        "E / Space / tap: open the door"))))
+
 (defn tick
   "State after `dt` seconds (clamped to `max-dt`) with `keys` held, a set of
   :forward :back :left :right :strafe-left :strafe-right, and the pointer
   intents of `raycaster.input/intents`: `turn` degrees to the right, applied
-  at once, and `move` a vector `[forward strafe]` of length at most 1 (longer
+  at once, `move` a vector `[forward strafe]` of length at most 1 (longer
   is shortened), a fraction of walking speed added to the keys' (each axis
-  capped at full speed). FOV and rays change by key presses (`press`)."
-  [state {:keys [dt keys turn move]}]
+  capped at full speed), and `use?` (a tap: `use-door` first). The doors
+  move first (raycaster.world/tick), then the player walks against them.
+  FOV and rays change by key presses (`press`)."
+  [state {:keys [dt keys turn move use?]}]
   (let [dt (clamp 0 max-dt (if (js/isFinite dt) dt 0))
         keys (or keys #{})
         [mf ms] (unit-capped move)
-        p (player/walk (:grid state)
+        state (cond-> (update state :world world/align (:grid state)) use? use-door)
+        w (world/tick (:world state) dt (get-in state [:player :pos]))
+        p (player/walk (world/cast-grid w (:grid state))
                        (update (:player state) :angle #(mod (+ % (finite turn)) 360))
                        {:forward (clamp -1 1 (+ (axis keys :forward :back) mf))
                         :strafe (clamp -1 1 (+ (axis keys :strafe-right :strafe-left) ms))
                         :turn (axis keys :right :left)
                         :dt dt :speed (:move speeds) :turn-speed (:turn speeds)})]
-    (-> (assoc state :player p)
+    (-> (assoc state :player p :world w)
+        with-facing
         (explain/play dt))))
 
 (def presses
   "What a key press does (the seed demo's keys; a held key repeats as the
   keyboard repeats it): I widens the FOV by 1 degree, O narrows it, K
-  doubles the rays cast, L halves them (16 .. the column count)."
-  {:fov-wider #(set-fov % (inc (:fov %)))
+  doubles the rays cast, L halves them (16 .. the column count); E and
+  Space use the door faced (`use-door`)."
+  {:use use-door
+   :fov-wider #(set-fov % (inc (:fov %)))
    :fov-narrower #(set-fov % (dec (:fov %)))
    :rays-double #(set-rays % (* 2 (ray-count %)))
    :rays-halve #(set-rays % (/ (ray-count %) 2))})

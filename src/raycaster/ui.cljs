@@ -40,7 +40,7 @@
    [{:id "map" :label "Map" :kind :select :options (map first maps/builtin)
      :value :map-name
      :update #(state/load-map %1 %2 (maps/text %2))}
-    {:id "edit-tile" :label "Wall tile" :kind :select :options editor/palette
+    {:id "edit-tile" :label "Tile" :kind :select :options editor/palette :option-text editor/tile-text
      :value :edit-tile
      :update #(editor/set-edit-tile %1 %2)}
     {:id "reset-map" :label "Reset map" :kind :button :enabled :edited?
@@ -89,11 +89,11 @@
     (doseq [c children] (.append e c))
     e))
 
-(defn- input-for [{:keys [id kind options step min label title]}]
+(defn- input-for [{:keys [id kind options option-text step min label title]}]
   (case kind
     :button (el "button" (cond-> {:type "button" :id id} title (assoc :title title)) label)
     :range (el "input" {:type "range" :id id :min (str min) :step (str step)})
-    :select (apply el "select" {:id id} (for [o options] (el "option" {:value o} o)))
+    :select (apply el "select" {:id id} (for [o options] (el "option" {:value o} (if option-text (option-text o) o))))
     :checkbox (el "input" {:type "checkbox" :id id})
     :colour (el "input" {:type "color" :id id})))
 
@@ -204,7 +204,9 @@
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
   frame; for a method with `:frame-stats` (raycaster.cast.registry), the
   rays its last frame walked and filled. The settings' words come from
-  their schema entries' `:hud` (raycaster.settings). Two lines."
+  their schema entries' `:hud` (raycaster.settings). Two lines, and a
+  third (raycaster.state/door-hint) while the player faces a closed door
+  within reach."
   [state {:keys [fps ms cast-ms draw-ms error-px error-texels main-ms] :as stats}]
   (str (str/join "  " (into [(str (.toFixed fps 0) " fps") (str (.toFixed ms 1) " ms")]
                             (keep (fn [{:keys [hud]}] (when hud (hud state stats))))
@@ -217,4 +219,6 @@
          (let [{:keys [walked filled]} (f)] (str "walked " walked " filled " filled "  ")))
        "draw " (.toFixed draw-ms 2) " ms  "
        (when main-ms (str "main " (.toFixed main-ms 2) " ms  "))
-       "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"))
+       "error vs " (name registry/meter-reference) " " (.toFixed error-px 1) " px " (.toFixed (or error-texels 0) 2) " texels"
+       ;; a third line only while the player faces a closed door within reach
+       (when-let [hint (state/door-hint state)] (str "\n" hint))))

@@ -85,7 +85,7 @@
   (testing "released and unknown pointers do nothing (edge: a move with no press)"
     (let [in (-> input/empty-input (input/press 1 :touch 100 200 width) (input/release 1)
                  (input/drag 1 300 0) (input/drag 7 500 0))]
-      (is (= {:turn 0 :move [0 0]} (input/intents in 0.2)))))
+      (is (= {:turn 0 :move [0 0] :use? false} (input/intents in 0.2)))))
   (testing "losing focus releases every pointer"
     (let [in (-> input/empty-input (input/press 1 :touch 100 200 width) (input/drag 1 100 100)
                  input/release-all)]
@@ -164,3 +164,31 @@
   (testing "a text field keeps every key but Escape"
     (is (= :control (input/key-goes-to "KeyT" :text)))
     (is (= :page (input/key-goes-to "Escape" :text)))))
+
+(deftest a-short-still-touch-is-a-tap
+  (let [width 400
+        tapped (fn [in] (:use? (input/intents in 0.2)))]
+    (testing "pressed and lifted within 300 ms, never moved: a tap (either half of the view)"
+      (doseq [x [100 300]]
+        (let [in (-> input/empty-input (input/press 1 :touch x 200 width 1000) (input/release 1 1100))]
+          (is (true? (tapped in)) x)
+          (is (= 1 (:taps in)))
+          (is (false? (tapped (input/consume in))) "a tick spends it"))))
+    (testing "edge: moving within the slop (8 px) is still a tap, past it is a drag"
+      (is (true? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0)
+                             (input/drag 1 108 200) (input/release 1 50)))))
+      (is (false? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0)
+                              (input/drag 1 106 207) (input/release 1 50)))) "9.2 px on a slant")
+      (is (false? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0)
+                              (input/drag 1 140 200) (input/drag 1 100 200) (input/release 1 50))))
+          "a drag that came back to its start"))
+    (testing "held too long, lifted by a cancel, a mouse, an unknown pointer: no tap"
+      (is (false? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0) (input/release 1 300))))
+          "edge: exactly 300 ms")
+      (is (false? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0) (input/release 1)))))
+      (is (false? (tapped (-> input/empty-input (input/press 1 :mouse 100 200 width 0) (input/release 1 50)))))
+      (is (false? (tapped (-> input/empty-input (input/release 9 50)))))
+      (is (false? (tapped (-> input/empty-input (input/press 1 :touch 100 200 width 0) (input/release 1 js/NaN))))))
+    (testing "a tap does not walk or turn"
+      (let [in (-> input/empty-input (input/press 1 :touch 100 200 width 0) (input/release 1 50))]
+        (is (= {:turn 0 :move [0 0] :use? true} (input/intents in 0.2)))))))

@@ -26,6 +26,7 @@
             [raycaster.lab.warmup-test]
             [raycaster.meter-test]
             [raycaster.parallel-test]
+            [raycaster.player-test]
             [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
@@ -44,7 +45,8 @@
             [raycaster.texture-test]
             [raycaster.ui-test]
             [raycaster.url-test]
-            [raycaster.worker-test]))
+            [raycaster.worker-test]
+            [raycaster.world-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -69,6 +71,7 @@
     raycaster.lab.warmup-test
     raycaster.meter-test
     raycaster.parallel-test
+    raycaster.player-test
     raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
@@ -87,4 +90,5 @@
     raycaster.texture-test
     raycaster.ui-test
     raycaster.url-test
-    raycaster.worker-test])
+    raycaster.worker-test
+    raycaster.world-test])

@@ -8,7 +8,8 @@
             [raycaster.page.core :as core]
             [raycaster.render.pixels :as pixels]
             [raycaster.state.explain :as explain-state]
-            [raycaster.render.topdown :as topdown]))
+            [raycaster.render.topdown :as topdown]
+            [raycaster.world :as world]))
 
 ;; the explain view: the step recorder, the explained walk and its key, the
 ;; top-down framebuffer, ImageData and layout, the step text's key
@@ -35,10 +36,10 @@
   recast only when the map, the ray, the method or the step changed."
   [s rays]
   (let [ray (explain/ray-of s rays)
-        k [(:grid s) (:origin ray) (:dir ray) (:column ray) (:method s) (:step s)]]
+        k [(world/cast-grid (:world s) (:grid s)) (:origin ray) (:dir ray) (:column ray) (:method s) (:step s)]]
     (if (= k (:walk-key @explain-view))
       (:walk @explain-view)
-      (let [w (explain/walk (:grid s) ray s (recorder))]
+      (let [w (explain/walk (first k) ray s (recorder))]
         (core/counted! :explain-steps (:count w))
         (swap! explain-view assoc :walk w :walk-key k)
         w))))
@@ -56,8 +57,9 @@
                        (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
         k (explain-state/shown-step s)
         note (get-in s [:explain :note])
-        l (topdown/layout tw th (:grid s) (explain/focus s w k) (:zoom s))]
-    (topdown/draw! tfb l (:grid s) (explain/scene s w k))
+        g (world/cast-grid (:world s) (:grid s))
+        l (topdown/layout tw th g (explain/focus s w k) (:zoom s))]
+    (topdown/draw! tfb l g (explain/scene s w k))
     (core/counted! :topdown-pixels (* tw th))
     (.putImageData (.getContext canvas "2d") timage 0 0)
     (swap! explain-view assoc :tfb tfb :timage timage :topdown l)

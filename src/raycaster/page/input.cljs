@@ -26,12 +26,13 @@
   "KeyboardEvent.code to the action it holds down."
   {"KeyW" :forward "ArrowUp" :forward "KeyS" :back "ArrowDown" :back
    "KeyA" :left "ArrowLeft" :left "KeyD" :right "ArrowRight" :right
-   "KeyQ" :strafe-left "KeyE" :strafe-right})
+   "KeyZ" :strafe-left "KeyC" :strafe-right})
 
 (def key-presses
   "KeyboardEvent.code to the action of `raycaster.state/press` each keydown
-  (the keyboard's own repeat repeats it while the key is held)."
-  {"KeyI" :fov-wider "KeyO" :fov-narrower "KeyK" :rays-double "KeyL" :rays-halve})
+  (the keyboard's own repeat repeats it while the key is held): E and
+  Space use the door faced."
+  {"KeyE" :use "Space" :use "KeyI" :fov-wider "KeyO" :fov-narrower "KeyK" :rays-double "KeyL" :rays-halve})
 
 (def key-commands
   "KeyboardEvent.code to the updater a key press applies once (the explain
@@ -127,7 +128,9 @@
   (let [local (fn [^js e]
                 (let [^js r (.getBoundingClientRect canvas)]
                   [(- (.-clientX e) (.-left r)) (- (.-clientY e) (.-top r)) (.-width r)]))
-        lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))]
+        lift (fn [^js e] (swap! pointers input/release (.-pointerId e)))
+        ;; a finger lifted (not cancelled) may be a tap: raycaster.input/tap?
+        up (fn [^js e] (swap! pointers input/release (.-pointerId e) (.-timeStamp e)))]
     (.addEventListener canvas "pointerdown"
                        (fn [^js e]
                          (let [[x y w] (local e)
@@ -138,7 +141,7 @@
                                (when (and p (.-catch p)) (.catch p (fn [_] nil)))))
                            (when (.-setPointerCapture canvas)
                              (try (.setPointerCapture canvas (.-pointerId e)) (catch :default _ nil)))
-                           (swap! pointers input/press (.-pointerId e) kind x y w))))
+                           (swap! pointers input/press (.-pointerId e) kind x y w (.-timeStamp e)))))
     (.addEventListener canvas "pointermove"
                        (fn [^js e]
                          (if (and (= "mouse" (.-pointerType e)) (locked? canvas))
@@ -148,7 +151,8 @@
                                                 (input/release (.-pointerId e))))
                            (let [[x y] (local e)]
                              (swap! pointers input/drag (.-pointerId e) x y)))))
-    (doseq [t ["pointerup" "pointercancel" "lostpointercapture"]]
+    (.addEventListener canvas "pointerup" up)
+    (doseq [t ["pointercancel" "lostpointercapture"]]
       (.addEventListener canvas t lift))
     (js/addEventListener "blur" (fn [_] (swap! pointers input/release-all)))))
 

@@ -2,6 +2,7 @@
   "The minimap in the top left corner of the 3D view: where it goes, which
   map cell a pixel of it shows (the page's map editor), and drawing it."
   (:require [raycaster.cast :as cast]
+            [raycaster.door :as door]
             [raycaster.grid :as grid]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb fill-rect! draw-line!]]))
@@ -46,6 +47,43 @@
   (when (and (>= sx x) (< sx (+ x w)) (>= sy y) (< sy (+ y h)))
     [(js/Math.floor (/ (+ (- sx x) ox) scale)) (js/Math.floor (/ (+ (- sy y) oy) scale))]))
 
+(defn leaf-segment
+  "The leaf of the door with tile code `t` in cell (cx, cy) at open fraction
+  `f`, as its end points `[x0 y0 x1 y1]` in map units (raycaster.door's
+  geometry: from the cell's north (`|`) or west (`-`) side to the open
+  edge)."
+  [t cx cy f]
+  (let [end (door/leaf-end f)]
+    (if (== t grid/door-x-code)
+      [(+ cx 0.5) cy (+ cx 0.5) (+ cy end)]
+      [cx (+ cy 0.5) (+ cx end) (+ cy 0.5)])))
+
+(defn thing-rgb
+  "The [r g b] colour (0-255) a map view draws a thing of kind `code` (its
+  letter's char code) in: the hue its letter hashes to
+  (raycaster.render.palette/tile-rgb)."
+  [code]
+  (palette/tile-rgb code))
+
+(defn each-door-and-thing!
+  "Calls `(door! t cx cy f)` for every door of `grid` in columns [`c0`,
+  `c1`) and rows [`r0`, `r1`) (tile code, cell, open fraction) and
+  `(thing! cx cy code)` for every thing there, in cell order. One pass
+  over the doors and one over the things. Returns nil."
+  [grid c0 c1 r0 r1 door! thing!]
+  (let [^js cells (grid/door-cells grid)
+        ^js open (:open (:doors grid))
+        w (:width grid) tiles (:tiles grid)]
+    (loop [k 0]
+      (when (< k (.-length cells))
+        (let [c (aget cells k) cx (mod c w) cy (quot c w)]
+          (when (and (>= cx c0) (< cx c1) (>= cy r0) (< cy r1))
+            (door! (aget tiles c) cx cy (if open (aget open k) 0))))
+        (recur (inc k))))
+    (grid/each-thing! grid (fn [_ cx cy code]
+                             (when (and (>= cx c0) (< cx c1) (>= cy r0) (< cy r1))
+                               (thing! cx cy code))))))
+
 (defn- dot-box
   "[x0 y0 x1 y1], pixels, of the player's dot at screen point (sx, sy)."
   [sx sy]
@@ -67,8 +105,10 @@
     (vec (keep clip [[x y (+ x w) (+ y h)] [a b c d]])))))
 
 (defn draw-minimap!
-  "Draws a top-down map in the top left corner: walls in their colours, the
-  rays of `rays` from `pos` (map units) to their hit points, and the player.
+  "Draws a top-down map in the top left corner: walls in their colours,
+  doors as their leaf at its open fraction (`leaf-segment`), things as a
+  dot in their colour (`thing-rgb`), the rays of `rays` from `pos` (map
+  units) to their hit points, and the player.
   Draws at most `max-lines` rays (evenly picked), cells at least `min-cell`
   pixels (`minimap-view`). Returns `fb`."
   ([fb grid rays pos] (draw-minimap! fb grid rays pos 128 1))
@@ -84,9 +124,25 @@
            r0 (js/Math.floor (/ oy scale)) r1 (js/Math.ceil (/ (+ oy h) scale))]
        (grid/each-wall! grid c0 c1 r0 r1
                         (fn [cx cy t]
-                          (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
-                            (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
-                                        (aget palette/wall-pixels (* 2 t)))))))
+                          ;; a door cell is floor with its leaf drawn on it (below)
+                          (when-not (grid/door-code? t)
+                            (let [sx (- (+ x (* cx scale)) ox) sy (- (+ y (* cy scale)) oy)]
+                              (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx scale)) (min y1 (+ sy scale))
+                                          (aget palette/wall-pixels (* 2 t)))))))
+       (let [dot (max 1 (js/Math.round (/ scale 3)))]
+         (each-door-and-thing!
+          grid c0 c1 r0 r1
+          (fn [t cx cy f]
+            (let [[ax ay bx by] (leaf-segment t cx cy f)]
+              (when (< f 1)
+                (draw-line! fb (- (+ x (* ax scale)) ox) (- (+ y (* ay scale)) oy)
+                            (- (+ x (* bx scale)) ox) (- (+ y (* by scale)) oy)
+                            (palette/wall-colour t) x y x1 y1))))
+          (fn [cx cy code]
+            (let [[r g b] (thing-rgb code)
+                  sx (js/Math.round (- (+ x (* (+ cx 0.5) scale)) ox (/ dot 2)))
+                  sy (js/Math.round (- (+ y (* (+ cy 0.5) scale)) oy (/ dot 2)))]
+              (fill-rect! fb (max x sx) (max y sy) (min x1 (+ sx dot)) (min y1 (+ sy dot)) (rgb r g b)))))))
      (let [n (.-n rays)
            every (max 1 (js/Math.ceil (/ n max-lines)))
            sx (- (+ x (* px scale)) ox) sy (- (+ y (* py scale)) oy)

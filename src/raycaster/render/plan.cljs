@@ -22,7 +22,8 @@
   A new render pass is its code in the renderer and its key here."
   (:require [raycaster.camera :as camera]
             [raycaster.cast.registry :as registry]
-            [raycaster.settings :as settings]))
+            [raycaster.settings :as settings]
+            [raycaster.world :as world]))
 
 (def fog-distance
   "Where the fog is complete, map units: nothing further away is visible."
@@ -75,9 +76,11 @@
   each), the march step raised for speed (raycaster.settings/
   page-march-step), rays cut at the fog, the meter on, in the explain
   mode the explained ray marked and no minimap; otherwise a minimap of
-  128 rays with cells of at least `min-cell` pixels."
+  128 rays with cells of at least `min-cell` pixels. The grid cast is the
+  state's with its doors at the world's open fractions
+  (raycaster.world/cast-grid)."
   [state width height min-cell]
-  (plan {:grid (:grid state)
+  (plan {:grid (world/cast-grid (:world state) (:grid state))
          :camera {:pos (get-in state [:player :pos]) :angle (get-in state [:player :angle]) :fov (:fov state)}
          :projection (:projection state) :width width :height height
          :rays (min (:rays state) (:max-rays state))

@@ -5,6 +5,7 @@
   computes, their colours named by role (`palette`). Only rasterising
   happens here."
   (:require [raycaster.grid :as grid]
+            [raycaster.render.minimap :as minimap]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]))
 
@@ -106,7 +107,8 @@
 
 (defn draw!
   "Draws the top-down view of `grid` into framebuffer `fb` with layout `l`
-  (see `layout`): floor, walls in their colours, grid lines, then the
+  (see `layout`): floor, walls in their colours, grid lines, doors' leaves
+  at their open fractions and things as dots (as the minimap), then the
   `scene`'s `:rects` ({:x :y :w :h :rgb :alpha a}, map units; `:rgb` a
   role of `palette` or [r g b]),
   `:lines` ({:from [x y] :to [x y] :rgb :width}) and `:points` ({:at [x y]
@@ -121,12 +123,14 @@
     (pixels/fill-rect! fb 0 0 w h (pixels/rgb 10 10 14))
     (pixels/fill-rect! fb (js/Math.floor (px l 0)) (js/Math.floor (py l 0))
                        (js/Math.floor (px l gw)) (js/Math.floor (py l gh)) (pixels/rgb 24 24 30))
-    ;; walls, within the visible cells only
+    ;; walls, within the visible cells only (a door cell is floor: its
+    ;; leaf is drawn over the grid lines)
     (grid/each-wall! grid c0 c1 r0 r1
                      (fn [cx cy t]
-                       (pixels/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
-                                          (js/Math.floor (px l (inc cx))) (js/Math.floor (py l (inc cy)))
-                                          (palette/wall-colour t))))
+                       (when-not (grid/door-code? t)
+                         (pixels/fill-rect! fb (js/Math.floor (px l cx)) (js/Math.floor (py l cy))
+                                            (js/Math.floor (px l (inc cx))) (js/Math.floor (py l (inc cy)))
+                                            (palette/wall-colour t)))))
     ;; grid lines
     (let [top (max 0 (py l 0)) bottom (min h (py l gh))
           left (max 0 (px l 0)) right (min w (px l gw))]
@@ -140,6 +144,17 @@
           (let [y (js/Math.floor (py l cy))]
             (pixels/fill-rect! fb (js/Math.floor left) y (js/Math.ceil right) (inc y) line-c))
           (recur (inc cy)))))
+    ;; doors' leaves at their open fractions, things as dots in their colour
+    (let [lw (max 2 (js/Math.round (/ scale 8))) dot (max 3 (js/Math.round (/ scale 3)))]
+      (minimap/each-door-and-thing!
+       grid c0 c1 r0 r1
+       (fn [t cx cy f]
+         (when (< f 1)
+           (let [[ax ay bx by] (minimap/leaf-segment t cx cy f)]
+             (thick-line! fb (px l ax) (py l ay) (px l bx) (py l by) (palette/wall-colour t) lw w h))))
+       (fn [cx cy code]
+         (let [sx (js/Math.round (- (px l (+ cx 0.5)) (/ dot 2))) sy (js/Math.round (- (py l (+ cy 0.5)) (/ dot 2)))]
+           (pixels/fill-rect! fb sx sy (+ sx dot) (+ sy dot) (colour (minimap/thing-rgb code)))))))
     (doseq [{:keys [x y rgb alpha] rw :w rh :h} (:rects scene)]
       (let [xa (px l x) xb (px l (+ x rw)) ya (py l y) yb (py l (+ y rh))]
         (blend-rect! fb (min xa xb) (min ya yb) (max xa xb) (max ya yb) rgb (or alpha 0.35))))

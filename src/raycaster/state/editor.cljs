@@ -7,16 +7,42 @@
             [raycaster.render.palette :as wall-palette]
             [raycaster.state :as state]))
 
+(def door-tiles
+  "The doors the map editor places (raycaster.grid): `|` a leaf on the
+  cell's plane x = i + 0.5, `-` on y = j + 0.5, each with its name."
+  [["|" "door, leaf north-south"] ["-" "door, leaf west-east"]])
+
+(def thing-tiles
+  "The things the map editor places (raycaster.grid: a letter in an empty
+  cell), each with its name; p and b block the player
+  (raycaster.things/blocks?)."
+  [["p" "pillar"] ["l" "lamp"] ["b" "barrel"] ["t" "plant"]])
+
 (def palette
-  "The wall characters the map editor offers: those the renderer gives a
-  named colour (raycaster.render.palette)."
-  wall-palette/characters)
+  "The tiles the map editor offers (strings): the wall characters the
+  renderer gives a named colour (raycaster.render.palette), then the
+  doors and the things."
+  (into wall-palette/characters (map first) (concat door-tiles thing-tiles)))
+
+(def ^:private tile-names (into {} (concat door-tiles thing-tiles)))
+
+(defn tile-text
+  "The editor's words for tile `ch` of `palette`: the character and, for a
+  door or a thing, its name (a wall is named by its character)."
+  [ch]
+  (if-let [n (tile-names ch)] (str ch " " n) (str ch " wall")))
 
 (defn set-edit-tile
-  "State with `ch` (a string of `palette`) as the editor's wall character;
-  other values leave the state as it is."
+  "State with `ch` (a string of `palette`) as the editor's tile; other
+  values leave the state as it is."
   [state ch]
   (if (some #{ch} palette) (assoc state :edit-tile ch) state))
+
+(defn- cell-code
+  "The char code cell (x, y) of `g` shows in the map text: its thing's
+  letter, else its tile (0 when empty)."
+  [g x y]
+  (or (grid/thing-at g x y) (grid/tile g x y)))
 
 (defn player-cells
   "The cells `[x y]` the player's footprint overlaps (one to four): the
@@ -40,7 +66,7 @@
   (let [g (:grid state)]
     (if (or (not (grid/in-bounds? g x y))
             (some #{[x y]} (player-cells state))
-            (= code (grid/tile g x y)))
+            (= code (cell-code g x y)))
       state
       (if (identical? (:tiles g) (:edit-tiles state))
         (assoc state :grid (grid/with-tile! g x y code) :edited? true)
@@ -50,15 +76,16 @@
             (assoc state :grid g' :edit-tiles (:tiles g') :edited? true)))))))
 
 (defn toggle-cell
-  "State after a click on cell (x, y), integers: an empty cell becomes a
-  wall of the editor's tile, a wall becomes empty. What the click did is
+  "State after a click on cell (x, y), integers: an empty cell gets the
+  editor's tile (a wall, a door or a thing), a wall, a door or a thing
+  becomes empty. What the click did is
   kept in `:paint` so a drag (`paint-cell`) goes on doing it. A click off
   the map or on the player's cells changes nothing (and starts no drag)."
   [state x y]
   (let [g (:grid state)]
     (if (or (not (grid/in-bounds? g x y)) (some #{[x y]} (player-cells state)))
       state
-      (let [code (if (grid/solid? g x y) grid/empty-code (.charCodeAt (:edit-tile state) 0))]
+      (let [code (if (pos? (cell-code g x y)) grid/empty-code (.charCodeAt (:edit-tile state) 0))]
         (assoc (put-tile state x y code) :paint code)))))
 
 (defn paint-cell

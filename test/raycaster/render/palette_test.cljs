@@ -15,7 +15,9 @@
     (is (= rgb (palette/tile-rgb (code c))) c)
     (is (= pattern (tex/tile-pattern (code c))) c)
     (is (some #{pattern} tex/patterns) c))
-  (is (= palette/characters editor/palette) "the map editor offers exactly the named characters")
+  (is (= palette/characters (take (count palette/characters) editor/palette))
+      "the map editor offers the named characters, then doors and things")
+  (is (= ["|" "-" "p" "l" "b" "t"] (drop (count palette/characters) editor/palette)))
   (is (apply distinct? palette/characters)))
 
 (deftest other-characters-get-a-hashed-hue

@@ -104,3 +104,32 @@
     (is (false? (:edit-walls? s)) "off by default: a touch on the minimap walks")
     (is (true? (:edit-walls? (editor/toggle-edit-walls s))))
     (is (false? (:edit-walls? (editor/toggle-edit-walls (editor/toggle-edit-walls s)))))))
+
+(deftest the-editor-places-doors-and-things
+  (let [s (in-room 1.5 1.5)]
+    (testing "a door and a thing placed where the tile select says"
+      (let [s (-> s (editor/set-edit-tile "|") (editor/toggle-cell 2 1) editor/end-paint
+                  (editor/set-edit-tile "p") (editor/toggle-cell 3 2) editor/end-paint
+                  (editor/set-edit-tile "-") (editor/toggle-cell 3 1) editor/end-paint)]
+        (is (= "#####\n#.|-#\n#..p#\n#####" (editor/map-text s)))
+        (is (= [(+ 5 2) (+ 5 3)] (array-seq (grid/door-cells (:grid s)))) "the grid's door list follows")
+        (is (= 112 (grid/thing-at (:grid s) 3 2)))
+        (is (not (grid/solid? (:grid s) 3 2)) "a thing's cell stays empty to the walks")
+        (testing "the map text parses back to the same doors and things"
+          (let [g (grid/parse (editor/map-text s) "back")]
+            (is (= (array-seq (grid/door-cells (:grid s))) (array-seq (grid/door-cells g))))
+            (is (= (array-seq (:kinds (:things (:grid s)))) (array-seq (:kinds (:things g)))))))
+        ;; the edits below write the editor's copy of the tiles in place: last
+        (testing "a drag paints things too"
+          (let [s (-> s (editor/set-edit-tile "l") (editor/toggle-cell 2 2) (editor/paint-cell 1 2) editor/end-paint)]
+            (is (= "#####\n#.|-#\n#llp#\n#####" (editor/map-text s)))
+            (testing "a click on a door or a thing empties it"
+              (let [s (-> s (editor/toggle-cell 2 1) editor/end-paint (editor/toggle-cell 3 2) editor/end-paint)]
+                (is (= "#####\n#..-#\n#ll.#\n#####" (editor/map-text s)))
+                (is (= 2 (grid/thing-count (:grid s))))))))))
+    (testing "every tile of the palette is offered with words"
+      (is (= "| door, leaf north-south" (editor/tile-text "|")))
+      (is (= "p pillar" (editor/tile-text "p")))
+      (is (= "# wall" (editor/tile-text "#")))
+      (doseq [ch editor/palette]
+        (is (= ch (:edit-tile (editor/set-edit-tile s0 ch))) ch)))))
