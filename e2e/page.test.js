@@ -28,6 +28,7 @@ const { hostileProblems } = require('./hostile');
 const { productChecks } = require('./product');
 const { hostileLinkChecks } = require('./hostile_link');
 const { settingsChecks } = require('./settings');
+const { worldChecks } = require('./world');
 
 const root = path.join(__dirname, '..');
 // Firefox runs every check but these, the stated subset issue 19 allows
@@ -1038,6 +1039,7 @@ async function runEngine(engine, log) {
     await productChecks({ browser, url, check, frames, state, sleep, assert, log, workOf });
     await hostileLinkChecks({ browser, url, check, frames, state, assert, log });
     await settingsChecks({ browser, url, check, assert });
+    await worldChecks({ browser, url, check, frames, state, assert });
 
     await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
       const p = await hostileProblems(server.address().port);

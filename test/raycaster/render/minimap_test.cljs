@@ -3,6 +3,7 @@
   pixel of it shows."
   (:require [cljs.test :refer-macros [deftest is testing]]
             [raycaster.cast :as cast]
+            [raycaster.door :as door]
             [raycaster.grid :as grid]
             [raycaster.render.frames :as f :refer [room open-field no-fog frame pixel column opaque wall-rows ceiling? floor? code wall-colour tile-3]]
             [raycaster.render.minimap :as minimap]
@@ -118,3 +119,38 @@
         (is (every? (fn [[xx yy]] (inside? xx yy)) changed)
             (str "changed outside " rects ": " (first (remove (fn [[xx yy]] (inside? xx yy)) changed))))
         (is (every? (fn [[_ _ rw rh]] (and (pos? rw) (pos? rh))) rects))))))
+
+(deftest minimap-draws-doors-at-their-open-fraction-and-things-as-dots
+  ;; scale 8: a `|` door in cell (2, 1), its leaf the pixel column x + 2.5 * 8
+  ;; from the cell's top; a lamp (not blocking) in cell (3, 2)
+  (let [g (grid/parse "#######\n#.|...#\n#..l..#\n#######" "doors")
+        w 224 h 96
+        draw (fn [f]
+               (let [fb (pixels/framebuffer w h)
+                     g (door/with-open-fractions g (constantly f))]
+                 (minimap/draw-minimap! fb g (cast/ray-buffer 0) [5.5 2.5])
+                 fb))
+        {:keys [x y scale] :as l} (minimap/minimap-layout w h g)
+        door-c (opaque (palette/tile-rgb grid/door-x-code))
+        floor-c [20 20 26 255]
+        lx (+ x (* 2.5 scale))
+        leaf-rows (fn [fb] (count (for [yy (range (+ y scale) (+ y (* 2 scale)))
+                                        :when (= door-c (pixel fb lx yy))] yy)))]
+    (is (= 8 scale) (str l))
+    (testing "closed: the leaf spans the cell; the rest of the door cell is floor, not wall"
+      (let [fb (draw 0)]
+        (is (= 8 (leaf-rows fb)))
+        (is (= floor-c (pixel fb (+ x (* 2 scale) 1) (+ y scale 1))))
+        (is (= floor-c (pixel fb (+ x (* 3 scale) -1) (+ y scale 4))))))
+    (testing "half open: the leaf covers the cell's north half only"
+      (let [fb (draw 0.5)]
+        (is (<= 4 (leaf-rows fb) 5))
+        (is (= door-c (pixel fb lx (+ y scale 1))))
+        (is (= floor-c (pixel fb lx (+ y scale 7))))))
+    (testing "open: no leaf"
+      (is (zero? (leaf-rows (draw 1)))))
+    (testing "the thing: a dot in its colour at its cell's centre"
+      (let [fb (draw 0)
+            c (opaque (minimap/thing-rgb (code "l")))]
+        (is (= c (pixel fb (+ x (* 3.5 scale)) (+ y (* 2.5 scale)))))
+        (is (= floor-c (pixel fb (+ x (* 3 scale) 1) (+ y (* 2 scale) 1))) "a dot, not the cell")))))

@@ -2,6 +2,9 @@
   "The explain mode's top-down view: its layout, segment clipping, and the
   pixels it draws."
   (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.door :as door]
+            [raycaster.grid :as grid]
+            [raycaster.render.minimap :as minimap]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]
             [raycaster.test-util :as u :refer [delta=]]
@@ -55,3 +58,27 @@
     (is (= [255 0 0 255] (pixel fb 30 30)) "the opaque rect over cell (1, 1)")
     (is (= [0 255 0 255] (pixel fb 50 70)) "the line along y = 3.5")
     (is (= [0 0 255 255] (pixel fb 61 41)) "the point at (3, 2)")))
+
+(deftest the-top-down-view-draws-leaves-and-things
+  ;; 20 px cells: a `-` door in cell (2, 1), leaf y = 1.5 from x = 2 to
+  ;; x = 3 - f; a barrel in cell (1, 2)
+  (let [g (u/grid "#####" "#.-.#" "#b..#" "#####")
+        l (topdown/layout 100 80 g [2.5 2])
+        draw (fn [f] (topdown/draw! (pixels/framebuffer 100 80) l (door/with-open-fractions g (constantly f)) {}))
+        at (fn [^pixels/Framebuffer fb mx my]
+             (aget (.-pixels fb) (+ (* (js/Math.floor (- (* my (:scale l)) (:oy l))) 100)
+                                    (js/Math.floor (- (* mx (:scale l)) (:ox l))))))
+        door-c (palette/wall-colour grid/door-y-code)]
+    (is (= 20 (:scale l)))
+    (testing "closed: the leaf across the cell, the cell itself floor"
+      (let [fb (draw 0)]
+        (is (= door-c (at fb 2.1 1.5)))
+        (is (= door-c (at fb 2.9 1.5)))
+        (is (not= door-c (at fb 2.5 1.2)) "off the leaf: not the wall colour")))
+    (testing "half open: the leaf's west half only"
+      (let [fb (draw 0.5)]
+        (is (= door-c (at fb 2.2 1.5)))
+        (is (not= door-c (at fb 2.8 1.5)))))
+    (testing "the barrel: a dot in its colour"
+      (let [[r gg b] (minimap/thing-rgb 98)]
+        (is (= (pixels/rgb r gg b) (at (draw 0) 1.5 2.5)))))))
