@@ -61,13 +61,13 @@ async function worldChecks({ browser, url, check, frames, state, assert }) {
       const k = doorAt(s0, 3, 5);
       assert(k >= 0 && s0.facingDoor === null && s0.hint === null, `2 units away: facing ${s0.facingDoor}, hint ${s0.hint}`);
       await page.focus('#view');
-      await page.keyboard.press('Space');
+      await page.keyboard.press(' '); // Space (Firefox's WebDriver BiDi knows it only by its key, ' ')
       await frames(page, 3);
       assert((await state(page)).doors[k].phase === 'closed', 'a door 2 units from the player opened');
       await page.evaluate(() => raycaster.main.set_pose(3.5, 4.5, 90));
       await frames(page, 2);
       assert((await state(page)).facingDoor === k, 'not facing the door a unit away');
-      await page.keyboard.press('Space');
+      await page.keyboard.press(' '); // Space (Firefox's WebDriver BiDi knows it only by its key, ' ')
       await waitState(page, (k) => raycaster.main.debug_state().doors[k].open > 0, k);
       // another door, opened by a tap: the `|` door in cell (7, 12), from the west.
       // The pointer events are made in the page, so the tap's duration is theirs,
