@@ -1,10 +1,10 @@
 // `node script/screenshot-halls.js [--no-build]`: pictures of the built-in
 // halls map (rooms joined by doors, things in them) as a user sees the page,
 // at a phone (390x844) and a desktop (1280x800) size:
-// docs/halls-phone.png and docs/halls-desktop.png, each with the door in
-// front of the player half open (E pressed, pictured while it slides),
-// and docs/halls-desktop-edit.png with the minimap zoomed (Edit walls) to
-// show the doors' leaves and the things' dots.
+// docs/halls-phone.png and docs/halls-desktop.png from the hall of pillars
+// looking west at the door to the first room, opened with E first (so the
+// minimap shows one door open, the others' leaves closed, the things' dots),
+// and docs/halls-desktop-edit.png with the minimap zoomed (Edit walls).
 'use strict';
 const path = require('path');
 const { build } = require('./build');
@@ -17,8 +17,8 @@ const SIZES = [
   { name: 'desktop-edit', width: 1280, height: 800, deviceScaleFactor: 1, edit: true },
 ];
 
-// the west room, facing the door in cell (7, 2) and the hall of pillars behind it
-const VIEW = 'map=halls&pos=5.2,2.5&angle=0&rays=512&scale=100';
+// the west room, a unit from the door in cell (7, 2), facing it
+const VIEW = 'map=halls&pos=6.5,2.5&angle=0&rays=512&scale=100';
 
 (async () => {
   if (!process.argv.includes('--no-build')) build(['app']);
@@ -32,12 +32,17 @@ const VIEW = 'map=halls&pos=5.2,2.5&angle=0&rays=512&scale=100';
       await page.setViewport(viewport);
       await page.goto(`${base}#${VIEW}`);
       await page.waitForFunction(() => window.raycaster && raycaster.main.debug_state().frames > 2);
-      // a unit from the leaf: E opens the door; pictured once it is half open
-      await page.evaluate(() => raycaster.main.set_pose(6.5, 2.5, 0));
+      // E opens the door; once it is open the player steps back into the hall
+      // of pillars, 4 units east of the door, looking back west at it
       await page.waitForFunction(() => raycaster.main.debug_state().facingDoor !== null);
       await page.focus('#view');
       await page.keyboard.press('KeyE');
-      await page.waitForFunction(() => raycaster.main.debug_state().doors.some((d) => d.open >= 0.5));
+      await page.waitForFunction(() => raycaster.main.debug_state().doors.some((d) => d.open === 1));
+      await page.evaluate(() => raycaster.main.set_pose(11.5, 3.5, 195));
+      await page.waitForFunction(() => raycaster.main.debug_state().pos[0] === 11.5);
+      // a few frames drawn at the new pose (the HUD's words follow)
+      await page.waitForFunction((f) => raycaster.main.frames_drawn() > f + 5, {},
+                                 await page.evaluate(() => raycaster.main.frames_drawn()));
       if (edit) {
         await page.click('#edit-walls');
         await page.evaluate(() => window.scrollTo(0, 0));

@@ -133,11 +133,17 @@
          (each-door-and-thing!
           grid c0 c1 r0 r1
           (fn [t cx cy f]
-            (let [[ax ay bx by] (leaf-segment t cx cy f)]
-              (when (< f 1)
-                (draw-line! fb (- (+ x (* ax scale)) ox) (- (+ y (* ay scale)) oy)
-                            (- (+ x (* bx scale)) ox) (- (+ y (* by scale)) oy)
-                            (palette/wall-colour t) x y x1 y1))))
+            (when (< f 1)
+              ;; the leaf as a rectangle `th` pixels thick across its line
+              ;; (axis-aligned), at least 1
+              (let [[ax ay bx by] (leaf-segment t cx cy f)
+                    th (max 1 (js/Math.round (/ scale 8)))
+                    x? (== t grid/door-x-code)
+                    sx0 (js/Math.round (- (+ x (* ax scale)) ox (if x? (/ th 2) 0)))
+                    sy0 (js/Math.round (- (+ y (* ay scale)) oy (if x? 0 (/ th 2))))
+                    sx1 (if x? (+ sx0 th) (js/Math.round (- (+ x (* bx scale)) ox)))
+                    sy1 (if x? (js/Math.round (- (+ y (* by scale)) oy)) (+ sy0 th))]
+                (fill-rect! fb (max x sx0) (max y sy0) (min x1 sx1) (min y1 sy1) (palette/wall-colour t)))))
           (fn [cx cy code]
             (let [[r g b] (thing-rgb code)
                   sx (js/Math.round (- (+ x (* (+ cx 0.5) scale)) ox (/ dot 2)))
