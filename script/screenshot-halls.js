@@ -40,9 +40,10 @@ const VIEW = 'map=halls&pos=6.5,2.5&angle=0&rays=512&scale=100';
       await page.waitForFunction(() => raycaster.main.debug_state().doors.some((d) => d.open === 1));
       await page.evaluate(() => raycaster.main.set_pose(11.5, 3.5, 195));
       await page.waitForFunction(() => raycaster.main.debug_state().pos[0] === 11.5);
-      // a few frames drawn at the new pose (the HUD's words follow)
-      await page.waitForFunction((f) => raycaster.main.frames_drawn() > f + 5, {},
-                                 await page.evaluate(() => raycaster.main.frames_drawn()));
+      // a few frames at the new pose (the HUD's words follow); debug_state's
+      // frames, which a page that skips still frames counts too
+      await page.waitForFunction((f) => raycaster.main.debug_state().frames > f + 5, {},
+                                 await page.evaluate(() => raycaster.main.debug_state().frames));
       if (edit) {
         await page.click('#edit-walls');
         await page.evaluate(() => window.scrollTo(0, 0));
