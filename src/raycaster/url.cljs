@@ -109,10 +109,17 @@
 ;; updater), optional `:check` (state, value -> a problem or nil, before
 ;; `:set`), `:choices` for a :choice, `:digits` for numbers.
 
-(defn- pose-problem [s [x y]]
-  (or (grid/position-problem (:grid s) x y)
-      (when (player/blocked? (:grid s) x y)
-        (str "position " x "," y " is too close to a wall"))))
+(defn- pose-problem
+  "Why `[x y]` is no place for the player on `s`'s map, or nil. A door's
+  cell is a place to stand (the player walks through it) as long as the
+  footprint is clear of its leaf, closed as every door is when a link opens."
+  [s [x y]]
+  (let [g (:grid s)
+        door? (and (js/isFinite x) (js/isFinite y)
+                   (some-> (grid/tile g (js/Math.floor x) (js/Math.floor y)) grid/door-code?))]
+    (or (when-not door? (grid/position-problem g x y))
+        (when (player/blocked? g x y)
+          (str "position " x "," y " is too close to a wall, a door's leaf or a thing")))))
 
 (defn- builtin-problem [_ v]
   (when-not (maps/text v)

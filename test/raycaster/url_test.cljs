@@ -80,6 +80,14 @@
       (let [{s :state :keys [problems]} (restored (str "map=maze&pos=" p))]
         (is (= [1.5 1.5] (get-in s [:player :pos])) p)
         (is (= 1 (count problems)) (pr-str p problems)))))
+  (testing "a door's cell is a place to stand, clear of its closed leaf (halls: a `|` door in cell (7, 2), leaf x = 7.5)"
+    (let [{s :state :keys [problems]} (restored "map=halls&pos=7.25,2.5")]
+      (is (= [7.25 2.5] (get-in s [:player :pos])))
+      (is (empty? problems)))
+    (doseq [p ["7.5,2.5" "7.4,2.5" "10.5,2.5"]] ; across the leaf; a pillar's cell
+      (let [{s :state :keys [problems]} (restored (str "map=halls&pos=" p))]
+        (is (= [1.5 1.5] (get-in s [:player :pos])) p)
+        (is (= 1 (count problems)) (pr-str p problems)))))
   (testing "broken escapes and parts without = are problems, not exceptions"
     (let [{:keys [problems]} (restored "fov=%E0%A4%A&justtext")]
       (is (= 2 (count problems)) (pr-str problems))))
