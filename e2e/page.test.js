@@ -29,6 +29,7 @@ const { productChecks } = require('./product');
 const { hostileLinkChecks } = require('./hostile_link');
 const { settingsChecks } = require('./settings');
 const { thingsChecks } = require('./things');
+const { worldChecks } = require('./world');
 
 const root = path.join(__dirname, '..');
 // Firefox runs every check but these, the stated subset issue 19 allows
@@ -1041,6 +1042,7 @@ async function runEngine(engine, log) {
     await hostileLinkChecks({ browser, url, check, frames, state, assert, log });
     await settingsChecks({ browser, url, check, assert });
     await thingsChecks({ browser, url, check, frames, state, assert });
+    await worldChecks({ browser, url, check, frames, state, assert });
 
     await check('the server (npm start) answers hostile requests with a 4xx and goes on serving', async () => {
       const p = await hostileProblems(server.address().port);

@@ -26,6 +26,7 @@
             [raycaster.lab.warmup-test]
             [raycaster.meter-test]
             [raycaster.parallel-test]
+            [raycaster.player-test]
             [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
@@ -46,7 +47,8 @@
             [raycaster.things-test]
             [raycaster.ui-test]
             [raycaster.url-test]
-            [raycaster.worker-test]))
+            [raycaster.worker-test]
+            [raycaster.world-test]))
 
 (def namespaces
   "The test namespaces, as symbols."
@@ -71,6 +73,7 @@
     raycaster.lab.warmup-test
     raycaster.meter-test
     raycaster.parallel-test
+    raycaster.player-test
     raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
@@ -91,4 +94,5 @@
     raycaster.things-test
     raycaster.ui-test
     raycaster.url-test
-    raycaster.worker-test])
+    raycaster.worker-test
+    raycaster.world-test])
