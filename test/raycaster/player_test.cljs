@@ -98,7 +98,10 @@
 
 (deftest blocking-things
   (is (every? things/blocks? (map #(.charCodeAt % 0) ["p" "b"])))
-  (is (not-any? things/blocks? (map #(.charCodeAt % 0) ["l" "t" "a" "z"])))
+  (is (not-any? things/blocks? (map #(.charCodeAt % 0) ["l" "t"])))
+  (testing "another letter blocks as the kind it draws as (raycaster.things/kind-of)"
+    (is (things/blocks? (.charCodeAt "a" 0)) "a, 97: a barrel")
+    (is (not (things/blocks? (.charCodeAt "c" 0))) "c, 99: a plant"))
   (doseq [[letter blocks?] [["p" true] ["b" true] ["l" false] ["t" false]]]
     (let [g (u/grid "#######" "#.....#" (str "#.." letter "..#") "#.....#" "#######")
           [x y] (moved g [1.5 2.5] 3 0)]
