@@ -136,15 +136,199 @@
   "The `:walk`, `:walk-traced`, `:cast-all!`, `:cast-into!` and
   `:cast-traced!` of a registry entry
   (raycaster.cast.registry) whose walk takes no parameter: `walk` is called
-  `(walk b i tiles w h ox oy max-dist)`, its traced twin `walk-rec` (see
+  `(walk b i tiles w h dc dop ox oy max-dist)` (dc dop: the grid's door
+  cells and open fractions, see `open-at`), its traced twin `walk-rec` (see
   `defwalk`) with the StepBuffer last, and `:cast-all!` runs the walk
   inlined in the loop over the rays (`defwalk`'s `-all!` function). Each
   function calls the walk directly (a macro, so no dispatch per ray)."
   [walk walk-rec]
   `{:walk ~walk :walk-traced ~walk-rec
     :cast-all! (fn [b# grid# ox# oy# _step# max-dist#]
-                 (~(all-name walk) b# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
+                 (~(all-name walk) b# (:tiles grid#) (:width grid#) (:height grid#)
+                  (:cells (:doors grid#)) (:open (:doors grid#)) ox# oy# max-dist#))
     :cast-into! (fn [b# i# grid# ox# oy# _step# max-dist# _rep#]
-                  (~walk b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist#))
+                  (~walk b# i# (:tiles grid#) (:width grid#) (:height grid#)
+                         (:cells (:doors grid#)) (:open (:doors grid#)) ox# oy# max-dist#))
     :cast-traced! (fn [b# i# grid# ox# oy# _step# max-dist# rec#]
-                    (~walk-rec b# i# (:tiles grid#) (:width grid#) (:height grid#) ox# oy# max-dist# rec#))})
+                    (~walk-rec b# i# (:tiles grid#) (:width grid#) (:height grid#)
+                             (:cells (:doors grid#)) (:open (:doors grid#)) ox# oy# max-dist# rec#))})
+
+;; --- doors: the leaf test every walk makes -------------------------------------
+;;
+;; The one place the walks decide a door's leaf (raycaster.door is the
+;; geometry: the leaf of `|` in cell (i, j) is the segment x = i + 1/2,
+;; s = y - j in [0, 1 - f) at open fraction f; of `-`, y = j + 1/2, s =
+;; x - i). Tie convention, shared with the exact reference
+;; (raycaster.exact/leaf-t-exact): the leaf is half open, so a ray through
+;; the closed end (s = 0) hits it and a ray through the open edge (s = 1 -
+;; f) passes; a ray in the leaf's plane (its across component zero) never
+;; meets it (the leaf has no thickness); a ray starting on the leaf hits it
+;; at length 0. Tile codes are raycaster.grid's: 124 `|`, 45 `-`.
+
+(def ^:private jamb
+  "Added to a wall's tile code in a RayBuffer's `tile` slot when the ray
+  hit that wall from inside a door cell (its face is a door's jamb); tile
+  codes are ASCII, below it (raycaster.cast/jamb-flag reads it)."
+  256)
+
+(defmacro jamb-flag
+  "The tile flag of a jamb hit, as a literal."
+  []
+  jamb)
+
+(defmacro door-tile?
+  "True when tile code `t` (a local) is a door's."
+  [t]
+  `(or (== ~t 124) (== ~t 45)))
+
+(defmacro open-at
+  "The open fraction of the door in cell index `idx`: a binary search of
+  `dc` (the door cells, increasing, an Int32Array) read from `dop` (the
+  fractions, aligned with dc; nil: every door closed). 0 for a cell not
+  in dc. Bounded: at most 32 halvings."
+  [dc dop idx]
+  (let [lo (gensym "lo") hi (gensym "hi") mid (gensym "mid") m (gensym "m")
+        dc' (with-meta (gensym "dc") {:tag 'js}) dop' (with-meta (gensym "dop") {:tag 'js})]
+    `(let [~dc' ~dc ~dop' ~dop]
+       (if (nil? ~dop')
+         0
+         (loop [~lo 0 ~hi (- (.-length ~dc') 1)]
+           (if (> ~lo ~hi)
+             0
+             (let [~mid (bit-shift-right (+ ~lo ~hi) 1) ~m (aget ~dc' ~mid)]
+               (cond (< ~m ~idx) (recur (+ ~mid 1) ~hi)
+                     (> ~m ~idx) (recur ~lo (- ~mid 1))
+                     :else (aget ~dop' ~mid)))))))))
+
+(defmacro leaf-t
+  "The ray parameter t >= 0 at which the ray o + t d meets the leaf of door
+  tile `tile` in cell (cx, cy) at open fraction `f`, or -1 when it does not
+  (see the convention above). All arguments are locals or numbers. `mode`:
+  `:exact` decides the leaf's two ends exactly for the given doubles (a
+  float comparison proven by its error bound, else
+  raycaster.exact/leaf-t-exact), `:float` in doubles alone, `:f32` with
+  every operation rounded to float32."
+  [tile cx cy ox oy dx dy f mode]
+  (let [r (if (= mode :f32) (fn [e] `(js/Math.fround ~e)) identity)
+        [x? pa oa da ob db cb t q v e ve] (map gensym ["x" "pa" "oa" "da" "ob" "db" "cb" "t" "q" "v" "e" "ve"])]
+    `(let [~x? (== ~tile 124)
+           ;; across the leaf (its plane pa) and along it (the leaf's s = v - cb)
+           ~pa (+ (if ~x? ~cx ~cy) 0.5)
+           ~oa (if ~x? ~ox ~oy) ~da (if ~x? ~dx ~dy)
+           ~ob (if ~x? ~oy ~ox) ~db (if ~x? ~dy ~dx)
+           ~cb (if ~x? ~cy ~cx)]
+       (if (zero? ~da)
+         -1
+         (let [~t ~(r `(/ ~(r `(- ~pa ~oa)) ~da))]
+           (if (< ~t 0)
+             -1
+             (let [~q ~(r `(* ~db ~t))
+                   ~v ~(r `(+ ~ob ~q))
+                   ;; the open edge: raycaster.door/leaf-end
+                   ~e ~(r `(- 1 ~f))
+                   ~ve ~(r `(+ ~cb ~e))]
+               ~(if (= mode :exact)
+                  ;; |fl(v) - v| <= 4u (|ob| + 2 |q|) (two roundings of t, one
+                  ;; each of the product and the sum, u = 2^-53) and |fl(ve) -
+                  ;; (cb + 1 - f)| <= 2u (|cb| + 1): 2^-49 (|ob| + |q| + |cb| + 1)
+                  ;; bounds both with room; within it the exact reference decides
+                  (let [err (gensym "err") lo (gensym "lo") hi (gensym "hi")]
+                    `(let [~err (* 1.7763568394002505e-15
+                                   (+ (js/Math.abs ~ob) (js/Math.abs ~q) (js/Math.abs ~cb) 1))
+                           ~lo (- ~v ~cb) ~hi (- ~ve ~v)]
+                       (if (if (and (> (js/Math.abs ~lo) ~err) (> (js/Math.abs ~hi) ~err))
+                             (and (> ~lo 0) (> ~hi 0))
+                             (some? (raycaster.exact/leaf-t-exact ~ox ~oy ~dx ~dy ~cx ~cy ~tile ~f)))
+                         ~t -1)))
+                  `(if (and (>= ~v ~cb) (< ~v ~ve)) ~t -1)))))))))
+
+(defmacro leaf-sample?
+  "True when point (x, y) in the cell (cx, cy) of door tile `tile` at open
+  fraction `f` lies in the leaf as a point test sees it (the march's):
+  within `thickness` past the leaf's plane in the ray's direction (dx, dy)
+  (a slab behind the plane, so a sample that meets it is never before the
+  leaf) and on the leaf's covered part along it, s in [0, 1 - f)."
+  [tile cx cy x y dx dy f thickness]
+  `(let [x?# (== ~tile 124)
+         pa# (+ (if x?# ~cx ~cy) 0.5)
+         a# (if x?# ~x ~y) da# (if x?# ~dx ~dy)
+         s# (- (if x?# ~y ~x) (if x?# ~cy ~cx))
+         past# (if (> da# 0) (- a# pa#) (- pa# a#))]
+     (and (not (zero? da#)) (>= past# 0) (< past# ~thickness) (>= s# 0) (< s# (- 1 ~f)))))
+
+(defmacro leaf-hit!
+  "Writes the hit on the leaf of door tile `tile` in cell (cx, cy), met at
+  ray parameter `t` of o + t d (|d| = `norm`; `l0` the length walked
+  before o), into slot `i` of RayBuffer `b`: length l0 + t norm, the point
+  on the leaf's plane, the door's cell and tile, side x for `|` and y for
+  `-`, `n` steps, and in `door-u` the door texture's u (raycaster.door/
+  leaf-u: s + f). A length beyond `max-dist` is a miss there instead."
+  [b i tile cx cy ox oy dx dy t norm l0 f n max-dist]
+  (assert (and (symbol? b) (symbol? i)) "leaf-hit!: b and i must be symbols")
+  (let [bt (with-meta b {:tag 'raycaster.cast/RayBuffer})]
+    `(let [l# (+ ~l0 (* ~t ~norm))]
+       (if (> l# ~max-dist)
+         (let [s# (/ (- ~max-dist ~l0) ~norm)]
+           (miss! ~b ~i ~max-dist (+ ~ox (* ~dx s#)) (+ ~oy (* ~dy s#)) ~n))
+         (let [x?# (== ~tile 124)
+               hx# (if x?# (+ ~cx 0.5) (+ ~ox (* ~dx ~t)))
+               hy# (if x?# (+ ~oy (* ~dy ~t)) (+ ~cy 0.5))]
+           (aset (.-door-u ~bt) ~i (+ (if x?# (- hy# ~cy) (- hx# ~cx)) ~f))
+           (hit! ~b ~i l# hx# hy# ~cx ~cy ~tile (if x?# 0 1) ~n))))))
+
+(defmacro enter-cell!
+  "The cell test of every grid walk, for a cond's test position: true when
+  the ray ends in cell (cx, cy) (index `idx` = cy w + cx, on the map), its
+  result written into slot `i` of `b`; false when it walks on. An empty
+  cell: false. A door cell: the leaf test (`leaf-t` in `mode` from o along
+  d; `dc` `dop` the doors, see `open-at`), its hit written by `leaf-hit!`
+  (length l0 + t norm, `n` steps), else false (the ray passes the open
+  part; a leaf beyond `max-dist` is a miss there). A wall: `wall-form`, evaluated with `tsym` bound to the wall's
+  tile code, plus `jamb-flag` when the cell the ray was in before,
+  index `prev` (-1: none), is a door cell; true."
+  [{:keys [b i tiles dc dop idx prev cx cy ox oy dx dy norm l0 n mode max-dist]} [tsym] wall-form]
+  `(let [idx# ~idx tile# (aget ~tiles idx#)]
+     (cond
+       (zero? tile#) false
+       (door-tile? tile#)
+       (let [f# (open-at ~dc ~dop idx#)
+             t# (leaf-t tile# ~cx ~cy ~ox ~oy ~dx ~dy f# ~mode)]
+         (if (< t# 0)
+           false
+           (do (leaf-hit! ~b ~i tile# ~cx ~cy ~ox ~oy ~dx ~dy t# ~norm ~(or l0 0) f# ~n ~max-dist) true)))
+       :else
+       (let [prev# ~prev
+             ~tsym (if (and (>= prev# 0) (let [p# (aget ~tiles prev#)] (door-tile? p#)))
+                     (+ tile# ~jamb) tile#)]
+         ~wall-form
+         true))))
+
+(defmacro enter-sample!
+  "The march's sample test, for a cond's test position: true when the
+  sample (x, y) at length `t` in cell (cx, cy) (index `idx`, on the map)
+  ends the ray, its result written into slot `i` of `b`. An empty cell:
+  false. A door cell: the sample meets the leaf when `leaf-sample?` (a slab
+  `thickness` deep behind the leaf's plane along the unit direction (dx,
+  dy)): a hit at the sample, the door's cell and tile, side x for `|`, y
+  for `-`, `door-u` the texture's u at the sample; else false. A wall:
+  `wall-form` with `tsym` bound to its tile code, flagged as a jamb when
+  the previous sample's cell `prev` (-1: none) is a door cell; true."
+  [{:keys [b i tiles dc dop idx prev cx cy x y dx dy t n thickness]} [tsym] wall-form]
+  (let [bt (with-meta b {:tag 'raycaster.cast/RayBuffer})]
+    `(let [idx# ~idx tile# (aget ~tiles idx#)]
+       (cond
+         (zero? tile#) false
+         (door-tile? tile#)
+         (let [f# (open-at ~dc ~dop idx#)]
+           (if (leaf-sample? tile# ~cx ~cy ~x ~y ~dx ~dy f# ~thickness)
+             (let [x?# (== tile# 124)]
+               (aset (.-door-u ~bt) ~i (+ (if x?# (- ~y ~cy) (- ~x ~cx)) f#))
+               (hit! ~b ~i ~t ~x ~y ~cx ~cy tile# (if x?# 0 1) ~n)
+               true)
+             false))
+         :else
+         (let [prev# ~prev
+               ~tsym (if (and (>= prev# 0) (let [p# (aget ~tiles prev#)] (door-tile? p#)))
+                       (+ tile# ~jamb) tile#)]
+           ~wall-form
+           true)))))

@@ -47,8 +47,11 @@
                     ;; inputs, written by raycaster.camera: direction (any length) and the
                     ;; factor that turns a ray's length into the drawn distance
                     dir-x dir-y corr
-                    ;; outputs, one slot per ray
-                    len dist hit-x hit-y cell-x cell-y tile side steps])
+                    ;; outputs, one slot per ray; `tile` is the hit cell's code, plus
+                    ;; `jamb-flag` for a wall hit from inside a door cell; `door-u`
+                    ;; is written by leaf hits only (the door texture's u: read it
+                    ;; only where `tile` is a door's)
+                    len dist hit-x hit-y cell-x cell-y tile side steps door-u])
 
 (defn ray-buffer
   "A `RayBuffer` for `n` rays, all slots zero."
@@ -58,7 +61,19 @@
               (js/Float64Array. n) (js/Float64Array. n)
               (js/Float64Array. n) (js/Float64Array. n)
               (js/Int32Array. n) (js/Int32Array. n)
-              (js/Int32Array. n) (js/Int8Array. n) (js/Int32Array. n)))
+              (js/Int32Array. n) (js/Int8Array. n) (js/Int32Array. n)
+              (js/Float64Array. n)))
+
+(def jamb-flag
+  "Added to a wall's tile code in a RayBuffer's `tile` slot when the ray
+  hit it from inside a door cell: the face is the door's jamb (tile codes
+  are ASCII, below it)."
+  core/jamb)
+
+(defn tile-code
+  "The tile code of a RayBuffer `tile` slot value `t` without its jamb flag."
+  [t]
+  (if (>= t jamb-flag) (- t jamb-flag) t))
 
 ;; The walks below write their results with the macros hit!, miss! and
 ;; limit-miss! (raycaster/cast.clj): in-place writes into slot i of the reused
@@ -221,11 +236,14 @@
 (defn read-ray
   "Slot `i` of RayBuffer `b` as a map: `:hit?`, `:length` (map units),
   `:distance` (length times the projection factor), `:point` and `:cell`
-  (nil for a miss), `:tile` (char code or nil), `:side` (`:x`, `:y` or nil),
+  (nil for a miss), `:tile` (char code or nil: a door's `|` or `-` for a
+  hit on its leaf), `:jamb?` (a wall hit from inside a door cell), `:door-u`
+  (a leaf hit's door texture u, else nil), `:side` (`:x`, `:y` or nil),
   `:steps`, `:dir` (the direction as cast, not normalised)."
   [^RayBuffer b i]
-  (let [t (aget (.-tile b) i)
-        hit? (>= t 0)]
+  (let [t0 (aget (.-tile b) i)
+        hit? (>= t0 0)
+        t (tile-code t0)]
     {:hit? hit?
      :length (aget (.-len b) i)
      :distance (aget (.-dist b) i)
@@ -233,6 +251,8 @@
      :point (when hit? [(aget (.-hit-x b) i) (aget (.-hit-y b) i)])
      :cell (when hit? [(aget (.-cell-x b) i) (aget (.-cell-y b) i)])
      :tile (when hit? t)
+     :jamb? (>= t0 jamb-flag)
+     :door-u (when (and hit? (or (== t 124) (== t 45))) (aget (.-door-u b) i))
      :side (when hit? (side-name (aget (.-side b) i)))
      :steps (aget (.-steps b) i)}))
 

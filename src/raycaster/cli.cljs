@@ -19,6 +19,7 @@
                                                         option-specs parse-args settings-of]]
             [raycaster.cast :as cast]
             [raycaster.cast.registry :as registry]
+            [raycaster.door :as door]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.render.execute :as execute]
@@ -41,7 +42,7 @@
                   "\nBad input exits with code 2 and one line on stderr.\n")]
     (case command
       "cast" (str "usage: cast --map FILE [options]
-       cast --map FILE --rays-from FILE|- [--method M] [--step S] [--max-distance D]
+       cast --map FILE --rays-from FILE|- [--method M] [--step S] [--max-distance D] [--doors F]
 
 Casts one ray per column of the camera and prints one JSON object:
 {\"map\":{\"width\",\"height\"},\"camera\":{\"pos\",\"angle\",\"fov\"},\"method\",\"projection\",
@@ -337,12 +338,21 @@ options:
                (finish nil)
                (catch :default e (finish e))))))))
 
+(defn- with-doors
+  "`grid` with every door's open fraction set to `--doors` (0 closed to 1
+  open) when given, else as loaded (closed)."
+  [grid opts]
+  (if-let [f (:doors opts)]
+    (door/with-open-fractions grid (constantly f))
+    grid))
+
 (defn- run-cast
   "Runs `cast`; calls `k` with nothing when done (maybe asynchronously, when
   reading rays) or with the error that stopped it."
   [opts k]
-  (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
-                                                       builtin-names ")"))))]
+  (let [grid (with-doors (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
+                                                                   builtin-names ")"))))
+               opts)]
     (if-let [from (:rays-from opts)]
       (do (when-let [o (first (filter #(contains? opts %) (sort camera-options)))]
             (fail (str "--rays-from: cannot be combined with --" (name o)
@@ -371,8 +381,9 @@ options:
 
 (defn- run-render
   [opts k]
-  (let [grid (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
-                                                       builtin-names ")"))))
+  (let [grid (with-doors (load-map (or (:map opts) (fail (str "--map: missing (a map file or a built-in map: "
+                                                                   builtin-names ")"))))
+               opts)
         out (or (:out opts) (fail "--out: missing (the PNG file to write, - for stdout)"))
         {:keys [camera projection]} (view "render" opts grid)
         copts (casting "render" opts)

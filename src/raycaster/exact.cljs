@@ -10,12 +10,17 @@
   [i, i+1) x [j, j+1); cells outside [0,W) x [0,H) do not exist.
 
   Grid input: {:width W :height H :tiles t}, t a typed array (e.g. Uint8Array) of
-  length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code).
+  length W*H, row-major (index y*W + x), 0 = empty, non-zero = wall (the tile code),
+  except a door's code (`|`, `-`: raycaster.grid/door-code?), whose cell holds a leaf
+  (raycaster.door) at the open fraction of `(:doors grid)` (absent: closed). A ray
+  entering a door cell meets the leaf's plane exactly (`leaf-t-exact`, its tie
+  convention) or walks on through the cell.
 
   Of the project it uses only `raycaster.grid` (what is a wall). `raycaster.cast` uses
   `compare-crossings` as the exact fallback of its float decisions, and
   `cast-exact` for the rare direction its float walk cannot represent."
-  (:require [raycaster.grid :as grid]))
+  (:require [raycaster.door :as door]
+            [raycaster.grid :as grid]))
 
 ;; ---------------------------------------------------------------------------
 ;; BigInt primitives. js* keeps these plain JS operators on BigInt values; cljs
@@ -193,6 +198,54 @@
           root (isqrt x)
           inexact? (or (not (bzero? r)) (not (b= (b* root root) x)))]
       (round-scaled root inexact? s))))
+
+(defn leaf-t-exact
+  "The exact ray parameter `[tn td]` (BigInts, td > 0, t = tn/td >= 0) at
+  which the ray (ox, oy) + t (dx, dy) meets the leaf of door tile `tile`
+  (raycaster.grid/door-x-code `|` or door-y-code `-`) in cell (cx, cy) at
+  open fraction `f` (a double in [0, 1], exact as a rational), or nil. The
+  leaf (raycaster.door): the plane x = cx + 1/2 for `|`, y = cy + 1/2 for
+  `-`, covering s in [0, 1 - f) along it (s = y - cy, or x - cx). Tie
+  convention, the walks' too (raycaster/cast.clj, `leaf-t`): the closed end
+  s = 0 hits, the open edge s = 1 - f passes (so a fully open leaf is
+  never met); a ray in the leaf's plane (its across component zero) never
+  meets it; t = 0, an origin on the leaf, hits. Any finite doubles."
+  [ox oy dx dy cx cy tile f]
+  (let [x? (== tile grid/door-x-code)
+        oa (if x? ox oy) da (if x? dx dy) ob (if x? oy ox) db (if x? dy dx)
+        ca (if x? cx cy) cb (if x? cy cx)]
+    (when-not (zero? da)
+      (let [[an ad] (double->rational oa) [dan dad] (double->rational da)
+            two (big 2)
+            ;; t = (ca + 1/2 - an/ad) / (dan/dad) = ((2 ca + 1) ad - 2 an) dad / (2 ad dan)
+            tn0 (b* (b- (b* (big (inc (* 2 ca))) ad) (b* two an)) dad)
+            td0 (b* (b* two ad) dan)
+            tn (if (bneg? td0) (bneg tn0) tn0)
+            td (babs td0)]
+        (when-not (bneg? tn)
+          (let [[bn bd] (double->rational ob) [dbn dbd] (double->rational db)
+                ;; the along coordinate v = bn/bd + (dbn/dbd)(tn/td) = vn / vd, vd > 0
+                vn (b+ (b* (b* bn dbd) td) (b* (b* dbn bd) tn))
+                vd (b* (b* bd dbd) td)
+                [fnum fden] (double->rational f)]
+            ;; cb <= v and v < cb + 1 - f, over the positive denominators
+            (when (and (b<= (b* (big cb) vd) vn)
+                       (b< (b* vn fden) (b* (b- (b* (big (inc cb)) fden) fnum) vd)))
+              [tn td])))))))
+
+(defn- enter-event
+  "The event of the ray `o` + t `d` entering cell (cx, cy) on `grid` at
+  the crossing t = tn/td with side `side`: a wall's hit `[true tn td cell
+  side steps corner? ties]`, a door's leaf hit (at the leaf's t, side :x
+  for `|`, :y for `-`), or nil (empty, or the ray passes the leaf)."
+  [grid cx cy tn td side steps corner? ties [ox oy] [dx dy]]
+  (let [t (grid/tile grid cx cy)]
+    (cond
+      (or (nil? t) (zero? t)) nil
+      (grid/door-code? t)
+      (when-let [[ln ld] (leaf-t-exact ox oy dx dy cx cy t (door/open-fraction grid cx cy))]
+        [true ln ld [cx cy] (if (== t grid/door-x-code) :x :y) steps corner? ties])
+      :else [true tn td [cx cy] side steps corner? ties])))
 
 ;; ---------------------------------------------------------------------------
 ;; Grid
@@ -411,43 +464,49 @@
             steps (inc steps)]
         (case which
           :x (let [ncx (+ cx sx)]
-               (cond (not (in-x? ncx)) [false nx avx nil nil steps corner? ties]
-                     (grid/solid? grid ncx cy) [true nx avx [ncx cy] :x steps corner? ties]
-                     :else (recur ncx cy (b+ nx dxn) ny
-                                  (if both? (b+ cax inc-ax) cax) cay
-                                  steps corner? ties)))
+               (if (not (in-x? ncx))
+                 [false nx avx nil nil steps corner? ties]
+                 (if-let [ev (enter-event grid ncx cy nx avx :x steps corner? ties o d)]
+                   ev
+                   (recur ncx cy (b+ nx dxn) ny
+                          (if both? (b+ cax inc-ax) cax) cay
+                          steps corner? ties))))
           :y (let [ncy (+ cy sy)]
-               (cond (not (in-y? ncy)) [false ny avy nil nil steps corner? ties]
-                     (grid/solid? grid cx ncy) [true ny avy [cx ncy] :y steps corner? ties]
-                     :else (recur cx ncy nx (b+ ny dyn)
-                                  cax (if both? (b+ cay inc-ay) cay)
-                                  steps corner? ties)))
+               (if (not (in-y? ncy))
+                 [false ny avy nil nil steps corner? ties]
+                 (if-let [ev (enter-event grid cx ncy ny avy :y steps corner? ties o d)]
+                   ev
+                   (recur cx ncy nx (b+ ny dyn)
+                          cax (if both? (b+ cay inc-ay) cay)
+                          steps corner? ties))))
           :corner
           (let [ncx (+ cx sx) ncy (+ cy sy)
                 ties (if (< (count ties) max-tie-cells)
                        (conj ties [ncx cy] [cx ncy])
                        ties)]
-            (cond (not (and (in-x? ncx) (in-y? ncy)))
-                  [false nx avx nil nil steps true ties]
-                  (grid/solid? grid ncx ncy)
-                  [true nx avx [ncx ncy] :corner steps true ties]
-                  :else (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
-                               (b+ cax inc-ax) (b+ cay inc-ay)
-                               steps true ties))))))))
+            (if (not (and (in-x? ncx) (in-y? ncy)))
+              [false nx avx nil nil steps true ties]
+              (if-let [ev (enter-event grid ncx ncy nx avx :corner steps true ties o d)]
+                ev
+                (recur ncx ncy (b+ nx dxn) (b+ ny dyn)
+                       (b+ cax inc-ax) (b+ cay inc-ay)
+                       steps true ties)))))))))
 
 (defn- walk
   "The event `[hit? tn td cell side steps corner? ties]` of `ray`
   (`ray-start`) on `grid`: a miss at t = 0 from outside the map, a hit at
-  t = 0 inside a wall, else `walk-lines`."
+  t = 0 inside a wall, a hit on the leaf of the door cell it starts in,
+  else `walk-lines`."
   [{:keys [width height] :as grid} {:keys [cx0 cy0 start-corner? ties0] :as ray} y-first? o d]
   (cond
     (not (and (b<= B0 cx0) (b< cx0 (big width)) (b<= B0 cy0) (b< cy0 (big height))))
     [false B0 B1 nil nil 0 start-corner? ties0]
 
-    (grid/solid? grid (bnum cx0) (bnum cy0))
-    [true B0 B1 [(bnum cx0) (bnum cy0)] nil 0 start-corner? ties0]
-
-    :else (walk-lines grid ray y-first? o d)))
+    :else
+    ;; a wall at t = 0 has no side; a leaf met from inside its cell (ahead,
+    ;; t >= 0) has its own; a ray that misses the leaf walks on from the cell
+    (or (enter-event grid (bnum cx0) (bnum cy0) B0 B1 nil 0 start-corner? ties0 o d)
+        (walk-lines grid ray y-first? o d))))
 
 (defn- squared-length
   "The ray's length at t = tn/td, squared, as the exact fraction
@@ -497,7 +556,14 @@
      :point [(coord ax) (coord ay)]
      :cell cell
      :tile (when hit? (grid/tile grid (nth cell 0) (nth cell 1)))
-     :side (when hit? side)}))
+     :side (when hit? side)
+     ;; a wall entered from a door cell: the face is the door's jamb
+     :jamb? (boolean
+             (when (and hit? side (not= side :door))
+               (let [[cx cy] cell sx (bsign (:dn ax)) sy (bsign (:dn ay))
+                     px (if (= side :y) cx (- cx sx)) py (if (= side :x) cy (- cy sy))
+                     t (grid/tile grid px py)]
+                 (and (not (grid/door-code? (grid/tile grid cx cy))) (some? t) (grid/door-code? t)))))}))
 
 (defn cast-exact
   "Cast one ray exactly through grid {:width W :height H :tiles t} (see ns doc).
@@ -539,7 +605,10 @@
     :tile        tile code of the hit cell, nil for a miss
     :side        :x if the hit came from crossing a vertical line x = k, :y for a
                  horizontal line y = k, :corner for a diagonal entry through a
-                 lattice corner, nil for a t = 0 hit and for every miss
+                 lattice corner, nil for a t = 0 hit in a wall and for every miss;
+                 a hit on a door's leaf: :x for `|` (the plane x = i + 1/2), :y
+                 for `-`, also at t = 0
+    :jamb?       true for a wall hit entered from a door cell (a jamb's face)
     :steps       grid lines crossed up to and including the hit / exit crossing
                  (a corner pass counts once; 0 for a t = 0 result)
     :corner-tie? true iff the ray passed exactly through a lattice corner at or

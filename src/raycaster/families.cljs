@@ -7,6 +7,7 @@
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
             [raycaster.cast.registry :as registry]
+            [raycaster.door :as door]
             [raycaster.exact :as exact]
             [raycaster.grid :as grid]))
 
@@ -232,6 +233,119 @@
                           o (if (grid/solid? g cx cy) [(+ (- w 50) 0.5) (+ (js/Math.floor (/ h 2)) 0.5)] [x y])]
                       [o (if (< (r) 0.5) (random-dir r) (pick r [[-1 0.9999999999999999] [1 1] [-1 -1] [-1 1e-3]]))]))}))
 
+(def door-map
+  "The door families' map: four rooms joined by two `|` doors (leaves on
+  x = 6.5, jambs north and south) and two `-` doors (leaves on y = 4.5,
+  jambs west and east)."
+  (str/join "\n" ["#############"
+                  "#.....#.....#"
+                  "#.....|.....#"
+                  "#.....#.....#"
+                  "###-#####-###"
+                  "#.....#.....#"
+                  "#.....|.....#"
+                  "#.....#.....#"
+                  "#############"]))
+
+(def door-fractions
+  "The open fractions the door families set, each door of a case the same:
+  closed, a quarter, half, three quarters open (dyadic: every open edge is
+  an exact double), 0.3 (not dyadic: its edge 1 - 0.3 is a rounding) and
+  fully open."
+  [0 0.25 0.5 0.75 0.3 1])
+
+(defn- door-grid
+  "The door map with every door at open fraction `f`."
+  [g f]
+  (door/with-open-fractions g (constantly f)))
+
+(defn- door-leaf
+  "A random door of grid `g`: `{:cell [cx cy] :x? (true for |)}`."
+  [r g]
+  (let [cells (grid/door-cells g) k (js/Math.floor (* (r) (.-length cells)))
+        idx (aget cells k) w (:width g) cx (mod idx w) cy (quot idx w)]
+    {:cell [cx cy] :x? (== (grid/tile g cx cy) grid/door-x-code)}))
+
+(defn- on-leaf
+  "The point at cell coordinate `s` along the leaf of `leaf` (its plane)."
+  [{[cx cy] :cell x? :x?} s]
+  (if x? [(+ cx 0.5) (+ cy s)] [(+ cx s) (+ cy 0.5)]))
+
+(defn- toward
+  "A ray [origin dir] from a point `back` units before `p` along the exact
+  direction `d` (small dyadics, so origin and crossing are exact doubles),
+  turned one or two ulps off a fifth of the time each way."
+  [r [px py] [dx dy] back]
+  (let [o [(- px (* back dx)) (- py (* back dy))]
+        off (pick r [1 1 1 0.9999999999999999 1.0000000000000002])]
+    [o (if (< (r) 0.5) [(* dx off) dy] [dx (* dy off)])]))
+
+(defn- dyadic-dir
+  "A direction crossing the leaf of `leaf` (across component +-1, along
+  component a small dyadic), from the side `sign` (+1: from the west or
+  north)."
+  [r {x? :x?} sign]
+  (let [a (* sign 1) b (* (pick r [1 -1]) (pick r [0 0.125 0.25 0.5]))]
+    (if x? [a b] [b a])))
+
+(defn- door-edge [r g n]
+  {:name "door-edge"
+   :doc "rays grazing a door leaf's open edge (s = 1 - f) exactly, or one ulp off, from either side, at every open fraction of door-fractions"
+   :cases (vec (for [_ (range n)]
+                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
+                       sign (pick r [1 -1])
+                       [o d] (toward r (on-leaf leaf (door/leaf-end f)) (dyadic-dir r leaf sign) (pick r [0.5 1 2]))]
+                   {:grid gf :origin o :dir d})))})
+
+(defn- door-plane [r g n]
+  {:name "door-plane"
+   :doc "rays along a door leaf's plane from inside its cell (the across component 0, -0, 1e-17 or 5e-324), or crossing the plane at a grazing angle"
+   :cases (vec (for [_ (range n)]
+                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
+                       o (on-leaf leaf (between r 0.02 0.98))
+                       along (pick r [1 -1])
+                       across (pick r [0 neg-zero 1e-17 -1e-17 5e-324 1e-3 -1e-3])]
+                   {:grid gf :origin o :dir (if (:x? leaf) [across along] [along across])})))})
+
+(defn- door-jamb [r g n]
+  {:name "door-jamb"
+   :doc "rays through the corners of a door cell (where its jambs end) and through the leaf's closed end (s = 0, on the jamb's face), exactly along dyadic directions"
+   :cases (vec (for [_ (range n)]
+                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
+                       [cx cy] (:cell leaf)
+                       p (pick r [[cx cy] [(inc cx) cy] [cx (inc cy)] [(inc cx) (inc cy)]
+                                  (on-leaf leaf 0) (on-leaf leaf 1)])
+                       [o d] (toward r p (dyadic-dir r leaf (pick r [1 -1])) (pick r [0.5 1 2]))]
+                   {:grid gf :origin o :dir d})))})
+
+(defn- door-inside [r g n]
+  {:name "door-inside"
+   :doc "rays from inside a door cell: random origins (on the leaf's plane a fifth of the time) and random or axis-aligned directions, the leaf ahead or behind"
+   :cases (vec (for [_ (range n)]
+                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
+                       [cx cy] (:cell leaf)
+                       o (if (< (r) 0.2)
+                           (on-leaf leaf (between r 0 1))
+                           [(+ cx (between r 0.01 0.99)) (+ cy (between r 0.01 0.99))])]
+                   {:grid gf :origin o
+                    :dir (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))})))})
+
+(defn- door-open [r g n]
+  {:name "door-open"
+   :doc "random and axis-aligned rays from the rooms through the doors, closed, half open and fully open"
+   :cases (vec (for [_ (range n)]
+                 (let [f (pick r [0 0.5 1 (between r 0 1)]) gf (door-grid g f) leaf (door-leaf r g)
+                       [cx cy] (:cell leaf)
+                       ;; an origin a few cells before the door, across its leaf
+                       s (pick r [1 -1]) k (between r 1.2 3.5)
+                       o (if (:x? leaf)
+                           [(+ cx 0.5 (* s -1 k)) (+ cy (between r 0.05 0.95))]
+                           [(+ cx (between r 0.05 0.95)) (+ cy 0.5 (* s -1 k))])
+                       d (if (< (r) 0.3)
+                           (if (:x? leaf) [s 0] [0 s])
+                           (let [a (between r -0.6 0.6)] (if (:x? leaf) [s a] [a s])))]
+                   {:grid gf :origin o :dir d})))})
+
 (defn family-steps
   "The construction of `families` in steps: a vector of functions of no
   arguments, in report order, each returning the next family or, for the
@@ -248,7 +362,11 @@
          #(near-edge r room n) #(near-corner r room n) #(long-corridor r corridor n)
          #(open-map r open n) #(map-edge r open n)]
         (into (map (fn [a] #(random-maps r (- (min n (+ a 50)) a)))) (range 0 n 50))
-        (into [#(ulp-diagonal r room n) #(extreme r room n) #(staircase r n) #(far r n)]))))
+        (into [#(ulp-diagonal r room n) #(extreme r room n) #(staircase r n) #(far r n)])
+        ;; the door families, after the others (so theirs do not change)
+        (into (let [dg (delay (grid/parse door-map "doors"))]
+                [#(door-edge r @dg n) #(door-plane r @dg n) #(door-jamb r @dg n)
+                 #(door-inside r @dg n) #(door-open r @dg n)])))))
 
 (defn add-piece
   "`families` (a vector) with `piece`, what a step of `family-steps` gave:

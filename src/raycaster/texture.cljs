@@ -119,11 +119,46 @@
            :else (+ 0.78 brushed (* 0.1 (hash2 (quot x 32) (quot y 32) salt))))
      false]))
 
+(defn- door
+  ;; a door's leaf: vertical planks in a metal frame, a handle plate near
+  ;; the open edge (u = 1: the leaf's end at s = 1 - f, raycaster.door)
+  [x y salt]
+  (let [frame? (or (< x 3) (> x 60) (< y 3) (> y 60))
+        rail? (< (js/Math.abs (- y 32)) 2)
+        plate? (and (> x 50) (< x 58) (> y 26) (< y 38))
+        gap? (< (mod (- x 3) 12) 1)
+        grain (* 0.15 (fractal x (* 3 y) salt))]
+    [(cond frame? (if (or (< x 1) (< y 1)) 1.2 0.55)
+           plate? (if (< (js/Math.hypot (- x 54) (- y 32)) 2) 0.3 1.25)
+           rail? 0.6
+           gap? 0.3
+           :else (+ 0.75 grain (* 0.12 (hash2 (quot (- x 3) 12) 0 salt))))
+     false]))
+
+(defn- jamb
+  ;; a door's jamb, the wall face beside the leaf: a steel channel, its
+  ;; middle slot the groove the leaf slides into
+  [x y salt]
+  (let [slot? (< (js/Math.abs (- x 31.5)) 3)
+        lip? (or (< x 2) (> x 61))]
+    [(cond slot? 0.25
+           lip? 1.2
+           :else (+ 0.7 (* 0.15 (value-noise x (* 6 y) 4 salt)) (if (zero? (mod y 16)) -0.25 0)))
+     false]))
+
 (def patterns
   "The pattern names, in the order `tile-pattern` cycles through them."
   [:brick :stone :wood :metal])
 
-(def ^:private pattern-fns {:brick brick :stone stone :wood wood :metal metal})
+(def ^:private pattern-fns {:brick brick :stone stone :wood wood :metal metal :door door :jamb jamb})
+
+(def door-rgb "The tint of a door's leaf texture." [150 104 62])
+(def jamb-rgb "The tint of a door's jamb texture." [120 128 140])
+
+(def ^:const jamb-slot
+  "The atlas slot of the jamb texture: code 0's (an empty cell, never a
+  wall hit). The door codes' slots (`|` 124, `-` 45) hold the door texture."
+  0)
 
 (defn tile-pattern
   "The pattern keyword of wall tile code `code` (a char code): a few
@@ -177,6 +212,8 @@
     `code` at offset code * texels, stored column by column (texel (u, v)
     at code * texels + u * size + v, the order a wall column reads them),
     then the same 128 shaded to 70 % for y-facing sides from `dark-offset`;
+    the door codes (`|`, `-`) hold the door's leaf texture and code 0 (an
+    empty cell, never hit) the jamb's (`jamb-slot`);
   - `floor`, `ceiling`: one row-major texture each (texel (u, v) at
     v * size + u);
   - `signed-atlas`, `signed-floor`, `signed-ceiling`: Int32Array views of
@@ -193,9 +230,11 @@
                      (swap! greys assoc [pattern salt] t)
                      t)))]
     (dotimes [code 128]
-      (let [pattern (tile-pattern code)
+      (let [door? (or (== code 124) (== code 45))
+            jamb? (== code jamb-slot)
+            pattern (cond door? :door jamb? :jamb :else (tile-pattern code))
             ^js g (grey pattern (+ seed (mod code 3)))
-            [r gr b] (tile-rgb code)
+            [r gr b] (cond door? door-rgb jamb? jamb-rgb :else (tile-rgb code))
             base (* code texels)]
         (dotimes [u size]
           (dotimes [v size]
@@ -228,6 +267,13 @@
 (def ^:private below-one
   "The largest double below 1."
   (- 1 (js/Math.pow 2 -53)))
+
+(defn leaf-u
+  "The door texture's u in [0, 1) of a leaf hit whose RayBuffer `door-u`
+  is `u` (raycaster.door/leaf-u: s + f, 1 at the leaf's open edge),
+  clamped like `face-u`."
+  [u]
+  (js/Math.min below-one (js/Math.max 0 u)))
 
 (defn face-u
   "The texture coordinate u in [0, 1) of a wall hit: the hit point's position

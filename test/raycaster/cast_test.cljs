@@ -7,6 +7,7 @@
             [raycaster.cast.registry :as registry]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
+            [raycaster.grid :as grid]
             [raycaster.stability :as st]
             [raycaster.test-util :as u :refer [delta= rel=]]))
 
@@ -291,8 +292,11 @@
       (is (= plain r) "the traced walk returns what the renderer's walk returns")
       (is (= (:steps r) n (count steps)) "one recorded step per step")
       (when last-step
-        (is (= (if (:hit? r) (:point r) (:new-point last-step)) (:new-point last-step))
-            "the last step ends exactly at the result's point")
+        (if (and (:hit? r) (grid/door-code? (:tile r)) (not= method :march))
+          ;; a leaf lies inside its cell: the walk's last step enters the door cell
+          (is (= (:cell r) ((:after-cell (registry/method method)) last-step)) "the last step enters the door cell")
+          (is (= (if (:hit? r) (:point r) (:new-point last-step)) (:new-point last-step))
+              "the last step ends exactly at the result's point"))
         (when (and (:hit? r) (not= method :march))
           (is (= (:cell r) ((:after-cell (registry/method method)) last-step))
               "and in its cell"))

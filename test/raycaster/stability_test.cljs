@@ -3,10 +3,14 @@
   family, and the known failures pinned as counts so a change in behaviour
   shows. The same data makes docs/stability.md (npm run stability)."
   (:require [cljs.test :refer [deftest is testing]]
+            [raycaster.cast :as cast]
+            [raycaster.cast.march :as march]
             [raycaster.cast.registry :as registry]
+            [raycaster.door :as door]
             [raycaster.grid :as grid]
             [raycaster.families :as fam]
-            [raycaster.stability :as st]))
+            [raycaster.stability :as st])
+  (:require-macros [raycaster.cast :refer [leaf-sample?]]))
 
 (defonce results (delay (st/run)))
 
@@ -37,8 +41,10 @@
           :let [step (:step opts)]
           {:keys [case exact got tie?]} outcomes
           ;; a march sample cannot leave a grid line by a tiny component
-          ;; (2 + 5e-324 t rounds to 2): pinned, not predicted
-          :when (not (or tie? (st/grazing? (:origin case) (:dir case))))]
+          ;; (2 + 5e-324 t rounds to 2): pinned, not predicted; rays on maps
+          ;; with doors: see march-meets-a-leaf-as-a-slab
+          :when (not (or tie? (st/grazing? (:origin case) (:dir case))
+                         (pos? (.-length (grid/door-cells (:grid case))))))]
     (testing (str family " " method)
       (when (:hit? got)
         (is (>= (:length got) (- (:length exact) 1e-9))
@@ -53,9 +59,39 @@
             (is (or (not (:hit? got)) (> (:steps got) k))
                 "the first sample past the hit is outside the wall: jumped over it")))))))
 
+(defn- in-slab?
+  "Whether the march's sample at length `t` along unit `[ux uy]` from the
+  case's origin meets the leaf of door cell `[cx cy]` (the march's own test,
+  raycaster/cast.clj's leaf-sample?, at its thickness)."
+  [{:keys [grid origin]} [ux uy] t [cx cy]]
+  (let [x (+ (first origin) (* ux t)) y (+ (second origin) (* uy t))
+        tile (grid/tile grid cx cy) f (door/open-fraction grid cx cy)]
+    (and (== cx (js/Math.floor x)) (== cy (js/Math.floor y))
+         (leaf-sample? tile cx cy x y ux uy f march/leaf-thickness))))
+
+(deftest march-meets-a-leaf-as-a-slab
+  ;; to the march a leaf is a slab march/leaf-thickness deep behind its
+  ;; plane: the first sample past the exact leaf hit meets it when it lies
+  ;; in the slab, else the march steps over the leaf (a step above the
+  ;; thickness can); either way it never stops before the leaf
+  (doseq [{:keys [family method opts outcomes]} @results
+          :when (= :march (:method opts))
+          :let [step (:step opts)]
+          {:keys [case exact got]} outcomes
+          :when (and (:hit? exact) (grid/door-code? (:tile exact)))
+          :let [u (cast/unit (:dir case))
+                {:keys [k]} (st/march-prediction case step (:length exact))]]
+    (testing (str family " " method " " (pr-str (:origin case) (:dir case)))
+      (if (in-slab? case u (* k step) (:cell exact))
+        (do (is (= (:cell exact) (:cell got)) "the first sample past the leaf meets it")
+            (is (= k (:steps got)))
+            (is (<= (- (:length exact) 1e-9) (:length got) (+ (:length exact) step 1e-9))))
+        (is (or (not (:hit? got)) (> (:steps got) k)) "stepped over the leaf")))))
+
 (def family-order
   ["axis" "corner-45" "edge-origin" "tiny" "near-edge" "near-corner" "long" "open" "map-edge" "random"
-   "ulp-diagonal" "extreme" "staircase" "far"])
+   "ulp-diagonal" "extreme" "staircase" "far"
+   "door-edge" "door-plane" "door-jamb" "door-inside" "door-open"])
 
 (defn- table [method]
   (mapv #(let [{:keys [wrong wrong-ties]} (failures method %)] [wrong wrong-ties]) family-order))

@@ -12,6 +12,7 @@
             [raycaster.cast.dda-f32-test]
             [raycaster.cast.dda-fixed-test]
             [raycaster.cast.faces-test]
+            [raycaster.cast.leaf-test]
             [raycaster.cell-test]
             [raycaster.exact-test]
             [raycaster.fuzz-test]
@@ -55,6 +56,7 @@
     raycaster.cast.dda-f32-test
     raycaster.cast.dda-fixed-test
     raycaster.cast.faces-test
+    raycaster.cast.leaf-test
     raycaster.cell-test
     raycaster.exact-test
     raycaster.fuzz-test

@@ -4,12 +4,18 @@
   exact fallback, and reading a recorded step by its named fields. The
   buffers themselves (RayBuffer, StepBuffer) are raycaster.cast's; a method
   namespace only reads and writes their fields."
-  (:require [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! step-stride]]))
+  (:require [raycaster.door :as door]
+            [raycaster.exact :as exact])
+  (:require-macros [raycaster.cast :as m :refer [hit! miss! step-stride]]))
 
 (def ^:const side-x 0)    ; crossed a vertical grid line x = k
 (def ^:const side-y 1)    ; crossed a horizontal grid line y = k
 (def ^:const side-none 2) ; started inside a wall, or the seed's fallback step
+
+(def jamb
+  "The flag a RayBuffer's `tile` slot adds to a wall's code hit from inside
+  a door cell (raycaster/cast.clj's `enter-cell!`)."
+  (m/jamb-flag))
 
 (def stride
   "Doubles per recorded step in a StepBuffer's `data` (defined once, in
@@ -57,15 +63,20 @@
 
 (defn exact-into!
   "Casts ray `i` of `b` with the exact reference and writes its result
-  (the fallback for directions `scale-lossy?` flags). `corner` is the tie
-  convention, :y-first (DDA) or :diagonal."
-  [b i tiles w h ox oy gx gy max-dist corner]
-  (let [e (exact/cast-exact {:width w :height h :tiles tiles} [ox oy] [gx gy]
-                            {:max-distance max-dist :corner corner})
+  (the fallback for directions `scale-lossy?` flags), doors included (`dc`
+  `dop`: the door cells and their open fractions, nil for closed): a leaf
+  hit's `door-u`, a jamb hit's tile flag. `corner` is the tie convention,
+  :y-first (DDA) or :diagonal."
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox oy gx gy max-dist corner]
+  (let [g {:width w :height h :tiles tiles :doors {:cells dc :open dop}}
+        e (exact/cast-exact g [ox oy] [gx gy] {:max-distance max-dist :corner corner})
         [px py] (:point e)]
     (if (:hit? e)
-      (let [[cx cy] (:cell e)]
-        (hit! b i (:length e) px py cx cy (:tile e)
+      (let [[cx cy] (:cell e) t (:tile e)
+            door? (or (== t 124) (== t 45))]
+        (when door?
+          (aset (.-door-u b) i (+ (if (== t 124) (- py cy) (- px cx)) (door/open-fraction g cx cy))))
+        (hit! b i (:length e) px py cx cy (if (:jamb? e) (+ t jamb) t)
               (case (:side e) :x side-x :y side-y :corner side-x side-none) (:steps e)))
       (miss! b i (:length e) px py (:steps e)))))
 

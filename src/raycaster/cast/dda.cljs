@@ -5,7 +5,7 @@
                                                    exact-into!]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours along]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk enter-cell!]]))
 
 (defn budget
   "The most cells a DDA ray visits on a `w` x `h` map (its loop bound)."
@@ -33,11 +33,11 @@
   ;; not prove the winner (exact 1: decided exactly), the cell left, |d|
   [:t-max-x :t-max-y :winner :next-cell-x :next-cell-y :t :length :new-x :new-y
    :exact :cell-x :cell-y :norm]
-  [^raycaster.cast/RayBuffer b i tiles w h ox oy max-dist]
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox oy max-dist]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         k (dir-scale gx gy)]
     (if (scale-lossy? gx gy k)
-      (exact-into! b i tiles w h ox oy gx gy max-dist :y-first)
+      (exact-into! b i tiles w h dc dop ox oy gx gy max-dist :y-first)
       (let [dx (* gx k) dy (* gy k)
             ;; both squares are normal or negligible (see dir-scale)
             norm (js/Math.sqrt (+ (* dx dx) (* dy dy)))
@@ -59,8 +59,12 @@
             budget (budget w h)]
         (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
           (miss! b i 0 ox oy 0)
-          (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))
-            (hit! b i 0 ox oy cx0 cy0 (aget tiles (+ (* cy0 w) cx0)) side-none 0)
+          ;; a start in a wall: a hit at 0; in a door cell: its leaf ahead, else on
+          (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                            :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
+                            :mode :exact :max-dist max-dist}
+                           [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
+            nil
             (loop [cx cx0, cy cy0, lx lx0, ly ly0, tx tx0, ty ty0, steps 1]
               (let [vertical (cond (< tx (* ty safe)) true
                                    (< ty (* tx safe)) false
@@ -88,12 +92,14 @@
                     (miss! b i l lx (+ oy (* dy t)) steps)
                     (miss! b i l (+ ox (* dx t)) ly steps))
 
-                  (not (zero? (aget tiles (+ (* ncy w) ncx))))
-                  (if vertical
-                    (hit! b i l lx (+ oy (* dy t)) ncx ncy
-                          (aget tiles (+ (* ncy w) ncx)) side-x steps)
-                    (hit! b i l (+ ox (* dx t)) ly ncx ncy
-                          (aget tiles (+ (* ncy w) ncx)) side-y steps))
+                  ;; a wall, or a door cell whose leaf the ray meets
+                  (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                                :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
+                                :norm norm :n steps :mode :exact :max-dist max-dist}
+                               [tl] (if vertical
+                                      (hit! b i l lx (+ oy (* dy t)) ncx ncy tl side-x steps)
+                                      (hit! b i l (+ ox (* dx t)) ly ncx ncy tl side-y steps)))
+                  nil
 
                   (>= steps budget)
                   (miss! b i l (+ ox (* dx t)) (+ oy (* dy t)) steps)
@@ -122,23 +128,26 @@
 (defn words
   "The explain text of a DDA-like step `s` (of `read-step`) of walk `w`
   (`ctx`: see raycaster.explain/step-context)."
-  [{:keys [grid]} {:keys [t-max-x t-max-y winner exact? cell next-cell length new-point norm]} _ctx]
-  [(str "in cell " (cell-str cell))
+  [{:keys [grid ray]} {:keys [t-max-x t-max-y winner exact? cell next-cell length new-point norm]} _ctx]
+  (cond-> [(str "in cell " (cell-str cell))
    (str "t-max-x = " (fmt t-max-x) " (length " (fmt (* t-max-x norm)) ") to the next vertical line")
    (str "t-max-y = " (fmt t-max-y) " (length " (fmt (* t-max-y norm)) ") to the next horizontal line")
    (str "winner: " (if (= winner :x) "t-max-x" "t-max-y")
         (if exact? " (too close for floats: decided exactly)" " (smaller)")
         ", crossing at " (pt new-point) ", length " (fmt length))
-   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))])
+   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))]
+    (words/leaf-line grid next-cell) (conj (words/leaf-words grid ray next-cell))))
 
 (defn shapes
   "A DDA-like step's shapes: the cell left and the next one shaded, the two
   candidate crossings (pink x, green y), along the unit direction `:unit`
   of `ctx`."
-  [{:keys [ray]} {[cx cy] :cell [nx ny] :next-cell :keys [t-max-x t-max-y norm]} {unit-dir :unit}]
+  [{:keys [ray] :as w} {[cx cy] :cell [nx ny] :next-cell :keys [t-max-x t-max-y norm]} {unit-dir :unit}]
   (let [cand (fn [t c] (when (js/isFinite t) {:at (along (:origin ray) unit-dir (* t norm)) :rgb c :size 7}))]
     {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
              {:x nx :y ny :w 1 :h 1 :rgb (:sub colours) :alpha 0.3}]
+     ;; entering a door cell: its leaf, the segment the step tests
+     :lines (if-let [l (words/leaf-line (:grid w) [nx ny])] [l] [])
      :points (vec (remove nil? [(cand t-max-x (:cand-x colours)) (cand t-max-y (:cand-y colours))]))}))
 
 (def dda

@@ -13,7 +13,7 @@
   docs/stability.md say what follows."
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk enter-cell!]]))
 
 (def max-side
   "The largest map width or height `:dda-f32` accepts, in cells: 2^24, the
@@ -30,7 +30,7 @@
   ;; the same fields as the DDA's (raycaster.cast.dda/read-step reads them)
   [:t-max-x :t-max-y :winner :next-cell-x :next-cell-y :t :length :new-x :new-y
    :exact :cell-x :cell-y :norm]
-  [^raycaster.cast/RayBuffer b i tiles w h ox64 oy64 max-dist]
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox64 oy64 max-dist]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         k (core/dir-scale gx gy)
         m (js/Math.max (js/Math.abs (* gx k)) (js/Math.abs (* gy k)))
@@ -52,8 +52,11 @@
         budget (+ w h 4)] ; raycaster.cast.dda/budget, inline
     (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
       (miss! b i 0 ox oy 0)
-      (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))
-        (hit! b i 0 ox oy cx0 cy0 (aget tiles (+ (* cy0 w) cx0)) side-none 0)
+      (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                        :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
+                        :mode :f32 :max-dist max-dist}
+                       [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
+        nil
         (loop [cx cx0, cy cy0, lx lx0, ly ly0, tx tx0, ty ty0, steps 1]
           (let [vertical (< tx ty)
                 ncx (if vertical (+ cx sx) cx)
@@ -74,8 +77,11 @@
               (not (and (>= ncx 0) (< ncx w) (>= ncy 0) (< ncy h)))
               (miss! b i l px py steps)
 
-              (not (zero? (aget tiles (+ (* ncy w) ncx))))
-              (hit! b i l px py ncx ncy (aget tiles (+ (* ncy w) ncx)) (if vertical side-x side-y) steps)
+              (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                            :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
+                            :norm norm :n steps :mode :f32 :max-dist max-dist}
+                           [tl] (hit! b i l px py ncx ncy tl (if vertical side-x side-y) steps))
+              nil
 
               (>= steps budget)
               (miss! b i l px py steps)

@@ -34,7 +34,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours]])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! limit-miss! defwalk]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! limit-miss! defwalk enter-cell!]]))
 
 (def ^:const one
   "1.0 in 16.16 fixed point."
@@ -67,7 +67,7 @@
   ;; crossing point (map units) and its length
   [:winner :cell-x :cell-y :next-cell-x :next-cell-y :xintercept :yintercept :xtile :ytile
    :new-x :new-y :length]
-  [^raycaster.cast/RayBuffer b i tiles w h ox oy max-dist]
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox oy max-dist]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         ;; the faced cell, as every walk: on an edge, moving negative, the one before
         vx (bit-or (js/Math.floor (* ox one)) 0)
@@ -99,11 +99,18 @@
             xt0 (+ (bit-shift-right vx 16) xts)
             yt0 (+ (bit-shift-right vy 16) yts)
             ox' (/ vx one) oy' (/ vy one)
+            ;; a door's leaf is met in doubles from the fixed-point origin along the
+            ;; direction (Wolfenstein 3D stepped half an intercept; the leaf test is
+            ;; the one every walk makes, raycaster/cast.clj's enter-cell!)
+            gnorm (js/Math.hypot gx gy)
             budget (+ w h 4)]
         (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
           (miss! b i 0 ox oy 0)
-          (if (not (zero? (aget tiles (+ (* cy0 w) cx0))))
-            (hit! b i 0 ox oy cx0 cy0 (aget tiles (+ (* cy0 w) cx0)) side-none 0)
+          (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                            :cx cx0 :cy cy0 :ox ox' :oy oy' :dx gx :dy gy :norm gnorm :n 0
+                            :mode :float :max-dist max-dist}
+                           [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
+            nil
             ;; vert?: the last entry was at a vertical line (id starts at vertcheck)
             (loop [xtile xt0, ytile yt0, xi xi0, yi yi0, vert? true, pcx cx0, pcy cy0, steps 1]
               (let [yrow (bit-shift-right yi 16)
@@ -130,8 +137,11 @@
                   (not (and (>= ncx 0) (< ncx w) (>= ncy 0) (< ncy h)))
                   (miss! b i l px py steps)
 
-                  (not (zero? (aget tiles (+ (* ncy w) ncx))))
-                  (hit! b i l px py ncx ncy (aget tiles (+ (* ncy w) ncx)) (if horiz-first side-y side-x) steps)
+                  (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                                :prev (+ (* pcy w) pcx) :cx ncx :cy ncy :ox ox' :oy oy' :dx gx :dy gy
+                                :norm gnorm :n steps :mode :float :max-dist max-dist}
+                               [tl] (hit! b i l px py ncx ncy tl (if horiz-first side-y side-x) steps))
+                  nil
 
                   (>= steps budget)
                   (miss! b i l px py steps)
@@ -156,17 +166,19 @@
    :xintercept (f :xintercept) :yintercept (f :yintercept) :xtile (f :xtile) :ytile (f :ytile)
    :new-point (core/pair f :new-x :new-y) :length (f :length)})
 
-(defn- words [{:keys [grid]} {:keys [winner cell next-cell xintercept yintercept xtile ytile new-point length]} _ctx]
-  [(str "in cell " (cell-str cell) ", next lines: column " xtile ", row " ytile)
+(defn- words [{:keys [grid ray]} {:keys [winner cell next-cell xintercept yintercept xtile ytile new-point length]} _ctx]
+  (cond-> [(str "in cell " (cell-str cell) ", next lines: column " xtile ", row " ytile)
    (str "yintercept = " yintercept " (16.16: " (fmt (/ yintercept one)) ", row " (bit-shift-right yintercept 16)
         "), xintercept = " xintercept " (" (fmt (/ xintercept one)) ", column " (bit-shift-right xintercept 16) ")")
    (str "first: the " (if (= winner :x) "vertical" "horizontal") " line (id's "
         (if (= winner :x) "vertentry" "horizentry") "), crossing at " (pt new-point) ", length " (fmt length))
-   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))])
+   (str "next cell: " (cell-str next-cell) ", " (cell-words grid next-cell))]
+    (words/leaf-line grid next-cell) (conj (words/leaf-words grid ray next-cell))))
 
-(defn- shapes [_ {[cx cy] :cell [nx ny] :next-cell} _ctx]
+(defn- shapes [{:keys [grid]} {[cx cy] :cell [nx ny] :next-cell} _ctx]
   {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
-           {:x nx :y ny :w 1 :h 1 :rgb (:sub colours) :alpha 0.3}]})
+           {:x nx :y ny :w 1 :h 1 :rgb (:sub colours) :alpha 0.3}]
+   :lines (if-let [l (words/leaf-line grid [nx ny])] [l] [])})
 
 (defn length-bound
   "The largest length error, in map units, a right-cell `:dda-fixed` hit

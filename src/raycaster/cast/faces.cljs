@@ -55,7 +55,7 @@
   walks them, and the one-ray entry points (`:cast-into!`, `:cast-traced!`)
   are dda's: the explain mode's trace of a column is dda's walk.
   `frame-stats` reads what the last frame walked and filled."
-  (:require [raycaster.cast.core :refer [side-x side-y]]
+  (:require [raycaster.cast.core :refer [side-x side-y jamb]]
             [raycaster.cast.dda :as dda]))
 
 ;; --- what the last frame did ---------------------------------------------------
@@ -151,6 +151,9 @@
         len (aget (.-len b) i)]
     (cond
       (< steps 1) false
+      ;; a door's leaf (not on a grid line) or a jamb (its near cell a door's)
+      ;; is no face to fill from: the next column is walked
+      (or (>= t jamb) (== t 124) (== t 45)) false
       (>= t 0)
       (cond (== side side-x)
             (do (aset face 0 0) (aset face 1 hx) (aset face 2 (if (> gx 0) 1 -1))
@@ -188,19 +191,26 @@
   filled ones save (see the namespace docstring)."
   16)
 
+(defn- ^boolean wall-code?
+  "True when tile code `t` is a wall's: not empty, not a door's (124 `|`,
+  45 `-`, raycaster.grid)."
+  [t]
+  (and (not (zero? t)) (not (== t 124)) (not (== t 45))))
+
 (defn- run-ok?
   "True when row (along L) `r` of the face continues it: on the map, the
-  cell behind L a wall (the map's edge: off the map by construction), the
-  cell before L empty. Extends the checked range; counts the cell."
+  cell behind L a wall but not a door (a door cell's leaf lies within it,
+  not on L; the map's edge: off the map by construction), the cell before
+  L empty. Extends the checked range; counts the cell."
   [tiles w r]
   (let [axis (aget face 0) s (aget face 2) fc (aget face 3) wall? (== 1 (aget face 4))
         near (- fc s)]
     (aset counts 3 (+ (aget counts 3) 2))
     (and (>= r 0) (< r (aget face 7))
          (if (== axis 0)
-           (and (or (not wall?) (not (zero? (aget tiles (+ (* r w) fc)))))
+           (and (or (not wall?) (wall-code? (aget tiles (+ (* r w) fc))))
                 (zero? (aget tiles (+ (* r w) near))))
-           (and (or (not wall?) (not (zero? (aget tiles (+ (* fc w) r)))))
+           (and (or (not wall?) (wall-code? (aget tiles (+ (* fc w) r))))
                 (zero? (aget tiles (+ (* near w) r))))))))
 
 (defn- extend-run!
@@ -386,9 +396,10 @@
         _ (when (< (.-length ^js (aget marks-box 0)) n) (aset marks-box 0 (js/Uint8Array. n)))
         ^js marks (aget marks-box 0)
         lens (.-len b) dist (.-dist b) corr (.-corr b) steps-arr (.-steps b)
+        dc (:cells (:doors grid)) dop (:open (:doors grid))
         ;; walks ray i as dda does; returns nil
         walk-one (fn [i]
-                   (walk! b i tiles w h ox oy max-dist)
+                   (walk! b i tiles w h dc dop ox oy max-dist)
                    (aset dist i (* (aget lens i) (aget corr i)))
                    (aset marks i 1)
                    (aset counts 1 (inc (aget counts 1)))

@@ -4,7 +4,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y dir-scale keep-nonzero]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours solid-at?]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk enter-sample!]]))
 
 (def march-budget
   "The most samples one march request may take, rays x samples per ray
@@ -18,6 +18,15 @@
   meter's reference are separate): 2e7, so a tiny step slows the page to a
   few frames a second at worst instead of freezing it."
   2e7)
+
+(def leaf-thickness
+  "How deep, in map units, a door's leaf is to the march's point test: a
+  sample meets the leaf when it lies at most this far past the leaf's
+  plane along the ray, on the leaf's covered part (raycaster/cast.clj,
+  `leaf-sample?`). A leaf has no thickness to the other walks; 1/16 of a
+  cell, so a step above it can land past the slab and walk through a
+  closed door."
+  0.0625)
 
 (def ^:private ^:const max-samples-per-ray 2147483647) ; fits the Int32Array step slot
 
@@ -61,7 +70,7 @@
 (defwalk cast-march! cast-march-rec! step-layout
   ;; a sample's fields: its distance t, its point and its cell
   [:t :new-x :new-y :cell-x :cell-y]
-  [^raycaster.cast/RayBuffer b i tiles w h ox oy max-dist step]
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox oy max-dist step]
   ;; Samples p_k = o + k*step*u for k = 1, 2, ... (u the unit direction) and
   ;; stops at the first one in a wall, so the reported point lies up to one
   ;; step inside it, and a wall whose chord along the ray is shorter than the
@@ -88,16 +97,21 @@
           (or (not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h))) (> k budget))
           (miss! b i t x y k)
 
-          (not (zero? (aget tiles (+ (* cy w) cx))))
-          (hit! b i t x y cx cy (aget tiles (+ (* cy w) cx))
-                (cond (== cy pcy) side-x
-                      (== cx pcx) side-y
-                      ;; both changed within one step: the later crossing
-                      ;; is the one that entered this cell
-                      (> (/ (- (if (> dx 0) cx (+ cx 1)) ox) dx)
-                         (/ (- (if (> dy 0) cy (+ cy 1)) oy) dy)) side-x
-                      :else side-y)
-                k)
+          ;; a wall, or a door cell whose leaf (a slab to this point test) holds the sample
+          (enter-sample! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
+                          :prev (if (and (>= pcx 0) (< pcx w) (>= pcy 0) (< pcy h)) (+ (* pcy w) pcx) -1)
+                          :cx cx :cy cy :x x :y y :dx dx :dy dy :t t :n k :thickness leaf-thickness}
+                         [tl]
+                         (hit! b i t x y cx cy tl
+                               (cond (== cy pcy) side-x
+                                     (== cx pcx) side-y
+                                     ;; both changed within one step: the later crossing
+                                     ;; is the one that entered this cell
+                                     (> (/ (- (if (> dx 0) cx (+ cx 1)) ox) dx)
+                                        (/ (- (if (> dy 0) cy (+ cy 1)) oy) dy)) side-x
+                                     :else side-y)
+                               k))
+          nil
 
           :else (recur (inc k) cx cy))))))
 
@@ -153,11 +167,13 @@
                 (let [tiles (:tiles grid) w (:width grid) h (:height grid)
                       ;; a step too small for the budget over all the rays is raised
                       step (js/Math.max step (march-step-floor (.-n ^raycaster.cast/RayBuffer b) grid max-dist march-budget))]
-                  (cast-march-all! b tiles w h ox oy max-dist step)))
+                  (cast-march-all! b tiles w h (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist step)))
    :cast-into! (fn [b i grid ox oy step max-dist _rep]
-                 (cast-march! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist step))
+                 (cast-march! b i (:tiles grid) (:width grid) (:height grid)
+                              (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist step))
    :cast-traced! (fn [b i grid ox oy step max-dist rec]
-                   (cast-march-rec! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist step rec))
+                   (cast-march-rec! b i (:tiles grid) (:width grid) (:height grid)
+                                    (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist step rec))
    :check (fn [n grid {:keys [step max-distance]}] (check-march-work n grid step max-distance))
    :exact-fallback? false
    :max-steps (fn [w h step] (+ 2 (js/Math.ceil (/ (+ 2 (js/Math.hypot w h)) step))))

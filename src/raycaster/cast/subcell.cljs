@@ -9,7 +9,7 @@
             [raycaster.cast.words :as words :refer [fmt pt cell-str deg cell-words colours]]
             [raycaster.cell :as cell]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk enter-cell!]]))
 
 (defn budget
   "The most sub-cell steps a ray may take on a `w` x `h` map: a faithful walk
@@ -66,12 +66,12 @@
   ;; written at the start of the next iteration
   [:new-x :new-y :new-t :new-parent-x :new-parent-y :x :y :parent-x :parent-y
    :sub-w :sub-h :crossed :ray-angle :diagonal-angle :cross-w :cross-h]
-  [^raycaster.cast/RayBuffer b i tiles w h ox oy max-dist rep]
+  [^raycaster.cast/RayBuffer b i tiles w h dc dop ox oy max-dist rep]
   (let [gx (aget (.-dir-x b) i) gy (aget (.-dir-y b) i)
         k (dir-scale gx gy)
         dx (* gx k) dy (* gy k)]
     (if (and (== rep repairs-all) (scale-lossy? gx gy k))
-      (exact-into! b i tiles w h ox oy gx gy max-dist :diagonal)
+      (exact-into! b i tiles w h dc dop ox oy gx gy max-dist :diagonal)
       (let [parent? (not (zero? (bit-and rep 1)))
             zero-dir? (not (zero? (bit-and rep 2)))
             side? (not (zero? (bit-and rep 4)))
@@ -87,7 +87,8 @@
             max2 (* max-dist max-dist)
             cx0 (parent-at ox ux zero-dir? parent?)
             cy0 (parent-at oy uy zero-dir? parent?)]
-        (loop [px ox, py oy, cx cx0, cy cy0, t 0, side side-none, steps 0]
+        ;; pidx: the index of the cell the last step left (-1 at the start)
+        (loop [px ox, py oy, cx cx0, cy cy0, t 0, side side-none, steps 0, pidx -1]
           (let [cx (if parent? cx (parent-at px ux zero-dir? parent?))
                 cy (if parent? cy (parent-at py uy zero-dir? parent?))
                 ex (- px ox)
@@ -105,8 +106,18 @@
               (not (and (>= cx 0) (< cx w) (>= cy 0) (< cy h)))
               (miss! b i (if origin? l (js/Math.hypot ex ey)) px py steps)
 
-              (not (zero? (aget tiles (+ (* cy w) cx))))
-              (hit! b i l px py cx cy (aget tiles (+ (* cy w) cx)) side steps)
+              ;; a wall, or a door cell whose leaf the ray meets: tested from the
+              ;; origin (the repaired points) or from the point reached (the seed's)
+              (if origin?
+                (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx) :prev pidx
+                              :cx cx :cy cy :ox ox :oy oy :dx dx :dy dy :norm norm :n steps
+                              :mode :exact :max-dist max-dist}
+                             [tl] (hit! b i l px py cx cy tl side steps))
+                (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx) :prev pidx
+                              :cx cx :cy cy :ox px :oy py :dx ux :dy uy :norm 1 :l0 l :n steps
+                              :mode :exact :max-dist max-dist}
+                             [tl] (hit! b i l px py cx cy tl side steps)))
+              nil
 
               (>= steps budget)
               (miss! b i (if origin? l (js/Math.hypot ex ey)) px py steps)
@@ -150,18 +161,18 @@
                 (if origin?
                   (case crossed
                     0 (let [nt (/ (- fx ox) dx)]
-                        (recur fx (+ oy (* dy nt)) ncx ncy nt nside (inc steps)))
+                        (recur fx (+ oy (* dy nt)) ncx ncy nt nside (inc steps) (+ (* cy w) cx)))
                     1 (let [nt (/ (- fy oy) dy)]
-                        (recur (+ ox (* dx nt)) fy ncx ncy nt nside (inc steps)))
-                    3 (recur fx fy ncx ncy (/ (- fx ox) dx) nside (inc steps))
+                        (recur (+ ox (* dx nt)) fy ncx ncy nt nside (inc steps) (+ (* cy w) cx)))
+                    3 (recur fx fy ncx ncy (/ (- fx ox) dx) nside (inc steps) (+ (* cy w) cx))
                     (let [nt (+ t (/ 1 norm))
                           nx (+ ox (* dx nt)) ny (+ oy (* dy nt))]
-                      (recur nx ny (parent-at nx ux zero-dir? parent?) (parent-at ny uy zero-dir? parent?) nt nside (inc steps))))
+                      (recur nx ny (parent-at nx ux zero-dir? parent?) (parent-at ny uy zero-dir? parent?) nt nside (inc steps) (+ (* cy w) cx))))
                   (let [s (case crossed 0 (/ sw ux) 1 (/ sh uy) 3 (/ sw ux) 1)
                         nx (+ px (* ux s)) ny (+ py (* uy s))]
                     (if (== crossed 2)
-                      (recur nx ny (parent-at nx ux zero-dir? parent?) (parent-at ny uy zero-dir? parent?) t nside (inc steps))
-                      (recur nx ny ncx ncy t nside (inc steps)))))))))))))
+                      (recur nx ny (parent-at nx ux zero-dir? parent?) (parent-at ny uy zero-dir? parent?) t nside (inc steps) (+ (* cy w) cx))
+                      (recur nx ny ncx ncy t nside (inc steps) (+ (* cy w) cx)))))))))))))
 
 ;; --- the registry entries ------------------------------------------------------
 
@@ -197,10 +208,10 @@
 (defn- words
   "The explain text of step `s` of walk `w`; `faithful?`: the seed's angle
   test, else the repaired cross product."
-  [faithful? {:keys [grid]} s _ctx]
+  [faithful? {:keys [grid ray]} s _ctx]
   (let [{:keys [point parent sub side ray-angle diagonal-angle cross new-point new-parent scale]} s
         [sw sh] sub [a c] cross]
-    [(str "at " (pt point) " in parent cell " (cell-str parent))
+    (cond-> [(str "at " (pt point) " in parent cell " (cell-str parent))
      (str "sub cell: width " (fmt sw) ", height " (fmt sh)
           " (from the point to the parent's far sides)")
      (str "diagonal: " (pt point) " to " (pt [(+ (first point) sw) (+ (second point) sh)]))
@@ -213,15 +224,18 @@
             (when (< (js/Math.abs (- a c)) (* 1e-14 (+ a c))) " (too close for floats: decided exactly)")))
      (str "side chosen: " (side-words side s))
      (str "scale: " (fmt scale) " along the ray")
-     (str "new point: " (pt new-point) ", in cell " (cell-str new-parent) ", " (cell-words grid new-parent))]))
+     (str "new point: " (pt new-point) ", in cell " (cell-str new-parent) ", " (cell-words grid new-parent))]
+      (words/leaf-line grid new-parent) (conj (words/leaf-words grid ray new-parent)))))
 
 (defn- shapes
   "The step's own shapes: the parent cell, the sub cell and its diagonal."
-  [_ s _]
-  (let [{[px py] :point [cx cy] :parent [sw sh] :sub} s]
+  [{:keys [grid]} s _]
+  (let [{[px py] :point [cx cy] :parent [sw sh] :sub np :new-parent} s]
     {:rects [{:x cx :y cy :w 1 :h 1 :rgb (:parent colours) :alpha 0.25}
              {:x px :y py :w sw :h sh :rgb (:sub colours) :alpha 0.35}]
-     :lines [{:from [px py] :to [(+ px sw) (+ py sh)] :rgb (:diagonal colours)}]}))
+     :lines (cond-> [{:from [px py] :to [(+ px sw) (+ py sh)] :rgb (:diagonal colours)}]
+              ;; entering a door cell: its leaf, the segment the next test meets
+              (words/leaf-line grid np) (conj (words/leaf-line grid np)))}))
 
 (defn- entry
   "The registry entry of the sub-cell walk with repair bits `rep`, whose
@@ -234,10 +248,12 @@
    :walk cast-subcell! :walk-traced cast-subcell-rec!
    :cast-all! cast-all!
    :cast-into! (fn [b i grid ox oy _step max-dist lab-rep]
-                 (cast-subcell! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist
+                 (cast-subcell! b i (:tiles grid) (:width grid) (:height grid)
+                                (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist
                                 (if (== rep 0) lab-rep rep)))
    :cast-traced! (fn [b i grid ox oy _step max-dist rec]
-                   (cast-subcell-rec! b i (:tiles grid) (:width grid) (:height grid) ox oy max-dist rep rec))
+                   (cast-subcell-rec! b i (:tiles grid) (:width grid) (:height grid)
+                                      (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist rep rec))
    :exact-fallback? (== rep repairs-all)
    :max-steps (fn [w h _step] (budget w h))
    :step-layout step-layout
@@ -254,7 +270,7 @@
          {:cells :pinned}
          (fn [b grid ox oy _step max-dist]
            (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-             (cast-subcell-all! b tiles w h ox oy max-dist 0)))))
+             (cast-subcell-all! b tiles w h (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist 0)))))
 
 (def subcell-fixed
   "The seed's walk with every repair of `repairs`."
@@ -263,4 +279,4 @@
          {:cells :exact :rel-length 1e-15}
          (fn [b grid ox oy _step max-dist]
            (let [tiles (:tiles grid) w (:width grid) h (:height grid)]
-             (cast-subcell-all! b tiles w h ox oy max-dist repairs-all)))))
+             (cast-subcell-all! b tiles w h (:cells (:doors grid)) (:open (:doors grid)) ox oy max-dist repairs-all)))))

@@ -3,7 +3,9 @@
   casting methods' namespaces (each tells its own steps: its `:words` and
   `:shapes`) and raycaster.explain: numbers and points in words, what a cell
   holds, and the roles of the top-down view's colours."
-  (:require [raycaster.grid :as grid]))
+  (:require [raycaster.door :as door]
+            [raycaster.exact :as exact]
+            [raycaster.grid :as grid]))
 
 (defn fmt
   "A number for the step text: up to 6 significant digits, tiny and huge
@@ -24,13 +26,59 @@
   [grid [x y]]
   (grid/solid? grid x y))
 
+(defn door-at
+  "The door in cell `[x y]` of `grid` as `{:x? (true for |) :f open
+  fraction}`, or nil when the cell holds none."
+  [grid [x y]]
+  (let [t (grid/tile grid x y)]
+    (when (and t (grid/door-code? t))
+      {:x? (== t grid/door-x-code) :f (door/open-fraction grid x y)})))
+
 (defn cell-words
-  "What cell `c` of `grid` is: \"off the map\", \"a wall\" or \"empty\"."
+  "What cell `c` of `grid` is: \"off the map\", \"a door ...\" (its leaf's
+  plane and open fraction), \"a wall\" or \"empty\"."
   [grid c]
-  (cond (not (and (>= (first c) 0) (< (first c) (:width grid))
-                  (>= (second c) 0) (< (second c) (:height grid)))) "off the map"
-        (solid-at? grid c) "a wall"
-        :else "empty"))
+  (let [d (door-at grid c)]
+    (cond (not (and (>= (first c) 0) (< (first c) (:width grid))
+                    (>= (second c) 0) (< (second c) (:height grid)))) "off the map"
+          d (str "a door " (if (:x? d) "|" "-") " (its leaf on " (if (:x? d) "x = " "y = ")
+                 (fmt (+ 0.5 (if (:x? d) (first c) (second c)))) ", open " (fmt (:f d)) ")")
+          (solid-at? grid c) "a wall"
+          :else "empty")))
+
+(defn leaf-words
+  "When cell `c` of `grid` is a door cell the walk enters, the sentence of
+  its leaf test for the ray (`:origin`, `:dir`) (the leaf's geometry,
+  raycaster.door; decided as the exact reference does, which the exact
+  walks follow): where the ray meets the leaf's plane and whether that is
+  on the leaf (s in [0, 1 - f)) or in the open part; nil for any other
+  cell."
+  [grid {:keys [origin dir]} [cx cy :as c]]
+  (when-let [{:keys [x? f]} (door-at grid c)]
+    (let [[ox oy] origin [dx dy] dir
+          da (if x? dx dy)]
+      (if (zero? da)
+        "tests its leaf: the ray runs along the leaf's plane and never meets it"
+        (let [t (/ (- (+ 0.5 (if x? cx cy)) (if x? ox oy)) da)
+              p [(+ ox (* dx t)) (+ oy (* dy t))]
+              s (- (if x? (second p) (first p)) (if x? cy cx))
+              hit (exact/leaf-t-exact ox oy dx dy cx cy (grid/tile grid cx cy) f)]
+          (cond
+            (< t 0) "tests its leaf: behind the ray (its plane is crossed before the start)"
+            hit (str "tests its leaf: meets its plane at " (pt p) ", s = " (fmt s)
+                     " in [0, " (fmt (door/leaf-end f)) "): hits the leaf")
+            :else (str "tests its leaf: meets its plane at " (pt p) ", s = " (fmt s)
+                       ", outside [0, " (fmt (door/leaf-end f)) "): passes the open part")))))))
+
+(defn leaf-line
+  "The top-down view's line of the leaf in cell `c` of `grid` (its covered
+  part, s in [0, 1 - f)), or nil for a cell without a door."
+  [grid [cx cy :as c]]
+  (when-let [{:keys [x? f]} (door-at grid c)]
+    (let [e (door/leaf-end f)]
+      {:from (if x? [(+ cx 0.5) cy] [cx (+ cy 0.5)])
+       :to (if x? [(+ cx 0.5) (+ cy e)] [(+ cx e) (+ cy 0.5)])
+       :rgb :end})))
 
 (def colours
   "The roles a step's shapes give as their `:rgb` (`(:parent colours)` is

@@ -115,7 +115,10 @@
    (opt nil "--angle DEG" "view direction, 0 = +x, 90 = +y (default 0)" :parse-fn a-number)])
 
 (def ^:private casting-specs
-  [(opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)])
+  [(opt nil "--max-distance D" "rays longer than D map units miss (default: none)" :parse-fn a-number)
+   (opt nil "--doors F" "every door's open fraction, 0 closed to 1 open (default 0)"
+        :parse-fn a-number
+        :validate [#(<= 0 % 1) #(str % " is not between 0 (closed) and 1 (open)")])])
 
 ;; The settings' options, made from the settings schema (raycaster.settings:
 ;; an entry's `:cli`)

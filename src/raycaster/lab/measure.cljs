@@ -167,7 +167,7 @@
              (cast/RayBuffer. (- b a) (sub (.-dir-x buf)) (sub (.-dir-y buf)) (sub (.-corr buf))
                               (sub (.-len buf)) (sub (.-dist buf)) (sub (.-hit-x buf)) (sub (.-hit-y buf))
                               (sub (.-cell-x buf)) (sub (.-cell-y buf)) (sub (.-tile buf))
-                              (sub (.-side buf)) (sub (.-steps buf))))))))
+                              (sub (.-side buf)) (sub (.-steps buf)) (sub (.-door-u buf))))))))
 
 (defn- view-caster
   "A function `(fn [v j])` casting part `j` of view `v` ({:grid :cam}) into

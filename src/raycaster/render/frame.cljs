@@ -44,7 +44,7 @@
   #js {:n (.-n rays)
        :dirX (.-dir-x rays) :dirY (.-dir-y rays) :corr (.-corr rays) :dist (.-dist rays)
        :hitX (.-hit-x rays) :hitY (.-hit-y rays) :cellX (.-cell-x rays) :cellY (.-cell-y rays)
-       :tile (.-tile rays) :side (.-side rays)
+       :tile (.-tile rays) :side (.-side rays) :doorU (.-door-u rays)
        :cn (if columns (.-n columns) 0)
        :cdirX (when columns (.-dir-x columns)) :cdirY (when columns (.-dir-y columns))
        :ccorr (when columns (.-corr columns))})
@@ -54,10 +54,11 @@
   when it had none), over its arrays: only the slots the view reads."
   [^js m]
   (let [rays (cast/RayBuffer. (.-n m) (.-dirX m) (.-dirY m) (.-corr m) nil (.-dist m)
-                              (.-hitX m) (.-hitY m) (.-cellX m) (.-cellY m) (.-tile m) (.-side m) nil)
+                              (.-hitX m) (.-hitY m) (.-cellX m) (.-cellY m) (.-tile m) (.-side m) nil
+                              (.-doorU m))
         cols (when (pos? (.-cn m))
                (cast/RayBuffer. (.-cn m) (.-cdirX m) (.-cdirY m) (.-ccorr m)
-                                nil nil nil nil nil nil nil nil nil))]
+                                nil nil nil nil nil nil nil nil nil nil))]
     [rays cols]))
 
 (def style-fields

@@ -133,7 +133,7 @@
   (let [w (.-width fb) h (.-height fb) x0 (.-x0 fb) fw (.-frame-width fb)
         n (.-n rays) dist (.-dist rays) tile (.-tile rays) side (.-side rays)
         hit-x (.-hit-x rays) hit-y (.-hit-y rays) cell-x (.-cell-x rays) cell-y (.-cell-y rays)
-        dir-x (.-dir-x rays) dir-y (.-dir-y rays)
+        dir-x (.-dir-x rays) dir-y (.-dir-y rays) door-u (.-door-u rays)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
         alpha (.-alpha fb) colour (.-colour fb) head (.-head fb) nxt (.-next fb)]
     (.fill head -1)
@@ -141,7 +141,10 @@
     (loop [x 0]
       (when (< x w)
         (let [r (js/Math.floor (/ (* (+ x0 x) n) fw))
-              t (aget tile r)]
+              t0 (aget tile r)
+              ;; a jamb hit carries a flag on its wall's code (raycaster.cast/jamb-flag)
+              jamb? (>= t0 cast/jamb-flag)
+              t (if jamb? (- t0 cast/jamb-flag) t0)]
           (if (and (>= t 0) (< t 128))
             (let [d (aget dist r)
                   ;; wall-span, inlined: no vector per column
@@ -158,9 +161,15 @@
               (aset alpha x a)
               (aset colour x (if (> a 0) (blend base a (* a frb) (* a fgg)) base))
               (when textured-walls?
-                (let [u (tex/face-u s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
-                                    (aget cell-x r) (aget cell-y r))]
-                  (aset texel x (+ (if (== 1 s) tex/dark-offset 0) (* t tex/texels)
+                ;; a door's leaf: the u its hit wrote (the texture moves with the
+                ;; leaf); a jamb: the jamb texture's slot
+                (let [door? (or (== t 124) (== t 45))
+                      u (if door?
+                          (tex/leaf-u (aget door-u r))
+                          (tex/face-u s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
+                                      (aget cell-x r) (aget cell-y r)))]
+                  (aset texel x (+ (if (== 1 s) tex/dark-offset 0)
+                                   (* (if jamb? tex/jamb-slot t) tex/texels)
                                    (* tex/size (js/Math.floor (* u tex/size)))))))
               ;; columns by their first uncovered row outward from the centre
               (when (< tp h)

@@ -17,6 +17,7 @@
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.cast.faces :as faces]
+            [raycaster.door :as door]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.state :as state]
@@ -36,7 +37,7 @@
                 ["hit-x" #(.-hit-x ^cast/RayBuffer %)] ["hit-y" #(.-hit-y ^cast/RayBuffer %)]
                 ["cell-x" #(.-cell-x ^cast/RayBuffer %)] ["cell-y" #(.-cell-y ^cast/RayBuffer %)]
                 ["tile" #(.-tile ^cast/RayBuffer %)] ["side" #(.-side ^cast/RayBuffer %)]
-                ["steps" #(.-steps ^cast/RayBuffer %)]]]
+                ["steps" #(.-steps ^cast/RayBuffer %)] ["door-u" #(.-door-u ^cast/RayBuffer %)]]]
     (first (for [i (range (.-n a))
                  [nm f] fields
                  :let [x (aget (f a) i) y (aget (f b) i)]
@@ -99,10 +100,37 @@
                                 (and (or (even? x) (even? y)) (< (r) p)) "4"
                                 :else "."))))))
 
+(defn- door-rooms
+  "A `w` x `h` map of rooms `k` cells apart from generator `r`: each wall
+  between two rooms has a door (`|` in a vertical wall, `-` in a
+  horizontal one, its jambs the wall either side), a gap or nothing, and
+  a few pillars."
+  [r w h k]
+  (text-of (for [y (range h)]
+             (apply str (for [x (range w)]
+                          (let [vx? (zero? (mod x k)) hy? (zero? (mod y k))
+                                mid (quot k 2)
+                                ;; one draw per wall segment, the same for its cells
+                                seg (fn [a b] (mod (+ (* 7 a) (* 13 b) (* 31 k)) 5))]
+                            (cond (or (= x 0) (= y 0) (= x (dec w)) (= y (dec h))) "#"
+                                  (and vx? hy?) "#"
+                                  (and vx? (= (mod y k) mid))
+                                  (case (seg (quot x k) (quot y k)) 0 "." 4 "#" "|")
+                                  (and hy? (= (mod x k) mid))
+                                  (case (seg (quot y k) (+ 100 (quot x k))) 0 "." 4 "#" "-")
+                                  (or vx? hy?) "#"
+                                  (< (r) 0.03) "2"
+                                  :else ".")))))))
+
 (defn- make-map
-  "A map of kind `kind` from generator `r`."
+  "A map of kind `kind` from generator `r` (door maps: each door at a
+  random open fraction, a third of them closed and a sixth open)."
   [r kind]
   (let [between (fn [lo hi] (+ lo (js/Math.floor (* (r) (- (inc hi) lo)))))]
+    (if (= kind :doors)
+      (door/with-open-fractions
+        (grid/parse (door-rooms r (between 8 40) (between 8 40) (between 3 7)) "doors")
+        (fn [_] (let [x (r)] (cond (< x 0.33) 0 (< x 0.5) 1 :else (r)))))
     (grid/parse
      (case kind
        :open (fam/random-map r (between 6 40) (between 6 40) 0.02 (< (r) 0.7))
@@ -112,7 +140,7 @@
        :corridor (let [text (fam/corridor-map (between 50 400))]
                    (if (< (r) 0.5) text (text-of (apply map str (str/split-lines text)))))
        :big (fam/random-map r (between 200 600) (between 150 500) (* 0.01 (r)) (< (r) 0.5)))
-     (name kind))))
+     (name kind)))))
 
 (defn- pose
   "A camera on `g` from generator `r`: an empty cell, a point in it or on
@@ -128,7 +156,7 @@
         a (let [x (r)] (if (< x 0.3) (* 45 (js/Math.floor (* 8 (r)))) (* 360 (r))))]
     {:pos [(+ cx (off)) (+ cy (off))] :angle a :fov (+ 20 (* 150 (r)))}))
 
-(def ^:private kinds [:open :room :maze :forest :corridor :big])
+(def ^:private kinds [:open :room :maze :forest :corridor :big :doors :doors])
 
 (def gen-frame
   "A frame to compare: a seed for the map and pose, a map kind, a column
@@ -241,3 +269,15 @@
     (is (not (str/includes? (ui/hud-text (state/set-method s :dda) {:fps 60 :ms 3 :cast-ms 0.1 :draw-ms 1 :error-px 0})
                             "walked"))
         "dda walks every ray and says nothing")))
+
+(deftest faces-walks-the-rays-that-meet-doors
+  ;; a door cell is no empty cell to the proof: a span whose triangle holds
+  ;; one is cut, so each ray through a door is walked ray by ray and the
+  ;; frame is dda's, leaves, open parts and jambs included
+  (let [g (grid/parse fam/door-map "doors")]
+    (doseq [f [0 0.3 0.5 1]
+            pos [[3.5 2.5] [9.5 6.5] [6.5 2.5] [3.5 4.5]]
+            angle [0 30 90 180 225 300]
+            proj camera/projections]
+      (is (nil? (same-frame (door/with-open-fractions g (constantly f)) {:pos pos :angle angle :fov 80} 640 proj))
+          (pr-str f pos angle proj)))))

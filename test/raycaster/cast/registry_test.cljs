@@ -96,7 +96,13 @@
       (is (= (range 1 (inc (count steps))) (map :k steps)) "steps numbered from 1")
       (when last-step
         (when (:hit? r)
-          (is (= (:point r) (:new-point last-step)) "the last step ends exactly at the hit")
+          (if (and (grid/door-code? (:tile r)) (not= :march (:id m)))
+            ;; a leaf lies inside its cell: the last step enters the door cell,
+            ;; the hit is on the leaf's plane beyond it
+            (is (= (+ 0.5 (if (== (:tile r) grid/door-x-code) (first (:cell r)) (second (:cell r))))
+                   (if (== (:tile r) grid/door-x-code) (first (:point r)) (second (:point r))))
+                "a leaf hit lies on the leaf's plane")
+            (is (= (:point r) (:new-point last-step)) "the last step ends exactly at the hit"))
           (is (= (:cell r) ((:after-cell m) last-step)) "and in its cell"))))))
 
 (deftest the-renderers-walk-carries-no-recorder
