@@ -444,6 +444,55 @@ check('render: --textures and --floor switch walls and floor between textures an
   assert.equal(row(pics.onF, 40), row(pics.onT, 40), 'the walls do not depend on the floor switch at the horizon');
 });
 
+// The door families' map (raycaster.families/door-map): `|` doors in cells
+// (6, 2) and (6, 6), leaves on x = 6.5; `-` doors in (3, 4) and (9, 4).
+const doorsMap = path.join(tmp, 'doors.txt');
+fs.writeFileSync(doorsMap, ['#############', '#.....#.....#', '#.....|.....#', '#.....#.....#',
+                            '###-#####-###', '#.....#.....#', '#.....|.....#', '#.....#.....#',
+                            '#############'].join('\n') + '\n');
+
+check('cast: a ray that ends on a door leaf reports the door\'s tile and the distance to the leaf', () => {
+  for (const method of ['dda', 'subcell', 'subcell-fixed', 'march', 'dda-f32', 'dda-fixed', 'faces']) {
+    const r = castJson(['--map', doorsMap, '--method', method, '--pos', '4.5,2.5', '--angle', '0', '--rays', '1']).rays[0];
+    checkRay(r, true);
+    assert.equal(r.tile, '|', method);
+    assert.deepEqual(r.cell, [6, 2], method);
+    assert.equal(r.side, 'x', method);
+    assert.ok(Math.abs(r.length - 2) <= 0.011, `${method}: length ${r.length}`);
+    // --doors 1: every door open, the ray goes on to the east room's wall
+    const o = castJson(['--map', doorsMap, '--method', method, '--pos', '4.5,2.5', '--angle', '0', '--rays', '1',
+                        '--doors', '1']).rays[0];
+    assert.equal(o.tile, '#', method);
+    assert.deepEqual(o.cell, [12, 2], method);
+  }
+  // a `-` door from the north, and the camera's whole fan
+  const d = castJson(['--map', doorsMap, '--pos', '3.25,2', '--angle', '90', '--rays', '1']).rays[0];
+  assert.deepEqual([d.tile, d.cell, d.side, d.length], ['-', [3, 4], 'y', 2.5]);
+  const fan = castJson(['--map', doorsMap, '--pos', '3.5,2.5', '--angle', '0', '--fov', '10', '--rays', '9']);
+  assert.ok(fan.rays.every((r) => r.tile === '|' && r.cell[0] === 6), 'the fan meets the closed leaf');
+});
+
+check('cast --doors F: half open, the leaf covers the north half of its cell; the open edge passes', () => {
+  const ndj = (doors, input) => ndjson(ok(['cast', '--map', doorsMap, '--doors', doors, '--rays-from', '-'], { input }));
+  const rays = '4.5 2.25 1 0\n4.5 2.75 1 0\n4.5 2.5 1 0\n8.5 2.25 -1 0\n';
+  const half = ndj('0.5', rays);
+  assert.deepEqual(half.map((r) => r.tile), ['|', '#', '#', '|'], 'the edge s = 0.5 itself passes');
+  assert.deepEqual(half.map((r) => r.length), [2, 7.5, 7.5, 2]);
+  assert.deepEqual(ndj('0', rays).map((r) => r.tile), ['|', '|', '|', '|']);
+  assert.deepEqual(ndj('1', rays).map((r) => r.tile), ['#', '#', '#', '#']);
+  assert.deepEqual(ndj('.25', rays).map((r) => r.tile), ['|', '#', '|', '|']);
+});
+
+check('render --doors: closed and open doors draw different pictures of the same size', () => {
+  const pic = (doors) => decodePng(cli(['render', '--map', doorsMap, '--pos', '3.5,2.5', '--angle', '0', '--doors', doors,
+                                        '--width', '96', '--height', '64', '--out', '-'], { binary: true }).stdout);
+  const closed = pic('0'), open = pic('1');
+  assert.equal(closed.width, 96);
+  assert.equal(open.width, 96);
+  assert.notDeepEqual(Buffer.from(closed.data), Buffer.from(open.data));
+  assert.deepEqual(Buffer.from(pic('0').data), Buffer.from(closed.data), 'deterministic');
+});
+
 check('--help prints usage and exits 0', () => {
   for (const cmd of ['cast', 'render']) {
     const out = ok([cmd, '--help']);
@@ -490,6 +539,11 @@ const badCases = [
   [['cast', '--map', courtyard, '--projection', 'bogus'], /--projection: unknown projection "bogus"/],
   [['cast', '--map', courtyard, '--step', '0'], /--step/],
   [['cast', '--map', courtyard, '--max-distance', '-1'], /--max-distance/],
+  [['cast', '--map', courtyard, '--doors', '1.5'], /^cast: --doors: 1.5 is not between 0 \(closed\) and 1 \(open\)$/],
+  [['cast', '--map', courtyard, '--doors', '-0.25'], /^cast: --doors: -0.25 is not between 0/],
+  [['cast', '--map', courtyard, '--doors', 'ajar'], /^cast: --doors: expected a number, got "ajar"$/],
+  [['cast', '--map', courtyard, '--doors', 'NaN'], /^cast: --doors: expected a number/],
+  [['render', '--map', courtyard, '--doors', '2', '--out', path.join(tmp, 'x.png')], /^render: --doors: 2 is not between 0/],
   [['cast', '--map', courtyard, '--rays', '4', '--rays', '5'], /--rays: given twice/],
   [['cast', '--map', courtyard, '--rays-from', badRays], new RegExp(`${badRays.replace(/[.\\/]/g, '\\$&')}:5: expected 4 numbers`)],
   [['cast', '--map', courtyard, '--rays-from', '-', { input: '3.5 2.5 1 0\n3.5 2.5 0 0\n' }], /<stdin>:2: direction \[0, 0\] is zero/],

@@ -262,7 +262,7 @@
 (defn- door-leaf
   "A random door of grid `g`: `{:cell [cx cy] :x? (true for |)}`."
   [r g]
-  (let [cells (grid/door-cells g) k (js/Math.floor (* (r) (.-length cells)))
+  (let [^js cells (grid/door-cells g) k (js/Math.floor (* (r) (.-length cells)))
         idx (aget cells k) w (:width g) cx (mod idx w) cy (quot idx w)]
     {:cell [cx cy] :x? (== (grid/tile g cx cy) grid/door-x-code)}))
 

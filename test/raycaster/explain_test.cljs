@@ -6,6 +6,9 @@
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.cast.march :as march]
+            [raycaster.cast.registry :as registry]
+            [raycaster.door :as door]
+            [raycaster.grid :as grid]
             [raycaster.explain :as explain]
             [raycaster.families :as fam]
             [raycaster.state :as state]
@@ -115,3 +118,19 @@
         (let [w (explain/walk (:grid case) case {:method :subcell :step 0.01} (cast/step-buffer 4096))]
           (is (not= [(:hit? (:result w)) (:cell (:result w))] [(:hit? (:exact w)) (:cell (:exact w))]))
           (is (some? (explain/parting-step w)) (pr-str case)))))))
+
+(deftest the-step-that-enters-a-door-cell-tests-its-leaf
+  ;; the door families' map: the `|` door in cell (6, 2), its leaf on x = 6.5
+  (let [g (grid/parse fam/door-map "doors")]
+    (doseq [method [:dda :dda-fixed :faces :subcell-fixed]
+            [f verdict] [[0 "hits the leaf"] [0.5 "hits the leaf"] [1 "passes the open part"]]]
+      (let [w (walk (door/with-open-fractions g (constantly f)) [4.5 2.25] [1 0] method)
+            ;; the step entering (6, 2): the second from (4, 2)
+            text (explain/step-text w 2)]
+        (testing (str (name method) " " f)
+          (is (str/includes? text "a door | (its leaf on x = 6.5") text)
+          (is (str/includes? text (str "tests its leaf: meets its plane at (6.5, 2.25), s = 0.25")) text)
+          (is (str/includes? text verdict) text)
+          (is (some #(= [6.5 2] (:from %)) (:lines ((:shapes (registry/method method)) w (explain/step w 2)
+                                                     (explain/step-context w))))
+              "the top-down view draws the leaf the step tests"))))))

@@ -2,9 +2,10 @@
   "Fuzzing the casting methods: generated maps and rays of the awkward
   families (axis-aligned and -0.0, exact and one-ulp-off diagonals through
   lattice corners, origins on grid lines, corners and map edges, subnormal
-  and huge components, long corridors, diagonal staircases, random rooms),
+  and huge components, long corridors, diagonal staircases, random rooms,
+  rooms with doors at any open fraction),
   every result checked for termination (steps within the walk's bound),
-  finiteness and a wall at the hit, and rays checked against the exact
+  finiteness and a wall or a door at the hit, and rays checked against the exact
   reference (raycaster.exact) with each method's corner convention.
   `npm run fuzz -- --rays N --seed S [--check-every K]`; `run` is the
   function the small CI run in raycaster.fuzz-test calls."
@@ -12,6 +13,7 @@
   (:require [clojure.string :as str]
             [raycaster.cast :as cast]
             [raycaster.cast.registry :as registry]
+            [raycaster.door :as door]
             [raycaster.exact :as exact]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]))
@@ -126,6 +128,26 @@
   (let [m (pick r [1 1 (pow2 (int-between r -1070 1020)) 1e-310 1e300])]
     [(* dx m) (* dy m)]))
 
+(defn- with-doors
+  "Map text `text` with doors put in from generator `r`: an empty cell
+  between walls north and south and open west and east becomes `|` (its
+  leaf across the passage), one between walls west and east `-`, each
+  half the time."
+  [r text]
+  (let [rows (vec (str/split-lines text)) h (count rows) w (count (first rows))
+        at (fn [x y] (if (and (>= x 0) (< x w) (>= y 0) (< y h)) (nth (nth rows y) x) \#))
+        wall? (fn [x y] (not (#{\. \@} (at x y))))]
+    (str/join "\n"
+              (for [y (range h)]
+                (apply str (for [x (range w)]
+                             (let [c (at x y)]
+                               (cond (not= c \.) c
+                                     (and (wall? x (dec y)) (wall? x (inc y))
+                                          (not (wall? (dec x) y)) (not (wall? (inc x) y)) (< (r) 0.5)) "|"
+                                     (and (wall? (dec x) y) (wall? (inc x) y)
+                                          (not (wall? x (dec y))) (not (wall? x (inc y))) (< (r) 0.5)) "-"
+                                     :else c))))))))
+
 (defn- family-cases
   "`k` cases of family `fam-name` drawn with generator `r`: each
   `{:grid g :origin o :dir d}`, sharing one generated map."
@@ -211,6 +233,26 @@
                {:grid g :origin (on-lines r (empty-cell r g))
                 :dir (let [a (* 2 js/Math.PI (r))]
                        (pick r [[(js/Math.cos a) (js/Math.sin a)] [1 0] [0 -1] [1 1] [-1 1]]))})))
+      "doors"
+      ;; rooms with doors across their passages, each at its own open
+      ;; fraction (closed, open, half, or any); origins in door cells a third
+      ;; of the time, on a leaf's plane or edge some of those
+      (let [g0 (grid/parse (with-empty-cell
+                             (with-doors r (fam/random-map r (int-between r 4 40) (int-between r 4 40)
+                                                           (between r 0.3 0.6) (< (r) 0.8))))
+                           fam-name)
+            g (door/with-open-fractions g0 (fn [_] (pick r [0 1 0.5 0.25 (r)])))
+            ^js doors (grid/door-cells g) w (:width g)]
+        (vec (for [_ (range k)]
+               (let [[cx cy] (if (and (pos? (.-length doors)) (< (r) 0.35))
+                               (let [i (aget doors (js/Math.floor (* (r) (.-length doors))))] [(mod i w) (quot i w)])
+                               (empty-cell r g))
+                     o (pick r [[(+ cx (r)) (+ cy (r))] [(+ cx 0.5) (+ cy (r))] [(+ cx (r)) (+ cy 0.5)]
+                                (on-lines r [cx cy]) [(+ cx 0.5) (+ cy 0.5)]])]
+                 {:grid g :origin o
+                  :dir (pick r [(let [a (* 2 js/Math.PI (r))] [(js/Math.cos a) (js/Math.sin a)])
+                                [1 0] [0 -1] [neg-zero 1] [(* (sign r) (ulp-off r 1)) (* (sign r) (ulp-off r 1))]
+                                (scaled r [(sign r) (* (sign r) (pick r [0.5 0.25 2 1e-17]))])])}))))
       "random"
       (let [g (room)]
         (vec (for [_ (range k)]
@@ -221,7 +263,7 @@
 (def family-names
   "The fuzz families, with their share of the rays."
   [["axis" 12] ["diagonal" 14] ["slope" 10] ["edge-origin" 12] ["extreme" 14]
-   ["corridor" 3] ["staircase" 10] ["thin" 8] ["random" 17]])
+   ["corridor" 3] ["staircase" 10] ["thin" 8] ["random" 17] ["doors" 12]])
 
 ;; --- checks --------------------------------------------------------------------
 

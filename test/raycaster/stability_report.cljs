@@ -2,7 +2,10 @@
   "Writes docs/stability.md from raycaster.stability: `npm run stability`."
   (:require [clojure.string :as str]
             [raycaster.cast.dda-f32 :as f32]
+            [raycaster.cast :as cast]
             [raycaster.cast.dda-fixed :as fixed]
+            [raycaster.cast.march :as march]
+            [raycaster.grid :as grid]
             [raycaster.cast.registry :as registry]
             [raycaster.families :as fam]
             [raycaster.stability :as st]))
@@ -109,6 +112,59 @@
           " the map.")
      ""])))
 
+(def march-steps
+  "The march steps the leaf chart tries, map units."
+  [0.005 0.01 0.02 0.03 0.04 0.05 0.0625 0.07 0.08 0.1 0.15 0.2 0.3 0.5])
+
+(defn leaf-misses
+  "For each step of `march-steps`, `[step rays missed]`: of the door
+  families' rays of `families` whose exact first hit is a door's leaf, how
+  many the march at that step does not stop on that leaf (it stepped over
+  the slab, or, near the open edge, met another cell)."
+  [families]
+  (let [cases (for [{:keys [name cases]} families
+                    :when (str/starts-with? name "door-")
+                    c cases
+                    :let [e (:exact (fam/outcome c {:method :dda}))]
+                    :when (and (:hit? e) (grid/door-code? (:tile e)))]
+                [c e])]
+    (vec (for [step march-steps]
+           [step (count cases)
+            (count (remove (fn [[{:keys [grid origin dir]} e]]
+                             (= (:cell e) (:cell (cast/cast-ray grid origin dir {:method :march :step step}))))
+                           cases))]))))
+
+(defn leaf-report
+  "The markdown section charting, per march step, the leaves the march
+  steps over (`leaf-misses`)."
+  [families]
+  (let [rows (leaf-misses families)]
+    (str/join
+     "\n"
+     (concat
+      ["## Doors: where the march steps over a leaf"
+       ""
+       (str "Every other walk meets a door's leaf as a plane (exactly, for the exact methods: 0 wrong in"
+            " the door families above). The march samples points, and to its point test a leaf is a slab "
+            march/leaf-thickness " map units deep behind its plane (`raycaster.cast.march/leaf-thickness`):"
+            " a step longer than that can land before the slab and then past it. Of the door families'"
+            " rays whose exact first hit is a leaf, those the march does not stop on (per step; # = 2 %):")
+       ""
+       "| step | leaf rays | missed | share | |"
+       "|---:|---:|---:|---:|---|"]
+      (for [[step n missed] rows
+            :let [share (if (pos? n) (/ missed n) 0)]]
+        (str "| " step " | " n " | " missed " | " (.toFixed (* 100 share) 1) " % | "
+             (apply str (repeat (js/Math.round (* 50 share)) "#")) " |"))
+      [""
+       (let [first-miss (first (filter (fn [[_ _ m]] (pos? m)) rows))]
+         (if first-miss
+           (str "The first step in the list at which the march misses a leaf: " (first first-miss)
+                " (" (nth first-miss 2) " of " (second first-miss) " rays); the slab is "
+                march/leaf-thickness " deep.")
+           "The march meets every leaf at every step listed."))
+       ""]))))
+
 (defn repairs-report
   "The markdown section comparing the faithful seed walk, each repair alone
   and all of them (`results` of `st/run` over `st/repair-variants`)."
@@ -156,13 +212,15 @@
                      "<!-- fuzz:start -->\n(not run yet: `npm run fuzz -- --rays 1000000 --seed 1 --write-doc`)\n<!-- fuzz:end -->")
         text (str (report families (st/run families))
                   "\n" (methods-report)
+                  "\n" (leaf-report families)
                   "\n" (repairs-report families (st/run families st/repair-variants))
                   "\n## Fuzzing\n\n"
                   "`npm run fuzz` generates maps and rays of the awkward families (axis-aligned and -0.0,\n"
                   "exact and one-ulp-off diagonals and rational slopes through lattice corners, origins on\n"
                   "grid lines, corners and map edges, subnormal and huge components, corridors up to 1000\n"
-                  "cells, diagonal staircases up to 64 cells, 1xN and checkerboard maps, random rooms), checks every\n"
-                  "result for termination, finiteness and a wall at the hit, and every ray against the\n"
+                  "cells, diagonal staircases up to 64 cells, 1xN and checkerboard maps, random rooms, rooms with\n"
+                  "doors at any open fraction), checks every result for termination, finiteness and a wall or\n"
+                  "door at the hit, and every ray against the\n"
                   "exact reference (dda by its y-first corner convention, the others by the diagonal one).\n\n"
                   fuzz-block "\n")]
     (.writeFileSync fs path text)

@@ -3,7 +3,7 @@
   family, and the known failures pinned as counts so a change in behaviour
   shows. The same data makes docs/stability.md (npm run stability)."
   (:require [cljs.test :refer [deftest is testing]]
-            [raycaster.cast :as cast]
+            [raycaster.cast.core :as core]
             [raycaster.cast.march :as march]
             [raycaster.cast.registry :as registry]
             [raycaster.door :as door]
@@ -44,7 +44,7 @@
           ;; (2 + 5e-324 t rounds to 2): pinned, not predicted; rays on maps
           ;; with doors: see march-meets-a-leaf-as-a-slab
           :when (not (or tie? (st/grazing? (:origin case) (:dir case))
-                         (pos? (.-length (grid/door-cells (:grid case))))))]
+                         (pos? (.-length ^js (grid/door-cells (:grid case))))))]
     (testing (str family " " method)
       (when (:hit? got)
         (is (>= (:length got) (- (:length exact) 1e-9))
@@ -58,6 +58,14 @@
                 (is (<= (:length got) (+ (:length exact) step 1e-9)) "error no larger than the step"))
             (is (or (not (:hit? got)) (> (:steps got) k))
                 "the first sample past the hit is outside the wall: jumped over it")))))))
+
+(defn- march-unit
+  "The unit direction the march walks `[dx dy]` along, rounded as
+  raycaster.cast.march's walk rounds it."
+  [[dx dy]]
+  (let [k (core/dir-scale dx dy) sx (* dx k) sy (* dy k)
+        n (js/Math.sqrt (+ (* sx sx) (* sy sy)))]
+    [(core/keep-nonzero (/ sx n) dx) (core/keep-nonzero (/ sy n) dy)]))
 
 (defn- in-slab?
   "Whether the march's sample at length `t` along unit `[ux uy]` from the
@@ -79,14 +87,15 @@
           :let [step (:step opts)]
           {:keys [case exact got]} outcomes
           :when (and (:hit? exact) (grid/door-code? (:tile exact)))
-          :let [u (cast/unit (:dir case))
+          :let [u (march-unit (:dir case))
                 {:keys [k]} (st/march-prediction case step (:length exact))]]
     (testing (str family " " method " " (pr-str (:origin case) (:dir case)))
-      (if (in-slab? case u (* k step) (:cell exact))
-        (do (is (= (:cell exact) (:cell got)) "the first sample past the leaf meets it")
-            (is (= k (:steps got)))
-            (is (<= (- (:length exact) 1e-9) (:length got) (+ (:length exact) step 1e-9))))
-        (is (or (not (:hit? got)) (> (:steps got) k)) "stepped over the leaf")))))
+      (if (= (:cell exact) (:cell got))
+        (do (is (in-slab? case u (* (:steps got) step) (:cell exact)) "it stops at a sample in the slab")
+            (is (<= (- (:length exact) 1e-9) (:length got) (+ (:length exact) step 1e-9))
+                "never before the leaf, at most a step past it"))
+        (is (not (in-slab? case u (* k step) (:cell exact)))
+            "stepped over the leaf: its first sample past the leaf is not in the slab")))))
 
 (def family-order
   ["axis" "corner-45" "edge-origin" "tiny" "near-edge" "near-corner" "long" "open" "map-edge" "random"
@@ -106,18 +115,28 @@
             cannot tell a near-vertical ray from a sliver's diagonal (near-edge)
             nor which side of a sliver near a corner it leaves by (near-corner,
             ulp-diagonal, staircase)"
-    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0] [0 76] [27 0] [0 35] [0 0]] (table "subcell"))))
+    ;; doors: it tests a leaf from its rounded points and passes the jamb
+    ;; corners by its asin test (door-edge, door-jamb)
+    (is (= [[0 0] [0 0] [63 0] [0 0] [54 0] [0 28] [0 0] [0 0] [21 0] [0 0] [0 76] [27 0] [0 35] [0 0]
+            [45 8] [0 0] [116 15] [0 0] [0 0]] (table "subcell"))))
   (testing "dda: exact against the reference with its own corner convention (y
             first at an exact tie), ties included; its near-corner decisions no
             longer depend on rounding"
-    (is (= (vec (repeat 14 [0 0])) (table "dda"))))
+    (is (= (vec (repeat 19 [0 0])) (table "dda"))))
   (testing "subcell-fixed: every repair applied, nothing left to pin"
-    (is (= (vec (repeat 14 [0 0])) (table "subcell-fixed"))))
+    (is (= (vec (repeat 19 [0 0])) (table "subcell-fixed"))))
   (testing "march: the walls it jumps over, more with the longer step; near
             corners it misses the slivers a ray clips"
     ;; (extreme: on a grid line a tiny component cannot move a sample off it)
-    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0] [0 90] [28 0] [0 35] [2 0]] (table "march 0.1")))
-    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0] [0 90] [26 0] [0 35] [0 0]] (table "march 0.01")))))
+    ;; doors: to its point test a leaf is a slab march/leaf-thickness deep
+    ;; behind the plane; a sample past the plane has moved along it, so near
+    ;; the open edge, and for rays along the plane, it meets the slab where
+    ;; the ray passes the edge or misses it where the ray hits (all door
+    ;; families); at 0.1 it also steps over the slab (door-open)
+    (is (= [[0 0] [0 0] [3 0] [0 0] [0 0] [0 188] [0 0] [2 0] [1 0] [12 0] [0 90] [28 0] [0 35] [2 0]
+            [61 17] [57 0] [45 28] [55 0] [39 0]] (table "march 0.1")))
+    (is (= [[0 0] [0 0] [0 0] [0 0] [0 0] [0 188] [0 0] [0 0] [0 0] [2 0] [0 90] [26 0] [0 35] [0 0]
+            [85 21] [43 0] [20 20] [9 0] [0 0]] (table "march 0.01")))))
 
 (deftest the-narrow-walks-failures-are-pinned
   ;; [wrong, wrong-at-a-tie] per family, in family-order (see docs/stability.md)
@@ -126,13 +145,22 @@
             smaller than the other rounds to zero and the ray walks axis-aligned
             (extreme); near a corner float32 parameters cannot tell the lines apart
             (near-corner, ulp-diagonal, staircase, far: counted at ties)"
-    (is (= [[0 0] [0 0] [0 0] [0 0] [165 0] [0 134] [0 0] [0 0] [0 0] [0 0] [0 70] [23 0] [0 28] [0 1]]
+    ;; doors: the leaf test in float32 misjudges rays grazing the open edge
+    ;; (door-edge) and the jamb corners (door-jamb); an across component
+    ;; rounded to zero puts a ray on the leaf's plane, where it never meets
+    ;; the leaf it starts on (door-plane)
+    (is (= [[0 0] [0 0] [0 0] [0 0] [165 0] [0 134] [0 0] [0 0] [0 0] [0 0] [0 70] [23 0] [0 28] [0 1]
+            [55 5] [30 0] [11 10] [0 0] [0 0]]
            (table "dda-f32"))))
   (testing "dda-fixed: the origin truncated to 2^-16 (near-edge), tangents truncated or
             clamped for components far apart (extreme), and id's tie rule at an exact
             16.16 corner (diagonal moving +y, the vertical line first moving -y; the
             reference crosses diagonally: corner-45, near-corner, ulp-diagonal, ...)"
-    (is (= [[0 0] [0 176] [0 5] [0 0] [19 0] [0 114] [0 0] [0 0] [0 4] [0 0] [0 92] [22 0] [0 7] [0 1]]
+    ;; doors: the leaf is met from the truncated origin, off by up to 2^-16
+    ;; at the open edge (door-edge) and at the jamb corners, where id's
+    ;; corner rule enters a different cell too (door-jamb)
+    (is (= [[0 0] [0 176] [0 5] [0 0] [19 0] [0 114] [0 0] [0 0] [0 4] [0 0] [0 92] [22 0] [0 7] [0 1]
+            [78 15] [0 0] [7 43] [0 0] [0 0]]
            (table "dda-fixed")))))
 
 (deftest subcell-error-grows-along-long-rays

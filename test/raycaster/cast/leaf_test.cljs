@@ -29,7 +29,10 @@
 (def ^:private dash (.charCodeAt "-" 0))
 (def ^:private hash-code (.charCodeAt "#" 0))
 
-(defn- exact-of [g o d] (exact/cast-exact g o d {:corner :y-first}))
+(defn- exact-of
+  "The exact reference's cast, by method `id`'s corner convention."
+  [id g o d]
+  (exact/cast-exact g o d (fam/exact-options id)))
 
 (defn- opts-of [id] {:method id :step 0.01})
 
@@ -69,19 +72,20 @@
           [o d] [[[4.5 edge] [1 0]] [[8.5 edge] [-1 0]]
                  ;; oblique, exact: through (6.5, edge) from two cells before
                  [[4.5 (- edge 0.5)] [1 0.25]] [[8.5 (+ edge 0.5)] [-1 -0.25]]]]
-    (let [e (exact-of g o d)]
-      (testing (str "f " f " " (pr-str o d))
-        (is (not= [6 2] (:cell e)) "the reference: the ray passes the open edge")
-        (doseq [{:keys [id expect]} registry/methods
-                :when (= :exact (:cells expect))]
-          (is (= (:cell e) (:cell (cast/cast-ray g o d (opts-of id)))) (name id))))))
+    (testing (str "f " f " " (pr-str o d))
+      (is (not= [6 2] (:cell (exact-of :dda g o d))) "the reference: the ray passes the open edge")
+      (doseq [{:keys [id expect]} registry/methods
+              :when (= :exact (:cells expect))]
+        (is (= (:cell (exact-of id g o d)) (:cell (cast/cast-ray g o d (opts-of id)))) (name id)))))
+  ;; the closed end (6.5, 2) lies on the north jamb's face: reached along
+  ;; the row y = 2 or from inside the door cell
   (doseq [{:keys [id expect]} registry/methods
           :when (= :exact (:cells expect))
-          [o d] [[[4.5 2] [1 0]] [[4.5 1.5] [1 0.25]]]]
+          [o d] [[[4.5 2] [1 0]] [[6.25 2.5] [1 -2]] [[6.75 2.5] [-1 -2]]]]
     (testing (str (name id) " the closed end " (pr-str o d))
       (let [r (cast/cast-ray (at 0.5) o d (opts-of id))]
         (is (= [6 2] (:cell r)) "s = 0 is the leaf's")
-        (is (= (:cell (exact-of (at 0.5) o d)) (:cell r)))))))
+        (is (= (:cell (exact-of id (at 0.5) o d)) (:cell r)))))))
 
 (deftest rays-along-the-leafs-plane
   ;; a ray in the plane never meets the leaf (it has no thickness): it runs
@@ -132,10 +136,10 @@
           :let [g (at f)]
           p [[6 2] [7 2] [6 3] [7 3] [6.5 2] [6.5 3]]
           d [[1 0.5] [1 -0.5] [-1 0.5] [-1 -0.5] [1 0.25] [-1 -0.125]]
-          :let [o [(- (first p) (first d)) (- (second p) (second d))]
-                e (exact-of g o d)]
+          :let [o [(- (first p) (first d)) (- (second p) (second d))]]
           {:keys [id expect]} registry/methods
-          :when (= :exact (:cells expect))]
+          :when (= :exact (:cells expect))
+          :let [e (exact-of id g o d)]]
     (is (= [(:hit? e) (:cell e) (:tile e)]
            (let [r (cast/cast-ray g o d (opts-of id))] [(:hit? r) (:cell r) (:tile r)]))
         (str (name id) " f " f " " (pr-str o d)))))
