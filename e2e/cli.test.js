@@ -484,13 +484,17 @@ check('cast --doors F: half open, the leaf covers the north half of its cell; th
 });
 
 check('render --doors: closed and open doors draw different pictures of the same size', () => {
-  const pic = (doors) => decodePng(cli(['render', '--map', doorsMap, '--pos', '3.5,2.5', '--angle', '0', '--doors', doors,
-                                        '--width', '96', '--height', '64', '--out', '-'], { binary: true }).stdout);
+  const pic = (doors) => {
+    const r = cli(['render', '--map', doorsMap, '--pos', '3.5,2.5', '--angle', '0', '--doors', doors,
+                   '--width', '96', '--height', '64', '--out', '-'], { binary: true });
+    assert.equal(r.status, 0, r.stderr);
+    decodePng(r.stdout);
+    return PNG.sync.read(r.stdout);
+  };
   const closed = pic('0'), open = pic('1');
-  assert.equal(closed.width, 96);
-  assert.equal(open.width, 96);
-  assert.notDeepEqual(Buffer.from(closed.data), Buffer.from(open.data));
-  assert.deepEqual(Buffer.from(pic('0').data), Buffer.from(closed.data), 'deterministic');
+  assert.deepEqual([closed.width, closed.height, open.width, open.height], [96, 64, 96, 64]);
+  assert.ok(!closed.data.equals(open.data), 'an open door shows the room behind it');
+  assert.ok(pic('0').data.equals(closed.data), 'deterministic');
 });
 
 check('--help prints usage and exits 0', () => {

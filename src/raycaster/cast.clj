@@ -276,59 +276,94 @@
            (aset (.-door-u ~bt) ~i (+ (if x?# (- hy# ~cy) (- hx# ~cx)) ~f))
            (hit! ~b ~i l# hx# hy# ~cx ~cy ~tile (if x?# 0 1) ~n))))))
 
-(defmacro enter-cell!
-  "The cell test of every grid walk, for a cond's test position: true when
-  the ray ends in cell (cx, cy) (index `idx` = cy w + cx, on the map), its
-  result written into slot `i` of `b`; false when it walks on. An empty
-  cell: false. A door cell: the leaf test (`leaf-t` in `mode` from o along
-  d; `dc` `dop` the doors, see `open-at`), its hit written by `leaf-hit!`
-  (length l0 + t norm, `n` steps), else false (the ray passes the open
-  part; a leaf beyond `max-dist` is a miss there). A wall: `wall-form`, evaluated with `tsym` bound to the wall's
-  tile code, plus `jamb-flag` when the cell the ray was in before,
-  index `prev` (-1: none), is a door cell; true."
-  [{:keys [b i tiles dc dop idx prev cx cy ox oy dx dy norm l0 n mode max-dist]} [tsym] wall-form]
-  `(let [idx# ~idx tile# (aget ~tiles idx#)]
-     (cond
-       (zero? tile#) false
-       (door-tile? tile#)
-       (let [f# (open-at ~dc ~dop idx#)
-             t# (leaf-t tile# ~cx ~cy ~ox ~oy ~dx ~dy f# ~mode)]
-         (if (< t# 0)
-           false
-           (do (leaf-hit! ~b ~i tile# ~cx ~cy ~ox ~oy ~dx ~dy t# ~norm ~(or l0 0) f# ~n ~max-dist) true)))
-       :else
-       (let [prev# ~prev
-             ~tsym (if (and (>= prev# 0) (let [p# (aget ~tiles prev#)] (door-tile? p#)))
-                     (+ tile# ~jamb) tile#)]
-         ~wall-form
-         true))))
+(def ^:private leaf-fns
+  "The leaf test function of each mode (raycaster.cast.core, each made
+  by `defleaf-hit` from `leaf-t` and `leaf-hit!`)."
+  {:exact 'raycaster.cast.core/leaf-hit-exact!
+   :float 'raycaster.cast.core/leaf-hit-float!
+   :f32 'raycaster.cast.core/leaf-hit-f32!})
 
-(defmacro enter-sample!
-  "The march's sample test, for a cond's test position: true when the
-  sample (x, y) at length `t` in cell (cx, cy) (index `idx`, on the map)
-  ends the ray, its result written into slot `i` of `b`. An empty cell:
-  false. A door cell: the sample meets the leaf when `leaf-sample?` (a slab
-  `thickness` deep behind the leaf's plane along the unit direction (dx,
-  dy)): a hit at the sample, the door's cell and tile, side x for `|`, y
-  for `-`, `door-u` the texture's u at the sample; else false. A wall:
-  `wall-form` with `tsym` bound to its tile code, flagged as a jamb when
-  the previous sample's cell `prev` (-1: none) is a door cell; true."
-  [{:keys [b i tiles dc dop idx prev cx cy x y dx dy t n thickness]} [tsym] wall-form]
-  (let [bt (with-meta b {:tag 'raycaster.cast/RayBuffer})]
-    `(let [idx# ~idx tile# (aget ~tiles idx#)]
-       (cond
-         (zero? tile#) false
-         (door-tile? tile#)
-         (let [f# (open-at ~dc ~dop idx#)]
-           (if (leaf-sample? tile# ~cx ~cy ~x ~y ~dx ~dy f# ~thickness)
-             (let [x?# (== tile# 124)]
-               (aset (.-door-u ~bt) ~i (+ (if x?# (- ~y ~cy) (- ~x ~cx)) f#))
-               (hit! ~b ~i ~t ~x ~y ~cx ~cy tile# (if x?# 0 1) ~n)
-               true)
-             false))
-         :else
-         (let [prev# ~prev
-               ~tsym (if (and (>= prev# 0) (let [p# (aget ~tiles prev#)] (door-tile? p#)))
-                       (+ tile# ~jamb) tile#)]
-           ~wall-form
-           true)))))
+(defmacro defleaf-hit
+  "Defines `name`, the leaf test of door cells for `mode` (see `leaf-t`):
+  `(name b i tile idx cx cy ox oy dx dy norm l0 n max-dist dc dop)` tests
+  the leaf of door tile `tile` in cell (cx, cy) (index idx) for the ray o +
+  t d, and when the ray meets it writes the hit (`leaf-hit!`) and returns
+  true; else false (the ray passes the open part). A function, called only
+  on entering a door cell, so the walks' loops stay plain expressions."
+  [name mode]
+  `(defn ~(with-meta name {:tag 'boolean})
+     [b# i# tile# idx# cx# cy# ox# oy# dx# dy# norm# l0# n# max-dist# dc# dop#]
+     (let [f# (open-at dc# dop# idx#)
+           t# (leaf-t tile# cx# cy# ox# oy# dx# dy# f# ~mode)]
+       (if (< t# 0)
+         false
+         (do (leaf-hit! b# i# tile# cx# cy# ox# oy# dx# dy# t# norm# l0# f# n# max-dist#) true)))))
+
+(defmacro cell-ends?
+  "The cell test of every grid walk, for a cond's (or if's) test: true
+  when the ray ends in cell (cx, cy) (index `idx` = cy w + cx, on the map
+  of `tiles`). An empty cell: false. A wall: true (its clause's body,
+  `cell-hit!`, writes the hit). A door cell: the leaf test of `mode` (see
+  `leaf-t`; `dc` `dop` the doors, see `open-at`) from o along d, which
+  writes a leaf hit itself (length l0 + t norm, `n` steps; beyond
+  `max-dist` a miss there) and is true, else false: the ray passes the
+  open part and walks on. Plain boolean expressions (no closure, nothing
+  allocated): the leaf test is a call made only on entering a door cell."
+  [{:keys [b i tiles dc dop idx cx cy ox oy dx dy norm l0 n mode max-dist]}]
+  (assert (and (symbol? b) (symbol? i)) "cell-ends?: b and i must be symbols")
+  ;; if, not and / or: a call among their operands would make them bind a
+  ;; local, a closure in a test's position
+  `(if (zero? (aget ~tiles ~idx))
+     false
+     (if (door-tile? (aget ~tiles ~idx))
+       (~(leaf-fns mode) ~b ~i (aget ~tiles ~idx) ~idx ~cx ~cy ~ox ~oy ~dx ~dy ~norm ~(or l0 0)
+        ~n ~max-dist ~dc ~dop)
+       true)))
+
+(defmacro cell-hit!
+  "The body of the clause whose test is `cell-ends?`: for a wall,
+  `wall-form` evaluated with `tsym` bound to the wall's tile code plus
+  `jamb-flag` when the cell the ray was in before (index `prev`, -1: none)
+  is a door cell (the face is the door's jamb); for a door, nothing (its
+  leaf's hit is written)."
+  [{:keys [tiles idx prev]} [tsym] wall-form]
+  `(when-not (door-tile? (aget ~tiles ~idx))
+     (let [prev# ~prev
+           ~tsym (if (and (>= prev# 0) (door-tile? (aget ~tiles prev#)))
+                   (+ (aget ~tiles ~idx) ~jamb)
+                   (aget ~tiles ~idx))]
+       ~wall-form)))
+
+(defmacro defleaf-sample
+  "Defines `name`, the march's leaf test of a sample in a door cell:
+  `(name b i tile idx cx cy x y dx dy t n thickness dc dop)` is true, the
+  hit written at the sample (the door's cell and tile, side x for `|`, y
+  for `-`, `door-u` the texture's u there), when the sample (x, y) at
+  length t meets the leaf as `leaf-sample?` sees it (a slab `thickness`
+  deep behind the plane along the unit direction (dx, dy)); else false."
+  [name]
+  (let [b (with-meta 'b {:tag 'raycaster.cast/RayBuffer})]
+    `(defn ~(with-meta name {:tag 'boolean})
+       [~b ~'i ~'tile ~'idx ~'cx ~'cy ~'x ~'y ~'dx ~'dy ~'t ~'n ~'thickness ~'dc ~'dop]
+       (let [~'f (open-at ~'dc ~'dop ~'idx)]
+         (if (leaf-sample? ~'tile ~'cx ~'cy ~'x ~'y ~'dx ~'dy ~'f ~'thickness)
+           (let [~'x? (== ~'tile 124)]
+             (aset (.-door-u ~b) ~'i (+ (if ~'x? (- ~'y ~'cy) (- ~'x ~'cx)) ~'f))
+             (hit! ~'b ~'i ~'t ~'x ~'y ~'cx ~'cy ~'tile (if ~'x? 0 1) ~'n)
+             true)
+           false)))))
+
+(defmacro sample-ends?
+  "The march's sample test, for a cond's test: true when the sample (x, y)
+  at length `t` in cell (cx, cy) (index `idx`, on the map) ends the ray.
+  An empty cell: false. A wall: true (the clause's body, `cell-hit!` with
+  the previous sample's cell as `prev`, writes the hit). A door cell: the
+  call raycaster.cast.core/leaf-sample-hit! (`defleaf-sample`), which
+  writes a hit on the leaf and is true, else false."
+  [{:keys [b i tiles dc dop idx cx cy x y dx dy t n thickness]}]
+  `(if (zero? (aget ~tiles ~idx))
+     false
+     (if (door-tile? (aget ~tiles ~idx))
+       (raycaster.cast.core/leaf-sample-hit! ~b ~i (aget ~tiles ~idx) ~idx ~cx ~cy ~x ~y ~dx ~dy ~t ~n
+                                             ~thickness ~dc ~dop)
+       true)))

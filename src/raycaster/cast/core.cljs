@@ -6,7 +6,7 @@
   namespace only reads and writes their fields."
   (:require [raycaster.door :as door]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :as m :refer [hit! miss! step-stride]]))
+  (:require-macros [raycaster.cast :as m :refer [hit! miss! step-stride defleaf-hit defleaf-sample]]))
 
 (def ^:const side-x 0)    ; crossed a vertical grid line x = k
 (def ^:const side-y 1)    ; crossed a horizontal grid line y = k
@@ -14,8 +14,17 @@
 
 (def jamb
   "The flag a RayBuffer's `tile` slot adds to a wall's code hit from inside
-  a door cell (raycaster/cast.clj's `enter-cell!`)."
+  a door cell (raycaster/cast.clj's `cell-hit!`)."
   (m/jamb-flag))
+
+;; --- doors: the leaf tests the walks call on entering a door cell ----------------
+;; (raycaster/cast.clj: `cell-ends?` and `sample-ends?` call them; the leaf's
+;; geometry is `leaf-t`, `leaf-sample?` and `leaf-hit!` there)
+
+(defleaf-hit leaf-hit-exact! :exact)
+(defleaf-hit leaf-hit-float! :float)
+(defleaf-hit leaf-hit-f32! :f32)
+(defleaf-sample leaf-sample-hit!)
 
 (def stride
   "Doubles per recorded step in a StepBuffer's `data` (defined once, in

@@ -5,7 +5,7 @@
                                                    exact-into!]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours along]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk enter-cell!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk cell-ends? cell-hit!]]))
 
 (defn budget
   "The most cells a DDA ray visits on a `w` x `h` map (its loop bound)."
@@ -60,11 +60,13 @@
         (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
           (miss! b i 0 ox oy 0)
           ;; a start in a wall: a hit at 0; in a door cell: its leaf ahead, else on
-          (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+          (if (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                            :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
+                            :mode :exact :max-dist max-dist})
+              (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
                             :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
                             :mode :exact :max-dist max-dist}
-                           [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
-            nil
+                [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
             (loop [cx cx0, cy cy0, lx lx0, ly ly0, tx tx0, ty ty0, steps 1]
               (let [vertical (cond (< tx (* ty safe)) true
                                    (< ty (* tx safe)) false
@@ -93,13 +95,15 @@
                     (miss! b i l (+ ox (* dx t)) ly steps))
 
                   ;; a wall, or a door cell whose leaf the ray meets
-                  (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                  (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                                :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
+                                :norm norm :n steps :mode :exact :max-dist max-dist})
+                  (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
                                 :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
                                 :norm norm :n steps :mode :exact :max-dist max-dist}
-                               [tl] (if vertical
+                    [tl] (if vertical
                                       (hit! b i l lx (+ oy (* dy t)) ncx ncy tl side-x steps)
                                       (hit! b i l (+ ox (* dx t)) ly ncx ncy tl side-y steps)))
-                  nil
 
                   (>= steps budget)
                   (miss! b i l (+ ox (* dx t)) (+ oy (* dy t)) steps)

@@ -13,7 +13,7 @@
   docs/stability.md say what follows."
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk enter-cell!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! defwalk cell-ends? cell-hit!]]))
 
 (def max-side
   "The largest map width or height `:dda-f32` accepts, in cells: 2^24, the
@@ -52,11 +52,13 @@
         budget (+ w h 4)] ; raycaster.cast.dda/budget, inline
     (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
       (miss! b i 0 ox oy 0)
-      (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+      (if (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                        :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
+                        :mode :f32 :max-dist max-dist})
+          (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
                         :cx cx0 :cy cy0 :ox ox :oy oy :dx dx :dy dy :norm norm :n 0
                         :mode :f32 :max-dist max-dist}
-                       [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
-        nil
+            [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
         (loop [cx cx0, cy cy0, lx lx0, ly ly0, tx tx0, ty ty0, steps 1]
           (let [vertical (< tx ty)
                 ncx (if vertical (+ cx sx) cx)
@@ -77,11 +79,13 @@
               (not (and (>= ncx 0) (< ncx w) (>= ncy 0) (< ncy h)))
               (miss! b i l px py steps)
 
-              (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+              (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                            :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
+                            :norm norm :n steps :mode :f32 :max-dist max-dist})
+              (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
                             :prev (+ (* cy w) cx) :cx ncx :cy ncy :ox ox :oy oy :dx dx :dy dy
                             :norm norm :n steps :mode :f32 :max-dist max-dist}
-                           [tl] (hit! b i l px py ncx ncy tl (if vertical side-x side-y) steps))
-              nil
+                [tl] (hit! b i l px py ncx ncy tl (if vertical side-x side-y) steps))
 
               (>= steps budget)
               (miss! b i l px py steps)

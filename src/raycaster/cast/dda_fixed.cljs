@@ -34,7 +34,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y side-none]]
             [raycaster.cast.dda :as dda]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours]])
-  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! limit-miss! defwalk enter-cell!]]))
+  (:require-macros [raycaster.cast :refer [grid-walk-fns hit! miss! limit-miss! defwalk cell-ends? cell-hit!]]))
 
 (def ^:const one
   "1.0 in 16.16 fixed point."
@@ -101,16 +101,18 @@
             ox' (/ vx one) oy' (/ vy one)
             ;; a door's leaf is met in doubles from the fixed-point origin along the
             ;; direction (Wolfenstein 3D stepped half an intercept; the leaf test is
-            ;; the one every walk makes, raycaster/cast.clj's enter-cell!)
+            ;; the one every walk makes, raycaster/cast.clj's cell-ends?)
             gnorm (js/Math.hypot gx gy)
             budget (+ w h 4)]
         (if (not (and (>= cx0 0) (< cx0 w) (>= cy0 0) (< cy0 h)))
           (miss! b i 0 ox oy 0)
-          (if (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+          (if (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
+                            :cx cx0 :cy cy0 :ox ox' :oy oy' :dx gx :dy gy :norm gnorm :n 0
+                            :mode :float :max-dist max-dist})
+              (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy0 w) cx0) :prev -1
                             :cx cx0 :cy cy0 :ox ox' :oy oy' :dx gx :dy gy :norm gnorm :n 0
                             :mode :float :max-dist max-dist}
-                           [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
-            nil
+                [t] (hit! b i 0 ox oy cx0 cy0 t side-none 0))
             ;; vert?: the last entry was at a vertical line (id starts at vertcheck)
             (loop [xtile xt0, ytile yt0, xi xi0, yi yi0, vert? true, pcx cx0, pcy cy0, steps 1]
               (let [yrow (bit-shift-right yi 16)
@@ -137,11 +139,13 @@
                   (not (and (>= ncx 0) (< ncx w) (>= ncy 0) (< ncy h)))
                   (miss! b i l px py steps)
 
-                  (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                  (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
+                                :prev (+ (* pcy w) pcx) :cx ncx :cy ncy :ox ox' :oy oy' :dx gx :dy gy
+                                :norm gnorm :n steps :mode :float :max-dist max-dist})
+                  (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* ncy w) ncx)
                                 :prev (+ (* pcy w) pcx) :cx ncx :cy ncy :ox ox' :oy oy' :dx gx :dy gy
                                 :norm gnorm :n steps :mode :float :max-dist max-dist}
-                               [tl] (hit! b i l px py ncx ncy tl (if horiz-first side-y side-x) steps))
-                  nil
+                    [tl] (hit! b i l px py ncx ncy tl (if horiz-first side-y side-x) steps))
 
                   (>= steps budget)
                   (miss! b i l px py steps)

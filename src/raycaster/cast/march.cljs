@@ -4,7 +4,7 @@
   (:require [raycaster.cast.core :as core :refer [side-x side-y dir-scale keep-nonzero]]
             [raycaster.cast.words :as words :refer [fmt pt cell-str cell-words colours solid-at?]]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk enter-sample!]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk sample-ends? cell-hit!]]))
 
 (def march-budget
   "The most samples one march request may take, rays x samples per ray
@@ -98,11 +98,13 @@
           (miss! b i t x y k)
 
           ;; a wall, or a door cell whose leaf (a slab to this point test) holds the sample
-          (enter-sample! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
+          (sample-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
+                          :prev (if (and (>= pcx 0) (< pcx w) (>= pcy 0) (< pcy h)) (+ (* pcy w) pcx) -1)
+                          :cx cx :cy cy :x x :y y :dx dx :dy dy :t t :n k :thickness leaf-thickness})
+          (cell-hit! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
                           :prev (if (and (>= pcx 0) (< pcx w) (>= pcy 0) (< pcy h)) (+ (* pcy w) pcx) -1)
                           :cx cx :cy cy :x x :y y :dx dx :dy dy :t t :n k :thickness leaf-thickness}
-                         [tl]
-                         (hit! b i t x y cx cy tl
+            [tl] (hit! b i t x y cx cy tl
                                (cond (== cy pcy) side-x
                                      (== cx pcx) side-y
                                      ;; both changed within one step: the later crossing
@@ -111,7 +113,6 @@
                                         (/ (- (if (> dy 0) cy (+ cy 1)) oy) dy)) side-x
                                      :else side-y)
                                k))
-          nil
 
           :else (recur (inc k) cx cy))))))
 

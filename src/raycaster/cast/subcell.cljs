@@ -9,7 +9,7 @@
             [raycaster.cast.words :as words :refer [fmt pt cell-str deg cell-words colours]]
             [raycaster.cell :as cell]
             [raycaster.exact :as exact])
-  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk enter-cell!]]))
+  (:require-macros [raycaster.cast :refer [hit! miss! limit-miss! defwalk cell-ends? cell-hit!]]))
 
 (defn budget
   "The most sub-cell steps a ray may take on a `w` x `h` map: a faithful walk
@@ -109,15 +109,14 @@
               ;; a wall, or a door cell whose leaf the ray meets: tested from the
               ;; origin (the repaired points) or from the point reached (the seed's)
               (if origin?
-                (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx) :prev pidx
-                              :cx cx :cy cy :ox ox :oy oy :dx dx :dy dy :norm norm :n steps
-                              :mode :exact :max-dist max-dist}
-                             [tl] (hit! b i l px py cx cy tl side steps))
-                (enter-cell! {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx) :prev pidx
-                              :cx cx :cy cy :ox px :oy py :dx ux :dy uy :norm 1 :l0 l :n steps
-                              :mode :exact :max-dist max-dist}
-                             [tl] (hit! b i l px py cx cy tl side steps)))
-              nil
+                (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
+                             :cx cx :cy cy :ox ox :oy oy :dx dx :dy dy :norm norm :n steps
+                             :mode :exact :max-dist max-dist})
+                (cell-ends? {:b b :i i :tiles tiles :dc dc :dop dop :idx (+ (* cy w) cx)
+                             :cx cx :cy cy :ox px :oy py :dx ux :dy uy :norm 1 :l0 l :n steps
+                             :mode :exact :max-dist max-dist}))
+              (cell-hit! {:tiles tiles :idx (+ (* cy w) cx) :prev pidx}
+                [tl] (hit! b i l px py cx cy tl side steps))
 
               (>= steps budget)
               (miss! b i (if origin? l (js/Math.hypot ex ey)) px py steps)
