@@ -127,12 +127,14 @@
                     c cases
                     :let [e (:exact (fam/outcome c {:method :dda}))]
                     :when (and (:hit? e) (grid/door-code? (:tile e)))]
-                [c e])]
+                [name c e])
+        missed (fn [step cs]
+                 (count (remove (fn [[_ {:keys [grid origin dir]} e]]
+                                  (= (:cell e) (:cell (cast/cast-ray grid origin dir {:method :march :step step}))))
+                                cs)))
+        through (filter #(= "door-open" (first %)) cases)]
     (vec (for [step march-steps]
-           [step (count cases)
-            (count (remove (fn [[{:keys [grid origin dir]} e]]
-                             (= (:cell e) (:cell (cast/cast-ray grid origin dir {:method :march :step step}))))
-                           cases))]))))
+           [step (count cases) (missed step cases) (count through) (missed step through)]))))
 
 (defn leaf-report
   "The markdown section charting, per march step, the leaves the march
@@ -150,19 +152,24 @@
             " a step longer than that can land before the slab and then past it. Of the door families'"
             " rays whose exact first hit is a leaf, those the march does not stop on (per step; # = 2 %):")
        ""
-       "| step | leaf rays | missed | share | |"
-       "|---:|---:|---:|---:|---|"]
-      (for [[step n missed] rows
-            :let [share (if (pos? n) (/ missed n) 0)]]
+       "| step | leaf rays | missed | share | | door-open's leaf rays | missed | share |"
+       "|---:|---:|---:|---:|---|---:|---:|---:|"]
+      (for [[step n missed n2 missed2] rows
+            :let [share (if (pos? n) (/ missed n) 0) share2 (if (pos? n2) (/ missed2 n2) 0)]]
         (str "| " step " | " n " | " missed " | " (.toFixed (* 100 share) 1) " % | "
-             (apply str (repeat (js/Math.round (* 50 share)) "#")) " |"))
+             (apply str (repeat (js/Math.round (* 50 share)) "#")) " | " n2 " | " missed2 " | "
+             (.toFixed (* 100 share2) 1) " % |"))
       [""
-       (let [first-miss (first (filter (fn [[_ _ m]] (pos? m)) rows))]
-         (if first-miss
-           (str "The first step in the list at which the march misses a leaf: " (first first-miss)
-                " (" (nth first-miss 2) " of " (second first-miss) " rays); the slab is "
-                march/leaf-thickness " deep.")
-           "The march meets every leaf at every step listed."))
+       (let [first-miss (first (filter (fn [[_ _ _ _ m]] (pos? m)) rows))]
+         (str "The door-open family's rays cross the leaf away from its edges, so a miss there is"
+              " the march stepping over the slab: "
+              (if first-miss
+                (str "the first step listed at which it does is " (first first-miss) " (" (nth first-miss 4)
+                     " of " (nth first-miss 3) " rays); the slab is " march/leaf-thickness " deep.")
+                "it never does at the steps listed.")
+              " The other families' rays graze the open edge, run along the plane, pass the jamb"
+              " corners or start in the door cell: there a sample past the plane may also have moved"
+              " along it across the leaf's edge, so they count misses at every step."))
        ""]))))
 
 (defn repairs-report

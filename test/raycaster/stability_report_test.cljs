@@ -26,3 +26,17 @@
   (let [text (report/methods-report)]
     (doseq [id registry/ids]
       (is (str/includes? text (name id)) (name id)))))
+
+(deftest the-leaf-chart-has-a-row-per-march-step
+  (let [fams (filterv #(str/starts-with? (:name %) "door-") (fam/families 40))
+        text (report/leaf-report fams)
+        lines (str/split-lines text)
+        rows (report/leaf-misses fams)]
+    (is (= "## Doors: where the march steps over a leaf" (first lines)))
+    (is (= (count report/march-steps) (count rows)))
+    (doseq [s report/march-steps]
+      (is (some #(str/starts-with? % (str "| " s " | ")) lines) (str "a row for step " s)))
+    (doseq [[step n missed n2 missed2] rows]
+      (is (<= 0 missed n) (str step))
+      (is (<= 0 missed2 n2) (str step)))
+    (is (<= (nth (first rows) 2) (nth (peek rows) 2)) "a coarse step misses at least what a fine one does")))
