@@ -134,9 +134,9 @@
   "The position k (in raycaster.grid/door-cells) of the door the player at
   `pos` facing `angle` degrees can use, or nil: the door of the cell they
   stand in, else of the first cell that is not empty along the view's
-  centre ray (walked by raycaster.cast/cast-ray's DDA on `grid` with every
-  door closed, so an opening or closing door is found as a closed one
-  would be, no further than the reach and a cell), when its leaf is within
+  centre ray (the cells the DDA walk enters, from its recorded steps, no
+  further than the reach and a cell: a door is found whether the ray
+  would meet its leaf or pass its open part), when its leaf is within
   `(:reach timing)`."
   [grid [x y :as pos] angle]
   (let [reach (:reach timing)
@@ -147,10 +147,23 @@
         cx (js/Math.floor x) cy (js/Math.floor y)]
     (if (and (grid/in-bounds? grid cx cy) (grid/door-code? (grid/tile grid cx cy)))
       (grid/door-index grid cx cy)
-      (let [r (cast/cast-ray (update grid :doors dissoc :open) pos (player/heading angle)
-                             {:method :dda :max-distance (inc reach)})]
-        (when (:hit? r)
-          (let [[hx hy] (:cell r)] (in-reach hx hy)))))))
+      ;; the cells the DDA walk enters, in order (its recorded steps: the
+      ;; walk the renderer runs), up to the first that is not empty
+      (let [[dx dy] (player/heading angle)
+            b (cast/ray-buffer 1)
+            cap (+ 4 (* 2 (js/Math.ceil (inc reach))))
+            rec (cast/step-buffer cap)]
+        (aset (.-dir-x b) 0 dx)
+        (aset (.-dir-y b) 0 dy)
+        (aset (.-corr b) 0 1)
+        (cast/cast-traced! b 0 grid x y :dda 0.01 (inc reach) rec)
+        (loop [k 1]
+          (when (<= k (min cap (cast/step-count rec)))
+            (let [[nx ny] (:next-cell (cast/read-step rec :dda k))
+                  t (grid/tile grid nx ny)]
+              (cond (nil? t) nil
+                    (zero? t) (recur (inc k))
+                    :else (in-reach nx ny)))))))))
 
 (defn use-door
   "`world` after the player at `pos` facing `angle` degrees uses what they
