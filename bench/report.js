@@ -487,7 +487,7 @@ function markdown(r) {
       `drawn through the frame plan on the main thread, at pos ${t.pose.pos.join(', ')}, angle ${t.pose.angle}°, ` +
       `FOV ${t.pose.fov}°: ${t.things_in_view} things and ${t.doors_in_view} doors in view, against the same view ` +
       'of the map with its things and doors replaced by empty cells (`raycaster.bench/things-cost`; ' +
-      'doors are drawn as walls by the walks of this commit). Alternating rounds; the ratio is the median of ' +
+      'the doors closed: their leaves drawn). Alternating rounds; the ratio is the median of ' +
       'the rounds\' ratios.', '',
       table(['frame', 'ms (median)', 'min–max'],
             [['bare', ms(t.bare_ms.median), `${ms(t.bare_ms.min)}–${ms(t.bare_ms.max)}`],

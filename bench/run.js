@@ -266,7 +266,7 @@ async function measure() {
 async function thingsStage(call) {
   log(`stage 6/${STAGES} (c): things and doors: halls at 1920x1080 textured, against the map without them ...`);
   const r = await call('things_cost', 1920, 1080, CFG.thingsSamples, CFG.thingsMinMs);
-  log(`  ${r.things_in_view} things and ${r.doors_in_view} doors in view (doors drawn as walls by today's walks): ` +
+  log(`  ${r.things_in_view} things and ${r.doors_in_view} doors in view (closed: their leaves drawn): ` +
       `${r.things_ms.median.toFixed(2)} ms against ${r.bare_ms.median.toFixed(2)} ms bare, ratio ${r.ratio.toFixed(3)} ` +
       `(rounds ${Math.min(...r.ratios).toFixed(3)}-${Math.max(...r.ratios).toFixed(3)}; target <= ${r.target}: ` +
       `${r.ratio <= r.target ? 'met' : 'MISSED'}); against the doors alone (${r.doors_ms.median.toFixed(2)} ms): ` +

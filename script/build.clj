@@ -47,10 +47,28 @@
 
 (def compiled (atom #{}))
 
+(defn- forget-stale-maps!
+  "Deletes the compiled raycaster.maps of a build into `output-dir` when a
+  built-in map (resources/maps/*.txt) is newer than it: the namespace
+  inlines the maps' text at compile time (raycaster/maps.clj), and the
+  compiler only looks at the source's own time, so a new or edited map
+  would otherwise stay out of an incremental build."
+  [output-dir]
+  (let [js (io/file output-dir "raycaster" "maps.js")
+        newest (->> (.listFiles (io/file "resources" "maps"))
+                    (filter #(str/ends-with? (.getName ^java.io.File %) ".txt"))
+                    (map #(.lastModified ^java.io.File %))
+                    (reduce max 0))]
+    (when (and (.exists js) (> newest (.lastModified js)))
+      (doseq [f (.listFiles (io/file output-dir "raycaster"))
+              :when (str/starts-with? (.getName ^java.io.File f) "maps.")]
+        (io/delete-file f true)))))
+
 (doseq [build *command-line-args*]
   (let [opts (edn/read-string (slurp (str "build/" build ".edn")))
         t0 (System/nanoTime)
-        fresh? (not (.exists (io/file (:output-dir opts))))]
+        fresh? (not (.exists (io/file (:output-dir opts))))
+        _ (forget-stale-maps! (:output-dir opts))]
     (binding [*out* *err*] (println (str "build " build ": compiling ...")))
     (api/build (-> opts
                    (assoc :warning-handlers [warning-handler])

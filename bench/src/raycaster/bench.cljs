@@ -303,7 +303,7 @@
   frame of each, the ratio of each round (things and doors / bare) and
   their median, the same against the doors-only map, the things drawn
   (`:things-in-view`, raycaster.render.sprites/prepare!'s count) and the
-  door cells the view's rays end in (drawn as walls by today's walks)."
+  door cells whose leaves the view's rays end on."
   [w h samples min-ms]
   (let [text (maps/text "halls")
         g (grid/parse text "halls")
@@ -458,7 +458,8 @@
   RayBuffer, copied into slot `i` of js-buffer `jb`."
   [^js jb i tiles w h ox oy gx gy max-dist]
   (let [^cast/RayBuffer r (cast/ray-buffer 1)]
-    (core/exact-into! r 0 tiles w h ox oy gx gy max-dist :y-first)
+    ;; the variants know no doors: every door closed (no open fractions)
+    (core/exact-into! r 0 tiles w h (js/Int32Array. 0) nil ox oy gx gy max-dist :y-first)
     (aset (.-len jb) i (aget (.-len r) 0)) (aset (.-hitX jb) i (aget (.-hit-x r) 0))
     (aset (.-hitY jb) i (aget (.-hit-y r) 0)) (aset (.-cellX jb) i (aget (.-cell-x r) 0))
     (aset (.-cellY jb) i (aget (.-cell-y r) 0)) (aset (.-tile jb) i (aget (.-tile r) 0))
