@@ -59,14 +59,20 @@
 
 (defn- make-views []
   (let [r (fam/rng pose-seed)
-        grids (conj (mapv (fn [[n t]] (grid/parse t n)) maps/builtin)
+        ;; maps with doors are left out: the plain-JS walks the bench
+        ;; compares with know no doors, and the doors' cost has a stage of
+        ;; its own (raycaster.bench/things-cost)
+        grids (conj (into [] (comp (map (fn [[n t]] (grid/parse t n)))
+                                   (filter #(zero? (.-length (grid/door-cells %)))))
+                          maps/builtin)
                     (grid/parse (fam/random-map (fam/rng map-seed) 32 32 0.2 true) "random-32"))]
     (vec (for [g grids, _ (range poses-per-scene)]
            {:grid g :cam (random-pose r g)}))))
 
 (def views
-  "The bench's fixed scenes (a delay): every built-in map and a random
-  32x32 one, `poses-per-scene` seeded poses each, as `{:grid :cam}`."
+  "The bench's fixed scenes (a delay): every built-in map without doors
+  and a random 32x32 one, `poses-per-scene` seeded poses each, as
+  `{:grid :cam}`."
   (delay (make-views)))
 
 (defn view-summary
