@@ -9,6 +9,7 @@
 // WebDriver BiDi, has no heap API: there the byte count alone bounds what
 // the page held). The fragments are generated here, not stored.
 'use strict';
+const { openTab } = require('./tabs');
 const zlib = require('zlib');
 
 // raycaster.grid/max-text-bytes: a byte-order mark and 4096 rows of 4096
@@ -40,13 +41,7 @@ function repeatedRows(width, rows, rowsPerSegment) {
 async function hostileLinkChecks({ browser, url, check, frames, state, assert, log }) {
   // what the checks print goes with their engine's lines (e2e/page.test.js)
   const console = { log: log || globalThis.console.log };
-  const open = async () => {
-    const page = await browser.newPage();
-    await page.setViewport({ width: 1280, height: 800 });
-    await page.goto(`${url}#scale=100`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
-    return page;
-  };
+  const open = () => openTab(browser, url, { width: 1280, height: 800 }, 'scale=100');
 
   /** Heap in use after a garbage collection, MB, or null where the engine
    *  has no way to ask (Firefox over WebDriver BiDi). */

@@ -5,6 +5,7 @@
 // link), bounded messages, the minimap on a map that scrolls, big maps
 // whose work is cut into tasks. Each check opens its own tab.
 'use strict';
+const { openTab, waitState } = require('./tabs');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
@@ -52,15 +53,7 @@ function mapFile(name, text) {
 
 async function productChecks({ browser, url, check, frames, state, sleep, assert, log, workOf }) {
   const console = { log };
-  const open = async (viewport, fragment = '') => {
-    const page = await browser.newPage();
-    await page.setViewport(viewport);
-    await page.goto(`${url}#${fragment}`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
-    return page;
-  };
-  const waitState = (page, pred, arg, ms = 30000) =>
-    page.waitForFunction(pred, { timeout: ms, polling: 50 }, arg);
+  const open = (viewport, fragment = '') => openTab(browser, url, viewport, fragment);
 
   // --- layout -----------------------------------------------------------------
   for (const size of SIZES) {

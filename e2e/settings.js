@@ -3,6 +3,7 @@
 // its control, travels in the link both ways, and changes the picture, on
 // the main thread and through the drawing workers alike.
 'use strict';
+const { openTab } = require('./tabs');
 
 /** The mean colour of the view's middle row band (where fogged walls are). */
 const middle = (page) => page.evaluate(() => {
@@ -19,13 +20,7 @@ const middle = (page) => page.evaluate(() => {
 });
 
 async function settingsChecks({ browser, url, check, assert }) {
-  const open = async (fragment) => {
-    const page = await browser.newPage();
-    await page.setViewport({ width: 800, height: 600, deviceScaleFactor: 1 });
-    await page.goto(`${url}#${fragment}`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
-    return page;
-  };
+  const open = (fragment) => openTab(browser, url, { width: 800, height: 600, deviceScaleFactor: 1 }, fragment);
   // flat walls, so that the fog's share of each wall column is all that differs
   const view = 'map=courtyard&pos=3.5,2.5&angle=0&fov=66&scale=100&textures=0&floor=flat';
   for (const threads of ['1', '2']) {

@@ -4,6 +4,7 @@
 // workers draw the built-in halls' things exactly as the main thread does.
 // Each check opens its own tab.
 'use strict';
+const { openTab } = require('./tabs');
 const fs = require('fs');
 const path = require('path');
 const zlib = require('zlib');
@@ -20,13 +21,7 @@ const OPEN = BEHIND.replace('#.@.#..l.#', '#.@....l.#');
 const noThings = (text) => text.replace(/[a-z]/g, '.');
 
 async function thingsChecks({ browser, url, check, frames, state, assert }) {
-  const open = async (fragment) => {
-    const page = await browser.newPage();
-    await page.setViewport({ width: 800, height: 600, deviceScaleFactor: 1 });
-    await page.goto(`${url}#${fragment}`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
-    return page;
-  };
+  const open = (fragment) => openTab(browser, url, { width: 800, height: 600, deviceScaleFactor: 1 }, fragment);
   /** Sets `page`'s fragment to `f` and resolves once two frames drawn after
    *  the page took it (and, given `text`, holds that map: a link's map is
    *  decoded off the frame) are on the canvas at `threads` threads (a frame

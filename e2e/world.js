@@ -4,17 +4,10 @@
 // the editor placing a door and a thing, which the map text and a link
 // keep. Each check opens its own tab.
 'use strict';
+const { openTab, waitState } = require('./tabs');
 
 async function worldChecks({ browser, url, check, frames, state, assert }) {
-  const open = async (viewport, fragment = '') => {
-    const page = await browser.newPage();
-    await page.setViewport(viewport);
-    await page.goto(`${url}#${fragment}`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 2);
-    return page;
-  };
-  const waitState = (page, pred, arg, ms = 30000) =>
-    page.waitForFunction(pred, { timeout: ms, polling: 50 }, arg);
+  const open = (viewport, fragment = '') => openTab(browser, url, viewport, fragment);
   const doorAt = (s, x, y) => s.doors.findIndex((d) => d.x === x && d.y === y);
 
   await check('doors: facing a door of halls, E opens it (its fraction reaches 1), W walks through it into the next room, ' +
