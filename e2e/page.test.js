@@ -1,14 +1,16 @@
 // End-to-end checks of the page in headless Chromium and headless Firefox
 // (puppeteer-core; TEST_BROWSERS=chromium or firefox runs one engine), the
-// whole list in each engine, the two engines side by side (E2E_SERIAL=1:
-// one after the other); each engine's lines are printed when it is done.
+// whole list in each engine, split into E2E_SHARDS shards (one per four
+// cores unless set), each a browser of its own; every shard of both engines
+// side by side (E2E_SERIAL=1: one after the other); a shard's lines are
+// printed when it is done.
 // Builds nothing: run `node script/build.js app` first (npm test does).
 // Serves resources/public on a free port (E2E_PAGE_DIR=<dir> serves another
 // copy of a built page: cljs.main's app build and shadow-cljs's :app build
 // both write resources/public/js/main.js), drives the page, prints one line per
 // check and a machine-readable last line:
 //   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> explain_fps=<f>
-// a line per engine.
+// a line per engine (its shards added up).
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output;
 // E2E_ONLY=<regexp> runs only the checks whose names match.
 //
@@ -209,7 +211,7 @@ const workOf = (s, k) => (s.workCounts && s.workCounts[k]) || { max: 0, total: 0
 
 /** Every check in `engine`; `log` prints a line. Resolves to {failed, line}: the
  *  failure count and the engine's E2E line. */
-async function runEngine(engine, log) {
+async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
   const server = await serve(PAGE_DIR, 0);
   const url = `http://127.0.0.1:${server.address().port}/`;
   const browser = await launch(engine);
@@ -218,12 +220,15 @@ async function runEngine(engine, log) {
   const results = [];
   const metrics = {};
   let page;
+  let seen = 0; // the checks this engine runs, counted in the order of the list
   const check = async (name, fn, timeoutMs = CHECK_TIMEOUT_MS) => {
     if (ONLY && !ONLY.test(name)) return;
     if (engine === 'firefox' && FIREFOX_SKIPS.some((p) => name.startsWith(p))) {
-      log(`  skip ${name} (Firefox's stated subset: engine-independent logic, run in Chromium)`);
+      if (shard === 0) log(`  skip ${name} (Firefox's stated subset: engine-independent logic, run in Chromium)`);
       return;
     }
+    // every shard walks the whole list and runs every `shards`-th check
+    if (seen++ % shards !== shard) return;
     const t0 = Date.now();
     let timer;
     try {
@@ -1240,37 +1245,50 @@ async function runEngine(engine, log) {
     await browser.close().catch(() => {});
     server.close();
   }
-  const failed = results.filter((r) => !r.ok).length;
-  log(`E2E engine=${engine} ran=${results.length} passed=${results.length - failed} failed=${failed}` +
-      ` fps=${(metrics.fps ?? NaN).toFixed(1)} explain_fps=${(metrics.explainFps ?? NaN).toFixed(1)}`);
-  return failed;
+  return { ran: results.length, failed: results.filter((r) => !r.ok).length, metrics };
 }
 
-/** Runs every engine's checks, side by side unless E2E_SERIAL is set (the
- *  checks assert no durations, so a shared machine changes nothing but the
- *  time), each engine's lines printed together once it is done. */
+/** Runs every engine's checks in E2E_SHARDS shards (one per four cores
+ *  unless set), each
+ *  shard a browser of its own running every shards-th check of the list,
+ *  all side by side unless E2E_SERIAL is set (the checks assert no
+ *  durations and each sets up the page it needs, so a shared machine and
+ *  the split change nothing but the time). A shard's lines are printed
+ *  together once it is done; then one E2E line per engine. */
 async function main() {
   for (const f of ['index.html', 'js/main.js']) {
     if (!fs.existsSync(path.join(PAGE_DIR, f))) throw new Error(`no ${f} in ${PAGE_DIR} (E2E_PAGE_DIR): build the page first`);
   }
-  const one = async (engine) => {
+  // one shard per four cores: the two engines' page checks alone keep two
+  // cores busy (measured here: 1.9 of 2 cores; two shards each took longer)
+  const shards = Math.max(1, Math.floor(Number(process.env.E2E_SHARDS || os.cpus().length / 4)) || 1);
+  const one = async (engine, shard) => {
     const lines = [];
     const t0 = Date.now();
-    let failed;
-    try { failed = await runEngine(engine, (l) => lines.push(l)); } catch (e) {
+    let r;
+    try { r = await runEngine(engine, (l) => lines.push(l), { shard, shards }); } catch (e) {
       lines.push(`e2e (${engine}): ${e && e.stack || e}`);
-      lines.push(`E2E engine=${engine} ran=0 passed=0 failed=1`);
-      failed = 1;
+      r = { ran: 0, failed: 1, metrics: {} };
     }
-    lines.splice(1, 0, `  (${engine}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+    lines.splice(1, 0, `  (${engine}${shards > 1 ? `, shard ${shard + 1} of ${shards}` : ''}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
     console.log(lines.join('\n'));
-    return failed;
+    return { engine, ...r };
   };
-  const list = engines();
-  const counts = [];
-  if (process.env.E2E_SERIAL) { for (const e of list) counts.push(await one(e)); }
-  else counts.push(...(await Promise.all(list.map(one))));
-  return counts.every((n) => n === 0) ? 0 : 1;
+  const runs = engines().flatMap((e) => Array.from({ length: shards }, (_, k) => [e, k]));
+  const done = [];
+  if (process.env.E2E_SERIAL) { for (const [e, k] of runs) done.push(await one(e, k)); }
+  else done.push(...(await Promise.all(runs.map(([e, k]) => one(e, k)))));
+  let failedAll = 0;
+  for (const engine of engines()) {
+    const mine = done.filter((r) => r.engine === engine);
+    const ran = mine.reduce((a, r) => a + r.ran, 0);
+    const failed = mine.reduce((a, r) => a + r.failed, 0);
+    const m = Object.assign({}, ...mine.map((r) => r.metrics));
+    failedAll += failed;
+    console.log(`E2E engine=${engine} ran=${ran} passed=${ran - failed} failed=${failed}` +
+                ` fps=${(m.fps ?? NaN).toFixed(1)} explain_fps=${(m.explainFps ?? NaN).toFixed(1)}`);
+  }
+  return failedAll === 0 ? 0 : 1;
 }
 
 main().then((code) => { process.exitCode = code; }, (e) => {

@@ -3,8 +3,9 @@
 ;;
 ;; It also records what shadow-cljs would print as :infer-warning in the
 ;; source files it compiled (script/infer_warnings.clj), in
-;; out/infer-warnings.edn: {:compiled [files] :warnings [[file line column
-;; form] ...]}. script/check_shadow.clj takes that record and analyses only
+;; out/infer-warnings.edn (or the file `--record FILE`, first, names; npm
+;; test runs two of these JVMs, each with a record of its own):
+;; {:compiled [files] :warnings [[file line column form] ...]}. script/check_shadow.clj takes that record and analyses only
 ;; the files no build compiled this time (in no build, or from a build whose
 ;; output folder existed already: its cache may have served them).
 (require '[cljs.analyzer :as ana] '[cljs.build.api :as api] '[clojure.edn :as edn]
@@ -64,7 +65,10 @@
               :when (str/starts-with? (.getName ^java.io.File f) "maps.")]
         (io/delete-file f true)))))
 
-(doseq [build *command-line-args*]
+(def record-file (if (= "--record" (first *command-line-args*)) (second *command-line-args*) "out/infer-warnings.edn"))
+(def builds (if (= "--record" (first *command-line-args*)) (drop 2 *command-line-args*) *command-line-args*))
+
+(doseq [build builds]
   (let [opts (edn/read-string (slurp (str "build/" build ".edn")))
         t0 (System/nanoTime)
         fresh? (not (.exists (io/file (:output-dir opts))))
@@ -77,7 +81,7 @@
     (binding [*out* *err*]
       (println (format "build %s: done in %.1f s" build (/ (- (System/nanoTime) t0) 1e9))))))
 
-(io/make-parents "out/infer-warnings.edn")
-(spit "out/infer-warnings.edn"
+(io/make-parents record-file)
+(spit record-file
       (pr-str {:compiled (vec (sort @compiled)) :warnings (vec (distinct @infer-found))}))
 (shutdown-agents)

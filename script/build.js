@@ -5,6 +5,12 @@ const path = require('path');
 
 const root = path.join(__dirname, '..');
 
+// The compiler's JVM with its first JIT tier only: a build is over before
+// the optimising tier pays for the second core it takes (measured: the five
+// builds npm test needs, one JVM, quiet machine: 100 s and 182 CPU-s with
+// both tiers, 121 s and 124 CPU-s with the first)
+const JVM = ['-J-XX:TieredStopAtLevel=1'];
+
 /** The builds to compile for `names`: the page (`app`) always with its
  *  drawing worker (`worker`, build/worker.edn), which it loads as js/worker.js,
  *  and the Lab's bundle (`lab`) and its files (script/lab-assets.js). */
@@ -15,7 +21,7 @@ function expand(names) {
 /** Compiles the named builds; throws when the compiler fails. */
 function build(names) {
   names = expand(names);
-  const r = spawnSync(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...names],
+  const r = spawnSync(path.join(root, 'bin', 'clj'), [...JVM, '-M:test:bench', 'script/build.clj', ...names],
                       { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
   const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');
   process.stderr.write(err);
@@ -29,13 +35,15 @@ function build(names) {
  *  of the compiler's output (SLF4J's noise left out); `onDone(name, secs)`
  *  is called as each build is written (`app` once its worker is written
  *  too; `lab` once the Lab's files are copied beside it), so a caller can
- *  start what needs one build while the JVM compiles the next. */
-function buildAsync(names, { onLine = () => {}, onDone = () => {} } = {}) {
+ *  start what needs one build while the JVM compiles the next. `record`:
+ *  the file of its inference-warning record (script/build.clj's --record). */
+function buildAsync(names, { onLine = () => {}, onDone = () => {}, record = null } = {}) {
   // as `expand`, but the Lab keeps its place when it is named (last when not)
   const all = [...new Set(names.flatMap((n) => (n === 'app' ? ['app', 'worker'] : [n]))
     .concat(names.includes('app') ? ['lab'] : []))];
   return new Promise((resolve) => {
-    const child = spawn(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/build.clj', ...all],
+    const child = spawn(path.join(root, 'bin', 'clj'),
+                        [...JVM, '-M:test:bench', 'script/build.clj', ...(record ? ['--record', record] : []), ...all],
                         { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
     let warned = false;
     // the page is written once the page and its worker are

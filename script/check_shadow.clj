@@ -6,8 +6,8 @@
 ;; path lies in a git-ignored folder; the page's <script> loads what the app
 ;; build writes; the npm shadow-cljs package matches the jar's version; no
 ;; source file under src/ or test/ would make shadow-cljs print an
-;; :infer-warning (`--built out/infer-warnings.edn`: take the files the last
-;; build compiled from its record, script/build.clj).
+;; :infer-warning (`--built out/infer-warnings.edn`, once per record: take
+;; the files the last build compiled from its records, script/build.clj).
 ;; Prints one line per problem and `SHADOW checks=N problems=M`; exits 1 on
 ;; any problem.
 (require '[clojure.edn :as edn] '[clojure.java.io :as io] '[clojure.string :as str]
@@ -148,14 +148,16 @@
           (str "package.json's shadow-cljs " (pr-str npm) " is not the jar's version " (pr-str jar))))
 
 ;; shadow-cljs's :infer-warning (script/infer_warnings.clj): every source
-;; file under src/ and test/ is analysed, except those the last build
-;; compiled when `--built out/infer-warnings.edn` names its record (npm test
-;; does, right after its build: their warnings come from that record).
+;; file under src/ and test/ is analysed, except those the last builds
+;; compiled when `--built FILE` names their records (npm test names the
+;; record of each of its two build JVMs, right after them: their warnings
+;; come from those records).
 (load-file "script/infer_warnings.clj")
 (alias 'iw 'raycaster.script.infer-warnings)
 
-(let [built (when (= "--built" (first *command-line-args*))
-              (read-edn (second *command-line-args*)))
+(let [records (keep (fn [[flag f]] (when (= "--built" flag) (read-edn f)))
+                    (partition 2 1 *command-line-args*))
+      built {:compiled (mapcat :compiled records) :warnings (mapcat :warnings records)}
       skip (set (:compiled built))
       files (remove skip (iw/source-files))]
   (swap! checks inc)

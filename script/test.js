@@ -3,10 +3,10 @@
 // ends), started as soon as what it needs is there:
 //
 //   1 suite   test/raycaster/test_suite.cljs lists every *-test namespace (no command)
-//   3 build   one JVM compiles the page and its worker (app), the unit-test
-//             bundle (test), the Lab (lab) and the command line (cli), in
-//             that order; each stage below starts when the build it needs is
-//             written
+//   3 build   two JVMs side by side: one compiles the page and its worker
+//             (app), then the Lab (lab); the other the unit-test bundle
+//             (test), then the command line (cli); each stage below starts
+//             when the build it needs is written
 //   6 e2e     the page checks in Chromium and Firefox side by side (needs
 //             app); the Lab's checks beside them (needs lab)
 //   4 node    the unit tests under Node (needs test)
@@ -189,7 +189,7 @@ const suiteStage = {
 };
 
 // ---------------------------------------------------------------------------
-// 3. The build: one JVM, its builds in the order the stages want them.
+// 3. The build: its builds in the order the stages want them.
 
 // the builds the selected stages need; the page first (the e2e stage, the
 // longest, waits for it), then the unit-test bundle, the Lab, the command line
@@ -199,19 +199,33 @@ const buildNames = !want('build') ? [] : ['app', 'test', 'lab', 'cli'].filter((b
 const built = {};
 const buildTimes = [];
 let buildDone = Promise.resolve({ ok: true, recorded: false });
+// Two JVMs side by side, each with its own record of inference warnings
+// (script/build.clj --record): the page's builds (app with its worker, the
+// Lab) and the others (the unit tests, the command line). One JVM compiles
+// one file at a time, so until the page is written the second core has
+// nothing else to do.
+const jvms = [['app', 'lab'], ['test', 'cli']].map((g) => g.filter((b) => buildNames.includes(b))).filter((g) => g.length);
+const records = jvms.map((g, k) => `out/infer-warnings-${k + 1}.edn`);
 if (buildNames.length) {
   const resolvers = {};
   for (const b of buildNames) built[b] = new Promise((r) => { resolvers[b] = r; });
   let log = '';
   const buildStage = {
-    name: 'build', n: 3, label: `build ${buildNames.join(', ')} (one JVM)`,
+    name: 'build', n: 3, label: `build ${jvms.map((g) => g.join(', ')).join(' | ')} (${jvms.length} JVMs side by side)`,
     run: async () => {
-      const r = await buildAsync(buildNames, {
-        onLine: (l) => { log += l + '\n'; },
-        onDone: (b, s) => { buildTimes.push(`${b} ${s} s`); if (resolvers[b]) resolvers[b](true); },
-      });
-      for (const b of buildNames) resolvers[b](r.status === 0 || r.warningsOnly);
-      return { status: r.status, out: log + (r.error ? `\n${r.error}\n` : ''), warningsOnly: r.warningsOnly };
+      const rs = await Promise.all(jvms.map(async (g, k) => {
+        const r = await buildAsync(g, {
+          record: records[k],
+          onLine: (l) => { log += l + '\n'; },
+          onDone: (b, s) => { buildTimes.push(`${b} ${s} s`); if (resolvers[b]) resolvers[b](true); },
+        });
+        for (const b of g) resolvers[b](r.status === 0 || r.warningsOnly);
+        return r;
+      }));
+      const status = rs.some((r) => r.status !== 0) ? 1 : 0;
+      const errors = rs.map((r) => r.error).filter(Boolean);
+      return { status, out: log + (errors.length ? `\n${errors.join('\n')}\n` : ''),
+               warningsOnly: status !== 0 && rs.every((r) => r.status === 0 || r.warningsOnly) };
     },
     judge: (out, status) => {
       const warned = /^WARNING:/m.test(out);
@@ -318,7 +332,8 @@ const shadowStage = (recorded) => ({
   name: 'shadow', n: 2, label: 'shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj)',
   // after a build, the files it compiled come with their inference warnings
   // in its record (script/build.clj); the check analyses only the others
-  command: [path.join(root, 'bin', 'clj'), '-M:test', 'script/check_shadow.clj', ...(recorded ? ['--built', 'out/infer-warnings.edn'] : [])],
+  command: [path.join(root, 'bin', 'clj'), '-J-XX:TieredStopAtLevel=1', '-M:test', 'script/check_shadow.clj',
+            ...(recorded ? records.flatMap((f) => ['--built', f]) : [])],
   judge: (out, status) => {
     const kv = machineLine(out, 'SHADOW');
     const ok = status === 0 && kv && kv.problems === 0;

@@ -54,12 +54,17 @@
 (deftest strips-equal-the-whole-frame
   ;; odd sizes that no strip count divides, every projection, every
   ;; switch; rays fewer than columns, and one per column
-  (doseq [[w h] [[101 67] [64 33]]
-          n [37 w]
-          projection camera/projections
-          textures? [true false]
-          floor [:textured :flat]
-          fog? [true false]]
+  ;; the cases built by `for`, walked by one `doseq`: a `doseq` over six
+  ;; bindings copies its body twice per binding (its chunked and its plain
+  ;; path), 2^6 copies of the assertion, 30 s of compiling
+  (doseq [[w h n projection textures? floor fog?]
+          (for [[w h] [[101 67] [64 33]]
+                n [37 w]
+                projection camera/projections
+                textures? [true false]
+                floor [:textured :flat]
+                fog? [true false]]
+            [w h n projection textures? floor fog?])]
     ;; a fog colour of its own: the workers must get it with the style
     (let [s (-> (state/initial-state) (assoc :fog? fog? :textures? textures? :floor floor)
                 (state/set-fog-colour [200 10 90]))
