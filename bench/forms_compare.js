@@ -33,7 +33,9 @@ async function main() {
     page.on('pageerror', (e) => console.error(`bench page error: ${e.message}`));
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda);
-    const call = (fn, ...a) => page.evaluate((f, xs) => window.raycaster.bench[f](...xs), fn, a).then(snake);
+    // `fn` names an export of raycaster.bench, or of a namespace under it ('plain.plain_compare')
+    const call = (fn, ...a) => page.evaluate((f, xs) => f.split('.').reduce((o, k) => o[k], window.raycaster.bench)(...xs), fn, a)
+      .then(snake);
     out.chromium = await browser.version();
     const info = await call('info');
     for (const [form, cfg] of [['quick', QUICKCFG], ['full', FULL]]) {
@@ -44,7 +46,7 @@ async function main() {
       for (const v of variants) {
         cost.push({ label: v.label, ...(await call('cost', v.method, v.step || 0, 'plane', cfg.costMinMs, cfg.costSamples)) });
       }
-      const pj = await call('plain_compare', cfg.compareMinMs, cfg.compareSamples);
+      const pj = await call('plain.plain_compare', cfg.compareMinMs, cfg.compareSamples);
       out.forms[form] = { cost, plain_js: pj };
       console.log(`forms_compare: ${form}: ${cost.length} methods, cljs/JS ${pj.ratio_cast.toFixed(3)}`);
     }

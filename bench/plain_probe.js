@@ -1,6 +1,6 @@
 // `node bench/plain_probe.js`: where the cljs DDA's time goes against the plain
 // JavaScript DDA (npm run bench's stage 7, plain-compare). On the bench page in
-// headless Chromium, on the same aimed rays, raycaster.bench/plain-probe times
+// headless Chromium, on the same aimed rays, raycaster.bench.plain/plain-probe times
 // plainDda (bench/page/plain-dda.js), plain-JS variants that each add one piece
 // of cast-dda!'s work to it, and all of it (bench/page/plain-variants.js), and
 // the cljs walk, interleaved; every variant's results are checked against the
@@ -60,7 +60,7 @@ async function main() {
     page.on('pageerror', (e) => console.error(`bench page error: ${e.message}`));
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda && window.plainVariants);
-    res = snake(await page.evaluate((a, b) => window.raycaster.bench.plain_probe(a, b), MIN_MS, SAMPLES));
+    res = snake(await page.evaluate((a, b) => window.raycaster.bench.plain.plain_probe(a, b), MIN_MS, SAMPLES));
     res.chromium = await browser.version();
   } finally {
     await browser.close();

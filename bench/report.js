@@ -360,7 +360,7 @@ function markdown(r) {
     'ns per step divides by the sum of the `steps` field.',
     '- Accuracy: the same directions (read from the buffer after aiming) cast by `raycaster.exact/cast-exact`. ' +
     'Distance = length × the projection\'s corr factor, for both. Wrong cell = a different hit/miss or cell. ' +
-    'Column-height error = |1080/d − 1080/d_exact| px (`raycaster.meter/column-height`), over rays both hit.',
+    'Column-height error = |1080/d − 1080/d_exact| px (`raycaster.render.meter/column-height`), over rays both hit.',
     `- Frames: ${r.config.frameSamples} samples per width, each drawing every pose once (or more to last ` +
     `${r.config.frameMinMs} ms); each stage timed per frame and averaged over the sample. Blit = ` +
     '`putImageData` of the framebuffer\'s ImageData onto a canvas of the same size, then `getImageData` of ' +
@@ -405,7 +405,7 @@ function markdown(r) {
   // texels
   p('## Texture coordinates', '',
     'A wall texture is 64 texels a cell, and its column comes from where the ray hit the face ' +
-    '(`raycaster.texture/face-u`): |u − u_exact| × 64 is how many texel columns off a method draws, over the ' +
+    '(`raycaster.render.texture/face-u`): |u − u_exact| × 64 is how many texel columns off a method draws, over the ' +
     'rays that hit the right cell (plane projection, the fixed scenes). A march stops up to a step inside the ' +
     'wall, so on faces seen at a slant it reads texels further along: the walls smear and swim as you move.',
     '![texel error against cost](charts/texel-error.svg)',

@@ -125,7 +125,9 @@ async function measure() {
     await page.setViewport({ width: 1280, height: 800, deviceScaleFactor: 1 });
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda);
-    const call = (fn, ...a) => page.evaluate((f, xs) => window.raycaster.bench[f](...xs), fn, a).then(snake);
+    // `fn` names an export of raycaster.bench, or of a namespace under it ('plain.plain_compare')
+    const call = (fn, ...a) => page.evaluate((f, xs) => f.split('.').reduce((o, k) => o[k], window.raycaster.bench)(...xs), fn, a)
+      .then(snake);
 
     const cpus = os.cpus();
     results.machine = {
@@ -196,7 +198,7 @@ async function measure() {
     results.things = await thingsStage(call);
 
     log(`stage 7/${STAGES}: plain JavaScript DDA against the cljs dda ...`);
-    results.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples);
+    results.plain_js = await call('plain.plain_compare', CFG.compareMinMs, CFG.compareSamples);
     results.plain_js.ratio_cast_spread = summary(results.plain_js.ratio_cast_samples);
     log(`  cljs/JS = ${results.plain_js.ratio_cast.toFixed(2)} (cast loop; per sample ` +
         `${results.plain_js.ratio_cast_spread.min.toFixed(2)}-${results.plain_js.ratio_cast_spread.max.toFixed(2)}, warm-up ` +
@@ -224,7 +226,7 @@ async function measure() {
     }
 
     log(`stage 10/${STAGES}: precision, maps ${CFG.precisionSizes.join(', ')} cells across, rooms and corridors ...`);
-    results.precision = await call('precision', ['room', 'corridor'], CFG.precisionSizes,
+    results.precision = await call('precision.precision', ['room', 'corridor'], CFG.precisionSizes,
                                    CFG.precisionMinMs, CFG.precisionSamples);
     for (const r of results.precision.filter((x) => x.size === CFG.precisionSizes[CFG.precisionSizes.length - 1])) {
       log(`  ${r.kind} ${r.size} ${r.label}: ` + (r.refused ? `refused (${r.refused})`
@@ -322,11 +324,13 @@ async function otherEngine(engine) {
     await page.setViewport({ width: 1280, height: 800, deviceScaleFactor: 1 });
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench && window.plainDda);
-    const call = (fn, ...a) => page.evaluate((f, xs) => window.raycaster.bench[f](...xs), fn, a).then(snake);
+    // `fn` names an export of raycaster.bench, or of a namespace under it ('plain.plain_compare')
+    const call = (fn, ...a) => page.evaluate((f, xs) => f.split('.').reduce((o, k) => o[k], window.raycaster.bench)(...xs), fn, a)
+      .then(snake);
     const out = { browser: await browser.version(), page: await call('info') };
     log(`  ${out.browser}, timer resolution ${out.page.timer_resolution_ms} ms`);
     out.frames = await frameStages(call);
-    out.plain_js = await call('plain_compare', CFG.compareMinMs, CFG.compareSamples);
+    out.plain_js = await call('plain.plain_compare', CFG.compareMinMs, CFG.compareSamples);
     out.plain_js.ratio_cast_spread = summary(out.plain_js.ratio_cast_samples);
     log(`  cljs/JS = ${out.plain_js.ratio_cast.toFixed(2)} (cast loop), max length difference ${out.plain_js.check.max_diff}`);
     await page.close();

@@ -14,10 +14,10 @@
   A thing is drawn as a billboard facing the camera, standing on the floor
   at its cell's centre, `:width` map units wide and `:height` tall (a wall
   is 1 tall). Its texture is `tex/size` x `tex/size` texels stretched over
-  that box, generated procedurally like the walls' (raycaster.texture, the
+  that box, generated procedurally like the walls' (raycaster.render.texture, the
   same seed and noise), with `transparent` texels around its shape."
   (:require [raycaster.render.pixels :refer [rgb]]
-            [raycaster.texture :as tex]))
+            [raycaster.render.texture :as tex]))
 
 (def kinds
   "The kinds of things, by index: `:letter` (the map character naming it),

@@ -201,7 +201,7 @@
   `:draw-ms` (drawing and blit); `:error-px` the meter's worst column-height
   error against DDA, pixels, `:error-texels` its worst texture-coordinate
   error, texels; when given, `:thing-px` the things' pixels the method's
-  wall depths draw differently from the reference's (raycaster.meter/
+  wall depths draw differently from the reference's (raycaster.render.meter/
   thing-pixels!), `:scale` the render scale drawn at (percent),
   `:threads` how many threads drew, `:main-ms` the main thread's share of a
   frame; `:still?` when the view has not changed for a while (it is not

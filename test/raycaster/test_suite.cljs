@@ -25,7 +25,7 @@
             [raycaster.lab.measure-test]
             [raycaster.lab.run-test]
             [raycaster.lab.warmup-test]
-            [raycaster.meter-test]
+            [raycaster.render.meter-test]
             [raycaster.parallel-test]
             [raycaster.player-test]
             [raycaster.render.frame-test]
@@ -44,7 +44,7 @@
             [raycaster.state-test]
             [raycaster.state.editor-test]
             [raycaster.state.explain-test]
-            [raycaster.texture-test]
+            [raycaster.render.texture-test]
             [raycaster.things-test]
             [raycaster.ui-test]
             [raycaster.url-test]
@@ -73,7 +73,7 @@
     raycaster.lab.measure-test
     raycaster.lab.run-test
     raycaster.lab.warmup-test
-    raycaster.meter-test
+    raycaster.render.meter-test
     raycaster.parallel-test
     raycaster.player-test
     raycaster.render.frame-test
@@ -92,7 +92,7 @@
     raycaster.state-test
     raycaster.state.editor-test
     raycaster.state.explain-test
-    raycaster.texture-test
+    raycaster.render.texture-test
     raycaster.things-test
     raycaster.ui-test
     raycaster.url-test

@@ -3,7 +3,7 @@
   kinds' letters and blocking, their textures (deterministic, opaque
   shapes in transparent texels)."
   (:require [cljs.test :refer-macros [deftest is testing]]
-            [raycaster.texture :as tex]
+            [raycaster.render.texture :as tex]
             [raycaster.things :as things]))
 
 (defn- code [s] (.charCodeAt s 0))

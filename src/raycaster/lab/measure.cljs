@@ -27,8 +27,8 @@
             [raycaster.grid :as grid]
             [raycaster.lab.warmup :as warmup]
             [raycaster.maps :as maps]
-            [raycaster.meter :as meter]
-            [raycaster.texture :as tex]))
+            [raycaster.render.meter :as meter]
+            [raycaster.render.texture :as tex]))
 
 ;; --- fixed scenes ------------------------------------------------------------
 
@@ -448,7 +448,7 @@
   a view per unit: distance error (corrected, map units), share of rays in
   the wrong cell (a different hit, miss or cell), the worst column-height
   error in pixels at 1080 rows (rays both hit), and the texture-coordinate
-  error |u - u_exact| x 64 in texels (`raycaster.texture/face-u`, over the
+  error |u - u_exact| x 64 in texels (`raycaster.render.texture/face-u`, over the
   rays that hit the right cell). Result: `{:method :step :projection :rays
   :max-error :mean-error :max-error-right-cell :wrong-cell-share
   :wrong-cell-rays :max-column-px :mean-column-px :max-texel-error

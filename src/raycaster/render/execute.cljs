@@ -9,7 +9,7 @@
   sizes stay. Effects only on the buffers (and the workers' messages)."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
-            [raycaster.meter :as meter]
+            [raycaster.render.meter :as meter]
             [raycaster.parallel :as parallel]
             [raycaster.render.frame :as frame]
             [raycaster.render.minimap :as minimap]
@@ -47,10 +47,10 @@
 (defn cast!
   "Casts the rays of `plan` into `bufs` (`buffers`): the method's, and when
   the plan meters them the reference's on the same directions, comparing
-  the two (raycaster.meter: the wrong-column flags, the worst errors); with
+  the two (raycaster.render.meter: the wrong-column flags, the worst errors); with
   things, which may show (raycaster.render.sprites/prepare!) and, metered,
   the thing pixels the method's wall depths draw differently from the
-  reference's (raycaster.meter/thing-pixels!, their rays flagged wrong).
+  reference's (raycaster.render.meter/thing-pixels!, their rays flagged wrong).
   Returns `{:error-px :error-texels :thing-px :cast-ms}`: the worst
   column-height error in pixels, texture error in texels, thing pixels
   wrong (0 without a meter), and the method's cast time, ms."

@@ -9,7 +9,7 @@
 (def named
   "The wall characters with a name, in the map editor's order: each
   `[character [r g b] pattern]`, the colour 0-255, the pattern a keyword of
-  `raycaster.texture/patterns`."
+  `raycaster.render.texture/patterns`."
   [["#" [150 150 156] :stone]
    ["1" [196 64 56] :brick]
    ["2" [64 160 80] :wood]

@@ -10,7 +10,7 @@
   :style :overlays :minimap}`:
   - `:cast` the method's rays: `{:rays n :method :step :max-distance}`;
   - `:meter` the meter's reference `{:method id}` (the method its rays are
-    compared with, raycaster.meter), or nil when none is measured (no
+    compared with, raycaster.render.meter), or nil when none is measured (no
     meter asked for, or the method is the reference itself);
   - `:floor` where a textured floor takes its directions: `:rays` (a ray
     per column already), `:columns` (a RayBuffer aimed once per column),

@@ -39,7 +39,7 @@
             [raycaster.grid :as grid]
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
-            [raycaster.texture :as tex]
+            [raycaster.render.texture :as tex]
             [raycaster.things :as things]))
 
 (def fields

@@ -5,7 +5,7 @@
   The view only consumes a cast `RayBuffer`: screen column x shows ray
   floor(x * rays / width), a wall column `height / distance` pixels tall
   centred on the horizon (the seed's projection). Walls are flat colours
-  or textures (`raycaster.texture`); floor and ceiling flat gradients or
+  or textures (`raycaster.render.texture`); floor and ceiling flat gradients or
   textures cast per pixel. Nothing here reads the map: a framebuffer and
   the ray data are all a pass needs.
 
@@ -17,12 +17,12 @@
   (:require [raycaster.cast :as cast]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb]]
-            [raycaster.texture :as tex])
+            [raycaster.render.texture :as tex])
   (:require-macros [raycaster.render.view :refer [put-pair!]]))
 
 (def textures
   "The wall, floor and ceiling textures of the tile colours
-  (`raycaster.render.palette/tile-rgb`), a `raycaster.texture/TextureSet`,
+  (`raycaster.render.palette/tile-rgb`), a `raycaster.render.texture/TextureSet`,
   generated on first use."
   (delay (tex/texture-set palette/tile-rgb)))
 

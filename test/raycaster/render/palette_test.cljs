@@ -6,7 +6,7 @@
             [raycaster.render.pixels :as pixels]
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
-            [raycaster.texture :as tex]))
+            [raycaster.render.texture :as tex]))
 
 (defn- code [^string c] (.charCodeAt c 0))
 

@@ -12,7 +12,7 @@
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
             [raycaster.test-util :as tu]
-            [raycaster.texture :as tex]))
+            [raycaster.render.texture :as tex]))
 
 (deftest centre-column-wall-slice
   (doseq [method [:dda :subcell :march]]

@@ -1,9 +1,9 @@
-(ns raycaster.meter-test
+(ns raycaster.render.meter-test
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.grid]
-            [raycaster.meter :as meter]
+            [raycaster.render.meter :as meter]
             [raycaster.render.sprites]
             [raycaster.test-util :as u :refer [delta=]]))
 

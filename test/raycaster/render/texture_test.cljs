@@ -1,4 +1,4 @@
-(ns raycaster.texture-test
+(ns raycaster.render.texture-test
   "Procedural textures (deterministic, distinct per wall character, not
   flat) and the wall texture coordinate u (in [0, 1) on every face, never
   mirrored)."
@@ -9,7 +9,7 @@
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
             [raycaster.test-util :as tu]
-            [raycaster.texture :as tex]))
+            [raycaster.render.texture :as tex]))
 
 (def ^:private printable (range 33 127))
 

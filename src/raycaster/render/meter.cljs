@@ -1,10 +1,10 @@
-(ns raycaster.meter
+(ns raycaster.render.meter
   "The live accuracy meter: the rays of one method against DDA on the same
   directions, as column-height error in pixels, and the pixels of things
   the method's wall depths show or hide wrongly."
   (:require [raycaster.cast :as cast]
             [raycaster.render.sprites :as sprites]
-            [raycaster.texture :as tex]))
+            [raycaster.render.texture :as tex]))
 
 (defn column-height
   "The drawn height, in pixels, of a wall at `distance` map units in a view
@@ -49,7 +49,7 @@
 
 (defn texel-error
   "The worst texture-coordinate error of RayBuffer `rays` against
-  `reference` (DDA on the same directions), in texels at `raycaster.texture/size`
+  `reference` (DDA on the same directions), in texels at `raycaster.render.texture/size`
   texels per cell: |u - u_ref| x 64 over the rays that hit the same cell in
   both. 0 when no ray does."
   [^cast/RayBuffer rays ^cast/RayBuffer reference]

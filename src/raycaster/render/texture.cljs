@@ -1,4 +1,4 @@
-(ns raycaster.texture
+(ns raycaster.render.texture
   "Procedural textures, generated deterministically (fixed seeds, no image
   files), and the texture coordinate of a wall hit.
 
