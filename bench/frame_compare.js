@@ -27,13 +27,14 @@ const BEFORE = opt('before', '13f13eb');
 /** Copies the renderer at BEFORE into out/frame-compare/src under raycaster.before.*. */
 function copyBefore() {
   const files = git('ls-tree', '-r', '--name-only', BEFORE, 'src/raycaster/')
-    .split('\n').filter((f) => /^src\/raycaster\/render(\.cljs|\/[^/]+\.cljs)$/.test(f));
+    // (the textures lived at src/raycaster/texture.cljs before they moved under render/)
+    .split('\n').filter((f) => /^src\/raycaster\/(render(\.cljs|\/[^/]+\.cljs)|texture\.cljs)$/.test(f));
   if (!files.length) throw new Error(`frame_compare: no renderer under src/raycaster at ${BEFORE}`);
   const src = path.join(out, 'src', 'raycaster');
   fs.rmSync(path.join(out, 'src'), { recursive: true, force: true });
   fs.mkdirSync(path.join(src, 'before', 'render'), { recursive: true });
   for (const f of files) {
-    const text = git('show', `${BEFORE}:${f}`).replace(/\braycaster\.render\b/g, 'raycaster.before.render');
+    const text = git('show', `${BEFORE}:${f}`).replace(/\braycaster\.(render|texture)\b/g, 'raycaster.before.$1');
     fs.writeFileSync(path.join(src, 'before', f.slice('src/raycaster/'.length)), text);
   }
   const split = files.some((f) => f.includes('/render/'));

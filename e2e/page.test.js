@@ -903,6 +903,46 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       assert(t && t.result.hit && t.result.cell[0] === 7 && t.result.cell[1] === 2, `trace ${JSON.stringify(t && t.result)}`);
     });
 
+    await check('explain mode with faces: the walked rays\' columns are lined, the filled ones banded, the panel says which', async () => {
+      await reset('pos=3.5,2.5&angle=20&method=faces');
+      await pressKey(page, 'KeyX');
+      await frames(page, 3);
+      // the overlay's colours (raycaster.render.overlay/walked-rgb, filled-rgb): columns
+      // amber in the middle and bottom rows (a walked ray's line), the top row's amber
+      // (lines and tabs) and teal (the band over filled rays)
+      const marks = () => page.evaluate(() => {
+        const c = document.getElementById('view');
+        const g = c.getContext('2d');
+        const row = (y) => g.getImageData(0, y, c.width, 1).data;
+        const top = row(0), mid = row(Math.floor(c.height / 2)), bottom = row(c.height - 1);
+        const is = (d, x, [r, gr, b]) => d[4 * x] === r && d[4 * x + 1] === gr && d[4 * x + 2] === b;
+        const amber = [255, 196, 40], teal = [40, 200, 170];
+        let lines = 0, band = 0, tabs = 0;
+        for (let x = 0; x < c.width; x++) {
+          if (is(mid, x, amber) && is(bottom, x, amber)) lines++;
+          if (is(top, x, teal)) band++;
+          if (is(top, x, amber)) tabs++;
+        }
+        return { lines, band, tabs, w: c.width, hud: document.getElementById('hud').textContent };
+      });
+      const m = await marks();
+      const hud = /walked (\d+) filled (\d+)/.exec(m.hud);
+      assert(hud, `HUD ${m.hud}`);
+      const [walked, filled] = [Number(hud[1]), Number(hud[2])];
+      // a walked ray's line may lie under the explained ray's outline: at most one fewer
+      assert(walked > 0 && filled > walked && m.lines >= walked - 1 && m.lines <= walked,
+        `${m.lines} lines for ${walked} walked rays (${JSON.stringify(m)})`);
+      assert(m.band > m.tabs && m.band + m.tabs >= m.w - 2, `top row: ${m.band} banded, ${m.tabs} amber of ${m.w}`);
+      const text = await page.$eval('#step-text', (e) => e.textContent);
+      assert(/^faces (walked|filled) this ray/.test(text), `panel: ${text.slice(0, 120)}`);
+      // a method that walks every ray marks nothing of the kind
+      await page.select('#method', 'dda');
+      await frames(page, 3);
+      const d = await marks();
+      assert(d.lines === 0 && d.band === 0, `dda: ${JSON.stringify(d)}`);
+      assert(!/this ray/.test(await page.$eval('#step-text', (e) => e.textContent)), 'dda: the panel still speaks of faces');
+    });
+
     await check('hovering a 3D column moves the explained ray, a click pins it', async () => {
       await reset('explain=1&pos=3.5,2.5&angle=0');
       const r = await page.$eval('#view', (c) => c.getBoundingClientRect().toJSON());

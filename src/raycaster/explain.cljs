@@ -190,6 +190,18 @@
     (str "hits cell " (cell-str cell) " at " (pt point) ", length " (fmt length) ", " steps " steps")
     (str "misses (leaves the map) after " steps " steps, length " (fmt length))))
 
+(defn walked-note
+  "For a method that fills columns without walking them (`faces`): what
+  it did for the explained ray in the last frame, from its per-ray record
+  `flag` (1 walked, 2 filled: raycaster.cast.faces/walked-columns); nil
+  for any other flag."
+  [method flag]
+  (case flag
+    1 (str (name method) " walked this ray in the frame (dda's walk, below)")
+    2 (str (name method) " filled this ray from the face its walked neighbours found: no walk in the frame; "
+           "below, the walk dda takes, whose answer it equals")
+    nil))
+
 (defn step-text
   "The explain panel's text for walk `w` (of `walk`) at step `k`: the ray,
   the step's numbers in words, the walk's result and the exact one's;

@@ -152,21 +152,22 @@
 (defn strip-message
   "The message asking a worker for columns [x0, x0 + sw) of frame `id`, `w`
   x `h`: `msg-rays` and `msg-style` of `raycaster.render.frame`, the
-  overlays (`wrong` flags or nil, `mark` ray or nil), the buffer to draw
-  into (nil: the worker makes one) and its byte offset."
-  [id w h [x0 sw] msg-rays msg-style wrong mark buf off]
+  overlays (`wrong` flags or nil, `mark` ray or nil, `walked` flags or
+  nil: raycaster.render.frame/draw!'s marks), the buffer to draw into (nil:
+  the worker makes one) and its byte offset."
+  [id w h [x0 sw] msg-rays msg-style {:keys [wrong mark walked]} buf off]
   #js {:id id :fw w :h h :x0 x0 :w sw :rays msg-rays :style msg-style
-       :wrong wrong :mark (if mark mark -1) :buf buf :off off})
+       :wrong wrong :mark (if mark mark -1) :walked walked :buf buf :off off})
 
 (defn post!
   "Sends a `w` x `h` frame to the workers of pool atom `p` (which must be
   `ready?`): RayBuffer `rays`, `columns` (the per-column RayBuffer of a
   textured floor, or nil), view `style`, overlay `marks` (`:wrong` flags,
-  `:mark` ray; see `raycaster.render.frame/draw!`); `started` the frame's
+  `:mark` ray, `:walked` flags; see `raycaster.render.frame/draw!`); `started` the frame's
   start time (ms) and `info` anything, both handed to `:on-frame`. Returns
   the number of strips, or nil when posting failed (the pool is then
   broken: draw the frame alone)."
-  [p w h rays columns style {:keys [wrong mark]} started info]
+  [p w h rays columns style marks started info]
   (let [{:keys [strips sab]} (geometry! p w h)
         {:keys [workers bufs]} @p
         id (inc (:frames @p))
@@ -179,7 +180,7 @@
       (let [[x0 sw off] (nth strips i)
             ^js worker (nth workers i)
             buf (or sab (nth bufs i))
-            m (strip-message id w h [x0 sw] msg-rays msg-style wrong mark buf (if sab off 0))]
+            m (strip-message id w h [x0 sw] msg-rays msg-style marks buf (if sab off 0))]
         (if (and buf (not sab))
           (do (swap! p assoc-in [:bufs i] nil)
               (.postMessage worker m #js [buf]))

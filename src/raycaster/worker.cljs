@@ -43,7 +43,7 @@
         [rays cols] (frame/message-rays (.-rays m))
         style (frame/message-style (.-style m) (or cols rays))
         mark (.-mark m)]
-    (frame/draw! fb rays style {:wrong (.-wrong m) :mark (when (>= mark 0) mark)})
+    (frame/draw! fb rays style {:wrong (.-wrong m) :mark (when (>= mark 0) mark) :walked (.-walked m)})
     #js {:id (.-id m) :x0 (.-x0 m) :w (.-w m) :h (.-h m)
          :ms (- (js/performance.now) t0)
          :buf (when (instance? js/ArrayBuffer buf) buf)}))

@@ -31,6 +31,7 @@
             [raycaster.render.frame-test]
             [raycaster.render.minimap-test]
             [raycaster.render.overlay-test]
+            [raycaster.render.plan-test]
             [raycaster.render.palette-test]
             [raycaster.render.pixels-test]
             [raycaster.render.sprites-test]
@@ -79,6 +80,7 @@
     raycaster.render.frame-test
     raycaster.render.minimap-test
     raycaster.render.overlay-test
+    raycaster.render.plan-test
     raycaster.render.palette-test
     raycaster.render.pixels-test
     raycaster.render.sprites-test

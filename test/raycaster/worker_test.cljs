@@ -20,13 +20,16 @@
         _ (camera/aim! cols cam :plane)
         style (assoc (state/view-style (state/initial-state) [1.5 2.5]) :columns cols)
         wrong (doto (js/Uint8Array. n) (aset 3 1))
-        ^pixels/Framebuffer whole (frame/draw! (pixels/framebuffer w h) rays style {:wrong wrong :mark 12})
+        ;; faces' record of walked (1) and filled (2) rays, as the explain mode marks them
+        walked (doto (js/Uint8Array. n) (aset 0 1) (.fill 2 1 9) (aset 9 1) (aset 20 1) (.fill 2 21 30))
+        marks {:wrong wrong :mark 12 :walked walked}
+        ^pixels/Framebuffer whole (frame/draw! (pixels/framebuffer w h) rays style marks)
         mr (frame/ray-message rays cols)
         ms (frame/style-message style)]
     (doseq [[i [x0 sw :as part]] (map-indexed vector (frame/split w 3))]
       (testing (str "strip " i ", columns " x0 " + " sw)
         (doseq [buf [nil (js/ArrayBuffer. (pixels/strip-bytes sw h))]]
-          (let [^js r (worker/draw-message! (parallel/strip-message 7 w h part mr ms wrong 12 buf 0))
+          (let [^js r (worker/draw-message! (parallel/strip-message 7 w h part mr ms marks buf 0))
                 px (js/Uint32Array. (.-buf r) 0 (* sw h))]
             (is (= 7 (.-id r)))
             (is (= [x0 sw h] [(.-x0 r) (.-w r) (.-h r)]))
@@ -37,7 +40,7 @@
         (let [[x0 sw :as part] (second (frame/split w 3))
               off (pixels/strip-bytes 10 h)
               sab (js/SharedArrayBuffer. (+ off (pixels/strip-bytes sw h)))
-              ^js r (worker/draw-message! (parallel/strip-message 8 w h part mr ms nil nil sab off))
+              ^js r (worker/draw-message! (parallel/strip-message 8 w h part mr ms {} sab off))
               px (js/Uint32Array. sab off (* sw h))
               ^pixels/Framebuffer ref (frame/draw! (pixels/framebuffer w h) rays style {})]
           (is (nil? (.-buf r)))

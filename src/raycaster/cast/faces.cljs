@@ -453,4 +453,6 @@
          {:id :faces :label "faces"
           :doc "dda's picture from few walks: each span between walked rays filled from the face's line once no wall can hide in it"
           :cast-all! cast-faces-all!
-          :frame-stats frame-stats}))
+          :frame-stats frame-stats
+          ;; per ray of the last frame: 1 walked, 2 filled (the explain mode marks them)
+          :walked-columns walked-columns}))

@@ -3,7 +3,9 @@
   when what it depends on changes), the top-down view drawn from it
   (raycaster.explain's scene, raycaster.render.topdown's pixels), the step's words
   and the panel shown or hidden."
-  (:require [raycaster.cast :as cast]
+  (:require [clojure.string :as str]
+            [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.explain :as explain]
             [raycaster.page.core :as core]
             [raycaster.render.pixels :as pixels]
@@ -56,7 +58,10 @@
                        [tfb timage]
                        (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
         k (explain-state/shown-step s)
-        note (get-in s [:explain :note])
+        column (get-in w [:ray :column])
+        walked (when-let [f (and column (:walked-columns (registry/method (:method s))))]
+                 (explain/walked-note (:method s) (aget (f) column)))
+        note (some->> [(get-in s [:explain :note]) walked] (remove nil?) seq (str/join "\n"))
         g (world/cast-grid (:world s) (:grid s))
         l (topdown/layout tw th g (explain/focus s w k) (:zoom s))]
     (topdown/draw! tfb l g (explain/scene s w k))

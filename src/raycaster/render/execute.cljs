@@ -9,6 +9,7 @@
   sizes stay. Effects only on the buffers (and the workers' messages)."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
+            [raycaster.cast.registry :as registry]
             [raycaster.render.meter :as meter]
             [raycaster.parallel :as parallel]
             [raycaster.render.frame :as frame]
@@ -88,9 +89,12 @@
 (defn marks
   "The overlays of `plan` for raycaster.render.frame/draw!: `:wrong` the
   meter's flags when the plan tints, `:mark` the ray `mark` (the explained
-  ray's index, or nil) when it marks one."
-  [{{:keys [wrong? mark?]} :overlays} {:keys [wrong]} mark]
-  {:wrong (when wrong? wrong) :mark (when mark? mark)})
+  ray's index, or nil) when it marks one, `:walked` the method's record of
+  which rays it walked (its registry `:walked-columns`, after `cast!`)
+  when the plan marks them."
+  [{{:keys [wrong? mark? walked?]} :overlays {:keys [method]} :cast} {:keys [wrong]} mark]
+  {:wrong (when wrong? wrong) :mark (when mark? mark)
+   :walked (when walked? (when-let [f (:walked-columns (registry/method method))] (f)))})
 
 (defn minimap!
   "Draws `plan`'s minimap (when it has one) of the rays in `bufs` into `fb`

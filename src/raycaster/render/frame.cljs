@@ -33,12 +33,15 @@
   directions of its `:columns`, or of `rays` when nil) over it, then the
   overlays of `marks`:
   `:wrong` (ray flags, a Uint8Array of the ray count) tints those columns,
-  `:mark` (a ray index) outlines that ray's columns. Returns `fb`."
-  [fb ^cast/RayBuffer rays style {:keys [wrong mark]}]
+  `:mark` (a ray index) outlines that ray's columns, `:walked` (per ray 1
+  walked, 2 filled: raycaster.cast.faces/walked-columns) marks which rays
+  were walked. Returns `fb`."
+  [fb ^cast/RayBuffer rays style {:keys [wrong mark walked]}]
   (view/draw-view! fb rays style)
   (when-let [{:keys [records n]} (:things style)]
     (when (pos? n) (sprites/draw! fb rays (or (:columns style) rays) records n style)))
   (when wrong (overlay/tint-columns! fb wrong (.-n rays)))
+  (when walked (overlay/walked-columns! fb walked (.-n rays)))
   (when mark (overlay/mark-column! fb mark (.-n rays)))
   fb)
 

@@ -71,7 +71,10 @@
      :meter (when meter? {:method registry/meter-reference})
      :floor (when (:textured-floor? st) (if (== rays width) :rays :columns))
      :style st
-     :overlays {:wrong? (boolean (and meter? (:overlay? s))) :mark? (boolean mark?)}
+     ;; with the explained ray marked, a method that fills columns without
+     ;; walking them (its registry `:walked-columns`) shows which it walked
+     :overlays {:wrong? (boolean (and meter? (:overlay? s))) :mark? (boolean mark?)
+                :walked? (boolean (and mark? (:walked-columns (registry/method method))))}
      :things (pos? (grid/thing-count grid))
      :minimap minimap}))
 

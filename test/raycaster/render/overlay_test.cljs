@@ -32,3 +32,34 @@
       (is (= [178 50 50 255] (pixel fb 3 1))))
     (is (= [100 100 100 255] (pixel fb 1 0)))
     (is (= [100 100 100 255] (pixel fb 4 1)))))
+
+(deftest walked-columns-marks-walked-and-filled-rays
+  (let [fb (pixels/framebuffer 16 10)
+        grey (pixels/rgb 100 100 100)
+        walked (conj overlay/walked-rgb 255)
+        filled (conj overlay/filled-rgb 255)
+        ;; 8 rays on 16 columns: ray 0 walked, 1-2 filled, 3 walked, 4-7 untouched (0)
+        flags (js/Uint8Array. #js [1 2 2 1 0 0 0 0])]
+    (.fill (.-pixels fb) grey)
+    (overlay/walked-columns! fb flags 8)
+    (testing "a walked ray: a full-height line on its first column, a tab on the rest"
+      (is (every? #(= walked (pixel fb 0 %)) (range 10)))
+      (is (every? #(= walked (pixel fb 6 %)) (range 10)))
+      (is (= walked (pixel fb 7 0)))
+      (is (= walked (pixel fb 7 (dec overlay/band-rows))) "the tab is the band's rows")
+      (is (= [100 100 100 255] (pixel fb 7 overlay/band-rows)))
+      (is (= [100 100 100 255] (pixel fb 1 9))))
+    (testing "filled rays: the band along the top, nothing below"
+      (is (every? #(= filled (pixel fb % 0)) [2 3 4 5]))
+      (is (= [100 100 100 255] (pixel fb 3 overlay/band-rows))))
+    (testing "rays neither walked nor filled are left alone"
+      (is (every? #(= [100 100 100 255] (pixel fb % 0)) (range 8 16))))
+    (testing "a strip marks its own columns of the frame"
+      (let [strip (pixels/strip 16 6 4 10)]
+        (.fill (.-pixels strip) grey)
+        (overlay/walked-columns! strip flags 8)
+        ;; frame columns 6..9: ray 3's line at 6, its tab at 7, rays 4 untouched
+        (is (= walked (pixel strip 0 9)))
+        (is (= walked (pixel strip 1 0)))
+        (is (= [100 100 100 255] (pixel strip 1 9)))
+        (is (= [100 100 100 255] (pixel strip 2 0)))))))
