@@ -28,7 +28,7 @@ const BEFORE = opt('before', '13f13eb');
 function copyBefore() {
   const files = git('ls-tree', '-r', '--name-only', BEFORE, 'src/raycaster/')
     // (the textures lived at src/raycaster/texture.cljs before they moved under render/)
-    .split('\n').filter((f) => /^src\/raycaster\/(render(\.cljs|\/[^/]+\.cljs)|texture\.cljs)$/.test(f));
+    .split('\n').filter((f) => /^src\/raycaster\/(render(\.cljs|\/[^/]+\.clj[cs]?)|texture\.cljs)$/.test(f));
   if (!files.length) throw new Error(`frame_compare: no renderer under src/raycaster at ${BEFORE}`);
   const src = path.join(out, 'src', 'raycaster');
   fs.rmSync(path.join(out, 'src'), { recursive: true, force: true });

@@ -36,6 +36,12 @@
 
 (defn- smooth [t] (* t t (- 3 (* 2 t))))
 
+(defn- wrap
+  "Integer `a` modulo positive integer `n`, in [0, n): `mod`'s answer
+  without its generic sign test (the noise calls it four times a texel)."
+  [a n]
+  (let [m (js-mod a n)] (if (< m 0) (+ m n) m)))
+
 (defn- value-noise
   "Smoothly interpolated lattice noise in [0, 1) at (x, y) texels, lattice
   spacing `cell` texels, wrapping every `size` texels so the texture tiles."
@@ -44,9 +50,9 @@
         gx (/ x cell) gy (/ y cell)
         ix (js/Math.floor gx) iy (js/Math.floor gy)
         fx (smooth (- gx ix)) fy (smooth (- gy iy))
-        w #(mod % n)
-        a (hash2 (w ix) (w iy) salt) b (hash2 (w (inc ix)) (w iy) salt)
-        c (hash2 (w ix) (w (inc iy)) salt) d (hash2 (w (inc ix)) (w (inc iy)) salt)]
+        x0 (wrap ix n) x1 (wrap (inc ix) n) y0 (wrap iy n) y1 (wrap (inc iy) n)
+        a (hash2 x0 y0 salt) b (hash2 x1 y0 salt)
+        c (hash2 x0 y1 salt) d (hash2 x1 y1 salt)]
     (+ (* (- 1 fy) (+ a (* fx (- b a)))) (* fy (+ c (* fx (- d c)))))))
 
 (defn fractal
@@ -70,26 +76,38 @@
         grain (* 0.25 (fractal x y salt))]
     [(if mortar? (+ 0.55 grain) (+ shade grain -0.12)) mortar?]))
 
+(def ^:private stone-points
+  "Per salt, the 6 x 6 jittered feature points `stone` compares a texel
+  with (lattice cells -1..4 on each axis, wrapped every 4): a Float64Array
+  of x, y and the point's id (wx + 4 wy) per point, in the order `stone`
+  visits them. Computed once per salt; the same doubles the texel loop
+  would compute."
+  (let [cache (js/Map.)]
+    (fn [salt]
+      (or (.get cache salt)
+          (let [a (js/Float64Array. (* 3 36))]
+            (dotimes [k 36]
+              (let [gy (dec (quot k 6)) gx (dec (mod k 6))
+                    wx (mod gx 4) wy (mod gy 4)]
+                (aset a (* 3 k) (* 16 (+ gx 0.15 (* 0.7 (hash2 wx wy salt)))))
+                (aset a (+ (* 3 k) 1) (* 16 (+ gy 0.15 (* 0.7 (hash2 wx wy (+ salt 7))))))
+                (aset a (+ (* 3 k) 2) (+ wx (* 4 wy)))))
+            (.set cache salt a)
+            a)))))
+
 (defn- stone
   ;; irregular blocks: cellular noise (Worley 1996) on a wrapped 4x4 jittered
   ;; grid; a texel near the border between its two nearest points is a crack
   [x y salt]
-  (let [nearest
-        (loop [gy -1, best 1e9, second 1e9, id 0]
-          (if (> gy 4)
-            [best second id]
-            (let [[b s i] (loop [gx -1, b best, s second, i id]
-                            (if (> gx 4)
-                              [b s i]
-                              (let [wx (mod gx 4) wy (mod gy 4)
-                                    px (* 16 (+ gx 0.15 (* 0.7 (hash2 wx wy salt))))
-                                    py (* 16 (+ gy 0.15 (* 0.7 (hash2 wx wy (+ salt 7)))))
-                                    d (js/Math.hypot (- x px) (- y py))]
-                                (cond (< d b) (recur (inc gx) d b (+ wx (* 4 wy)))
-                                      (< d s) (recur (inc gx) b d i)
-                                      :else (recur (inc gx) b s i)))))]
-              (recur (inc gy) b s i))))
-        [d1 d2 id] nearest
+  (let [^js pts (stone-points salt)
+        ;; the nearest and second nearest point, rows then columns
+        [d1 d2 id] (loop [k 0, b 1e9, s 1e9, i 0]
+                     (if (== k 36)
+                       [b s i]
+                       (let [d (js/Math.hypot (- x (aget pts (* 3 k))) (- y (aget pts (+ (* 3 k) 1))))]
+                         (cond (< d b) (recur (inc k) d b (aget pts (+ (* 3 k) 2)))
+                               (< d s) (recur (inc k) b d i)
+                               :else (recur (inc k) b s i)))))
         crack? (< (- d2 d1) 1.6)
         shade (+ 0.62 (* 0.3 (hash2 id 0 (+ salt 3))))]
     [(if crack? 0.32 (+ shade (* 0.3 (fractal x y salt)) (* -0.004 d1))) false]))
@@ -222,6 +240,8 @@
   Deterministic: the same `tile-rgb` gives the same texels."
   [tile-rgb]
   (let [atlas (js/Uint32Array. (* 256 texels))
+        ;; scratch: a code's lit and dark pixel per grey level (rgb is opaque, never 0)
+        lit-of (js/Uint32Array. 256) dark-of (js/Uint32Array. 256)
         ;; one grey texture per pattern and salt, tinted per character below
         greys (atom {})
         grey (fn [pattern salt]
@@ -236,6 +256,9 @@
             ^js g (grey pattern (+ seed (mod code 3)))
             [r gr b] (cond door? door-rgb jamb? jamb-rgb :else (tile-rgb code))
             base (* code texels)]
+        ;; a grey texel's lit and dark values depend on its grey level only:
+        ;; one table of each per code (filled on first use, 0 = not yet)
+        (.fill lit-of 0) (.fill dark-of 0)
         (dotimes [u size]
           (dotimes [v size]
             (let [p (aget g (+ (* v size) u))
@@ -243,13 +266,18 @@
                   ;; mortar (the one non-grey colour) keeps its own hue
                   pr (bit-and p 255) pg (bit-and (unsigned-bit-shift-right p 8) 255)
                   pb (bit-and (unsigned-bit-shift-right p 16) 255)
-                  lit (if (and (== pr pg) (== pg pb))
-                        (rgb (/ (* pr r) grey-level) (/ (* pr gr) grey-level) (/ (* pr b) grey-level))
-                        (rgb (+ (* 0.5 pr) (* 0.25 r)) (+ (* 0.5 pg) (* 0.25 gr))
-                             (+ (* 0.5 pb) (* 0.25 b))))
                   i (+ base (* u size) v)]
-              (aset atlas i lit)
-              (aset atlas (+ dark-offset i) (darken lit 0.7)))))))
+              (if (and (== pr pg) (== pg pb))
+                (do (when (zero? (aget lit-of pr))
+                      (let [lit (rgb (/ (* pr r) grey-level) (/ (* pr gr) grey-level) (/ (* pr b) grey-level))]
+                        (aset lit-of pr lit)
+                        (aset dark-of pr (darken lit 0.7))))
+                    (aset atlas i (aget lit-of pr))
+                    (aset atlas (+ dark-offset i) (aget dark-of pr)))
+                (let [lit (rgb (+ (* 0.5 pr) (* 0.25 r)) (+ (* 0.5 pg) (* 0.25 gr))
+                               (+ (* 0.5 pb) (* 0.25 b)))]
+                  (aset atlas i lit)
+                  (aset atlas (+ dark-offset i) (darken lit 0.7)))))))))
     (let [floor (generate :stone [150 132 112] (+ seed 11))
           ceiling (generate :wood [100 94 88] (+ seed 12))
           signed (fn [^js a] (js/Int32Array. (.-buffer a)))]
