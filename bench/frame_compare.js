@@ -59,7 +59,7 @@ function main() {
   if (!args.includes('--no-build')) {
     const files = copyBefore();
     console.log(`frame_compare: before = ${BEFORE} (${files.join(', ')}); building ...`);
-    buildBundle('frame_compare', 'frame-compare', ['bench/compare', 'out/frame-compare/src']);
+    buildBundle('frame_compare', 'frame-compare', ['bench/compare', 'out/frame-compare/src'], ['out/frame-compare/src']);
   }
   const { run } = require(path.join(out, 'frame-compare.js'));
   const [res, file] = runAndSave('frame-compare', BEFORE, () => run(W, H, REPS, ROUNDS, CLOCK));

@@ -18,7 +18,10 @@
   thread or without `Worker`."
   (:require [raycaster.render.frame :as frame]
             [raycaster.render.pixels :as pixels]
-            [raycaster.settings :as settings]))
+            [raycaster.render.texture :as tex]
+            [raycaster.render.view :as view]
+            [raycaster.settings :as settings]
+            [raycaster.things :as things]))
 
 (goog-define ^{:doc "The worker script's URL, relative to the page (the
   shadow-cljs build sets its own; empty: no workers, as in `npm run dev`,
@@ -81,6 +84,14 @@
               (when on-frame (on-frame p strips (:started busy) (:info busy))))
           (swap! p update-in [:busy :left] dec))))))
 
+(defn textures-message
+  "The message each worker gets first: the page's textures (the walls',
+  floor's and ceiling's, raycaster.render.view/textures, and the things'),
+  copied to the worker, which then need not generate them (a third of a
+  second each, measured in Node)."
+  []
+  #js {:textures (tex/set-arrays @view/textures) :things @things/textures})
+
 (defn start!
   "A pool of `n` workers, as an atom: `{:n :workers :ready :busy :broken
   :bufs :blit :frames :on-frame}`. `opts`: `:blit` (`:transfer` or
@@ -93,7 +104,8 @@
         p (atom {:n n :workers [] :ready 0 :busy nil :broken nil :bufs (vec (repeat n nil))
                  :blit blit :frames 0 :on-frame on-frame :geometry nil})]
     (try
-      (let [ws (mapv (fn [i]
+      (let [textures (textures-message)
+            ws (mapv (fn [i]
                        (let [^js w (js/Worker. (or url worker-url))]
                          (set! (.-onmessage w) (fn [^js e] (on-reply! p i (.-data e))))
                          ;; a script that does not load or throws: draw alone, quietly
@@ -101,6 +113,7 @@
                                                (.preventDefault e)
                                                (fail! p (str "worker " i " failed: " (or (.-message e) "no script")))))
                          (set! (.-onmessageerror w) (fn [_] (fail! p (str "worker " i ": a message did not arrive"))))
+                         (.postMessage w textures)
                          w))
                      (range n))]
         (swap! p assoc :workers ws))

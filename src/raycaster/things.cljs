@@ -162,13 +162,24 @@
                 (if r (rgb (* r lit) (* g lit) (* b lit)) transparent)))))
     out))
 
+;; deliberate mutation: the textures, once generated here or adopted from the page
+(defonce ^:private texture-box (atom nil))
+
 (def textures
   "Every kind's texture in one Int32Array (the framebuffer's signed
   pixels, raycaster.render.pixels): kind k's texel (u, v) at k * texels +
   u * size + v; `transparent` (0) where the thing is not, every other
-  texel opaque. Generated on first use."
-  (delay
-    (let [a (js/Int32Array. (* kind-count tex/texels))]
-      (dotimes [k kind-count]
-        (.set a (js/Int32Array. (.-buffer (generate k))) (* k tex/texels)))
-      a)))
+  texel opaque (deref it). Generated on first use, unless
+  `adopt-textures!` gave them."
+  (reify IDeref
+    (-deref [_]
+      (or @texture-box
+          (let [a (js/Int32Array. (* kind-count tex/texels))]
+            (dotimes [k kind-count]
+              (.set a (js/Int32Array. (.-buffer (generate k))) (* k tex/texels)))
+            (reset! texture-box a))))))
+
+(defn adopt-textures!
+  "Uses Int32Array `a` (the page's `textures`) as `textures`. Returns `a`."
+  [a]
+  (reset! texture-box a))

@@ -5,13 +5,14 @@
   ray-message`), the style and the overlays, and the buffer to draw into.
   It draws its strip with `raycaster.render.frame/draw!`, the function
   the frame plan's executor (raycaster.render.execute) draws whole frames
-  with for the page, the CLI and the bench, its textures generated here
-  from the same seed, and posts the strip back: the buffer itself (transferred,
+  with for the page, the CLI and the bench, with the page's textures (its
+  first message), and posts the strip back: the buffer itself (transferred,
   no copy) or, when the buffer is a SharedArrayBuffer the page holds too,
   only that it is done. A failure is posted back as a message, never
   thrown past the handler."
   (:require [raycaster.render.frame :as frame]
             [raycaster.render.pixels :as pixels]
+            [raycaster.render.texture :as tex]
             [raycaster.render.view :as view]
             [raycaster.things :as things]))
 
@@ -48,30 +49,39 @@
          :ms (- (js/performance.now) t0)
          :buf (when (instance? js/ArrayBuffer buf) buf)}))
 
+(defn adopt-message!
+  "Takes the textures of message `m` (`#js {:textures #js [atlas floor
+  ceiling] :things things}`, raycaster.parallel/textures-message): the
+  page's own texels, not generated again here. Returns the reply,
+  `#js {:ready true}`."
+  [^js m]
+  (view/adopt-textures! (tex/from-arrays (.-textures m)))
+  (things/adopt-textures! (.-things m))
+  #js {:ready true})
+
 (defn- on-message [^js e]
   (let [^js m (.-data e)]
     (try
-      (let [^js r (draw-message! m)]
-        (if-let [b (.-buf r)]
-          (js/postMessage r #js [b])
-          (js/postMessage r)))
+      (if (.-textures m)
+        (js/postMessage (adopt-message! m))
+        (let [^js r (draw-message! m)]
+          (if-let [b (.-buf r)]
+            (js/postMessage r #js [b])
+            (js/postMessage r))))
       (catch :default err
         (js/postMessage #js {:id (.-id m) :error (str (or (ex-message err) err))})))))
 
 (defonce ^:private started (atom false))
 
 (defn ^:export start
-  "Listens for frames (once, however often it is called: shadow-cljs's
-  `:init-fn` and the load below may both call it); generates the textures
-  (the walls' and the things') at once, so that the first frame does not
-  wait for them. Posts
-  `#js {:ready true}`."
+  "Listens for messages (once, however often it is called: shadow-cljs's
+  `:init-fn` and the load below may both call it). The page's first is its
+  textures (the walls' and the things'), which the worker takes rather
+  than generating them again; it answers `#js {:ready true}`, and then
+  draws the frames it is sent."
   []
   (when (compare-and-set! started false true)
-    (.addEventListener js/self "message" on-message)
-    @view/textures
-    @things/textures
-    (js/postMessage #js {:ready true})))
+    (.addEventListener js/self "message" on-message)))
 
 ;; cljs.main's :webworker build runs this file's top level: start when it
 ;; is a worker (not under Node or a test page that only requires it)

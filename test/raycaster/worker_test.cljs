@@ -1,6 +1,7 @@
 (ns raycaster.worker-test
   "The worker's handler, run in place: what it draws from a strip message
-  is the whole frame's strip (the page's e2e test runs the real workers)."
+  is the whole frame's strip, and its first message gives it the page's
+  textures (the page's e2e test runs the real workers)."
   (:require [cljs.test :refer-macros [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
@@ -8,7 +9,10 @@
             [raycaster.render.frame :as frame]
             [raycaster.render.frames :refer [room]]
             [raycaster.render.pixels :as pixels]
+            [raycaster.render.texture :as tex]
+            [raycaster.render.view :as view]
             [raycaster.state :as state]
+            [raycaster.things :as things]
             [raycaster.worker :as worker]))
 
 (deftest a-strip-message-draws-the-frames-columns
@@ -46,3 +50,23 @@
           (is (nil? (.-buf r)))
           (is (= (vec (for [y (range h) x (range x0 (+ x0 sw))] (aget (.-pixels ref) (+ (* y w) x))))
                  (vec px))))))))
+
+(deftest the-first-message-gives-the-worker-the-page's-textures
+  (let [before @view/textures
+        before-things @things/textures
+        ^js m (parallel/textures-message)
+        ;; posting copies: a copy of each array, as the worker receives them
+        copy (fn [^js a] (.slice a))
+        ^js got #js {:textures (.map (.-textures m) copy) :things (copy (.-things m))}]
+    (try
+      (is (true? (.-ready (worker/adopt-message! got))) "the worker answers ready")
+      (let [^tex/TextureSet ts @view/textures]
+        (is (not (identical? before ts)) "the worker draws with the set it was sent")
+        (is (= (vec (.-atlas ^tex/TextureSet before)) (vec (.-atlas ts))))
+        (is (= (vec (.-signed-floor ^tex/TextureSet before)) (vec (.-signed-floor ts)))
+            "its signed views are of the arrays it was sent")
+        (is (identical? (.-buffer (.-ceiling ts)) (.-buffer (.-signed-ceiling ts))))
+        (is (identical? (.-things got) @things/textures)))
+      (finally
+        (view/adopt-textures! before)
+        (things/adopt-textures! before-things)))))

@@ -283,6 +283,19 @@
           signed (fn [^js a] (js/Int32Array. (.-buffer a)))]
       (TextureSet. atlas floor ceiling (signed atlas) (signed floor) (signed ceiling)))))
 
+(defn set-arrays
+  "TextureSet `ts`'s three textures, `#js [atlas floor ceiling]`, to post
+  to a worker (raycaster.parallel): `from-arrays` makes the set again."
+  [^TextureSet ts]
+  #js [(.-atlas ts) (.-floor ts) (.-ceiling ts)])
+
+(defn from-arrays
+  "The TextureSet of `set-arrays`'s `#js [atlas floor ceiling]` (Uint32Arrays)."
+  [^js a]
+  (let [atlas (aget a 0) floor (aget a 1) ceiling (aget a 2)
+        signed (fn [^js x] (js/Int32Array. (.-buffer x) (.-byteOffset x) (.-length x)))]
+    (TextureSet. atlas floor ceiling (signed atlas) (signed floor) (signed ceiling))))
+
 (defn wall-texel
   "Texel (u, v), texel coordinates 0..63, of the wall texture of char code
   `code` in TextureSet `ts`; the y-side shade when `dark?`."

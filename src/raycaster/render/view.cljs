@@ -20,11 +20,21 @@
             [raycaster.render.texture :as tex])
   (:require-macros [raycaster.render.view :refer [put-pair!]]))
 
+;; deliberate mutation: the set, once generated here or adopted from the page
+(defonce ^:private texture-box (atom nil))
+
 (def textures
   "The wall, floor and ceiling textures of the tile colours
-  (`raycaster.render.palette/tile-rgb`), a `raycaster.render.texture/TextureSet`,
-  generated on first use."
-  (delay (tex/texture-set palette/tile-rgb)))
+  (`raycaster.render.palette/tile-rgb`), a `raycaster.render.texture/TextureSet`
+  (deref it): generated on first use, unless `adopt-textures!` gave it."
+  (reify IDeref
+    (-deref [_] (or @texture-box (reset! texture-box (tex/texture-set palette/tile-rgb))))))
+
+(defn adopt-textures!
+  "Uses TextureSet `ts` as `textures` (a drawing worker takes the page's,
+  the same texels, rather than generating its own). Returns `ts`."
+  [ts]
+  (reset! texture-box ts))
 
 (def default-style
   "Colours and fog of the 3D view: `:ceiling` and `:floor` as [r g b] pairs
