@@ -16,8 +16,9 @@
     per column already), `:columns` (a RayBuffer aimed once per column),
     nil for a flat floor;
   - `:style` the view style (raycaster.render.view/default-style's keys);
-  - `:overlays` `{:wrong? :mark?}`: tint the columns the meter finds wrong,
-    outline the explained ray's columns;
+  - `:overlays` `{:wrong? :mark? :walked?}`: tint the columns the meter
+    finds wrong, outline the explained ray's columns, mark which rays the
+    method walked (a method with a registry `:walked-columns`: `faces`);
   - `:things` true when the grid has things: the sprite pass
     (raycaster.render.sprites) draws them after the walls, and the meter
     counts the thing pixels its reference would draw differently;
