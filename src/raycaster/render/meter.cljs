@@ -42,10 +42,14 @@
         worst))))
 
 (defn- ray-u
-  "The wall texture coordinate u of ray `i` of RayBuffer `b` (a hit)."
+  "The texture coordinate u of ray `i` of RayBuffer `b` (a hit), as the 3D
+  view draws it: a door's leaf by its `door-u`, a jamb or wall by its face."
   [^cast/RayBuffer b i]
-  (tex/face-u (aget (.-side b) i) (aget (.-dir-x b) i) (aget (.-dir-y b) i)
-              (aget (.-hit-x b) i) (aget (.-hit-y b) i) (aget (.-cell-x b) i) (aget (.-cell-y b) i)))
+  (let [t (aget (.-tile b) i)]
+    (tex/hit-u (cast/tile-code t)
+               (aget (.-side b) i) (aget (.-dir-x b) i) (aget (.-dir-y b) i)
+               (aget (.-hit-x b) i) (aget (.-hit-y b) i) (aget (.-cell-x b) i) (aget (.-cell-y b) i)
+               (aget (.-door-u b) i))))
 
 (defn texel-error
   "The worst texture-coordinate error of RayBuffer `rays` against

@@ -335,3 +335,13 @@
         mirrored (if x-side (< dx 0) (and (== side 1) (> dy 0)))
         u (if mirrored (- 1 f) f)]
     (js/Math.min below-one (js/Math.max 0 u))))
+
+(defn hit-u
+  "The texture coordinate u in [0, 1) of a hit on tile `tile` (its code,
+  the jamb flag left off): a door's leaf (`|` 124, `-` 45) reads the u its
+  hit wrote (`door-u`, `leaf-u`), any other face `face-u` of the other
+  arguments. What the 3D view draws and the meter measures."
+  [tile side dx dy hx hy cx cy door-u]
+  (if (or (== tile 124) (== tile 45))
+    (leaf-u door-u)
+    (face-u side dx dy hx hy cx cy)))

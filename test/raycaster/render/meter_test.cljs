@@ -66,6 +66,20 @@
       (aset (.-hit-y other) 0 -50)
       (is (= 0 (meter/texel-error other ref))))))
 
+(deftest texel-error-on-a-door-leaf-reads-the-leafs-u
+  ;; a closed door `|` ahead: its leaf's texture u is the hit's door-u, not
+  ;; the wall formula's, as the 3D view draws it
+  (let [g (u/grid "#######" "#..|..#" "#######")
+        cast1 #(camera/cast-view! (cast/ray-buffer 8) g {:pos [1.5 1.5] :angle 0 :fov 20} :plane
+                                  {:method :dda :step 0.01 :max-distance js/Infinity})
+        ^cast/RayBuffer ref (cast1)
+        ^cast/RayBuffer other (cast1)]
+    (is (every? #(= 124 (aget (.-tile ref) %)) (range 8)) "every ray ends on the leaf")
+    (is (= 0 (meter/texel-error other ref)))
+    ;; one texel further along the leaf, the hit point left alone
+    (aset (.-door-u other) 3 (+ (aget (.-door-u other) 3) (/ 1 64)))
+    (is (delta= 1 (meter/texel-error other ref) 1e-9) "a texel's difference in door-u is a texel")))
+
 (deftest thing-pixels-count-what-a-wrong-wall-distance-shows-or-hides
   ;; a lamp 5 units ahead, a wall at 6: the reference shows the lamp; a
   ;; method whose walls are at 4 in the lamp's columns hides it
