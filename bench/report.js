@@ -572,6 +572,18 @@ function markdown(r) {
                   walls: '`draw-walls!` (flat)', textured: 'columns, floor and walls, textured',
                   minimap: '`draw-minimap!`', frame: 'the flat frame (cast, columns, floor, walls, minimap)',
                   js: 'plain JS DDA (640-ray views)' };
+  if (r.faces) {
+    const fc = r.faces;
+    p('## faces: an exact picture from fewer walks', '',
+      `\`faces\` beside \`dda\` frame by frame (\`node bench/faces_compare.js\`, run by \`npm run bench\`: one Node ` +
+      `${fc.node} process, ${fc.poses} seeded poses a map, ${fc.rounds} rounds of ${fc.reps} frames, ${fc.clock} time, ` +
+      `${fc.projection} projection, FOV ${fc.fov}; medians). Every frame's rays must equal dda's in every slot. ` +
+      'Targets: at 1024 and 1920 columns at most half of dda\'s cast time on each built-in map, at most dda\'s on every map.', '',
+      '![faces against dda](charts/faces.svg)', '',
+      table(['map', 'columns', 'walks/frame (max)', 'dda ms/frame', 'faces ms/frame', 'faces/dda', 'frames that differ'],
+            fc.rows.map((x) => [x.map, x.columns, `${num(x.walks, 1)} (${x.walks_max})`, num(x.dda_ms, 3),
+                                num(x.faces_ms, 3), num(x.ratio, 2), x.differing_frames])));
+  }
   if (r.before_after) {
     const { walk: w, frame: f } = r.before_after;
     p('## Before and after the registry and the render split', '',

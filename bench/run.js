@@ -572,6 +572,18 @@ function beforeAfter() {
   return out;
 }
 
+/** `faces` beside `dda` per frame against the column count (bench/faces_compare.js,
+ *  one Node process, CPU time, alternating rounds; fewer rounds in the quick
+ *  form): its JSON, which fails the bench when a frame differs from dda's. */
+function facesCompare() {
+  const extra = QUICK ? ['--reps', '3', '--rounds', '3'] : [];
+  log(`faces against dda: node bench/faces_compare.js ${extra.join(' ')} ...`);
+  const r = spawnSync(process.execPath, [path.join(__dirname, 'faces_compare.js'), ...extra],
+                      { cwd: root, stdio: ['ignore', 'inherit', 'inherit'] });
+  if (r.status !== 0) throw new Error(`bench/faces_compare.js failed (exit ${r.status})`);
+  return JSON.parse(fs.readFileSync(path.join(__dirname, 'results', 'faces-compare.json'), 'utf8'));
+}
+
 async function main() {
   const resultsDir = path.join(__dirname, 'results');
   const latest = path.join(resultsDir, 'latest.json');
@@ -603,6 +615,7 @@ async function main() {
     log(QUICK ? 'quick: latest.json left alone' : `merged into ${path.relative(root, latest)}`);
   } else {
     results = await measure();
+    results.faces = facesCompare();
     if (!QUICK) results.before_after = beforeAfter();
     results.wall_time_s = +((Date.now() - T0) / 1000).toFixed(1);
     fs.mkdirSync(resultsDir, { recursive: true });
