@@ -444,10 +444,22 @@
   [^pixels/Framebuffer fb ^tex/TextureSet ts style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
-        alpha (.-alpha fb)
+        alpha (.-alpha fb) wall-fog (.-wall-fog fb)
         [frb fgg] (fog-parts style)
         first-row (loop [x 0, m h] (if (< x w) (recur (inc x) (js/Math.min m (aget top x))) m))]
-    ;; deliberate mutation: the framebuffer
+    ;; deliberate mutation: the scratch fogged texel columns, then the framebuffer
+    (loop [x 0]
+      (when (< x w)
+        (let [a (aget alpha x)]
+          ;; a fogged column drawing at least as many rows as its texel column
+          ;; has texels: its 64 texels fogged once, into wall-fog
+          (when (and (> a 0) (>= (- h (* 2 (aget top x))) tex/size))
+            (let [base (aget texel x) o (* x tex/size) arb (* a frb) ag (* a fgg)]
+              (loop [k 0]
+                (when (< k tex/size)
+                  (aset wall-fog (+ o k) (blend (aget atlas (+ base k)) a arb ag))
+                  (recur (inc k)))))))
+        (recur (inc x))))
     (loop [b0 first-row]
       (when (< b0 (- h first-row))
         (let [b1 (js/Math.min (+ b0 band) (- h first-row))]
@@ -458,11 +470,16 @@
                     y1 (js/Math.min (- h tp) b1)]
                 (when (< y0 y1)
                   (let [end (+ (* y1 w) x)
-                        base (aget texel x)
                         step (aget vstep x)
                         v0x (aget v0 x)
-                        a (aget alpha x)]
-                    (if (> a 0)
+                        a (aget alpha x)
+                        ;; the column's texels: fogged in wall-fog (above), or
+                        ;; the atlas's, fogged per pixel when `a` > 0 (a column
+                        ;; shorter than its texture)
+                        tabled (and (> a 0) (>= (- h (* 2 tp)) tex/size))
+                        src (if tabled wall-fog atlas)
+                        base (if tabled (* x tex/size) (aget texel x))]
+                    (if (and (> a 0) (not tabled))
                       (let [arb (* a frb) ag (* a fgg)]
                         (loop [i (+ (* y0 w) x), y y0]
                           (when (< i end)
@@ -473,7 +490,7 @@
                       (loop [i (+ (* y0 w) x), y y0]
                         (when (< i end)
                           (let [v (+ v0x (* y step))] ; wall-v, inlined
-                            (aset all i (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
+                            (aset all i (aget src (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
                           (recur (+ i w) (inc y))))))))
               (recur (inc x))))
           (recur b1))))
