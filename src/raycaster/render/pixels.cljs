@@ -14,9 +14,9 @@
                       top v0 vstep texel alpha colour kx ky line
                       head next row-bg row-dist
                       ;; fogged texels of the textured passes: 64 per column
-                      ;; (a wall's texel column), and a floor and a ceiling
-                      ;; texture (2 x 4096)
-                      wall-fog floor-fog])
+                      ;; (a wall's texel column), a floor and a ceiling texture
+                      ;; (4096 each)
+                      wall-fog floor-fog ceiling-fog])
 
 (defn- image-arrays
   "[pixels bytes all] over `n` pixels and `spare` more of `buf` from byte `offset`."
@@ -53,7 +53,7 @@
                    (js/Float64Array. frame-width) (js/Float64Array. frame-width) (js/Float64Array. 5)
                    (js/Int32Array. (inc height)) (js/Int32Array. width)
                    (js/Int32Array. height) row-dist
-                   (js/Int32Array. (* 64 width)) (js/Int32Array. 8192)))))
+                   (js/Int32Array. (* 64 width)) (js/Int32Array. 4096) (js/Int32Array. 4096)))))
 
 (defn with-buffer
   "Framebuffer `fb` drawing its image into `buf` from byte `offset` instead
@@ -65,7 +65,7 @@
     (Framebuffer. w h px bytes all (.-x0 fb) (.-frame-width fb)
                   (.-top fb) (.-v0 fb) (.-vstep fb) (.-texel fb) (.-alpha fb) (.-colour fb)
                   (.-kx fb) (.-ky fb) (.-line fb) (.-head fb) (.-next fb) (.-row-bg fb) (.-row-dist fb)
-                  (.-wall-fog fb) (.-floor-fog fb))))
+                  (.-wall-fog fb) (.-floor-fog fb) (.-ceiling-fog fb))))
 
 (defn strip-bytes
   "The bytes of the buffer behind a `strip` `width` x `height` pixels

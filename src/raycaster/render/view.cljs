@@ -353,6 +353,22 @@
         (when (> (aget top x) half) (aset all (+ o x) c))
         (recur (inc x))))))
 
+(defn- fog-run
+  "How many rows from row `y` towards the horizon (below `half`) of a view
+  `h` pixels tall have fog weight `a` (`fog-alpha` of their floor distance
+  in `row-dist` for fog factor `fog-k`)."
+  [row-dist h half y a fog-k]
+  (loop [y1 y]
+    (if (and (< y1 half) (== a (fog-alpha (aget row-dist (- h 1 y1)) fog-k)))
+      (recur (inc y1))
+      (- y1 y))))
+
+(def ^:private fog-table-pixels
+  "The fewest pixels of a run of rows with one fog weight for which the
+  floor pass fogs its two textures first (2 x 4096 blends) instead of each
+  pixel (two per column per row)."
+  8192)
+
 (defn- draw-textured-floor!
   "The floor and ceiling textures on every pixel no wall covers: row pair
   (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
@@ -370,6 +386,7 @@
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
+        floor-fog (.-floor-fog fb) ceil-fog (.-ceiling-fog fb)
         {:keys [fog-distance]} style
         [frb fgg] (fog-parts style)
         fog-k (if fog-distance (/ 1 fog-distance) 0)
@@ -380,53 +397,72 @@
         ;; origin in texels, offset so truncation floors
         tox (+ texel-offset (* ox tex/size)) toy (+ texel-offset (* oy tex/size))]
     (when (odd? h) (draw-centre-row! fb))
-    ;; deliberate mutation: the framebuffer
-    (loop [y 0]
+    ;; deliberate mutation: the framebuffer, and the fogged textures
+    ;; floor-fog ceil-fog, which hold the textures fogged by weight `ta`
+    ;; (-1: none yet)
+    (loop [y 0, ta -1]
       (when (< y half)
         (let [yd (- h 1 y)
               d (aget row-dist yd)
-              a (if (> fog-k 0) (fog-alpha d fog-k) 0)
-              ou (* y w) od (* yd w)
-              scale (* d tex/size)
-              arb (* a frb) ag (* a fgg)]
-          (cond
-            (>= a 256)
-            (loop [x 0]
-              (when (< x w)
-                (when (> (aget top x) y)
-                  (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
-                (recur (inc x))))
-
-            linear
-            (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
-                  sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)
-                  fx0 (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
-                  fy0 (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)
-                  ;; a strip starts x0 steps into the whole frame's row,
-                  ;; wrapping as they would (|x0 sx| < 2^44: the sum is exact
-                  ;; before the wrap); a whole frame skips the product (in
-                  ;; the loop's start values it cost the loop 19 % in V8,
-                  ;; bench/frame_compare.js)
-                  fx1 (if (zero? x0) fx0 (bit-or (+ fx0 (* x0 sx)) 0))
-                  fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
-              (loop [x 0 fx fx1 fy fy1]
+              a0 (if (> fog-k 0) (fog-alpha d fog-k) 0)
+              ;; the fog weight rises with the distance, so the rows of one
+              ;; weight are adjacent: a run long enough reads textures fogged
+              ;; once for it (the same blend, per texel instead of per pixel)
+              tabled (and (> a0 0) (< a0 256)
+                          (or (== a0 ta)
+                              (>= (* w (fog-run row-dist h half y a0 fog-k)) fog-table-pixels)))]
+          (when (and tabled (not (== a0 ta)))
+            (let [arb (* a0 frb) ag (* a0 fgg)]
+              (loop [k 0]
+                (when (< k tex/texels)
+                  (aset floor-fog k (blend (aget floor-t k) a0 arb ag))
+                  (aset ceil-fog k (blend (aget ceil-t k) a0 arb ag))
+                  (recur (inc k))))))
+          (let [;; the textures this row reads, and the fog left to blend per pixel
+                ft (if tabled floor-fog floor-t)
+                ct (if tabled ceil-fog ceil-t)
+                a (if tabled 0 a0)
+                ou (* y w) od (* yd w)
+                scale (* d tex/size)
+                arb (* a frb) ag (* a fgg)]
+            (cond
+              (>= a 256)
+              (loop [x 0]
                 (when (< x w)
                   (when (> (aget top x) y)
-                    (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
-                          pf (aget floor-t i) pc (aget ceil-t i)]
-                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                  (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+                    (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
+                  (recur (inc x))))
 
-            :else
-            (loop [x 0]
-              (when (< x w)
-                (when (> (aget top x) y)
-                  (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
-                                       (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
-                        pf (aget floor-t i) pc (aget ceil-t i)]
-                    (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                (recur (inc x))))))
-        (recur (inc y))))
+              linear
+              (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
+                    sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)
+                    fx0 (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
+                    fy0 (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)
+                    ;; a strip starts x0 steps into the whole frame's row,
+                    ;; wrapping as they would (|x0 sx| < 2^44: the sum is exact
+                    ;; before the wrap); a whole frame skips the product (in
+                    ;; the loop's start values it cost the loop 19 % in V8,
+                    ;; bench/frame_compare.js)
+                    fx1 (if (zero? x0) fx0 (bit-or (+ fx0 (* x0 sx)) 0))
+                    fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
+                (loop [x 0 fx fx1 fy fy1]
+                  (when (< x w)
+                    (when (> (aget top x) y)
+                      (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
+                            pf (aget ft i) pc (aget ct i)]
+                        (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
+                    (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+
+              :else
+              (loop [x 0]
+                (when (< x w)
+                  (when (> (aget top x) y)
+                    (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
+                                         (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
+                          pf (aget ft i) pc (aget ct i)]
+                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
+                  (recur (inc x))))))
+          (recur (inc y) (if tabled a0 ta)))))
     fb))
 
 (def ^:private band
