@@ -1,6 +1,7 @@
 (ns raycaster.render.view
   "Macros for raycaster.render.view: the floor pass's pixel write, inline
-  in each of its loops.")
+  in each of its loops, and the walls pass's run of one pixel down a
+  column.")
 
 (defmacro put-pair!
   "Writes floor pixel `pf` at index `i-floor` and ceiling pixel `pc` at
@@ -16,3 +17,13 @@
          (aset ~all ~i-ceiling (blend ~pc ~a ~arb ~ag)))
      (do (aset ~all ~i-floor ~pf)
          (aset ~all ~i-ceiling ~pc))))
+
+(defmacro fill-column!
+  "Writes pixel `p` (evaluated once) at indices `i0`, `i0` + `w`, ... below
+  `end` of the Int32Array `all`: a run of rows of one screen column."
+  [all i0 end w p]
+  `(let [p# ~p]
+     (loop [i# ~i0]
+       (when (< i# ~end)
+         (aset ~all i# p#)
+         (recur (+ i# ~w))))))

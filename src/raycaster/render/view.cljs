@@ -18,7 +18,7 @@
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb]]
             [raycaster.render.texture :as tex])
-  (:require-macros [raycaster.render.view :refer [put-pair!]]))
+  (:require-macros [raycaster.render.view :refer [fill-column! put-pair!]]))
 
 (def textures
   "The wall, floor and ceiling textures of the tile colours
@@ -469,6 +469,29 @@
   "Rows per band of the textured walls pass (see `draw-textured-walls!`)."
   32)
 
+(def ^:private run-step
+  "The largest texels per row (`wall-span`'s vstep) at which the textured
+  walls pass draws a column's rows a run of one texel row at a time."
+  0.25)
+
+(defn- ^number next-texel-row
+  "The first row after `y` (at most `y1`) of a wall column with `v0x` and
+  `vstep` `step` (`wall-span`; `inv` = 1 / step) whose texture row `wall-v`
+  reaches `t` + 1: where the rows after texel row `t`, the row `y` shows,
+  begin. The guess (t + 1 - v0x) / step is moved to the exact row by
+  the same sum the rows are drawn by, v0x + y step: that sum rises with y
+  (a sum and a product of positives round monotonically), so every row
+  before the result shows texel row t, truncated and clamped, exactly as
+  drawn row by row."
+  [v0x step inv y y1 t]
+  (let [lim (inc t)
+        g (js/Math.ceil (* (- lim v0x) inv))
+        g (cond (not (< g y1)) y1 (<= g y) (inc y) :else g)
+        ;; down while the row before also reaches t + 1, then up while row g
+        ;; does not (both bounded by the run's rows)
+        g (loop [g g] (if (and (> g (inc y)) (>= (+ v0x (* (dec g) step)) lim)) (recur (dec g)) g))]
+    (loop [g g] (if (and (< g y1) (< (+ v0x (* g step)) lim)) (recur (inc g)) g))))
+
 (defn- draw-textured-walls!
   "The wall textures on every pixel a wall covers: row y of column x shows
   texture row `wall-v` of the column's texel column, fogged by the
@@ -523,11 +546,21 @@
                               (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
                                                  a arb ag)))
                             (recur (+ i w) (inc y)))))
-                      (loop [i (+ (* y0 w) x), y y0]
-                        (when (< i end)
-                          (let [v (+ v0x (* y step))] ; wall-v, inlined
-                            (aset all i (aget src (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
-                          (recur (+ i w) (inc y))))))))
+                      (if (<= step run-step)
+                        ;; texel rows at least 1 / run-step rows tall: a run of
+                        ;; rows at a time, all showing the texel of its first
+                        (let [inv (/ 1 step)]
+                          (loop [y y0]
+                            (when (< y y1)
+                              (let [t (js/Math.min tex/mask (js/Math.max 0 (bit-or (+ v0x (* y step)) 0)))
+                                    yn (if (< t tex/mask) (next-texel-row v0x step inv y y1 t) y1)]
+                                (fill-column! all (+ (* y w) x) (+ (* yn w) x) w (aget src (+ base t)))
+                                (recur yn)))))
+                        (loop [i (+ (* y0 w) x), y y0]
+                          (when (< i end)
+                            (let [v (+ v0x (* y step))] ; wall-v, inlined
+                              (aset all i (aget src (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
+                            (recur (+ i w) (inc y)))))))))
               (recur (inc x))))
           (recur b1))))
     fb))
