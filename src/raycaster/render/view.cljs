@@ -479,8 +479,9 @@
   `vstep` `step` (`wall-span`; `inv` = 1 / step) whose texture row `wall-v`
   reaches `t` + 1: where the rows after texel row `t`, the row `y` shows,
   begin. The guess (t + 1 - v0x) / step is moved to the exact row by
-  the same sum the rows are drawn by, v0x + y step: that sum rises with y
-  (a sum and a product of positives round monotonically), so every row
+  the same sum the rows are drawn by, v0x + y step: that sum never falls
+  as y grows (for step > 0 the product and the sum each round
+  monotonically), so every row
   before the result shows texel row t, truncated and clamped, exactly as
   drawn row by row."
   [v0x step inv y y1 t]
@@ -546,7 +547,7 @@
                               (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
                                                  a arb ag)))
                             (recur (+ i w) (inc y)))))
-                      (if (<= step run-step)
+                      (if (and (> step 0) (<= step run-step))
                         ;; texel rows at least 1 / run-step rows tall: a run of
                         ;; rows at a time, all showing the texel of its first
                         (let [inv (/ 1 step)]
