@@ -132,6 +132,36 @@
       (is (= 0.25 d))
       (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range h)))))))
 
+(deftest wall-columns-show-column-texels
+  ;; tall columns (a quarter texel a row or less) are drawn a run of one
+  ;; texel row at a time, fogged ones from texels fogged once per column;
+  ;; every row must still show exactly the texel `column-texels` gives, at
+  ;; distances whose texel rows fall on whole rows (d = 1, 2, 2.5 at h = 80)
+  ;; and at others, tall and short columns, odd and even heights
+  (let [n 33, c 16, fog 6
+        [frb fgg] (view/fog-parts (assoc view/default-style :fog [40 42 52]))]
+    (doseq [h [80 81 480 1080]
+            d [0.25 0.3 0.5 0.75 1 1.25 1.6 2 2.5 3.2]
+            fogged? [false true]]
+      ;; y = 2 + 10.5 / 64: the centre ray meets texel column 10, whose
+      ;; texels differ row to row (column 32, the middle, is mortar)
+      (let [cam {:pos [(- 5 d) (+ 2 (/ 10.5 64))] :angle 0 :fov 66}
+            [fb rays] (frame room cam n n h {:projection :plane
+                                             :style (assoc textured :origin (:pos cam) :fog [40 42 52]
+                                                           :fog-distance (when fogged? fog))})
+            dist (aget (.-dist rays) c)
+            [top] (view/wall-span h dist)
+            u (js/Math.floor (* 64 (- (aget (.-hit-y rays) c) 2)))
+            a (if fogged? (view/fog-alpha dist (/ 1 fog)) 0)
+            want (mapv (fn [v]
+                         (let [p (tex/wall-texel @view/textures (.charCodeAt "3" 0) u v false)]
+                           (if (> a 0) (unsigned-bit-shift-right (view/blend p a (* a frb) (* a fgg)) 0) p)))
+                       (view/column-texels h dist))]
+        (is (= 10 u))
+        (is (< 10 (count (dedupe want))) "rows of differing colours")
+        (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range top (+ top (count want)))))
+            (str "h " h ", d " dist (when fogged? ", fogged")))))))
+
 (deftest floor-distance-per-row
   (testing "row y of a view h tall sees the floor at h / (2y + 1 - h)"
     (doseq [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
