@@ -15,11 +15,14 @@
             [raycaster.render.view :as view]))
 
 (def ^:private modes
-  "The frame styles timed, as in the bench's frame stages (no fog)."
+  "The frame styles timed, as in the bench's frame stages (no fog), and
+  textured with fog; the textured ones under each projection (plane unless
+  the name says fan or fisheye)."
   {"flat" {:fog-distance nil}
    "textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
    "textured-fog" {:fog-distance 12 :textured-walls? true :textured-floor? true}
-   "fan-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}})
+   "fan-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
+   "fisheye-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}})
 
 (def stage-keys [:columns :floor :walls :minimap :total])
 
@@ -114,7 +117,7 @@
       :modes
       (into {}
             (for [[mode base] modes
-                  :let [projection (if (= mode "fan-textured") :fan :plane)
+                  :let [projection (case mode "fan-textured" :fan "fisheye-textured" :fisheye :plane)
                         _ (doseq [[v b] (map vector vs bufs)]
                             (camera/cast-view! b (:grid v) (:cam v) projection opts))
                         fbs {:old ((:framebuffer (:old rs)) w h) :new ((:framebuffer (:new rs)) w h)}
