@@ -2,7 +2,7 @@
 // commit's renderer against the working tree's, in one Node process (V8, as
 // in Chromium): same rays, same styles, alternating rounds. The earlier
 // renderer (src/raycaster/render.cljs or src/raycaster/render/*.cljs at
-// --before, with their macro files *.clj) is copied under the namespace raycaster.before.render..., and
+// --before) is copied under the namespace raycaster.before.render..., and
 // bench/compare/raycaster/frame_compare.cljs drives both; the pictures must agree
 // pixel for pixel. Writes bench/results/frame-compare.json.
 //
@@ -27,17 +27,17 @@ const BEFORE = opt('before', '13f13eb');
 /** Copies the renderer at BEFORE into out/frame-compare/src under raycaster.before.*. */
 function copyBefore() {
   const files = git('ls-tree', '-r', '--name-only', BEFORE, 'src/raycaster/')
-    .split('\n').filter((f) => /^src\/raycaster\/render(\.cljs|\.clj|\/[^/]+\.cljs?)$/.test(f));
+    // (the textures lived at src/raycaster/texture.cljs before they moved under render/)
+    .split('\n').filter((f) => /^src\/raycaster\/(render(\.cljs|\/[^/]+\.clj[cs]?)|texture\.cljs)$/.test(f));
   if (!files.length) throw new Error(`frame_compare: no renderer under src/raycaster at ${BEFORE}`);
   const src = path.join(out, 'src', 'raycaster');
   fs.rmSync(path.join(out, 'src'), { recursive: true, force: true });
   fs.mkdirSync(path.join(src, 'before', 'render'), { recursive: true });
   for (const f of files) {
-    const text = git('show', `${BEFORE}:${f}`).replace(/\braycaster\.render\b/g, 'raycaster.before.render');
+    const text = git('show', `${BEFORE}:${f}`).replace(/\braycaster\.(render|texture)\b/g, 'raycaster.before.$1');
     fs.writeFileSync(path.join(src, 'before', f.slice('src/raycaster/'.length)), text);
   }
   const split = files.some((f) => f.includes('/render/'));
-  // the old macros (render/*.clj) are copied too, for the JVM's classpath
   const ns = (part) => (split ? `raycaster.before.render.${part}` : 'raycaster.before.render');
   fs.writeFileSync(path.join(src, 'before.cljs'), `(ns raycaster.before
   "The renderer of commit ${BEFORE}, as bench/compare/raycaster/frame_compare.cljs calls it
