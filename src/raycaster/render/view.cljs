@@ -18,7 +18,7 @@
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb]]
             [raycaster.render.texture :as tex])
-  (:require-macros [raycaster.render.view :refer [put-pair!]]))
+  (:require-macros [raycaster.render.view :refer [fill-column! put-pair!]]))
 
 ;; deliberate mutation: the set, once generated here or adopted from the page
 (defonce ^:private texture-box (atom nil))
@@ -363,6 +363,22 @@
         (when (> (aget top x) half) (aset all (+ o x) c))
         (recur (inc x))))))
 
+(defn- fog-run
+  "How many rows from row `y` towards the horizon (below `half`) of a view
+  `h` pixels tall have fog weight `a` (`fog-alpha` of their floor distance
+  in `row-dist` for fog factor `fog-k`)."
+  [row-dist h half y a fog-k]
+  (loop [y1 y]
+    (if (and (< y1 half) (== a (fog-alpha (aget row-dist (- h 1 y1)) fog-k)))
+      (recur (inc y1))
+      (- y1 y))))
+
+(def ^:private fog-table-pixels
+  "The fewest pixels of a run of rows with one fog weight for which the
+  floor pass fogs its two textures first (2 x 4096 blends) instead of each
+  pixel (two per column per row)."
+  8192)
+
 (defn- draw-textured-floor!
   "The floor and ceiling textures on every pixel no wall covers: row pair
   (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
@@ -380,6 +396,7 @@
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
         row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
+        floor-fog (.-floor-fog fb) ceil-fog (.-ceiling-fog fb)
         {:keys [fog-distance]} style
         [frb fgg] (fog-parts style)
         fog-k (if fog-distance (/ 1 fog-distance) 0)
@@ -390,58 +407,101 @@
         ;; origin in texels, offset so truncation floors
         tox (+ texel-offset (* ox tex/size)) toy (+ texel-offset (* oy tex/size))]
     (when (odd? h) (draw-centre-row! fb))
-    ;; deliberate mutation: the framebuffer
-    (loop [y 0]
+    ;; deliberate mutation: the framebuffer, and the fogged textures
+    ;; floor-fog ceil-fog, which hold the textures fogged by weight `ta`
+    ;; (-1: none yet)
+    (loop [y 0, ta -1]
       (when (< y half)
         (let [yd (- h 1 y)
               d (aget row-dist yd)
-              a (if (> fog-k 0) (fog-alpha d fog-k) 0)
-              ou (* y w) od (* yd w)
-              scale (* d tex/size)
-              arb (* a frb) ag (* a fgg)]
-          (cond
-            (>= a 256)
-            (loop [x 0]
-              (when (< x w)
-                (when (> (aget top x) y)
-                  (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
-                (recur (inc x))))
-
-            linear
-            (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
-                  sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)
-                  fx0 (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
-                  fy0 (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)
-                  ;; a strip starts x0 steps into the whole frame's row,
-                  ;; wrapping as they would (|x0 sx| < 2^44: the sum is exact
-                  ;; before the wrap); a whole frame skips the product (in
-                  ;; the loop's start values it cost the loop 19 % in V8,
-                  ;; bench/frame_compare.js)
-                  fx1 (if (zero? x0) fx0 (bit-or (+ fx0 (* x0 sx)) 0))
-                  fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
-              (loop [x 0 fx fx1 fy fy1]
+              a0 (if (> fog-k 0) (fog-alpha d fog-k) 0)
+              ;; the fog weight rises with the distance, so the rows of one
+              ;; weight are adjacent: a run long enough reads textures fogged
+              ;; once for it (the same blend, per texel instead of per pixel)
+              tabled (and (> a0 0) (< a0 256)
+                          (or (== a0 ta)
+                              (>= (* w (fog-run row-dist h half y a0 fog-k)) fog-table-pixels)))]
+          (when (and tabled (not (== a0 ta)))
+            (let [arb (* a0 frb) ag (* a0 fgg)]
+              (loop [k 0]
+                (when (< k tex/texels)
+                  (aset floor-fog k (blend (aget floor-t k) a0 arb ag))
+                  (aset ceil-fog k (blend (aget ceil-t k) a0 arb ag))
+                  (recur (inc k))))))
+          (let [;; the textures this row reads, and the fog left to blend per pixel
+                ft (if tabled floor-fog floor-t)
+                ct (if tabled ceil-fog ceil-t)
+                a (if tabled 0 a0)
+                ou (* y w) od (* yd w)
+                scale (* d tex/size)
+                arb (* a frb) ag (* a fgg)]
+            (cond
+              (>= a 256)
+              (loop [x 0]
                 (when (< x w)
                   (when (> (aget top x) y)
-                    (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
-                          pf (aget floor-t i) pc (aget ceil-t i)]
-                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                  (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+                    (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
+                  (recur (inc x))))
 
-            :else
-            (loop [x 0]
-              (when (< x w)
-                (when (> (aget top x) y)
-                  (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
-                                       (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
-                        pf (aget floor-t i) pc (aget ceil-t i)]
-                    (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                (recur (inc x))))))
-        (recur (inc y))))
+              linear
+              (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
+                    sy (bit-or (js/Math.round (* scale dky fixed-one)) 0)
+                    fx0 (bit-or (* (+ tox (* scale kx0)) fixed-one) 0)
+                    fy0 (bit-or (* (+ toy (* scale ky0)) fixed-one) 0)
+                    ;; a strip starts x0 steps into the whole frame's row,
+                    ;; wrapping as they would (|x0 sx| < 2^44: the sum is exact
+                    ;; before the wrap); a whole frame skips the product (in
+                    ;; the loop's start values it cost the loop 19 % in V8,
+                    ;; bench/frame_compare.js)
+                    fx1 (if (zero? x0) fx0 (bit-or (+ fx0 (* x0 sx)) 0))
+                    fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
+                (loop [x 0 fx fx1 fy fy1]
+                  (when (< x w)
+                    (when (> (aget top x) y)
+                      (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
+                            pf (aget ft i) pc (aget ct i)]
+                        (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
+                    (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+
+              :else
+              (loop [x 0]
+                (when (< x w)
+                  (when (> (aget top x) y)
+                    (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
+                                         (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
+                          pf (aget ft i) pc (aget ct i)]
+                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
+                  (recur (inc x))))))
+          (recur (inc y) (if tabled a0 ta)))))
     fb))
 
 (def ^:private band
   "Rows per band of the textured walls pass (see `draw-textured-walls!`)."
   32)
+
+(def ^:private run-step
+  "The largest texels per row (`wall-span`'s vstep) at which the textured
+  walls pass draws a column's rows a run of one texel row at a time."
+  0.25)
+
+(defn- ^number next-texel-row
+  "The first row after `y` (at most `y1`) of a wall column with `v0x` and
+  `vstep` `step` (`wall-span`; `inv` = 1 / step) whose texture row `wall-v`
+  reaches `t` + 1: where the rows after texel row `t`, the row `y` shows,
+  begin. The guess (t + 1 - v0x) / step is moved to the exact row by
+  the same sum the rows are drawn by, v0x + y step: that sum never falls
+  as y grows (for step > 0 the product and the sum each round
+  monotonically), so every row
+  before the result shows texel row t, truncated and clamped, exactly as
+  drawn row by row."
+  [v0x step inv y y1 t]
+  (let [lim (inc t)
+        g (js/Math.ceil (* (- lim v0x) inv))
+        g (cond (not (< g y1)) y1 (<= g y) (inc y) :else g)
+        ;; down while the row before also reaches t + 1, then up while row g
+        ;; does not (both bounded by the run's rows)
+        g (loop [g g] (if (and (> g (inc y)) (>= (+ v0x (* (dec g) step)) lim)) (recur (dec g)) g))]
+    (loop [g g] (if (and (< g y1) (< (+ v0x (* g step)) lim)) (recur (inc g)) g))))
 
 (defn- draw-textured-walls!
   "The wall textures on every pixel a wall covers: row y of column x shows
@@ -454,10 +514,22 @@
   [^pixels/Framebuffer fb ^tex/TextureSet ts style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
-        alpha (.-alpha fb)
+        alpha (.-alpha fb) wall-fog (.-wall-fog fb)
         [frb fgg] (fog-parts style)
         first-row (loop [x 0, m h] (if (< x w) (recur (inc x) (js/Math.min m (aget top x))) m))]
-    ;; deliberate mutation: the framebuffer
+    ;; deliberate mutation: the scratch fogged texel columns, then the framebuffer
+    (loop [x 0]
+      (when (< x w)
+        (let [a (aget alpha x)]
+          ;; a fogged column drawing at least as many rows as its texel column
+          ;; has texels: its 64 texels fogged once, into wall-fog
+          (when (and (> a 0) (>= (- h (* 2 (aget top x))) tex/size))
+            (let [base (aget texel x) o (* x tex/size) arb (* a frb) ag (* a fgg)]
+              (loop [k 0]
+                (when (< k tex/size)
+                  (aset wall-fog (+ o k) (blend (aget atlas (+ base k)) a arb ag))
+                  (recur (inc k)))))))
+        (recur (inc x))))
     (loop [b0 first-row]
       (when (< b0 (- h first-row))
         (let [b1 (js/Math.min (+ b0 band) (- h first-row))]
@@ -468,11 +540,16 @@
                     y1 (js/Math.min (- h tp) b1)]
                 (when (< y0 y1)
                   (let [end (+ (* y1 w) x)
-                        base (aget texel x)
                         step (aget vstep x)
                         v0x (aget v0 x)
-                        a (aget alpha x)]
-                    (if (> a 0)
+                        a (aget alpha x)
+                        ;; the column's texels: fogged in wall-fog (above), or
+                        ;; the atlas's, fogged per pixel when `a` > 0 (a column
+                        ;; shorter than its texture)
+                        tabled (and (> a 0) (>= (- h (* 2 tp)) tex/size))
+                        src (if tabled wall-fog atlas)
+                        base (if tabled (* x tex/size) (aget texel x))]
+                    (if (and (> a 0) (not tabled))
                       (let [arb (* a frb) ag (* a fgg)]
                         (loop [i (+ (* y0 w) x), y y0]
                           (when (< i end)
@@ -480,11 +557,21 @@
                               (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
                                                  a arb ag)))
                             (recur (+ i w) (inc y)))))
-                      (loop [i (+ (* y0 w) x), y y0]
-                        (when (< i end)
-                          (let [v (+ v0x (* y step))] ; wall-v, inlined
-                            (aset all i (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
-                          (recur (+ i w) (inc y))))))))
+                      (if (and (> step 0) (<= step run-step))
+                        ;; texel rows at least 1 / run-step rows tall: a run of
+                        ;; rows at a time, all showing the texel of its first
+                        (let [inv (/ 1 step)]
+                          (loop [y y0]
+                            (when (< y y1)
+                              (let [t (js/Math.min tex/mask (js/Math.max 0 (bit-or (+ v0x (* y step)) 0)))
+                                    yn (if (< t tex/mask) (next-texel-row v0x step inv y y1 t) y1)]
+                                (fill-column! all (+ (* y w) x) (+ (* yn w) x) w (aget src (+ base t)))
+                                (recur yn)))))
+                        (loop [i (+ (* y0 w) x), y y0]
+                          (when (< i end)
+                            (let [v (+ v0x (* y step))] ; wall-v, inlined
+                              (aset all i (aget src (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))))
+                            (recur (+ i w) (inc y)))))))))
               (recur (inc x))))
           (recur b1))))
     fb))
