@@ -173,11 +173,8 @@
               (when textured-walls?
                 ;; a door's leaf: the u its hit wrote (the texture moves with the
                 ;; leaf); a jamb: the jamb texture's slot
-                (let [door? (or (== t 124) (== t 45))
-                      u (if door?
-                          (tex/leaf-u (aget door-u r))
-                          (tex/face-u s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
-                                      (aget cell-x r) (aget cell-y r)))]
+                (let [u (tex/hit-u t s (aget dir-x r) (aget dir-y r) (aget hit-x r) (aget hit-y r)
+                                   (aget cell-x r) (aget cell-y r) (aget door-u r))]
                   (aset texel x (+ (if (== 1 s) tex/dark-offset 0)
                                    (* (if jamb? tex/jamb-slot t) tex/texels)
                                    (* tex/size (js/Math.floor (* u tex/size)))))))
