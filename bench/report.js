@@ -586,9 +586,10 @@ function markdown(r) {
   }
   if (r.before_after) {
     const { walk: w, frame: f } = r.before_after;
-    p('## Before and after the registry and the render split', '',
+    p('## Before and after: the registry, the per-pixel work', '',
       `The casting walks of commit ${w.before} (one namespace, a \`case\` on the method per ray) against this tree's ` +
-      `registry walks (${w.after}), and the frame stages of commit ${f.before}'s renderer against this tree's, each in one ` +
+      `registry walks (${w.after}), and the frame stages of commit ${f.before}'s renderer (before the fog tables and the ` +
+      `walls' runs of one texel row) against this tree's, each in one ` +
       `Node ${w.node} process (\`node bench/walk_compare.js\`, \`node bench/frame_compare.js\`, run by \`npm run bench\`): ` +
       `the same rays, alternating rounds, ${w.clock === 'cpu' ? 'CPU' : 'wall'} time; the median over rounds, and the ` +
       'median of the per-round ratios new / old (1 = the same speed). The results must agree: rays that differ, pixels that differ.', '',

@@ -556,13 +556,20 @@ function grazingPictures(dir) {
   return files;
 }
 
-/** The walks and the frame stages of the trees before the registry and the
- *  render split against this tree's, each in one Node process
- *  (bench/walk_compare.js, bench/frame_compare.js; CPU time, alternating
- *  rounds): `{walk, frame}` as those scripts write them. */
+/** The renderer's commit before the per-pixel work on the passes (fog
+ *  tables, runs of one texel row): the frame stages are compared with it,
+ *  pixel for pixel (an older renderer draws other pictures: doors' jambs,
+ *  the door texture). */
+const FRAME_BEFORE = '04071fe';
+
+/** The walks of the tree before the registry and the frame stages of the
+ *  renderer before the per-pixel work against this tree's, each in one Node
+ *  process (bench/walk_compare.js, bench/frame_compare.js; CPU time,
+ *  alternating rounds): `{walk, frame}` as those scripts write them. */
 function beforeAfter() {
   const out = {};
-  for (const [key, script, extra] of [['walk', 'walk_compare.js', []], ['frame', 'frame_compare.js', ['--rounds', '7']]]) {
+  for (const [key, script, extra] of [['walk', 'walk_compare.js', []],
+                                      ['frame', 'frame_compare.js', ['--before', FRAME_BEFORE, '--rounds', '7']]]) {
     log(`before and after: node bench/${script} ${extra.join(' ')} ...`);
     const r = spawnSync(process.execPath, [path.join(__dirname, script), ...extra],
                         { cwd: root, stdio: ['ignore', 'inherit', 'inherit'] });
