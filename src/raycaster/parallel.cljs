@@ -165,12 +165,12 @@
 (defn strip-message
   "The message asking a worker for columns [x0, x0 + sw) of frame `id`, `w`
   x `h`: `msg-rays` and `msg-style` of `raycaster.render.frame`, the
-  overlays (`wrong` flags or nil, `mark` ray or nil, `walked` flags or
-  nil: raycaster.render.frame/draw!'s marks), the buffer to draw into (nil:
-  the worker makes one) and its byte offset."
-  [id w h [x0 sw] msg-rays msg-style {:keys [wrong mark walked]} buf off]
+  overlays' `marks` (raycaster.render.frame/draw!'s, as a JS object: its
+  numbers and typed arrays as they are, posting copies them), the buffer
+  to draw into (nil: the worker makes one) and its byte offset."
+  [id w h [x0 sw] msg-rays msg-style marks buf off]
   #js {:id id :fw w :h h :x0 x0 :w sw :rays msg-rays :style msg-style
-       :wrong wrong :mark (if mark mark -1) :walked walked :buf buf :off off})
+       :marks (clj->js marks) :buf buf :off off})
 
 (defn post!
   "Sends a `w` x `h` frame to the workers of pool atom `p` (which must be

@@ -42,9 +42,9 @@
   (let [t0 (js/performance.now)
         [fb buf] (framebuffer-for m)
         [rays cols] (frame/message-rays (.-rays m))
-        style (frame/message-style (.-style m) (or cols rays))
-        mark (.-mark m)]
-    (frame/draw! fb rays style {:wrong (.-wrong m) :mark (when (>= mark 0) mark) :walked (.-walked m)})
+        style (frame/message-style (.-style m) (or cols rays))]
+    ;; the marks back as draw!'s map (keys as keywords; typed arrays kept)
+    (frame/draw! fb rays style (js->clj (.-marks m) :keywordize-keys true))
     #js {:id (.-id m) :x0 (.-x0 m) :w (.-w m) :h (.-h m)
          :ms (- (js/performance.now) t0)
          :buf (when (instance? js/ArrayBuffer buf) buf)}))

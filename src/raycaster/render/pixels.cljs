@@ -44,7 +44,7 @@
          buf (or buf (js/ArrayBuffer. (* 4 (+ n (* 2 width)))))
          [px bytes all] (image-arrays buf offset n (* 2 width))
          row-dist (js/Float64Array. height)]
-     ;; the floor distance of each row below the horizon (raycaster.render.view/row-distance)
+     ;; the floor distance of each row below the horizon (raycaster.render.rows/row-distance)
      (dotimes [y height] (aset row-dist y (/ height (- (+ (* 2 y) 1) height))))
      (Framebuffer. width height px bytes all
                    x0 frame-width

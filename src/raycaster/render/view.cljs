@@ -17,6 +17,7 @@
   (:require [raycaster.cast :as cast]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels :refer [rgb]]
+            [raycaster.render.rows :as rows]
             [raycaster.render.texture :as tex])
   (:require-macros [raycaster.render.view :refer [fill-column! put-pair!]]))
 
@@ -65,15 +66,6 @@
 
 (defn- lerp [a b f] (+ a (* (- b a) f)))
 
-(defn row-distance
-  "The floor (and ceiling) distance, in map units, seen at row `y` of a view
-  `h` pixels tall: the distance d whose wall column, h / d tall and centred
-  on the horizon, has its bottom edge at row y's centre y + 1/2, i.e.
-  h / (2y + 1 - h). Rows above the centre give the mirrored ceiling row's
-  distance negated; the centre row of an odd height is infinitely far."
-  [h y]
-  (/ h (- (+ (* 2 y) 1) h)))
-
 (defn fog-alpha
   "The fog's weight, 0..256, at distance `d` for the fog factor `k` (1 /
   fog distance, 0 for none)."
@@ -91,40 +83,6 @@
             (bit-and (unsigned-bit-shift-right (+ (* (bit-and p 0xff00) na) fog-g) 8) 0xff00)
             -16777216)))
 
-(defn wall-span
-  "Where a wall column at distance `d` lands in a view `h` pixels tall, and
-  how its texture maps onto it: `[top bottom v0 vstep]`, the drawn rows
-  [top, bottom) clipped to the screen, the texture row at the centre of
-  screen row 0, (1/2 - yt) vstep, from the unclipped top edge
-  yt = (h - h/d) / 2 pixels (negative when the column is taller than the
-  screen), and the texels per pixel vstep = 64 d / h. See `wall-v`."
-  [h d]
-  (let [col-h (/ h d)
-        yt (/ (- h col-h) 2)
-        top (js/Math.max 0 (js/Math.floor yt))
-        vstep (/ tex/size col-h)]
-    [top (- h top) (* (- 0.5 yt) vstep) vstep]))
-
-(defn wall-v
-  "The texture row, in texels (0 .. 64, not yet clamped), at the centre of
-  screen row `y` of a wall column with `v0` and `vstep` of `wall-span`:
-  counted from the wall's own top edge, so a column clipped by the
-  screen's top starts part-way down its texture. (The walls pass inlines
-  this sum, so that no double is boxed per pixel.)"
-  [y v0 vstep]
-  (+ v0 (* y vstep)))
-
-(defn- ^number clamp-texel [v]
-  (js/Math.min tex/mask (js/Math.max 0 (js/Math.floor v))))
-
-(defn column-texels
-  "The texture rows (0..63) drawn at each row of [top, bottom) for a wall at
-  distance `d` in a view `h` pixels tall, as the renderer draws them:
-  `wall-v` of each row, truncated and clamped into the texture."
-  [h d]
-  (let [[top bottom v0 vstep] (wall-span h d)]
-    (mapv (fn [y] (clamp-texel (wall-v y v0 vstep))) (range top bottom))))
-
 (defn fog-parts
   "The fog colour of `style` as [red-blue green] lanes (see `blend`)."
   [{[fr fg fb] :fog}]
@@ -133,7 +91,7 @@
 (defn- prepare-wall-columns!
   "Per screen column x of `fb`, from ray floor(x * n / w) of `rays`: the
   first row `top` its wall covers (h for a miss), the texture row `v0` at
-  row 0 and `vstep` per row (`wall-span`), the fog weight `alpha`, the
+  row 0 and `vstep` per row (`raycaster.render.rows/wall-span`), the fog weight `alpha`, the
   fogged flat colour, with `textured-walls?` the atlas offset of its
   texel column; and the columns linked by `top` (`head`, `next`) for the
   flat walls pass. A strip framebuffer (`pixels/strip`) gets its own
@@ -378,7 +336,7 @@
 
 (defn- draw-textured-floor!
   "The floor and ceiling textures on every pixel no wall covers: row pair
-  (y, h - 1 - y) at floor distance D (`row-distance`) shows, in column x,
+  (y, h - 1 - y) at floor distance D (`raycaster.render.rows/row-distance`) shows, in column x,
   the point origin + D (kx, ky) of the floor and of the ceiling, fogged by
   D. A strip starts its row where the whole frame's row is at its first
   column. Per row pair one of three loops: where the fog is total, the fog
@@ -476,33 +434,9 @@
   "Rows per band of the textured walls pass (see `draw-textured-walls!`)."
   32)
 
-(def ^:private run-step
-  "The largest texels per row (`wall-span`'s vstep) at which the textured
-  walls pass draws a column's rows a run of one texel row at a time."
-  0.25)
-
-(defn- ^number next-texel-row
-  "The first row after `y` (at most `y1`) of a wall column with `v0x` and
-  `vstep` `step` (`wall-span`; `inv` = 1 / step) whose texture row `wall-v`
-  reaches `t` + 1: where the rows after texel row `t`, the row `y` shows,
-  begin. The guess (t + 1 - v0x) / step is moved to the exact row by
-  the same sum the rows are drawn by, v0x + y step: that sum never falls
-  as y grows (for step > 0 the product and the sum each round
-  monotonically), so every row
-  before the result shows texel row t, truncated and clamped, exactly as
-  drawn row by row."
-  [v0x step inv y y1 t]
-  (let [lim (inc t)
-        g (js/Math.ceil (* (- lim v0x) inv))
-        g (cond (not (< g y1)) y1 (<= g y) (inc y) :else g)
-        ;; down while the row before also reaches t + 1, then up while row g
-        ;; does not (both bounded by the run's rows)
-        g (loop [g g] (if (and (> g (inc y)) (>= (+ v0x (* (dec g) step)) lim)) (recur (dec g)) g))]
-    (loop [g g] (if (and (< g y1) (< (+ v0x (* g step)) lim)) (recur (inc g)) g))))
-
 (defn- draw-textured-walls!
   "The wall textures on every pixel a wall covers: row y of column x shows
-  texture row `wall-v` of the column's texel column, fogged by the
+  texture row `raycaster.render.rows/wall-v` of the column's texel column, fogged by the
   column's fog weight. Column by column, as Lode Vandevenne's tutorial
   draws them (the atlas stores each texture's columns contiguously), but a
   band of `band` rows at a time: a whole column of a wide frame touches
@@ -554,14 +488,14 @@
                               (aset all i (blend (aget atlas (+ base (js/Math.min tex/mask (js/Math.max 0 (bit-or v 0)))))
                                                  a arb ag)))
                             (recur (+ i w) (inc y)))))
-                      (if (and (> step 0) (<= step run-step))
+                      (if (and (> step 0) (<= step rows/run-step))
                         ;; texel rows at least 1 / run-step rows tall: a run of
                         ;; rows at a time, all showing the texel of its first
                         (let [inv (/ 1 step)]
                           (loop [y y0]
                             (when (< y y1)
                               (let [t (js/Math.min tex/mask (js/Math.max 0 (bit-or (+ v0x (* y step)) 0)))
-                                    yn (if (< t tex/mask) (next-texel-row v0x step inv y y1 t) y1)]
+                                    yn (if (< t tex/mask) (rows/next-texel-row v0x step inv y y1 t) y1)]
                                 (fill-column! all (+ (* y w) x) (+ (* yn w) x) w (aget src (+ base t)))
                                 (recur yn)))))
                         (loop [i (+ (* y0 w) x), y y0]

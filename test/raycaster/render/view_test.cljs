@@ -10,6 +10,7 @@
             [raycaster.render.frames :as f :refer [room open-field no-fog frame pixel column opaque wall-rows ceiling? floor? code wall-colour tile-3]]
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]
+            [raycaster.render.rows :as rr]
             [raycaster.render.view :as view]
             [raycaster.test-util :as tu]
             [raycaster.render.texture :as tex]))
@@ -106,8 +107,8 @@
 (deftest v-clipping-at-columns-taller-than-the-screen
   (testing "a wall at d = 1/4 is 4 screens tall: the screen shows its middle half"
     (let [h 80
-          [top bottom v0 vstep] (view/wall-span h 0.25)
-          rows (view/column-texels h 0.25)]
+          [top bottom v0 vstep] (rr/wall-span h 0.25)
+          rows (rr/column-texels h 0.25)]
       (is (= [0 80 24.1 0.2] [top bottom v0 vstep]) "the top edge is 120 px above the screen: (0.5 + 120) x 0.2")
       (is (= 80 (count rows)))
       (is (= 24 (first rows)) "row 0's centre is 120.5 px below the top edge: 24.1 texels")
@@ -115,7 +116,7 @@
       (is (= [31 32] [(nth rows 39) (nth rows 40)]) "the centre reaches texel 32")
       (is (apply <= rows) "v only grows down the column")))
   (testing "an unclipped column starts at texel 0 and ends at 63"
-    (let [rows (view/column-texels 80 2)]
+    (let [rows (rr/column-texels 80 2)]
       (is (= 40 (count rows)))
       (is (= [0 63] [(first rows) (peek rows)]))
       (is (every? #{1 2} (map - (rest rows) rows))
@@ -128,7 +129,7 @@
           d (aget (.-dist rays) c)
           u (js/Math.floor (* 64 (- (aget (.-hit-y rays) c) 2)))
           want (mapv #(tex/wall-texel @view/textures (.charCodeAt "3" 0) u % false)
-                     (view/column-texels h d))]
+                     (rr/column-texels h d))]
       (is (= 0.25 d))
       (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range h)))))))
 
@@ -150,13 +151,13 @@
                                              :style (assoc textured :origin (:pos cam) :fog [40 42 52]
                                                            :fog-distance (when fogged? fog))})
             dist (aget (.-dist rays) c)
-            [top] (view/wall-span h dist)
+            [top] (rr/wall-span h dist)
             u (js/Math.floor (* 64 (- (aget (.-hit-y rays) c) 2)))
             a (if fogged? (view/fog-alpha dist (/ 1 fog)) 0)
             want (mapv (fn [v]
                          (let [p (tex/wall-texel @view/textures (.charCodeAt "3" 0) u v false)]
                            (if (> a 0) (unsigned-bit-shift-right (view/blend p a (* a frb) (* a fgg)) 0) p)))
-                       (view/column-texels h dist))]
+                       (rr/column-texels h dist))]
         (is (= 10 u))
         (is (< 10 (count (dedupe want))) "rows of differing colours")
         (is (= want (mapv #(aget (.-pixels fb) (+ (* % n) c)) (range top (+ top (count want)))))
@@ -165,7 +166,7 @@
 (deftest floor-distance-per-row
   (testing "row y of a view h tall sees the floor at h / (2y + 1 - h)"
     (doseq [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
-      (is (= d (view/row-distance h y)) (str "h " h " row " y))))
+      (is (= d (rr/row-distance h y)) (str "h " h " row " y))))
   (testing "the floor pixel at (x, y) is the floor texel under origin + D dir / corr"
     ;; (the plane's rows are stepped in fixed point, a few hundredths of a
     ;; texel off at most: near a texel's edge either neighbour may show)
@@ -182,7 +183,7 @@
             checked (atom 0)]
         (doseq [x (distinct [0 7 31 50 (dec w) (quot w 3)]) y (distinct [(dec h) (- h 4) (- h 8) (quot (* 2 h) 3)])
                 :let [r x
-                      dd (view/row-distance h y)
+                      dd (rr/row-distance h y)
                       k (/ dd (aget (.-corr rays) r))
                       fx (+ 2.25 (* k (aget (.-dir-x rays) r)))
                       fy (+ 1.75 (* k (aget (.-dir-y rays) r)))
@@ -248,7 +249,7 @@
           u (js/Math.floor (* 64 (tex/face-u 1 (aget (.-dir-x rays) 16) (aget (.-dir-y rays) 16)
                                              (aget (.-hit-x rays) 16) (aget (.-hit-y rays) 16)
                                              (aget (.-cell-x rays) 16) (aget (.-cell-y rays) 16))))
-          v (nth (view/column-texels 60 d) (- 30 (first (view/wall-span 60 d))))
+          v (nth (rr/column-texels 60 d) (- 30 (first (rr/wall-span 60 d))))
           p (aget (.-pixels fb) (+ (* 30 33) 16))
           q (aget (.-pixels fogged) (+ (* 30 33) 16))
           [fr fg fbl] (:fog view/default-style)]
