@@ -907,6 +907,9 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       await reset('pos=3.5,2.5&angle=20&method=faces');
       await pressKey(page, 'KeyX');
       await frames(page, 3);
+      // the HUD's words come a window (500 ms) after the frames: wait for faces' counts
+      await page.waitForFunction(() => /faces[\s\S]*walked \d+ filled \d+/.test(document.getElementById('hud').textContent),
+        { timeout: 10000, polling: 100 });
       // the overlay's colours (raycaster.render.overlay/walked-rgb, filled-rgb): columns
       // amber in the middle and bottom rows (a walked ray's line), the top row's amber
       // (lines and tabs) and teal (the band over filled rays)
