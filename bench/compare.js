@@ -57,15 +57,14 @@ function buildBundle(tool, name, inputs, extraPaths = []) {
 
 /** Runs `run()` (a comparison's bundle), stamps its result with `before`,
  *  this tree's commit, Node's version and the seconds it took, and writes it
- *  to bench/results/<name>.json; returns [result, file]. */
-function runAndSave(name, before, run) {
+ *  to bench/results/<name>.json (or to `file`); returns [result, file]. */
+function runAndSave(name, before, run, file = path.join(root, 'bench', 'results', `${name}.json`)) {
   const t0 = Date.now();
   const res = run();
   res.before = before;
   res.after = head();
   res.node = process.version;
   res.seconds = (Date.now() - t0) / 1000;
-  const file = path.join(root, 'bench', 'results', `${name}.json`);
   fs.writeFileSync(file, JSON.stringify(res, null, 2) + '\n');
   return [res, file];
 }

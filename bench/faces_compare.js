@@ -9,7 +9,7 @@
 // --write-readme, the table between the faces markers of README.md.
 //
 //   node bench/faces_compare.js [--reps 25] [--rounds 9] [--clock cpu|wall]
-//                               [--no-build] [--write-readme]
+//                               [--no-build] [--write-readme] [--out FILE]
 //
 // Targets: at 1024 and 1920 columns faces takes at most half of dda's time
 // on each built-in map, and at most dda's time on every map.
@@ -19,7 +19,9 @@ const path = require('path');
 const { root, options, buildBundle, runAndSave } = require('./compare');
 
 const args = process.argv.slice(2);
-const { reps: REPS, rounds: ROUNDS, clock: CLOCK } = options('faces_compare', args, { reps: 25, rounds: 9 });
+const { opt, reps: REPS, rounds: ROUNDS, clock: CLOCK } = options('faces_compare', args, { reps: 25, rounds: 9 });
+// --out FILE: where the JSON goes (npm run bench's quick form: a file of its own)
+const OUT = opt('out', null);
 const START = '<!-- faces:start -->';
 const END = '<!-- faces:end -->';
 
@@ -51,7 +53,7 @@ function main() {
   const [res, file] = runAndSave('faces-compare', null, () => {
     const r = run(REPS, ROUNDS, CLOCK);
     return JSON.parse(JSON.stringify(r).replace(/"([a-z]+(?:-[a-z]+)+)":/g, (_, k) => `"${k.replace(/-/g, '_')}":`));
-  });
+  }, ...(OUT ? [path.resolve(OUT)] : []));
   const lines = table(res);
   console.log(`${res.poses} poses x ${REPS} reps per round, ${ROUNDS} rounds, ${CLOCK} clock, ${res.projection} projection, FOV ${res.fov}`);
   for (const l of lines) console.log(l);

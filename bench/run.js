@@ -583,12 +583,16 @@ function beforeAfter() {
  *  one Node process, CPU time, alternating rounds; fewer rounds in the quick
  *  form): its JSON, which fails the bench when a frame differs from dda's. */
 function facesCompare() {
-  const extra = QUICK ? ['--reps', '3', '--rounds', '3'] : [];
+  // the quick form's figures stay out of bench/results/faces-compare.json
+  const file = path.join(QUICK ? os.tmpdir() : path.join(__dirname, 'results'), QUICK ? `faces-compare-quick-${process.pid}.json` : 'faces-compare.json');
+  const extra = QUICK ? ['--reps', '3', '--rounds', '3', '--out', file] : [];
   log(`faces against dda: node bench/faces_compare.js ${extra.join(' ')} ...`);
   const r = spawnSync(process.execPath, [path.join(__dirname, 'faces_compare.js'), ...extra],
                       { cwd: root, stdio: ['ignore', 'inherit', 'inherit'] });
   if (r.status !== 0) throw new Error(`bench/faces_compare.js failed (exit ${r.status})`);
-  return JSON.parse(fs.readFileSync(path.join(__dirname, 'results', 'faces-compare.json'), 'utf8'));
+  const res = JSON.parse(fs.readFileSync(file, 'utf8'));
+  if (QUICK) fs.rmSync(file, { force: true });
+  return res;
 }
 
 async function main() {
