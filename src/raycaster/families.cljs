@@ -288,47 +288,57 @@
   (let [a (* sign 1) b (* (pick r [1 -1]) (pick r [0 0.125 0.25 0.5]))]
     (if x? [a b] [b a])))
 
+(defn- door-cases
+  "`n` cases on the door map `g`, each at an open fraction of
+  `door-fractions` on a random door leaf (drawn from `r` first, in that
+  order): `(ray f leaf)` gives the case's `{:origin :dir}`, drawing what it
+  needs from `r` after them."
+  [r g n ray]
+  (vec (for [_ (range n)]
+         (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)]
+           (assoc (ray f leaf) :grid gf)))))
+
 (defn- door-edge [r g n]
   {:name "door-edge"
    :doc "rays grazing a door leaf's open edge (s = 1 - f) exactly, or one ulp off, from either side, at every open fraction of door-fractions"
-   :cases (vec (for [_ (range n)]
-                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
-                       sign (pick r [1 -1])
-                       [o d] (toward r (on-leaf leaf (door/leaf-end f)) (dyadic-dir r leaf sign) (pick r [0.5 1 2]))]
-                   {:grid gf :origin o :dir d})))})
+   :cases (door-cases r g n
+                      (fn [f leaf]
+                        (let [sign (pick r [1 -1])
+                              [o d] (toward r (on-leaf leaf (door/leaf-end f)) (dyadic-dir r leaf sign) (pick r [0.5 1 2]))]
+                          {:origin o :dir d})))})
 
 (defn- door-plane [r g n]
   {:name "door-plane"
    :doc "rays along a door leaf's plane from inside its cell (the across component 0, -0, 1e-17 or 5e-324), or crossing the plane at a grazing angle"
-   :cases (vec (for [_ (range n)]
-                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
-                       o (on-leaf leaf (between r 0.02 0.98))
-                       along (pick r [1 -1])
-                       across (pick r [0 neg-zero 1e-17 -1e-17 5e-324 1e-3 -1e-3])]
-                   {:grid gf :origin o :dir (if (:x? leaf) [across along] [along across])})))})
+   :cases (door-cases r g n
+                      (fn [_ leaf]
+                        (let [o (on-leaf leaf (between r 0.02 0.98))
+                              along (pick r [1 -1])
+                              across (pick r [0 neg-zero 1e-17 -1e-17 5e-324 1e-3 -1e-3])]
+                          {:origin o :dir (if (:x? leaf) [across along] [along across])})))})
 
 (defn- door-jamb [r g n]
   {:name "door-jamb"
    :doc "rays through the corners of a door cell (where its jambs end) and through the leaf's closed end (s = 0, on the jamb's face), exactly along dyadic directions"
-   :cases (vec (for [_ (range n)]
-                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
-                       [cx cy] (:cell leaf)
-                       p (pick r [[cx cy] [(inc cx) cy] [cx (inc cy)] [(inc cx) (inc cy)]
-                                  (on-leaf leaf 0) (on-leaf leaf 1)])
-                       [o d] (toward r p (dyadic-dir r leaf (pick r [1 -1])) (pick r [0.5 1 2]))]
-                   {:grid gf :origin o :dir d})))})
+   :cases (door-cases r g n
+                      (fn [_ leaf]
+                        (let [[cx cy] (:cell leaf)
+                              p (pick r [[cx cy] [(inc cx) cy] [cx (inc cy)] [(inc cx) (inc cy)]
+                                         (on-leaf leaf 0) (on-leaf leaf 1)])
+                              [o d] (toward r p (dyadic-dir r leaf (pick r [1 -1])) (pick r [0.5 1 2]))]
+                          {:origin o :dir d})))})
 
 (defn- door-inside [r g n]
   {:name "door-inside"
    :doc "rays from inside a door cell: random origins (on the leaf's plane a fifth of the time) and random or axis-aligned directions, the leaf ahead or behind"
-   :cases (vec (for [_ (range n)]
-                 (let [f (pick r door-fractions) gf (door-grid g f) leaf (door-leaf r g)
-                       [cx cy] (:cell leaf)
-                       o (if (< (r) 0.2)
-                           (on-leaf leaf (between r 0 1))
-                           [(+ cx (between r 0.01 0.99)) (+ cy (between r 0.01 0.99))])]
-                   {:grid gf :origin o
-                    :dir (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))})))})
+   :cases (door-cases r g n
+                      (fn [_ leaf]
+                        (let [[cx cy] (:cell leaf)
+                              o (if (< (r) 0.2)
+                                  (on-leaf leaf (between r 0 1))
+                                  [(+ cx (between r 0.01 0.99)) (+ cy (between r 0.01 0.99))])]
+                          {:origin o
+                           :dir (if (< (r) 0.3) (pick r [[1 0] [-1 0] [0 1] [0 -1]]) (random-dir r))})))})
 
 (defn- door-open [r g n]
   {:name "door-open"
