@@ -12,9 +12,9 @@
 //   4 node    the unit tests under Node (needs test)
 //   5 karma   the same bundle in headless Chromium and Firefox (needs test)
 //   8 cli     the command line's checks (needs cli)
-//   2 shadow  shadow-cljs.edn against deps.edn and the sources (needs the build's record)
+//   2 shadow  shadow-cljs.edn against deps.edn and the sources (needs the build JVMs' records)
 //   7 dev     `npm run dev`: edit, reload, error overlay, recovery (once the
-//             build's JVM is done: one compiler at a time)
+//             build's JVMs are done)
 //
 // No stage asserts a duration, so stages that share the two cores change
 // each other's time, never a verdict. Every stage runs even when another
