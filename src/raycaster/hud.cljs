@@ -12,6 +12,21 @@
   "How often, in ms of frame time, the shown averages are renewed."
   500)
 
+(def ^:private last-keys
+  "The sample keys shown as the last drawn frame's, not averaged: the
+  meter's errors, the render scale and the threads."
+  [:error-px :error-texels :thing-px :scale :threads])
+
+(defn- window-shown
+  "What a window of `n` drawn frames from `stats-ts` to `ts` shows: the
+  averages of `acc`, its frame rate, and the last-keys of `last` (the last
+  drawn frame's sample)."
+  [acc n last stats-ts ts]
+  (merge (update-vals acc #(/ % n))
+         {:fps (/ (* 1000 n) (max 1 (- ts stats-ts)))}
+         (select-keys last last-keys)
+         {:still? false}))
+
 (defn add-frame
   "Statistics `st` with one more frame at time `ts` (ms, the frame's
   requestAnimationFrame time) and its timings `sample` (ms per stage, and
@@ -24,17 +39,9 @@
   (let [acc (merge-with + acc sample)
         n (inc frames)]
     (if (>= (- ts stats-ts) window-ms)
-      (assoc st :frames 0 :stats-ts ts :acc {} :windows (inc (or windows 0))
-             :shown (-> (update-vals acc #(/ % n))
-                        (assoc :fps (/ (* 1000 n) (max 1 (- ts stats-ts)))
-                               :error-px (:error-px sample)
-                               :error-texels (:error-texels sample)
-                               :thing-px (:thing-px sample)
-                               ;; the render scale and the threads: the last frame's
-                               :scale (:scale sample)
-                               :threads (:threads sample)
-                               :still? false)))
-      (assoc st :frames n :acc acc))))
+      (assoc st :frames 0 :stats-ts ts :acc {} :windows (inc (or windows 0)) :last nil
+             :shown (window-shown acc n sample stats-ts ts))
+      (assoc st :frames n :acc acc :last sample))))
 
 (defn add-still
   "Statistics `st` with one more still frame at time `ts` (ms): a frame
@@ -46,10 +53,10 @@
   (if (>= (- ts stats-ts) window-ms)
     (if (pos? frames)
       ;; drawn frames in this window: its averages, as a drawn frame ends it
+      ;; (the scale and the threads the last drawn frame's, never a mean)
       (-> st
-          (update :shown merge (update-vals (:acc st) #(/ % frames))
-                  {:fps (/ (* 1000 frames) (max 1 (- ts stats-ts))) :still? false})
-          (assoc :frames 0 :stats-ts ts :acc {} :windows (inc (or windows 0))))
+          (update :shown merge (window-shown (:acc st) frames (:last st) stats-ts ts))
+          (assoc :frames 0 :stats-ts ts :acc {} :last nil :windows (inc (or windows 0))))
       (-> st
           (update :shown assoc :fps 0 :still? true)
           (assoc :stats-ts ts :windows (inc (or windows 0)))))

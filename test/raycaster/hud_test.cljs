@@ -60,4 +60,10 @@
                       (hud/add-frame 700 {:ms 4}) (hud/add-still 800)
                       (hud/add-frame 900 {:ms 6}) (hud/add-still 1200))]
         (is (= 5 (get-in mixed [:shown :ms])))
-        (is (false? (get-in mixed [:shown :still?])))))))
+        (is (false? (get-in mixed [:shown :still?])))))
+    (testing "a window a still frame ends shows the last drawn frame's scale and threads, never a mean"
+      (let [mixed (-> hud/empty-stats (hud/add-frame 600 {:ms 1 :threads 1 :scale 100})
+                      (hud/add-frame 700 {:ms 4 :threads 1 :scale 100})
+                      (hud/add-frame 900 {:ms 6 :threads 2 :scale 50}) (hud/add-still 1200))]
+        (is (= 2 (get-in mixed [:shown :threads])))
+        (is (= 50 (get-in mixed [:shown :scale])))))))
