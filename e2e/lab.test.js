@@ -13,6 +13,7 @@ const os = require('os');
 const path = require('path');
 const { serve } = require('../script/serve');
 const { launch } = require('../script/chromium');
+const { WAIT_MS } = require('./tabs');
 
 const root = path.join(__dirname, '..');
 // a fixed small size: the canvas at 640 x 320, the quick form at 64 rays a view
@@ -89,7 +90,7 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       await page.focus('#view');
       await page.keyboard.press('KeyB');
       await page.waitForFunction(() => !document.getElementById('lab').hidden && window.raycaster.lab
-                                 && document.querySelector('#lab-chart-ref svg'), { timeout: 30000 });
+                                 && document.querySelector('#lab-chart-ref svg'), { timeout: WAIT_MS });
       // (vega and vega-lite load inside the chart worker: the drawn chart shows them)
       for (const f of ['/js/lab/lab.js', '/js/lab/chart-specs.js', '/js/lab/reference.json']) {
         assert(requested.includes(f), `${f} not fetched`);
@@ -252,7 +253,7 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       assert(s2.fraction === s1.fraction && s2.stage === s1.stage, `still moving: ${JSON.stringify(s1)} then ${JSON.stringify(s2)}`);
       // the game goes on: its frame counter moves again (awaited, not timed)
       const frames1 = (await page.evaluate(() => raycaster.main.debug_state())).frames;
-      await page.waitForFunction((f) => raycaster.main.debug_state().frames > f, { timeout: 30000, polling: 50 }, frames1)
+      await page.waitForFunction((f) => raycaster.main.debug_state().frames > f, { timeout: WAIT_MS, polling: 50 }, frames1)
         .catch(() => { throw new Error(`the game stopped at frame ${frames1}`); });
       const r = await page.evaluate(() => raycaster.main.lab_results());
       assert(JSON.stringify(r) === JSON.stringify(quick), 'lab_results() changed by a cancelled run');

@@ -32,6 +32,7 @@ const { hostileLinkChecks } = require('./hostile_link');
 const { settingsChecks } = require('./settings');
 const { thingsChecks } = require('./things');
 const { worldChecks } = require('./world');
+const { bounded, WAIT_MS } = require('./tabs');
 
 const root = path.join(__dirname, '..');
 // Firefox runs every check but these, the stated subset issue 19 allows
@@ -263,7 +264,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
   };
 
   try {
-    page = await browser.newPage();
+    page = bounded(await browser.newPage());
     page.on('console', (m) => {
       if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
       else if (process.env.E2E_VERBOSE) log(`  [browser ${m.type()}] ${m.text()}`);
@@ -364,7 +365,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       await page.focus('#view');
       await page.keyboard.down('KeyW');
       // (how far a frame walks is raycaster.state/tick's, unit-tested: speed x dt)
-      await page.waitForFunction((x) => raycaster.main.debug_state().pos[0] > x + 0.5, { timeout: 10000 }, s0.pos[0]);
+      await page.waitForFunction((x) => raycaster.main.debug_state().pos[0] > x + 0.5, { timeout: WAIT_MS }, s0.pos[0]);
       await page.keyboard.up('KeyW');
       await frames(page, 2);
       const s1 = await state(page);
@@ -381,7 +382,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       await page.keyboard.down('KeyW');
       try {
         // the footprint (radius 0.2) stops at 6.8 before the wall at x = 7
-        await page.waitForFunction(() => raycaster.main.debug_state().pos[0] > 6.7, { timeout: 15000 });
+        await page.waitForFunction(() => raycaster.main.debug_state().pos[0] > 6.7, { timeout: WAIT_MS });
         await frames(page, 10); // held on against the wall
       } finally { await page.keyboard.up('KeyW'); }
       await frames(page, 2);
@@ -430,7 +431,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         const before = await state(page);
         const input = await page.$('#map-file');
         await input.uploadFile(file);
-        await page.waitForFunction(() => !document.getElementById('error').hidden, { timeout: 5000 });
+        await page.waitForFunction(() => !document.getElementById('error').hidden, { timeout: WAIT_MS });
         const text = await page.$eval('#error', (e) => e.textContent);
         assert(/bad-map\.txt:3:5: .*ragged/.test(text), `#error says ${JSON.stringify(text)}`);
         await frames(page, 2);
@@ -477,7 +478,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         // with the last frame's error: two renewals after a change (a frame
         // posted to the workers before it may close the first)
         const w0 = (await state(page)).hudWindows;
-        await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: 10000 }, w0);
+        await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: WAIT_MS }, w0);
         const hud = await page.$eval('#hud', (e) => e.textContent);
         const m = /error vs dda ([\d.]+) px ([\d.]+) texels/.exec(hud);
         assert(m, `HUD ${JSON.stringify(hud)} has no error figures`);
@@ -563,7 +564,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
 
     /** A fresh tab on `u`, its console and page errors collected in `errs`. */
     const openPage = async (u, errs) => {
-      const p = await browser.newPage();
+      const p = bounded(await browser.newPage());
       await p.setViewport(VIEWPORT);
       p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
       p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
@@ -586,7 +587,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         location.hash = `map=courtyard&pos=3.5,2.5&angle=10&fov=${f}&scale=100`;
         history.replaceState(null, '', own);
       }, fov);
-      await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: 5000 }, fov)
+      await page.waitForFunction((f) => raycaster.main.debug_state().fov === f, { timeout: WAIT_MS }, fov)
         .catch(() => { throw new Error(`the navigation to fov=${fov} was lost`); });
     });
 
@@ -603,7 +604,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       const parts = ['map=courtyard', 'fov=90', 'rays=300', 'method=march', 'step=0.1', 'projection=plane', 'overlay=1'];
       // the fragment is written from a frame, at most every 250 ms; the pose
       // settled before these settings changed, so the fragment that has them has it
-      await page.waitForFunction((parts) => parts.every((p) => location.hash.includes(p)), { timeout: 5000 }, parts)
+      await page.waitForFunction((parts) => parts.every((p) => location.hash.includes(p)), { timeout: WAIT_MS }, parts)
         .catch(async () => { throw new Error(`fragment ${await page.evaluate(() => location.hash)} lacks one of ${parts}`); });
       const before = await state(page);
       await page.reload({ waitUntil: 'load' });
@@ -736,7 +737,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
     });
 
     await check('touch: left half walks along the view, right half turns, both at once; the page does not scroll', async () => {
-      const tp = await browser.newPage();
+      const tp = bounded(await browser.newPage());
       tp.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (touch page): ${m.text()}`); });
       tp.on('pageerror', (e) => problems.push(`page error (touch page): ${e.message}`));
       try {
@@ -769,7 +770,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         const t = await tp.touchscreen.touchStart(box.x + box.w / 4, box.y + 300);
         for (let k = 1; k <= 8; k++) { await t.move(box.x + box.w / 4, box.y + 300 - 15 * k); scrolls.push(await scrollY()); }
         // held until it has walked
-        const walked = await (await tp.waitForFunction(() => window.__walked, { timeout: 10000 })).jsonValue();
+        const walked = await (await tp.waitForFunction(() => window.__walked, { timeout: WAIT_MS })).jsonValue();
         scrolls.push(await scrollY());
         await t.end();
         await frames(tp, 2);
@@ -801,7 +802,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         await tp.waitForFunction((p) => {
           const q = raycaster.main.debug_state().pos;
           return Math.hypot(q[0] - p[0], q[1] - p[1]) > 0.1;
-        }, { timeout: 10000 }, d0.pos);
+        }, { timeout: WAIT_MS }, d0.pos);
         await walk.end();
         await turn.end();
         await frames(tp, 2);
@@ -860,7 +861,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       try {
         await page.click('#download-map');
         const t0 = Date.now();
-        while (!fs.existsSync(file) && Date.now() - t0 < 10000) await sleep(100);
+        while (!fs.existsSync(file) && Date.now() - t0 < WAIT_MS) await sleep(100);
         assert(fs.existsSync(file), `no download in ${dir}: ${fs.readdirSync(dir)}`);
         const text = fs.readFileSync(file, 'utf8');
         assert(text === s1.mapText, `the download differs from mapText:\n${text}\n---\n${s1.mapText}`);
@@ -870,7 +871,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         assert(s2.mapText === s0.mapText && !s2.edited, 'reset did not restore the map');
         const input = await page.$('#map-file');
         await input.uploadFile(file);
-        await page.waitForFunction(() => raycaster.main.debug_state().map === 'courtyard.txt', { timeout: 5000 });
+        await page.waitForFunction(() => raycaster.main.debug_state().map === 'courtyard.txt', { timeout: WAIT_MS });
         const s3 = await state(page);
         assert(s3.mapText === s1.mapText, 'the downloaded map did not load back identically');
       } finally {
@@ -909,7 +910,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       await frames(page, 3);
       // the HUD's words come a window (500 ms) after the frames: wait for faces' counts
       await page.waitForFunction(() => /faces[\s\S]*walked \d+ filled \d+/.test(document.getElementById('hud').textContent),
-        { timeout: 10000, polling: 100 });
+        { timeout: WAIT_MS, polling: 100 });
       // the overlay's colours (raycaster.render.overlay/walked-rgb, filled-rgb): columns
       // amber in the middle and bottom rows (a walked ray's line), the top row's amber
       // (lines and tabs) and teal (the band over filled rays)
@@ -1030,7 +1031,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
     await check('"show a failing ray" for subcell lands on a stability-family ray whose exact hit differs, at the step where the walks part', async () => {
       await reset('explain=1&method=subcell');
       await page.click('#failing-ray');
-      await page.waitForFunction(() => /^Failing ray/.test(document.getElementById('step-text').textContent), { timeout: 20000 });
+      await page.waitForFunction(() => /^Failing ray/.test(document.getElementById('step-text').textContent), { timeout: WAIT_MS });
       await frames(page, 3);
       const s = await state(page);
       const t = await page.evaluate(() => raycaster.main.trace());
@@ -1060,6 +1061,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
     await check('the explain mode\'s frame: one view cast, one walk of the explained ray when it changes (none while still), one top-down picture', async () => {
       await reset('explain=1&pos=3.5,2.5&angle=0&rays=512&method=dda');
       await page.mouse.move(0, 0);
+      await frames(page, 3);
       // still: the explained walk is kept, not walked again
       await page.evaluate(() => raycaster.main.reset_work());
       await frames(page, 10);
@@ -1067,6 +1069,10 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       const td = still.topdown;
       const walks = workOf(still, 'explain-steps');
       assert(walks.tasks === 0, `${walks.tasks} walks of the explained ray in 10 still frames`);
+      // still: nothing changed, so nothing is cast or drawn again (the picture stays)
+      const stillRays = workOf(still, 'frame-rays'), stillTop = workOf(still, 'topdown-pixels');
+      assert(stillRays.tasks === 0 && stillTop.tasks === 0,
+        `10 still frames cast ${stillRays.tasks} times and drew ${stillTop.tasks} top-down pictures (want none)`);
       // turning: the explained ray changes every frame
       const r = await frameRate(page, 20);
       console.log(`       explain mode: ${r.frames} frames in ${r.ms} ms = ${r.fps.toFixed(1)} fps (printed, not asserted); HUD "${r.hud}"`);
@@ -1103,7 +1109,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
      *  two frames of it. */
     const showWith = async (p, fragment, threads) => {
       await p.evaluate((f) => { location.hash = f; }, fragment);
-      await p.waitForFunction((t) => raycaster.main.debug_state().render.threads === t, { timeout: 10000 }, threads);
+      await p.waitForFunction((t) => raycaster.main.debug_state().render.threads === t, { timeout: WAIT_MS }, threads);
       await frames(p, 3);
     };
 
@@ -1136,7 +1142,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         await page.waitForFunction((t, n) => {
           const s = raycaster.main.debug_state();
           return s.render.threads === t && s.frames >= n;
-        }, { timeout: 15000 }, threads, f0 + 2);
+        }, { timeout: WAIT_MS }, threads, f0 + 2);
       };
       const runs = [...cases.map((c) => [c, 3]), [cases[0], 2], [cases[0], 4]];
       for (const c of cases) {
@@ -1182,7 +1188,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         // the HUD's statistics are renewed every 500 ms of frame time (raycaster.hud): wait for
         // the first window rather than read it a few frames after the load
         await p.waitForFunction(() => /scale 100%\s+1 thread$/m.test(document.getElementById('hud').textContent.split('\n')[0]),
-          { timeout: 5000, polling: 50 }).catch(() => {});
+          { timeout: WAIT_MS, polling: 50 }).catch(() => {});
         assert(/scale 100%\s+1 thread$/m.test(await p.$eval('#hud', (e) => e.textContent.split('\n')[0])),
           `HUD ${await p.$eval('#hud', (e) => e.textContent)}`);
         assert((await flat(p, () => picture(p))).wallShare > 0.5, 'threads=1: no walls drawn');
@@ -1192,7 +1198,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         assert(size.cw === 1024 && size.w === 512 && size.h === 256, `scale=50: ${JSON.stringify(size)}`);
         // the HUD's statistics are renewed twice a second
         await p.waitForFunction(() => /scale 50%\s+2 threads/.test(document.getElementById('hud').textContent),
-          { timeout: 5000 }).catch(() => {});
+          { timeout: WAIT_MS }).catch(() => {});
         const hud = await p.$eval('#hud', (e) => e.textContent);
         assert(/scale 50%\s+2 threads/.test(hud), `HUD ${hud}`);
         assert((await flat(p, () => picture(p))).wallShare > 0.5, 'scale=50 with workers: no walls drawn');
@@ -1209,7 +1215,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       for (const [label, body] of Object.entries(scripts)) {
         const errs = [];
         const t0 = Date.now();
-        const p = await browser.newPage();
+        const p = bounded(await browser.newPage());
         try {
           await p.setViewport(VIEWPORT);
           p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
@@ -1230,7 +1236,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
             const r = raycaster.main.debug_state().render;
             const hud = document.getElementById('hud').textContent.split('\n')[0];
             return r.threads === 1 && (none || r.broken) && /1 thread$/m.test(hud);
-          }, { timeout: 10000, polling: 100 }, body === null).catch(() => {});
+          }, { timeout: WAIT_MS, polling: 100 }, body === null).catch(() => {});
           const s = await state(p);
           assert(s.render.threads === 1, `${label}: ${JSON.stringify(s.render)}`);
           assert(body === null || s.render.broken, `${label}: the pool is not marked broken: ${JSON.stringify(s.render)}`);
@@ -1251,7 +1257,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       // a 4x device pixel ratio from the start (4096x2048 at 100 %) and a
       // budget of 1 µs (raycaster.main/set_scale_budget): every frame is over
       // it on any machine, so the controller acts whatever this one's speed
-      const p = await browser.newPage();
+      const p = bounded(await browser.newPage());
       try {
         p.on('console', (m) => { if (m.type() === 'error') errs.push(`console error: ${m.text()}`); });
         p.on('pageerror', (e) => errs.push(`page error: ${e.message}`));
@@ -1262,7 +1268,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         // turning: a still view is not redrawn, so it has no frame over any budget
         await p.focus('#view');
         await p.keyboard.down('KeyD');
-        await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: 15000 });
+        await p.waitForFunction(() => raycaster.main.debug_state().render.scale < 100, { timeout: WAIT_MS });
         await p.keyboard.up('KeyD');
         // one evaluate: no frame in between may resize the canvas
         const [scale, size] = await p.evaluate(() => {
@@ -1272,7 +1278,7 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
         });
         assert(size.dpr === 4 && size.w < 4096 && size.w === Math.round(4 * 1024 * scale / 100),
           `scale ${scale}: ${JSON.stringify(size)}`);
-        await p.waitForFunction(() => /scale \d+% auto/.test(document.getElementById('hud').textContent), { timeout: 5000 }).catch(() => {});
+        await p.waitForFunction(() => /scale \d+% auto/.test(document.getElementById('hud').textContent), { timeout: WAIT_MS }).catch(() => {});
         const hud = await p.$eval('#hud', (e) => e.textContent);
         assert(/scale \d+% auto/.test(hud), `HUD ${hud}`);
         assert(errs.length === 0, errs.join('\n'));

@@ -5,7 +5,7 @@
 // link), bounded messages, the minimap on a map that scrolls, big maps
 // whose work is cut into tasks. Each check opens its own tab.
 'use strict';
-const { openTab, waitState } = require('./tabs');
+const { openTab, waitState, bounded, WAIT_MS } = require('./tabs');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
@@ -211,7 +211,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
     try {
       await page.focus('#view');
       await page.keyboard.press('KeyF');
-      await waitState(page, () => document.fullscreenElement === document.querySelector('.stage'), null, 5000);
+      await waitState(page, () => document.fullscreenElement === document.querySelector('.stage'));
       await frames(page, 3);
       const b = await boxes(page);
       const c = await page.$eval('#view', (e) => ({ w: e.width, cw: e.clientWidth, dpr: devicePixelRatio }));
@@ -219,7 +219,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       assert(c.w === Math.round(c.cw * c.dpr), `backing store ${c.w} for ${c.cw} CSS px at ratio ${c.dpr}`);
       assert(inside(b.hud, b.view) && disjoint(b.hud, b.minimap), `HUD ${fmt(b.hud)} minimap ${fmt(b.minimap)}`);
       await page.keyboard.press('KeyF');
-      await waitState(page, () => !document.fullscreenElement, null, 5000);
+      await waitState(page, () => !document.fullscreenElement);
     } finally { await page.close(); }
   });
 
@@ -256,7 +256,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       assert(r.map === 'my upload.txt' && !r.error, `after reload: map ${r.map}, error ${r.error}`);
       assert(r.pos.join() === edited.pos.join() && Math.abs(r.angle - edited.angle) < 0.01, `pose ${r.pos} ${r.angle}, was ${edited.pos} ${edited.angle}`);
       // the same link in a fresh page (another tab, another browser)
-      const other = await browser.newPage();
+      const other = bounded(await browser.newPage());
       try {
         await other.goto(`${url}${link}`, { waitUntil: 'load' });
         await waitState(other, (t) => window.raycaster && raycaster.main && raycaster.main.debug_state().mapText === t, edited.mapText);
@@ -413,7 +413,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       for (let k = 1; k <= 8; k++) await page.mouse.move(cx + m.cell * k, cy);
       await page.mouse.up();
       await mark('drawn');
-      await waitPage(() => raycaster.main.debug_state().edited, 30000);
+      await waitPage(() => raycaster.main.debug_state().edited, WAIT_MS);
       // the link of an edited map is compressed in the next tasks, until it
       // passes what a link carries (a random map does) and the page says so
       await waitPage(() => raycaster.main.debug_state().link === 'too-big', 90000);
@@ -430,7 +430,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
       await resetWork();
       await watch();
       await page.click('#reset-map');
-      await waitPage(() => !raycaster.main.debug_state().edited, 30000);
+      await waitPage(() => !raycaster.main.debug_state().edited, WAIT_MS);
       await frames(page, 5);
       gaps.reset = await stop();
       work.reset = await counts();
@@ -481,7 +481,7 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
           await page.keyboard.down('KeyD');
           await waitState(page, (a) => raycaster.main.debug_state().angle !== a, a0).catch(() => {});
           await page.keyboard.up('KeyD');
-          await waitState(page, () => document.getElementById('error').hidden, null, 3000);
+          await waitState(page, () => document.getElementById('error').hidden);
         }
       } finally { await page.close(); }
     }

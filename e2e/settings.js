@@ -3,7 +3,7 @@
 // its control, travels in the link both ways, and changes the picture, on
 // the main thread and through the drawing workers alike.
 'use strict';
-const { openTab } = require('./tabs');
+const { openTab, WAIT_MS } = require('./tabs');
 
 /** The mean colour of the view's middle row band (where fogged walls are). */
 const middle = (page) => page.evaluate(() => {
@@ -41,7 +41,7 @@ async function settingsChecks({ browser, url, check, assert }) {
           e.value = '#0000ff';
           e.dispatchEvent(new Event('input', { bubbles: true }));
         });
-        await page.waitForFunction(() => location.hash.includes('fogcolour=0000ff'), { timeout: 30000, polling: 50 });
+        await page.waitForFunction(() => location.hash.includes('fogcolour=0000ff'), { timeout: WAIT_MS, polling: 50 });
         const f0 = await page.evaluate(() => raycaster.main.debug_state().frames);
         await page.waitForFunction((n) => raycaster.main.debug_state().frames > n + 4, {}, f0);
         const blue = await middle(page);

@@ -4,7 +4,7 @@
 // the editor placing a door and a thing, which the map text and a link
 // keep. Each check opens its own tab.
 'use strict';
-const { openTab, waitState } = require('./tabs');
+const { openTab, waitState, bounded } = require('./tabs');
 
 async function worldChecks({ browser, url, check, frames, state, assert }) {
   const open = (viewport, fragment = '') => openTab(browser, url, viewport, fragment);
@@ -40,7 +40,7 @@ async function worldChecks({ browser, url, check, frames, state, assert }) {
       const s3 = await state(page);
       assert(s3.pos[0] > 9 && Math.abs(s3.pos[1] - 2.5) < 1e-9, `the player is at ${s3.pos}, not in the east room`);
       // out of its cell, the door closes after its delay (4 s) and a second
-      await waitState(page, (k) => raycaster.main.debug_state().doors[k].phase === 'closed', k, 20000);
+      await waitState(page, (k) => raycaster.main.debug_state().doors[k].phase === 'closed', k);
     } finally { await page.close(); }
   });
 
@@ -118,7 +118,7 @@ async function worldChecks({ browser, url, check, frames, state, assert }) {
       await frames(page, 20);
       assert(/mapz=/.test(await page.evaluate(() => location.hash)), 'the link does not carry the map');
       const link = await page.evaluate(() => location.hash);
-      const other = await browser.newPage();
+      const other = bounded(await browser.newPage());
       try {
         await other.setViewport({ width: 1280, height: 800 });
         await other.goto(`${url}${link}`, { waitUntil: 'load' });

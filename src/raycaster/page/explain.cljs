@@ -46,6 +46,38 @@
         (swap! explain-view assoc :walk w :walk-key k)
         w))))
 
+(defn view-key
+  "What the explain mode's pictures of state `s` are drawn from beyond the
+  frame's plan: the explain state but its note (the ray, the shown step,
+  the trace's count, play), the top-down zoom and the top-down canvas's
+  size in CSS pixels. A frame whose plan and key equal those of the picture
+  shown draws nothing again."
+  [s]
+  (let [^js canvas (js/document.getElementById "topdown")]
+    [(dissoc (:explain s) :note) (:zoom s)
+     (.-clientWidth canvas) (.-clientHeight canvas) js/window.devicePixelRatio]))
+
+(defn show-step-text!
+  "Writes the words of walk `w` (raycaster.explain) at the shown step of
+  state `s` into #step-text, with the explain mode's note and, for a method
+  that fills columns without walking them, whether the explained column
+  was walked; the DOM is touched only when the words change."
+  [s w]
+  (let [k (explain-state/shown-step s)
+        column (get-in w [:ray :column])
+        walked (when-let [f (and column (:walked-columns (registry/method (:method s))))]
+                 (explain/walked-note (:method s) (aget (f) column)))
+        note (some->> [(get-in s [:explain :note]) walked] (remove nil?) seq (str/join "\n"))]
+    (when (not= [w k note] (:text-key @explain-view))
+      (swap! explain-view assoc :text-key [w k note])
+      (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
+
+(defn show-still!
+  "A still frame of the explain mode (its pictures kept): only the step's
+  words follow state `s` (a search's progress note changes them)."
+  [s]
+  (show-step-text! s (:walk @explain-view)))
+
 (defn draw-topdown!
   "Draws the top-down view of state `s` and walk `w` (raycaster.explain)
   at the shown step into its canvas, and keeps its layout for the pointer
@@ -58,16 +90,10 @@
                        [tfb timage]
                        (let [fb (pixels/framebuffer tw th)] [fb (js/ImageData. (.-bytes fb) tw th)]))
         k (explain-state/shown-step s)
-        column (get-in w [:ray :column])
-        walked (when-let [f (and column (:walked-columns (registry/method (:method s))))]
-                 (explain/walked-note (:method s) (aget (f) column)))
-        note (some->> [(get-in s [:explain :note]) walked] (remove nil?) seq (str/join "\n"))
         g (world/cast-grid (:world s) (:grid s))
         l (topdown/layout tw th g (explain/focus s w k) (:zoom s))]
     (topdown/draw! tfb l g (explain/scene s w k))
     (core/counted! :topdown-pixels (* tw th))
     (.putImageData (.getContext canvas "2d") timage 0 0)
     (swap! explain-view assoc :tfb tfb :timage timage :topdown l)
-    (when (not= [w k note] (:text-key @explain-view))
-      (swap! explain-view assoc :text-key [w k note])
-      (set! (.-textContent (js/document.getElementById "step-text")) (explain/step-text w k note)))))
+    (show-step-text! s w)))

@@ -188,14 +188,15 @@
         pool (when (and pool (parallel/ready? pool t0)) pool)
         p (when draw? (plan/page-plan s w h (minimap-cell s)))
         ;; a still view: the plan (what is cast and drawn, pure data), the
-        ;; scale and the threads that would draw it are those of the picture
-        ;; on the canvas, so this frame would draw the same pixels again; it
-        ;; draws nothing. The explain mode always draws (its top-down view
-        ;; follows the pointer and the shown step).
-        k (when draw? [p pct (when pool (:n @pool))])
-        still? (and draw? (not (:explain? s)) (= k (:drawn-key @frames)))]
+        ;; scale and the threads that would draw it, and in the explain mode
+        ;; what its ray and top-down view follow, are those of the pictures
+        ;; shown, so this frame would draw the same pixels again; it draws
+        ;; nothing.
+        k (when draw? [p pct (when pool (:n @pool)) (when (:explain? s) (page-explain/view-key s))])
+        still? (and draw? (= k (:drawn-key @frames)))]
     (cond
-      still? (swap! frames #(-> % (update :still inc) (update :hud hud/add-still ts)))
+      still? (do (swap! frames #(-> % (update :still inc) (update :hud hud/add-still ts)))
+                 (when (:explain? s) (page-explain/show-still! s)))
       draw? (do (draw-frame! ctx s p w h pct pool ts)
                 (swap! frames assoc :drawn-key k)))
     (swap! frames assoc :last-ts ts)
