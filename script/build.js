@@ -10,6 +10,9 @@ const root = path.join(__dirname, '..');
 // builds npm test needs, one JVM, quiet machine: 100 s and 182 CPU-s with
 // both tiers, 121 s and 124 CPU-s with the first)
 const JVM = ['-J-XX:TieredStopAtLevel=1'];
+// deps.edn's aliases of every JVM npm test starts (the builds, the shadow
+// check, the dev server): one classpath, resolved and cached once
+const ALIASES = ':test:bench';
 
 /** The builds to compile for `names`: the page (`app`) always with its
  *  drawing worker (`worker`, build/worker.edn), which it loads as js/worker.js,
@@ -21,7 +24,7 @@ function expand(names) {
 /** Compiles the named builds; throws when the compiler fails. */
 function build(names) {
   names = expand(names);
-  const r = spawnSync(path.join(root, 'bin', 'clj'), [...JVM, '-M:test:bench', 'script/build.clj', ...names],
+  const r = spawnSync(path.join(root, 'bin', 'clj'), [...JVM, `-M${ALIASES}`, 'script/build.clj', ...names],
                       { cwd: root, stdio: ['ignore', 'inherit', 'pipe'], encoding: 'utf8' });
   const err = (r.stderr || '').split('\n').filter((l) => !/^SLF4J:/.test(l)).join('\n');
   process.stderr.write(err);
@@ -43,7 +46,7 @@ function buildAsync(names, { onLine = () => {}, onDone = () => {}, record = null
     .concat(names.includes('app') ? ['lab'] : []))];
   return new Promise((resolve) => {
     const child = spawn(path.join(root, 'bin', 'clj'),
-                        [...JVM, '-M:test:bench', 'script/build.clj', ...(record ? ['--record', record] : []), ...all],
+                        [...JVM, `-M${ALIASES}`, 'script/build.clj', ...(record ? ['--record', record] : []), ...all],
                         { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
     let warned = false;
     // the page is written once the page and its worker are
@@ -86,7 +89,7 @@ function buildAsync(names, { onLine = () => {}, onDone = () => {}, record = null
   });
 }
 
-module.exports = { build, buildAsync };
+module.exports = { build, buildAsync, JVM, ALIASES };
 
 if (require.main === module) {
   try { build(process.argv.slice(2).length ? process.argv.slice(2) : ['app']); }

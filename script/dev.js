@@ -15,6 +15,9 @@ const fs = require('fs');
 const path = require('path');
 const { spawn } = require('child_process');
 const { sendFile, requestPath, listen, createServer, ISOLATION } = require('./serve');
+// the builds' JVM flags (first JIT tier only): the first build is most of
+// the compiling a session does, each rebuild after it a namespace or two
+const { JVM, ALIASES } = require('./build');
 
 const root = path.join(__dirname, '..');
 const pub = path.join(root, 'resources', 'public');
@@ -66,7 +69,7 @@ setInterval(() => { for (const res of listeners) res.write(': keep-alive\n\n'); 
 // ---------------------------------------------------------------------------
 // The compiler.
 
-const jvm = spawn(path.join(root, 'bin', 'clj'), ['-M:test:bench', 'script/dev.clj'],
+const jvm = spawn(path.join(root, 'bin', 'clj'), [...JVM, `-M${ALIASES}`, 'script/dev.clj'],
                   { cwd: root, stdio: ['pipe', 'pipe', 'pipe'] });
 let stopping = false;
 

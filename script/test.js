@@ -29,8 +29,8 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { spawn } = require('child_process');
-const { buildAsync } = require('./build');
+const { spawn, spawnSync } = require('child_process');
+const { buildAsync, ALIASES, JVM } = require('./build');
 const { engines } = require('./browser');
 
 const root = path.join(__dirname, '..');
@@ -206,6 +206,16 @@ let buildDone = Promise.resolve({ ok: true, recorded: false });
 // nothing else to do.
 const jvms = [['app', 'lab'], ['test', 'cli']].map((g) => g.filter((b) => buildNames.includes(b))).filter((g) => g.length);
 const records = jvms.map((g, k) => `out/infer-warnings-${k + 1}.edn`);
+// The JVMs' classpath (deps.edn with the aliases every JVM here uses),
+// resolved once before they start: on a clean clone each would resolve it
+// on its own (bin/clj caches it in .cpcache/, 10 CPU-s a resolution).
+if (buildNames.length || want('shadow')) {
+  const r = spawnSync(path.join(root, 'bin', 'clj'), [`-A${ALIASES}`, '-Spath'], { cwd: root, encoding: 'utf8' });
+  if (r.status !== 0) {
+    console.error(`npm test: bin/clj could not resolve deps.edn (${ALIASES}):\n${r.stderr}`);
+    process.exit(2);
+  }
+}
 if (buildNames.length) {
   const resolvers = {};
   for (const b of buildNames) built[b] = new Promise((r) => { resolvers[b] = r; });
@@ -332,7 +342,7 @@ const shadowStage = (recorded) => ({
   name: 'shadow', n: 2, label: 'shadow-cljs.edn against deps.edn and the sources (script/check_shadow.clj)',
   // after a build, the files it compiled come with their inference warnings
   // in its record (script/build.clj); the check analyses only the others
-  command: [path.join(root, 'bin', 'clj'), '-J-XX:TieredStopAtLevel=1', '-M:test', 'script/check_shadow.clj',
+  command: [path.join(root, 'bin', 'clj'), ...JVM, `-M${ALIASES}`, 'script/check_shadow.clj',
             ...(recorded ? records.flatMap((f) => ['--built', f]) : [])],
   judge: (out, status) => {
     const kv = machineLine(out, 'SHADOW');

@@ -419,17 +419,25 @@
   [method]
   {:corner (:corner (registry/method method))})
 
+(defn exact
+  "Case `c` cast by the exact reference with options `xo` (`exact-options`
+  of a method): raycaster.exact/cast-exact's result."
+  [{:keys [grid origin dir]} xo]
+  (exact/cast-exact grid origin dir xo))
+
 (defn outcome
   "One case cast by the method with `opts` and by the exact reference:
   `{:case c :exact e :got g :tie? :wrong? :error}`, where `:tie?` means the
   exact ray passed exactly through a lattice corner or hits within 1e-9 of
   one, `:wrong?` means a different
   hit or miss or a different wall cell, and `:error` is the absolute length
-  difference in map units when both hit (nil otherwise)."
-  [{:keys [grid origin dir] :as c} opts]
-  (let [e (exact/cast-exact grid origin dir (exact-options (:method opts)))
-        g (cast/cast-ray grid origin dir opts)
-        both (and (:hit? e) (:hit? g))]
-    {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))
-     :wrong? (or (not= (:hit? e) (:hit? g)) (and both (not= (:cell e) (:cell g))))
-     :error (when both (js/Math.abs (- (:length g) (:length e))))}))
+  difference in map units when both hit (nil otherwise). `e`, when given,
+  is the case's exact result for that method (`exact`), cast once and
+  shared by the methods of one corner convention."
+  ([c opts] (outcome c opts (exact c (exact-options (:method opts)))))
+  ([{:keys [grid origin dir] :as c} opts e]
+   (let [g (cast/cast-ray grid origin dir opts)
+         both (and (:hit? e) (:hit? g))]
+     {:case c :exact e :got g :tie? (or (boolean (:corner-tie? e)) (near-corner? (:point e) dir))
+      :wrong? (or (not= (:hit? e) (:hit? g)) (and both (not= (:cell e) (:cell g))))
+      :error (when both (js/Math.abs (- (:length g) (:length e))))})))

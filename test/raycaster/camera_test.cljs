@@ -2,7 +2,7 @@
   (:require [cljs.test :refer [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def wide-room
   "A 21x7 room; the east wall (x = 20) is a long flat wall to look at."
@@ -17,7 +17,7 @@
     (is (delta= (js/Math.atan -0.5) (camera/column-offset :plane 90 0 2)))
     (is (delta= (js/Math.atan 0.5) (camera/column-offset :plane 90 1 2))))
   (testing "one column looks straight ahead"
-    (doseq [p camera/projections]
+    (each [p camera/projections]
       (is (= 0 (camera/column-offset p 60 0 1)))))
   (testing "the fan's angles are equal steps, the plane's are not"
     (let [fan (map #(camera/column-offset :fan 120 % 8) (range 8))
@@ -27,12 +27,12 @@
       (is (not (every? #(delta= (first (steps plane)) %) (steps plane)))))))
 
 (deftest aim-follows-column-offset
-  (doseq [p camera/projections
+  (each [p camera/projections
           fov [20 66 120 170]
           angle [0 37.5 -90 200]]
     (let [n 7
           b (camera/aim! (cast/ray-buffer n) {:angle angle :fov fov} p)]
-      (doseq [c (range n)
+      (each [c (range n)
               :let [off (camera/column-offset p fov c n)
                     a (+ (camera/deg->rad angle) off)]]
         (is (delta= (js/Math.cos a) (aget (.-dir-x b) c) 1e-12) (str p " " fov " " angle " " c))
@@ -40,7 +40,7 @@
         (is (delta= (if (= p :fisheye) 1 (js/Math.cos off)) (aget (.-corr b) c) 1e-12))))))
 
 (deftest corrected-distances-to-a-flat-wall-are-equal
-  (doseq [p [:fan :plane]
+  (each [p [:fan :plane]
           m [:dda :subcell]]
     ;; 3.5 cells from the wall, a 60 degree view spans 2 * 3.5 tan 30 = 4 cells of it
     (let [rays (camera/cast-view wide-room {:pos [16.5 3.5] :angle 0 :fov 60} 32 {:method m :projection p})]

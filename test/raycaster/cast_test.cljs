@@ -9,7 +9,7 @@
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.stability :as st]
-            [raycaster.test-util :as u :refer [delta= rel=]]))
+            [raycaster.test-util :as u :refer [delta= rel= each]]))
 
 (def all-methods registry/ids)
 
@@ -24,7 +24,7 @@
     (rel= expected actual 1e-12)))
 
 (deftest axis-aligned-rays-hit-the-four-walls
-  (doseq [m all-methods
+  (each [m all-methods
           [d len cell tile side] [[[1 0] 1.5 [4 2] "2" :x]
                                   [[-1 0] 1.5 [0 2] "1" :x]
                                   [[0 -1] 1.5 [2 0] "3" :y]
@@ -44,12 +44,12 @@
   (is (= 1500 (:steps (ray u/box [2.5 2.5] [1 0] :march))) "sample 1500 lands on the face x = 4"))
 
 (deftest direction-length-does-not-matter
-  (doseq [m all-methods]
+  (each [m all-methods]
     (is (= (:length (ray u/box [2.5 2.5] [0.5 0.25] m))
            (:length (ray u/box [2.5 2.5] [40 20] m))) (str m))))
 
 (deftest zero-negative-zero-and-tiny-components
-  (doseq [m all-methods
+  (each [m all-methods
           d [[0 1] [u/neg-zero 1] [1e-300 1] [-1e-300 1] [5e-324 1]]]
     (let [r (ray u/box [2.5 2.5] d m)]
       (testing (str m " " (pr-str d))
@@ -57,7 +57,7 @@
         (is (close? m 1.5 (:length r)))))))
 
 (deftest origins-on-cell-edges-and-corners
-  (doseq [m [:subcell :dda]]
+  (each [m [:subcell :dda]]
     (testing (str m ": on a vertical edge, facing either way")
       (is (rel= 2 (:length (ray u/box [2 2.5] [1 0] m)) 1e-12))
       (is (rel= 1 (:length (ray u/box [2 2.5] [-1 0] m)) 1e-12)))
@@ -73,14 +73,14 @@
 
 (deftest rays-through-lattice-corners
   (testing "45 degrees from an integer point passes corner (3,3) and stops at (4,4)"
-    (doseq [m [:subcell :dda]]
+    (each [m [:subcell :dda]]
       (let [r (ray u/box [2 2] [1 1] m)]
         (is (:hit? r) (str m))
         (is (rel= (* 2 js/Math.SQRT2) (:length r) 1e-12) (str m))
         (is (rel= 4 (first (:point r)) 1e-12) (str m))))))
 
 (deftest open-maps-stop-at-the-edge
-  (doseq [m all-methods]
+  (each [m all-methods]
     (testing (str m)
       (let [r (ray u/open-field [0.5 0.5] [1 0] m)]
         (is (not (:hit? r)) "nothing in row 0: the ray leaves the map")
@@ -96,7 +96,7 @@
         g (u/grid (str/join (repeat (+ n 2) "#"))
                   (str "#" (str/join (repeat n ".")) "#")
                   (str/join (repeat (+ n 2) "#")))]
-    (doseq [m all-methods]
+    (each [m all-methods]
       (let [r (ray g [1.5 1.5] [1 0] m :step 0.01)]
         (is (= [(inc n) 1] (:cell r)) (str m))
         (if (= m :march)
@@ -107,7 +107,7 @@
         (is (= [(inc n) 1] (:cell r)))))))
 
 (deftest max-distance-turns-hits-into-misses
-  (doseq [m all-methods]
+  (each [m all-methods]
     (let [r (ray u/box [2.5 2.5] [1 0] m :max-distance 1)]
       (is (not (:hit? r)) (str m))
       (is (delta= 1 (:length r)) (str m)))
@@ -145,7 +145,7 @@
 (deftest every-walk-is-bounded
   (testing "huge origins and nearly parallel rays on a big open map terminate"
     (let [g (u/grid (str/join "\n" (repeat 64 (str/join (repeat 64 ".")))))]
-      (doseq [m all-methods
+      (each [m all-methods
               d [[1 1e-17] [1e-17 -1] [1 1] [-1 0.999999999999]]]
         (is (not (:hit? (ray g [32.000000000000001 31.999999999999996] d m :step 0.01)))
             (str m " " d))))))
@@ -168,7 +168,7 @@
 
 (deftest huge-components-do-not-overflow-into-a-miss
   ;; hypot(1.797e308, 1e308) overflows: a normalised direction became [0 0]
-  (doseq [m all-methods
+  (each [m all-methods
           d [[1.7976931348623157e308 1e308] [-1.7976931348623157e308 -1.7976931348623157e308]
              [1e308 -3e307]]]
     (let [r (ray u/box [2.5 2.2] d m)]
@@ -179,7 +179,7 @@
 
 (deftest subnormal-directions-keep-their-length
   ;; [5e-324 5e-324] "normalised" to [1 1]: lengths 41 % (sqrt 2) too long
-  (doseq [m all-methods
+  (each [m all-methods
           d [[5e-324 5e-324] [5e-324 1e-323] [-2.5e-323 5e-324]]]
     (let [e (exact-ref u/box [2.5 2.2] d m)
           r (ray u/box [2.5 2.2] d m)]
@@ -194,13 +194,13 @@
   ;; -5e-324 / 3 rounds to -0: the ray from the grid line x = 2 then faced
   ;; column 2 instead of column 1
   ;; (the march cannot: 2 + 5e-324 t rounds to 2 for any t below 2^1021)
-  (doseq [m [:subcell :subcell-fixed :dda]]
+  (each [m [:subcell :subcell-fixed :dda]]
     (let [r (ray u/box [2 2.5] [-5e-324 -3.0] m)]
       (is (= [1 0] (:cell r)) (str m))
       (is (= [1 0] (:cell (exact-ref u/box [2 2.5] [-5e-324 -3.0] m)))))))
 
 (deftest exact-methods-match-the-reference-on-extreme-directions
-  (doseq [m exact-methods
+  (each [m exact-methods
           o [[2.5 2.2] [2 2] [2 2.5] [1.5 3] [3.999999999999999 1.0000000000000002]]
           d [[1.7976931348623157e308 5e-324] [5e-324 -1.7976931348623157e308]
              [1e-310 1e300] [-3 5e-324] [1 1] [1 0.9999999999999999] [u/neg-zero 1]
@@ -221,7 +221,7 @@
   ;; the running sums tx + t-delta-x drifted: the old DDA hit (7, 8), a cell
   ;; the ray never enters, 54 cells before the far wall
   (let [g (staircase 64)]
-    (doseq [m exact-methods]
+    (each [m exact-methods]
       (let [r (ray g [1.5 1.5] [1.0 0.9999999999999999] m)]
         (is (= [63 62] (:cell r)) (str m))
         (is (agrees-with-exact? g [1.5 1.5] [1.0 0.9999999999999999] m) (str m))))))
@@ -251,7 +251,7 @@
     (is (= (:cell (exact/cast-exact u/open-field [1e-17 1.5] [-1 1e-3]))
            (:cell (ray u/open-field [1e-17 1.5] [-1 1e-3] :subcell-fixed)))))
   (testing "each repair alone is selectable for the lab"
-    (doseq [rep (keys cast/repairs)]
+    (each [rep (keys cast/repairs)]
       (is (:hit? (ray u/box [2.5 2.5] [1 0.3] :subcell :repairs #{rep})) (str rep)))))
 
 ;; --- the step recorder ---------------------------------------------------------
@@ -261,7 +261,7 @@
   plain-result steps], the steps read from the recorder."
   [g [ox oy] [dx dy] method step]
   (let [b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 32768)]
-    (doseq [^js x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
+    (each [^js x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
     (cast/cast-traced! b 0 g ox oy method step js/Infinity rec)
     (cast/cast-into! b2 0 g ox oy method step js/Infinity)
     [(cast/read-ray b 0) (cast/read-ray b2 0)
@@ -281,7 +281,7 @@
                   (fam/families 12))))
 
 (deftest recorded-steps-are-the-walk
-  (doseq [method all-methods
+  (each [method all-methods
           {:keys [grid origin dir]} trace-cases
           ;; the rational reference walks these: nothing to record
           :when (not (and (:exact-fallback? (registry/method method)) (cast/exact-fallback? dir)))
@@ -303,11 +303,11 @@
         (when (= method :march)
           (is (= (:cell last-step) (or (:cell r) (:cell last-step))))))
       (when (#{:subcell :subcell-fixed} method)
-        (doseq [[a b] (partition 2 1 steps)]
+        (each [[a b] (partition 2 1 steps)]
           (is (= (:new-point a) (:point b)) "each step starts where the last one ended"))))))
 
 (deftest subcell-steps-satisfy-the-articles-relations
-  (doseq [method [:subcell :subcell-fixed]
+  (each [method [:subcell :subcell-fixed]
           {:keys [grid origin dir]} trace-cases
           :let [[_ _ steps] (traced grid origin dir method 0.01)
                 [ux uy] (cast/unit dir)]
@@ -370,7 +370,7 @@
     (is (<= (cast/march-samples 4096 4096 1e-6 js/Infinity) 2147483647)))
   (testing "the step floor keeps n rays within the budget"
     (let [g {:width 4096 :height 4096}]
-      (doseq [n [1 64 640 4096]]
+      (each [n [1 64 640 4096]]
         (let [s (cast/march-step-floor n g js/Infinity cast/march-budget)]
           (is (<= (* n (cast/march-samples 4096 4096 s js/Infinity)) cast/march-budget) (str n))
           (is (nil? (cast/check-march-work n g s js/Infinity)) (str n)))))))

@@ -1,5 +1,6 @@
 (ns raycaster.door-test
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.door :as door]
             [raycaster.grid :as grid]))
 
@@ -25,5 +26,5 @@
   (is (= 0.25 (door/leaf-end 0.75)))
   (is (= 0 (door/leaf-end 1)) "open: nothing of the leaf is left in its cell")
   (testing "the texture moves with the leaf: its open edge always shows u = 1"
-    (doseq [f [0 0.3 0.5 1]]
+    (each [f [0 0.3 0.5 1]]
       (is (= 1 (door/leaf-u (door/leaf-end f) f))))))

@@ -1,5 +1,6 @@
 (ns raycaster.exact-test
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [raycaster.exact :as exact]))
 
 (defn- grid
@@ -8,7 +9,7 @@
   (let [h (count rows)
         w (count (first rows))
         tiles (js/Uint8Array. (* w h))]
-    (doseq [[y row] (map-indexed vector rows)
+    (each [[y row] (map-indexed vector rows)
             [x ch] (map-indexed vector row)]
       (aset tiles (+ (* y w) x) (if (= ch ".") 0 (.charCodeAt ch 0))))
     {:width w :height h :tiles tiles}))
@@ -226,7 +227,7 @@
   (try (f) nil (catch :default e (ex-message e))))
 
 (deftest bad-input
-  (doseq [[o d] [[[1.5 1.5] [0 0]]
+  (each [[o d] [[[1.5 1.5] [0 0]]
                  [[1.5 1.5] [-0.0 0.0]]
                  [[1.5 1.5] [##NaN 1]]
                  [[1.5 1.5] [1 ##Inf]]
@@ -292,7 +293,7 @@
     (let [[n d] (exact/double->rational 1.7976931348623157e308)]
       (is (= 1.7976931348623157e308 (exact/rational->double n d)))))
   (testing "round trip"
-    (doseq [x [0.1 -0.3 1e300 -1e-300 5e-324 1.7976931348623157e308 12345.678
+    (each [x [0.1 -0.3 1e300 -1e-300 5e-324 1.7976931348623157e308 12345.678
                2.2250738585072014e-308 4.9e-322 0.5 -7]]
       (let [[n d] (exact/double->rational x)]
         (is (= x (exact/rational->double n d)) (str x))))
@@ -327,7 +328,7 @@
   ;; and extreme magnitudes (which take the BigInt path inside)
   (let [r (let [s (volatile! 7)] #(do (vswap! s (fn [x] (mod (+ (* x 1103515245) 12345) 2147483648)))
                                       (/ @s 2147483648)))]
-    (doseq [_ (range 3000)]
+    (each [_ (range 3000)]
       (let [ox (+ (js/Math.floor (* 50 (r))) (if (< (r) 0.3) 0 (r)))
             oy (+ (js/Math.floor (* 50 (r))) (if (< (r) 0.3) 0 (r)))
             lx (+ (js/Math.floor ox) (if (< (r) 0.5) 1 2))

@@ -13,7 +13,7 @@
             [raycaster.families :as fam]
             [raycaster.state :as state]
             [raycaster.state.explain :as explain-state]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def s0 (assoc (state/initial-state) :grid u/box :player {:pos [2.5 2.5] :angle 0}))
 
@@ -46,7 +46,7 @@
   (explain/walk g {:origin o :dir d} {:method method :step (or step 0.05)} (cast/step-buffer 4096)))
 
 (deftest the-walk-is-the-renderers-walk-with-its-steps
-  (doseq [method cast/methods]
+  (each [method cast/methods]
     (let [w (walk u/box [1.5 2.5] [1 0.25] method)
           r (cast/cast-ray u/box [1.5 2.5] [1 0.25] {:method method :step 0.05})]
       (testing (name method)
@@ -94,7 +94,7 @@
 
 (deftest parting-step-finds-where-the-walks-part
   (testing "a right walk never parts"
-    (doseq [method cast/methods]
+    (each [method cast/methods]
       (is (nil? (explain/parting-step (walk u/box [1.5 2.5] [1 0.25] method))) (name method))))
   (testing "the faithful subcell on a grid line takes the cell before it"
     ;; moving up along x = 2 exactly: the exact ray is in column 2, the seed
@@ -110,11 +110,11 @@
   (let [fams (fam/families 40)
         fails (explain/failures fams {:method :subcell :step 0.01})]
     (is (seq fails))
-    (doseq [{:keys [family index case outcome]} fails]
+    (each [{:keys [family index case outcome]} fails]
       (is (:wrong? outcome))
       (is (= case (nth (:cases (first (filter #(= family (:name %)) fams))) index))))
     (testing "each failing ray parts from the exact walk somewhere"
-      (doseq [{:keys [case]} (take 10 fails)]
+      (each [{:keys [case]} (take 10 fails)]
         (let [w (explain/walk (:grid case) case {:method :subcell :step 0.01} (cast/step-buffer 4096))]
           (is (not= [(:hit? (:result w)) (:cell (:result w))] [(:hit? (:exact w)) (:cell (:exact w))]))
           (is (some? (explain/parting-step w)) (pr-str case)))))))
@@ -122,7 +122,7 @@
 (deftest the-step-that-enters-a-door-cell-tests-its-leaf
   ;; the door families' map: the `|` door in cell (6, 2), its leaf on x = 6.5
   (let [g (grid/parse fam/door-map "doors")]
-    (doseq [method [:dda :dda-fixed :faces :subcell-fixed]
+    (each [method [:dda :dda-fixed :faces :subcell-fixed]
             [f verdict] [[0 "hits the leaf"] [0.5 "hits the leaf"] [1 "passes the open part"]]]
       (let [w (walk (door/with-open-fractions g (constantly f)) [4.5 2.25] [1 0] method)
             ;; the step entering (6, 2): the second from (4, 2)

@@ -1,6 +1,7 @@
 (ns raycaster.families-test
   "The family generators: deterministic, and each case a usable ray."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]))
 
@@ -14,11 +15,11 @@
 (deftest families-are-repeatable-and-well-formed
   (let [f1 (fam/families 12) f2 (fam/families 12)]
     (is (= (mapv :name f1) (mapv :name f2)))
-    (doseq [[a b] (map vector f1 f2)]
+    (each [[a b] (map vector f1 f2)]
       (testing (:name a)
         (is (seq (:doc a)))
         (is (= (mapv (juxt :origin :dir) (:cases a)) (mapv (juxt :origin :dir) (:cases b))))
-        (doseq [{g :grid [ox oy] :origin [dx dy] :dir} (:cases a)]
+        (each [{g :grid [ox oy] :origin [dx dy] :dir} (:cases a)]
           (is (and (js/isFinite ox) (js/isFinite oy)))
           (is (<= 0 ox (:width g)))
           (is (<= 0 oy (:height g)))

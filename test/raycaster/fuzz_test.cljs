@@ -2,13 +2,14 @@
   "The small fuzz run CI does (npm run fuzz runs big ones): every method
   terminates with finite results and a wall at each hit; dda and
   subcell-fixed agree with the exact reference on every ray."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.fuzz :as fuzz]))
 
 (defonce result (delay (fuzz/run 400 20261213)))
 
 (deftest every-method-terminates-finite-on-a-wall
-  (doseq [[label] fuzz/methods
+  (each [[label] fuzz/methods
           :let [c (get-in @result [:per-method label])]]
     (testing label
       (is (= 400 (:rays c)))
@@ -17,7 +18,7 @@
       (is (zero? (:no-wall c))))))
 
 (deftest exact-methods-agree-with-the-reference
-  (doseq [label ["dda" "subcell-fixed"]
+  (each [label ["dda" "subcell-fixed"]
           :let [c (get-in @result [:per-method label])]]
     (testing label
       (is (= 400 (:checked c)))

@@ -1,5 +1,6 @@
 (ns raycaster.grid-test
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]))
 
@@ -62,7 +63,7 @@
            (parse-message "#@#\n#.@\n###")))))
 
 (deftest trailing-blank-lines-are-accepted
-  (doseq [text ["#.#\n#.#\n" "#.#\n#.#\n\n" "#.#\n#.#\n\n\n\n" "#.#\r\n#.#\r\n\r\n"]]
+  (each [text ["#.#\n#.#\n" "#.#\n#.#\n\n" "#.#\n#.#\n\n\n\n" "#.#\r\n#.#\r\n\r\n"]]
     (let [g (grid/parse text "t")]
       (is (= [3 2] [(:width g) (:height g)]) (pr-str text)))))
 
@@ -78,7 +79,7 @@
 
 (deftest built-in-maps-parse
   (is (<= 3 (count maps/builtin)))
-  (doseq [[name text] maps/builtin]
+  (each [[name text] maps/builtin]
     (let [g (grid/parse text name)]
       (is (pos? (:width g)) name)
       (is (nil? (apply grid/position-problem g (grid/start-position g))) name)))
@@ -100,7 +101,7 @@
                         (grid/parse "###\n#\uFEFF#\n###" "bom.txt"))))
 
 (deftest to-text-round-trips
-  (doseq [[name text] (conj maps/builtin ["zeros" "101\n1@1\n111"] ["no start" "###\n#.#\n###"])]
+  (each [[name text] (conj maps/builtin ["zeros" "101\n1@1\n111"] ["no start" "###\n#.#\n###"])]
     (let [g (grid/parse text name)
           t (grid/to-text g)
           g2 (grid/parse t name)]

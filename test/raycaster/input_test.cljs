@@ -6,7 +6,7 @@
             [raycaster.input :as input]
             [raycaster.player :as player]
             [raycaster.state :as state]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def dead (:dead-zone input/stick))
 (def radius (:radius input/stick))
@@ -107,7 +107,7 @@
 
 (deftest tick-with-pointer-intents
   (testing "a turn of N pixels at sensitivity s turns N*s degrees"
-    (doseq [[n s] [[100 0.2] [-37 0.35] [900 1]]]
+    (each [[n s] [[100 0.2] [-37 0.35] [900 1]]]
       (let [st (state/set-sensitivity (at 2.5 1.5 10) s)
             in (input/look input/empty-input n)
             st' (state/tick st (merge {:dt 0.016} (input/intents in (:sensitivity st))))]
@@ -152,14 +152,14 @@
 
 (deftest keys-go-to-the-page-unless-a-control-was-reached-with-the-keyboard
   (testing "nothing focused, or the view: every key is the page's"
-    (doseq [c ["ArrowRight" "KeyT" "KeyX" "Space"]] (is (= :page (input/key-goes-to c nil)) c)))
+    (each [c ["ArrowRight" "KeyT" "KeyX" "Space"]] (is (= :page (input/key-goes-to c nil)) c)))
   (testing "a control clicked or touched: arrows turn, letters act (the slider does not move)"
-    (doseq [c ["ArrowRight" "ArrowLeft" "ArrowUp" "KeyT" "KeyX" "KeyF" "Home"]]
+    (each [c ["ArrowRight" "ArrowLeft" "ArrowUp" "KeyT" "KeyX" "KeyF" "Home"]]
       (is (= :page (input/key-goes-to c :pointer)) c)))
   (testing "a control reached with Tab keeps its own keys; the page's letters still act"
-    (doseq [c ["ArrowRight" "ArrowLeft" "Home" "End" "Space" "Enter" "Tab"]]
+    (each [c ["ArrowRight" "ArrowLeft" "Home" "End" "Space" "Enter" "Tab"]]
       (is (= :control (input/key-goes-to c :keyboard)) c))
-    (doseq [c ["KeyI" "KeyO" "KeyK" "KeyL" "KeyT" "KeyG" "KeyX" "KeyF" "KeyW" "Escape"]]
+    (each [c ["KeyI" "KeyO" "KeyK" "KeyL" "KeyT" "KeyG" "KeyX" "KeyF" "KeyW" "Escape"]]
       (is (= :page (input/key-goes-to c :keyboard)) c)))
   (testing "a text field keeps every key but Escape"
     (is (= :control (input/key-goes-to "KeyT" :text)))
@@ -169,7 +169,7 @@
   (let [width 400
         tapped (fn [in] (:use? (input/intents in 0.2)))]
     (testing "pressed and lifted within 300 ms, never moved: a tap (either half of the view)"
-      (doseq [x [100 300]]
+      (each [x [100 300]]
         (let [in (-> input/empty-input (input/press 1 :touch x 200 width 1000) (input/release 1 1100))]
           (is (true? (tapped in)) x)
           (is (= 1 (:taps in)))

@@ -4,7 +4,7 @@
             [raycaster.grid :as grid]
             [raycaster.player :as player]
             [raycaster.things :as things]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def two-rooms
   "A `|` door in cell (3, 2): leaf x = 3.5, y in [2, 3 - f]."
@@ -89,7 +89,7 @@
   (testing "a leaf of length 0 (fully open) blocks nothing, even on its line"
     (is (not (player/leaf-blocks? grid/door-x-code 3 2 1 3.5 2.0))))
   (testing "the leaf at f covers [0, 1 - f] along its plane"
-    (doseq [f [0 0.25 0.5 0.75 0.9]]
+    (each [f [0 0.25 0.5 0.75 0.9]]
       (let [end (door/leaf-end f)]
         (is (player/leaf-blocks? grid/door-x-code 3 2 f 3.5 (+ 2 end (- player/radius) -0.01)) f)
         (is (not (player/leaf-blocks? grid/door-x-code 3 2 f 3.5 (+ 2 end player/radius 0.01))) f)
@@ -102,7 +102,7 @@
   (testing "another letter blocks as the kind it draws as (raycaster.things/kind-of)"
     (is (things/blocks? (.charCodeAt "a" 0)) "a, 97: a barrel")
     (is (not (things/blocks? (.charCodeAt "c" 0))) "c, 99: a plant"))
-  (doseq [[letter blocks?] [["p" true] ["b" true] ["l" false] ["t" false]]]
+  (each [[letter blocks?] [["p" true] ["b" true] ["l" false] ["t" false]]]
     (let [g (u/grid "#######" "#.....#" (str "#.." letter "..#") "#.....#" "#######")
           [x y] (moved g [1.5 2.5] 3 0)]
       (if blocks?

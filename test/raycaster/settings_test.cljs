@@ -3,7 +3,8 @@
   round-trips through the link and the command line, its control clamps
   as its state setter does, its default is the same wherever it is read,
   and a setting that changes the picture changes the frame plan."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.cli.options :as options]
             [raycaster.render.plan :as plan]
             [raycaster.settings :as settings]
@@ -49,7 +50,7 @@
       "no two settings share a link name"))
 
 (deftest defaults-are-the-same-everywhere
-  (doseq [{k :key :keys [default cli] :as e} settings/settings]
+  (each [{k :key :keys [default cli] :as e} settings/settings]
     (testing (name k)
       (is (= default (get s0 k)) "the state starts at it")
       (is (= default (get (:state (url/restore (settings/put s0 k (other-value e)) (url/fragment s0))) k))
@@ -57,7 +58,7 @@
       (when-let [c (first (filter #(= k (:setting %)) ui/controls))]
         (is (= ((:value c) s0) (if (= :range (:kind c)) default (settings/control-text e default)))
             "the control shows it"))
-      (doseq [command (:commands cli)]
+      (each [command (:commands cli)]
         (let [got (get (options/settings-of command {}) k)]
           (if (contains? cli :default)
             (do (is (= (:default cli) got) (str command ": the command line's own default"))
@@ -65,7 +66,7 @@
             (is (= default got) (str command ": the command line's default"))))))))
 
 (deftest every-setting-round-trips-through-the-link
-  (doseq [{k :key :as e} settings/settings
+  (each [{k :key :as e} settings/settings
           v (values e)]
     (let [s (state/set-max-rays (settings/put s0 k v) 4096)
           {s' :state :keys [problems]} (url/restore s0 (url/fragment s))]
@@ -82,7 +83,7 @@
     (str v)))
 
 (deftest every-setting-round-trips-through-the-command-line
-  (doseq [{k :key :keys [cli] :as e} settings/settings
+  (each [{k :key :keys [cli] :as e} settings/settings
           :when cli
           command (:commands cli)
           v (values e)
@@ -91,7 +92,7 @@
       (is (= v (get (options/settings-of command (options/parse-args command args)) k))
           (str command " " (pr-str args)))))
   (testing "a value the command line does not take is a one-line error naming the option"
-    (doseq [[command flag bad] [["render" "--fog-colour" "red"] ["render" "--scale" "auto"]
+    (each [[command flag bad] [["render" "--fog-colour" "red"] ["render" "--scale" "auto"]
                                 ["render" "--fog" "maybe"] ["cast" "--fov" "180"]]]
       (let [msg (try (options/parse-args command ["--map" "courtyard" flag bad]) nil
                      (catch :default e (ex-message e)))]
@@ -100,7 +101,7 @@
 (defn- control-of [k] (first (filter #(= k (:setting %)) ui/controls)))
 
 (deftest every-control-clamps-as-its-setter-does
-  (doseq [{k :key :keys [kind limits] :as e} settings/settings
+  (each [{k :key :keys [kind limits] :as e} settings/settings
           :let [c (control-of k)]
           :when c
           text (case (:kind c)
@@ -120,7 +121,7 @@
   ;; changes the view's size, which the page gives the plan, not the plan itself
   (let [base (state/set-method s0 :march)
         plan-of (fn [s] (dissoc (plan/page-plan (state/set-max-rays s 640) 640 400 1) :grid))]
-    (doseq [{k :key :keys [picture?] :as e} settings/settings
+    (each [{k :key :keys [picture?] :as e} settings/settings
             :when (not= :scale k)]
       (let [changed (not= (plan-of base) (plan-of (settings/put base k (other-value e))))]
         (if picture?

@@ -1,5 +1,6 @@
 (ns raycaster.share-test
-  (:require [cljs.test :refer [async deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [async deftest is testing]]
             [raycaster.grid :as grid]
             [raycaster.maps :as maps]
             [raycaster.share :as share]))
@@ -10,7 +11,7 @@
     (is (re-matches #"[A-Za-z0-9_-]+" s) "no +, / or = padding")
     (is (= (vec (array-seq bs)) (vec (array-seq (share/base64url->bytes s))))))
   (testing "every length modulo 3 (padding dropped and restored)"
-    (doseq [n [0 1 2 3 4 5]]
+    (each [n [0 1 2 3 4 5]]
       (let [bs (js/Uint8Array. (clj->js (range n)))]
         (is (= (range n) (vec (array-seq (share/base64url->bytes (share/bytes->base64url bs))))) n))))
   (testing "a big array (more than one String.fromCharCode chunk)"
@@ -85,7 +86,7 @@
                      (is (= ["not-utf8" "the map in it is not UTF-8 text (the link is altered)"] (take 2 not-utf8))
                          (pr-str not-utf8))
                      (is (= "not-utf8" (first cut-utf8)) (pr-str cut-utf8))
-                     (doseq [[_ m] results]
+                     (each [[_ m] results]
                        (is (not (re-find #"[\r\n]" m)) "one line")
                        (is (< (count m) 160) m)))))
           (.catch (fn [e] (is false (str e))))

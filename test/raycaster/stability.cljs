@@ -96,6 +96,10 @@
   ([fams] (run fams methods))
   ([fams ms]
    (vec (for [{:keys [name cases]} fams
+              ;; the exact reference once per case and corner convention
+              ;; (raycaster.families/exact-options), not once per method
+              :let [exacts (memoize (fn [xo] (mapv #(fam/exact % xo) cases)))]
               [label opts] ms]
-          (let [outs (mapv #(fam/outcome % opts) cases)]
+          (let [es (exacts (fam/exact-options (:method opts)))
+                outs (mapv #(fam/outcome %1 opts %2) cases es)]
             {:family name :method label :opts opts :outcomes outs :summary (summarize outs)})))))

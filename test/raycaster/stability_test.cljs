@@ -2,7 +2,8 @@
   "What each method guarantees against the exact reference, family by
   family, and the known failures pinned as counts so a change in behaviour
   shows. The same data makes docs/stability.md (npm run stability)."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.cast.core :as core]
             [raycaster.cast.march :as march]
             [raycaster.cast.registry :as registry]
@@ -26,7 +27,7 @@
   ;; the registry's :expect: exact methods (dda, subcell-fixed) get every
   ;; cell right, ties included (each judged by its own corner convention);
   ;; every declared length bound holds on right-cell hits
-  (doseq [{:keys [family method opts outcomes]} @results
+  (each [{:keys [family method opts outcomes]} @results
           :let [exact? (= :exact (get-in (registry/method (:method opts)) [:expect :cells]))]
           {:keys [case exact got wrong? error]} outcomes]
     (testing (str method " " family)
@@ -36,7 +37,7 @@
           (is ok (pr-str (:origin case) (:dir case) (:length exact) (:length got))))))))
 
 (deftest march-error-is-below-its-step-and-its-misses-are-predicted
-  (doseq [{:keys [family method opts outcomes]} @results
+  (each [{:keys [family method opts outcomes]} @results
           :when (= :march (:method opts))
           :let [step (:step opts)]
           {:keys [case exact got tie?]} outcomes
@@ -82,7 +83,7 @@
   ;; plane: the first sample past the exact leaf hit meets it when it lies
   ;; in the slab, else the march steps over the leaf (a step above the
   ;; thickness can); either way it never stops before the leaf
-  (doseq [{:keys [family method opts outcomes]} @results
+  (each [{:keys [family method opts outcomes]} @results
           :when (= :march (:method opts))
           :let [step (:step opts)]
           {:keys [case exact got]} outcomes

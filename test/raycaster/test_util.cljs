@@ -1,7 +1,9 @@
 (ns raycaster.test-util
-  "Helpers shared by the tests: float comparison and small fixed maps."
+  "Helpers shared by the tests: float comparison, small fixed maps and
+  `each` (doseq with its body compiled once)."
   (:require [clojure.string :as str]
-            [raycaster.grid :as grid]))
+            [raycaster.grid :as grid])
+  (:require-macros [raycaster.test-util]))
 
 (defn delta=
   "True when numbers `a` and `b` differ by at most `eps` (default 1e-9)."

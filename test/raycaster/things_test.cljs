@@ -2,7 +2,8 @@
   "The kinds of things: every letter a thing of some kind, the four named
   kinds' letters and blocking, their textures (deterministic, opaque
   shapes in transparent texels)."
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [raycaster.render.texture :as tex]
             [raycaster.things :as things]))
 
@@ -12,12 +13,12 @@
   (is (<= 4 things/kind-count))
   (is (= ["pillar" "barrel" "lamp" "plant"] (mapv #(:name (nth things/kinds (things/kind-of (code %)))) ["p" "b" "l" "t"])))
   (is (= [true true false false] (mapv #(things/blocks? (code %)) ["p" "b" "l" "t"])))
-  (doseq [{:keys [width height]} things/kinds]
+  (each [{:keys [width height]} things/kinds]
     (is (< 0 width 1) "a thing fits in its cell")
     (is (< 0 height 1.01))))
 
 (deftest every-letter-is-a-thing-of-a-kind
-  (doseq [c (range 97 123)]
+  (each [c (range 97 123)]
     (let [k (things/kind-of c)]
       (is (< -1 k things/kind-count))
       (is (== k (aget things/kind-codes c)))

@@ -1,7 +1,8 @@
 (ns raycaster.ui-test
   "The pure half of the UI: the controls' updaters and the HUD text (the DOM
   half is covered end to end)."
-  (:require [cljs.test :refer [async deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [async deftest is testing]]
             [clojure.string :as str]
             [raycaster.state :as state]
             [raycaster.ui :as ui]))
@@ -43,7 +44,7 @@
            (state/view-style (-> s0 state/toggle-textures state/toggle-floor (assoc :fog? false)) [1 2])))))
 
 (deftest every-option-a-control-offers-is-accepted
-  (doseq [{:keys [id kind options value]} ui/controls
+  (each [{:keys [id kind options value]} ui/controls
           :when (= kind :select)
           o options]
     (is (= o (str (value (set-control s0 id o)))) (str id " " o))))

@@ -1,5 +1,6 @@
 (ns raycaster.url-test
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [clojure.string :as str]
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
@@ -57,7 +58,7 @@
           (restored "#map=nowhere&fov=wide&rays=2.5&method=teleport&fog=maybe&flavour=3&pos=1,2,3")]
       (is (= (view s0) (view s)))
       (is (= 7 (count problems)) (pr-str problems))
-      (doseq [needle ["map=nowhere: no built-in map called \"nowhere\""
+      (each [needle ["map=nowhere: no built-in map called \"nowhere\""
                       "fov=wide: expected a number"
                       "rays=2.5: expected a whole number"
                       "method=teleport: expected one of subcell, "
@@ -76,7 +77,7 @@
               "step=0: out of range, using 0.001"]
              problems))))
   (testing "a position in a wall, off the map or against a wall keeps the map's start"
-    (doseq [p ["0.5,0.5" "-3,2" "99,2" "NaN,1" "1.1,1.5"]]
+    (each [p ["0.5,0.5" "-3,2" "99,2" "NaN,1" "1.1,1.5"]]
       (let [{s :state :keys [problems]} (restored (str "map=maze&pos=" p))]
         (is (= [1.5 1.5] (get-in s [:player :pos])) p)
         (is (= 1 (count problems)) (pr-str p problems)))))
@@ -84,7 +85,7 @@
     (let [{s :state :keys [problems]} (restored "map=halls&pos=7.25,2.5")]
       (is (= [7.25 2.5] (get-in s [:player :pos])))
       (is (empty? problems)))
-    (doseq [p ["7.5,2.5" "7.4,2.5" "10.5,2.5"]] ; across the leaf; a pillar's cell
+    (each [p ["7.5,2.5" "7.4,2.5" "10.5,2.5"]] ; across the leaf; a pillar's cell
       (let [{s :state :keys [problems]} (restored (str "map=halls&pos=" p))]
         (is (= [1.5 1.5] (get-in s [:player :pos])) p)
         (is (= 1 (count problems)) (pr-str p problems)))))
@@ -113,7 +114,7 @@
       (is (= 2.5 (:flavour (:state (url/restore s0 f fields))))))))
 
 (deftest messages-quote-at-most-40-characters
-  (doseq [[what fragment] [["5,000 nines" (str "fov=" (apply str (repeat 5000 "9")))]
+  (each [[what fragment] [["5,000 nines" (str "fov=" (apply str (repeat 5000 "9")))]
                            ["a 100,000-character map name" (str "map=" (apply str (repeat 100000 "x")))]
                            ["a long part without =" (apply str (repeat 5000 "y"))]
                            ["a long unknown name" (str (apply str (repeat 5000 "z")) "=1")]
@@ -151,7 +152,7 @@
                                                    {:map-problem "100000 characters, too long"})))]
         (is (= (str "Link: mapz=" (.repeat "Q" 40) "...: 100000 characters, too long (defaults used for those)") m))))
     (testing "a map error names its source once, with its line and column"
-      (doseq [[what fragment map-text expected]
+      (each [[what fragment map-text expected]
               [["4,097 rows, no map name" "mapz=E" (str/join "\n" (repeat 4097 "#"))
                 "map=shared map: line 4097, column 1: the map has more than 4096 rows"]
                ["a ragged row of a named map" "map=my%20upload.txt&mapz=E" "#####\n#@.#\n#####"

@@ -2,7 +2,8 @@
   "The worker's handler, run in place: what it draws from a strip message
   is the whole frame's strip, and its first message gives it the page's
   textures (the page's e2e test runs the real workers)."
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.parallel :as parallel]
@@ -30,9 +31,9 @@
         ^pixels/Framebuffer whole (frame/draw! (pixels/framebuffer w h) rays style marks)
         mr (frame/ray-message rays cols)
         ms (frame/style-message style)]
-    (doseq [[i [x0 sw :as part]] (map-indexed vector (frame/split w 3))]
+    (each [[i [x0 sw :as part]] (map-indexed vector (frame/split w 3))]
       (testing (str "strip " i ", columns " x0 " + " sw)
-        (doseq [buf [nil (js/ArrayBuffer. (pixels/strip-bytes sw h))]]
+        (each [buf [nil (js/ArrayBuffer. (pixels/strip-bytes sw h))]]
           (let [^js r (worker/draw-message! (parallel/strip-message 7 w h part mr ms marks buf 0))
                 px (js/Uint32Array. (.-buf r) 0 (* sw h))]
             (is (= 7 (.-id r)))

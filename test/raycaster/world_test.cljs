@@ -5,7 +5,7 @@
             [raycaster.maps :as maps]
             [raycaster.player :as player]
             [raycaster.state :as state]
-            [raycaster.test-util :as u :refer [delta=]]
+            [raycaster.test-util :as u :refer [delta= each]]
             [raycaster.world :as world]))
 
 (def two-rooms
@@ -57,7 +57,7 @@
     (is (nil? (world/facing-door two-rooms [1.2 2.5] 0)) "2.3 units from the leaf")
     (is (= 0 (world/facing-door two-rooms [2.0 2.5] 0)) "edge: exactly 1.5 units is within reach"))
   (testing "standing in the door cell: whatever the angle"
-    (doseq [a [0 90 180 270]]
+    (each [a [0 90 180 270]]
       (is (= 0 (world/facing-door two-rooms [3.2 2.5] a)) a)))
   (testing "a `-` door: the leaf is y = j + 0.5"
     (let [g (u/grid "#####" "#...#" "##-##" "#...#" "#####")]
@@ -189,7 +189,7 @@
         cells (grid/door-cells g) w (:width g)]
     (is (= 9 (.-length cells)))
     (is (= 24 (grid/thing-count g)))
-    (doseq [c (array-seq cells)
+    (each [c (array-seq cells)
             :let [cx (mod c w) cy (quot c w) t (grid/tile g cx cy)]]
       (let [from-west (walk-through g t cx cy -1)
             from-east (walk-through g t cx cy 1)

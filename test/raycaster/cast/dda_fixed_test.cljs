@@ -7,7 +7,7 @@
             [raycaster.cast.dda-fixed :as fixed]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (defn- ray [g o d] (cast/cast-ray g o d {:method :dda-fixed}))
 
@@ -48,7 +48,7 @@
     (is (= [4 2] (:cell (ray u/box [5 2.5] [-1 0]))) "starting in the border wall: a hit at length 0")
     (is (= 0 (:length (ray u/box [5 2.5] [-1 0])))))
   (testing "beyond it, or below 0, the ray misses at once, as the DDA's"
-    (doseq [o [[5.5 2.5] [-0.5 2.5] [2.5 1e300]]]
+    (each [o [[5.5 2.5] [-0.5 2.5] [2.5 1e300]]]
       (is (= {:hit? false :length 0 :steps 0} (select-keys (ray u/box o [1 0]) [:hit? :length :steps])) (pr-str o)))))
 
 (deftest the-corner-tie-follows-ids-checks

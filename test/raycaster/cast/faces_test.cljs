@@ -21,7 +21,7 @@
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.state :as state]
-            [raycaster.test-util :as u]
+            [raycaster.test-util :as u :refer [each]]
             [raycaster.ui :as ui]))
 
 (def seed 20261221)
@@ -187,7 +187,7 @@
 (deftest faces-saves-walks-on-the-built-in-maps
   ;; the saving itself: a frame of the courtyard at 1024 columns needs far
   ;; fewer walks than columns, and every column is still dda's
-  (doseq [[g cam] [[(u/grid "################" "#......#.......#" "#......#...2...#" "#......#.......#"
+  (each [[g cam] [[(u/grid "################" "#......#.......#" "#......#...2...#" "#......#.......#"
                             "#...1.....22...#" "#..............#" "################")
                     {:pos [3.5 2.5] :angle 20 :fov 66}]
                    [(grid/parse (pillar-forest 40 40 3 1 1) "forest") {:pos [1.5 1.5] :angle 40 :fov 90}]]
@@ -214,7 +214,7 @@
                   "#............................#"
                   "#............................#"
                   "##############################")]
-    (doseq [n [16 64 256 1024 3840] proj camera/projections]
+    (each [n [16 64 256 1024 3840] proj camera/projections]
       (testing (str n " " proj)
         (is (nil? (same-frame g {:pos [1.5 3.5] :angle 0 :fov 60} n proj)))
         (let [[_ b st] (frames g {:pos [1.5 3.5] :angle 0 :fov 60} n proj js/Infinity)
@@ -227,7 +227,7 @@
 (deftest rays-through-lattice-corners-and-axis-views
   ;; from a cell centre at 45 degrees the middle column runs through every
   ;; lattice corner; at 0 and 90 degrees the middle columns are axis-aligned
-  (doseq [g [u/box (grid/parse (pillar-forest 21 21 2 0 0) "forest2") (grid/parse (pillar-forest 24 24 3 1 2) "forest3")]
+  (each [g [u/box (grid/parse (pillar-forest 21 21 2 0 0) "forest2") (grid/parse (pillar-forest 24 24 3 1 2) "forest3")]
           pos [[2.5 2.5] [2 2] [2 2.5] [2.5 2] [1.5 1.5] [1 1]]
           :when (not (grid/position-problem g (first pos) (second pos)))
           angle [0 45 90 135 180 225 270 315 30]
@@ -237,7 +237,7 @@
 
 (deftest origins-on-edges-and-open-map-edges
   (let [open (u/grid "........" "...#...." "........" "......2." "........")]
-    (doseq [pos [[0 0] [0 2.5] [4 0] [3 3] [8 5] [1.5 0] [0.25 4.75]]
+    (each [pos [[0 0] [0 2.5] [4 0] [3 3] [8 5] [1.5 0] [0.25 4.75]]
             :when (not (grid/position-problem open (first pos) (second pos)))
             angle (range 0 360 15)
             proj camera/projections]
@@ -245,14 +245,14 @@
 
 (deftest fog-limited-rays
   (let [g (grid/parse (pillar-forest 50 50 4 0 0) "forest4")]
-    (doseq [max-dist [0.5 1 3.7 10 24 1e6] angle [10 100 200] proj camera/projections]
+    (each [max-dist [0.5 1 3.7 10 24 1e6] angle [10 100 200] proj camera/projections]
       (is (nil? (same-frame g {:pos [2.5 2.5] :angle angle :fov 66} 512 proj max-dist))
           (pr-str max-dist angle proj)))))
 
 (deftest rays-that-are-not-a-fan-are-walked-like-dda
   (let [g u/box n 50
         a (cast/ray-buffer n) b (cast/ray-buffer n) r (fam/rng 7)]
-    (doseq [i (range n)
+    (each [i (range n)
             :let [t (* 2 js/Math.PI (r))]
             ^cast/RayBuffer x [a b]]
       (aset (.-dir-x x) i (js/Math.cos t)) (aset (.-dir-y x) i (js/Math.sin t)) (aset (.-corr x) i 1))
@@ -275,7 +275,7 @@
   ;; one is cut, so each ray through a door is walked ray by ray and the
   ;; frame is dda's, leaves, open parts and jambs included
   (let [g (grid/parse fam/door-map "doors")]
-    (doseq [f [0 0.3 0.5 1]
+    (each [f [0 0.3 0.5 1]
             pos [[3.5 2.5] [9.5 6.5] [6.5 2.5] [3.5 4.5]]
             angle [0 30 90 180 225 300]
             proj camera/projections]

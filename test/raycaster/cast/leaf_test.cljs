@@ -6,7 +6,8 @@
   property test over random rays on the door map for every method of the
   registry (a new method gets it by registering), and what a leaf hit
   writes (tile, side, point, door-u, the jamb flag)."
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [clojure.test.check :as tc]
             [clojure.test.check.generators :as gen]
             [clojure.test.check.properties :as prop]
@@ -38,7 +39,7 @@
 
 (deftest a-closed-door-stops-every-method
   ;; the `|` door in cell (6, 2): its leaf on x = 6.5, from the west room
-  (doseq [{:keys [id]} registry/methods
+  (each [{:keys [id]} registry/methods
           :let [r (cast/cast-ray (at 0) [4.5 2.5] [1 0] (opts-of id))]]
     (testing (name id)
       (is (:hit? r))
@@ -48,13 +49,13 @@
       (is (< (js/Math.abs (- (:length r) 2)) 0.011) "the leaf's distance")
       (when (not= id :march) (is (= [6.5 2.5] (:point r)) "on the leaf's plane"))))
   (testing "the `-` door in cell (3, 4), its leaf on y = 4.5, from the north"
-    (doseq [{:keys [id]} registry/methods
+    (each [{:keys [id]} registry/methods
             :let [r (cast/cast-ray (at 0) [3.25 2] [0 1] (opts-of id))]]
       (is (= [dash [3 4] :y] [(:tile r) (:cell r) (:side r)]) (name id))
       (is (< (js/Math.abs (- (:length r) 2.5)) 0.011) (name id)))))
 
 (deftest open-and-half-open-doors
-  (doseq [{:keys [id]} registry/methods]
+  (each [{:keys [id]} registry/methods]
     (testing (name id)
       (testing "fully open: the ray passes into the east room and hits its wall"
         (let [r (cast/cast-ray (at 1) [4.5 2.5] [1 0] (opts-of id))]
@@ -67,19 +68,19 @@
   ;; the tie convention (raycaster/cast.clj, raycaster.exact/leaf-t-exact):
   ;; a ray exactly through the open edge s = 1 - f passes, one through the
   ;; closed end s = 0 hits; the exact methods follow it to the bit
-  (doseq [f [0.25 0.5 0.75 0.3]
+  (each [f [0.25 0.5 0.75 0.3]
           :let [g (at f) edge (+ 2 (door/leaf-end f))]
           [o d] [[[4.5 edge] [1 0]] [[8.5 edge] [-1 0]]
                  ;; oblique, exact: through (6.5, edge) from two cells before
                  [[4.5 (- edge 0.5)] [1 0.25]] [[8.5 (+ edge 0.5)] [-1 -0.25]]]]
     (testing (str "f " f " " (pr-str o d))
       (is (not= [6 2] (:cell (exact-of :dda g o d))) "the reference: the ray passes the open edge")
-      (doseq [{:keys [id expect]} registry/methods
+      (each [{:keys [id expect]} registry/methods
               :when (= :exact (:cells expect))]
         (is (= (:cell (exact-of id g o d)) (:cell (cast/cast-ray g o d (opts-of id)))) (name id)))))
   ;; the closed end (6.5, 2) lies on the north jamb's face: reached along
   ;; the row y = 2 or from inside the door cell
-  (doseq [{:keys [id expect]} registry/methods
+  (each [{:keys [id expect]} registry/methods
           :when (= :exact (:cells expect))
           [o d] [[[4.5 2] [1 0]] [[6.25 2.5] [1 -2]] [[6.75 2.5] [-1 -2]]]]
     (testing (str (name id) " the closed end " (pr-str o d))
@@ -90,7 +91,7 @@
 (deftest rays-along-the-leafs-plane
   ;; a ray in the plane never meets the leaf (it has no thickness): it runs
   ;; to the jamb wall at the cell's end, and that hit carries the jamb flag
-  (doseq [{:keys [id]} registry/methods
+  (each [{:keys [id]} registry/methods
           dy [1 -1]
           dx [0 (/ -1 js/Infinity)]
           :let [r (cast/cast-ray (at 0) [6.5 2.5] [dx dy] (opts-of id))]]
@@ -101,7 +102,7 @@
       (when (not= id :march) (is (= 0.5 (:length r)))))))
 
 (deftest rays-from-inside-a-door-cell
-  (doseq [{:keys [id]} registry/methods]
+  (each [{:keys [id]} registry/methods]
     (testing (name id)
       (testing "the leaf ahead is met, the one behind is not"
         (let [ahead (cast/cast-ray (at 0) [6.25 2.5] [1 0] (opts-of id))
@@ -115,7 +116,7 @@
 
 (deftest a-leaf-hit-carries-its-texture-u
   ;; door-u = s + f (raycaster.door/leaf-u): the texture moves with the leaf
-  (doseq [{:keys [id]} registry/methods
+  (each [{:keys [id]} registry/methods
           :when (not= id :march)
           f [0 0.25 0.5]]
     (let [r (cast/cast-ray (at f) [4.5 2.125] [1 0] (opts-of id))]
@@ -123,7 +124,7 @@
   (is (nil? (:door-u (cast/cast-ray (at 0) [4.5 1.5] [1 0]))) "a wall hit has none"))
 
 (deftest a-leaf-beyond-the-maximum-distance-is-a-miss
-  (doseq [{:keys [id]} registry/methods
+  (each [{:keys [id]} registry/methods
           :let [r (cast/cast-ray (at 0) [4.5 2.5] [1 0] (assoc (opts-of id) :max-distance 1.5))]]
     (is (not (:hit? r)) (name id))
     (is (= 1.5 (:length r)) (name id))))
@@ -132,7 +133,7 @@
   ;; rays exactly through the door cell's corners (where its jambs end) and
   ;; the leaf's closed end on the jamb's face: the exact methods match the
   ;; reference, ties included
-  (doseq [f [0 0.5 1]
+  (each [f [0 0.5 1]
           :let [g (at f)]
           p [[6 2] [7 2] [6 3] [7 3] [6.5 2] [6.5 3]]
           d [[1 0.5] [1 -0.5] [-1 0.5] [-1 -0.5] [1 0.25] [-1 -0.125]]
@@ -164,7 +165,7 @@
   ;; each registry entry's :expect against the exact reference: :exact
   ;; methods get every cell (leaves included) and their lengths to
   ;; :rel-length; the others' right-cell lengths within their bounds
-  (doseq [[label opts] st/methods]
+  (each [[label opts] st/methods]
     (let [res (tc/quick-check
                300
                (prop/for-all [c gen-ray]

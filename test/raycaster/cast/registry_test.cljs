@@ -12,7 +12,7 @@
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
             [raycaster.stability :as st]
-            [raycaster.test-util :as u]))
+            [raycaster.test-util :as u :refer [each]]))
 
 (def ^:private edge-cases
   "Named edge cases, beyond the families."
@@ -38,11 +38,11 @@
 (deftest every-entry-has-what-the-program-reads
   (is (= registry/ids (distinct registry/ids)) "ids are unique")
   (is (= cast/methods registry/ids) "raycaster.cast/methods is the registry's order")
-  (doseq [m registry/methods]
+  (each [m registry/methods]
     (testing (:label m)
       (is (keyword? (:id m)))
       (is (= (name (:id m)) (:label m)) "the label is the id's name (the URL and CLI spell it)")
-      (doseq [k [:cast-all! :cast-into! :cast-traced! :walk :walk-traced :read-step :start-cell
+      (each [k [:cast-all! :cast-into! :cast-traced! :walk :walk-traced :read-step :start-cell
                  :after-cell :words :shapes :max-steps]]
         (is (ifn? (get m k)) (str k)))
       (is (#{:y-first :diagonal} (:corner m)))
@@ -51,7 +51,7 @@
       (is (<= (count (:step-layout m)) cast/step-stride) "the layout fits the stride"))))
 
 (deftest every-method-is-within-its-declaration
-  (doseq [m registry/methods
+  (each [m registry/methods
           [label opts] (registry/stability-variants m)
           [case-name c] (all-cases)
           :let [{:keys [exact got wrong? tie?]} (fam/outcome c opts)
@@ -74,7 +74,7 @@
   [{:keys [grid origin dir]} method step]
   (let [[ox oy] origin [dx dy] dir
         b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 4096)]
-    (doseq [^cast/RayBuffer x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy) (aset (.-corr x) 0 1))
+    (each [^cast/RayBuffer x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy) (aset (.-corr x) 0 1))
     (cast/cast-traced! b 0 grid ox oy method step js/Infinity rec)
     (aset (.-dist b) 0 (aget (.-len b) 0))
     (cast/cast-all! b2 grid ox oy method step js/Infinity)
@@ -83,7 +83,7 @@
      (cast/step-count rec)]))
 
 (deftest traced-steps-end-at-the-walks-result
-  (doseq [m registry/methods
+  (each [m registry/methods
           :let [step (if (contains? (:params m) :step) 0.2 0.01)]
           [case-name c] (all-cases)
           :when (not (and (:exact-fallback? m) (cast/exact-fallback? (:dir c))))
@@ -108,7 +108,7 @@
 (deftest the-renderers-walk-carries-no-recorder
   ;; defwalk (raycaster/cast.clj) compiles each walk twice: the renderer's
   ;; copy has its rec! forms removed, so not one recording instruction
-  (doseq [{:keys [label walk walk-traced]} registry/methods]
+  (each [{:keys [label walk walk-traced]} registry/methods]
     (testing label
       (is (= (inc (.-length walk)) (.-length walk-traced)) "the recording copy takes the recorder as well")
       (is (str/includes? (str walk-traced) ".capacity"))
@@ -116,13 +116,13 @@
       (is (not (str/includes? (str walk) ".count"))))))
 
 (deftest explain-words-and-shapes-for-every-method
-  (doseq [m registry/methods
+  (each [m registry/methods
           :let [c {:grid u/box :origin [1.5 2.5] :dir [1 0.25]}
                 [_ _ steps] (traced c (:id m) 0.5)
                 w {:grid u/box :ray c :method (:id m) :step 0.5}
                 ctx {:step-of #(get steps (dec %)) :unit (cast/unit (:dir c))}]]
     (testing (:label m)
       (is (seq steps))
-      (doseq [s steps]
+      (each [s steps]
         (is (every? string? ((:words m) w s ctx)))
         (is (map? ((:shapes m) w s ctx)))))))

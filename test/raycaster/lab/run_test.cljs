@@ -1,5 +1,6 @@
 (ns raycaster.lab.run-test
-  (:require [cljs.test :refer [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer [deftest is testing]]
             [raycaster.cast.registry :as registry]
             [raycaster.lab.measure :as measure]
             [raycaster.lab.plan :as plan]
@@ -52,12 +53,12 @@
       (is (<= (:max-overrun-rays end) (:max-slice-rays end) (:rays end)))
       (is (<= (:max-overrun-rays end) measure/default-chunk-rays)))
     (testing "every cost figure says how its warm-up went and how far its samples spread"
-      (doseq [x (concat (:cost res) (get-in res [:current :cost]))]
+      (each [x (concat (:cost res) (get-in res [:current :cost]))]
         (is (<= 2 (get-in x [:warm-up :rounds]) 6) (:label x))
         (is (number? (:spread x)) (:label x))))
     (testing "every registry method on both scenes, cost and accuracy"
       (is (= (set (map name registry/ids)) (set (map :method (:cost res)))))
-      (doseq [k [:cost :accuracy]]
+      (each [k [:cost :accuracy]]
         (is (= labels (set (map :label (k res)))) (str "bench " k))
         (is (= labels (set (map :label (get-in res [:current k])))) (str "current " k))))
     (testing "finite figures"

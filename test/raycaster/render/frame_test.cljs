@@ -1,5 +1,6 @@
 (ns raycaster.render.frame-test
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.render.frame :as frame]
@@ -8,7 +9,7 @@
             [raycaster.state :as state]))
 
 (deftest split-covers-every-column-once
-  (doseq [[w k] [[101 2] [101 3] [101 4] [7 4] [3 4] [1 4] [1920 4] [640 1] [10 0]]]
+  (each [[w k] [[101 2] [101 3] [101 4] [7 4] [3 4] [1 4] [1920 4] [640 1] [10 0]]]
     (let [parts (frame/split w k)]
       (testing (str w " columns, " k " strips")
         (is (= (range w) (mapcat (fn [[x0 n]] (range x0 (+ x0 n))) parts)))
@@ -40,7 +41,7 @@
   (let [out (js/Uint32Array. (* w h))
         m (frame/ray-message rays (when-not (identical? rays cols) cols))
         sm (frame/style-message style)]
-    (doseq [[x0 sw] (frame/split w k)]
+    (each [[x0 sw] (frame/split w k)]
       (let [[r c] (frame/message-rays m)
             fb (pixels/strip w x0 sw h)
             px (.-pixels ^pixels/Framebuffer (frame/draw! fb r (frame/message-style sm (or c r)) marks))]
@@ -57,7 +58,7 @@
   ;; the cases built by `for`, walked by one `doseq`: a `doseq` over six
   ;; bindings copies its body twice per binding (its chunked and its plain
   ;; path), 2^6 copies of the assertion, 30 s of compiling
-  (doseq [[w h n projection textures? floor fog?]
+  (each [[w h n projection textures? floor fog?]
           (for [[w h] [[101 67] [64 33]]
                 n [37 w]
                 projection camera/projections
@@ -72,7 +73,7 @@
           style (assoc (state/view-style s [1.5 2.5]) :columns cols)
           marks {}
           ref (whole w h rays style marks)]
-      (doseq [k [2 3 4]]
+      (each [k [2 3 4]]
         (let [got (assembled w h k rays cols style marks)]
           (is (nil? (first-difference ref got w))
               (str w "x" h " " n " rays " (name projection) " textures " textures? " floor " (name floor)
@@ -85,8 +86,8 @@
         s (state/initial-state)
         style (assoc (state/view-style s [1.5 2.5]) :columns cols)
         wrong (js/Uint8Array. n)]
-    (doseq [i [0 5 6 18 36]] (aset wrong i 1))
-    (doseq [marks [{:wrong wrong} {:mark 0} {:mark 18} {:mark 36} {:wrong wrong :mark 17}]
+    (each [i [0 5 6 18 36]] (aset wrong i 1))
+    (each [marks [{:wrong wrong} {:mark 0} {:mark 18} {:mark 36} {:wrong wrong :mark 17}]
             k [2 3 4]]
       (testing (str (pr-str (update marks :wrong some?)) ", " k " strips")
         (let [ref (whole w h rays style marks)]

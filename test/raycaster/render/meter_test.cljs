@@ -5,7 +5,7 @@
             [raycaster.grid]
             [raycaster.render.meter :as meter]
             [raycaster.render.sprites]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def room
   (u/grid "##########"
@@ -43,7 +43,7 @@
                   1e-9))
       (is (> worst 1)))
     (testing "a column is wrong when its height is off by a pixel or more, or its cell differs"
-      (doseq [i (range 48)]
+      (each [i (range 48)]
         (let [err (js/Math.abs (- (meter/column-height 1080 (aget (.-dist coarse) i))
                                   (meter/column-height 1080 (aget (.-dist ref) i))))
               other-cell? (or (not= (aget (.-cell-x coarse) i) (aget (.-cell-x ref) i))

@@ -1,7 +1,8 @@
 (ns raycaster.render.minimap-test
   "The minimap: its walls, rays and player marker, and which map cell a
   pixel of it shows."
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [raycaster.cast :as cast]
             [raycaster.door :as door]
             [raycaster.grid :as grid]
@@ -104,7 +105,7 @@
 (deftest drawn-rects-hold-every-pixel-the-minimap-changes
   ;; the page's workers draw the view; the main thread puts only these
   ;; rectangles of its own minimap: nothing outside them may differ
-  (doseq [[g pos] [[room [1.5 2.5]] [open-field [0.05 0.05]] [open-field [4.97 2.9]]]]
+  (each [[g pos] [[room [1.5 2.5]] [open-field [0.05 0.05]] [open-field [4.97 2.9]]]]
     (let [w 97 h 61
           [fb ^cast/RayBuffer rays] (frame g {:pos pos :angle 30 :fov 66} 17 w h)
           before (vec (.-pixels fb))

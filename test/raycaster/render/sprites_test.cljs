@@ -2,7 +2,8 @@
   "The sprite pass: things drawn after the walls, far to near, clipped per
   column against the walls' depth, under every projection; the same
   picture strip by strip (the workers') as whole; the work bounded."
-  (:require [cljs.test :refer-macros [deftest is testing]]
+  (:require [raycaster.test-util :refer [each]]
+            [cljs.test :refer-macros [deftest is testing]]
             [clojure.string :as str]
             [clojure.test.check :as tc]
             [clojure.test.check.generators :as gen]
@@ -144,7 +145,7 @@
 (def in-the-open (str/replace behind-pillar "#.@.#..l.#" "#.@....l.#"))
 
 (deftest a-thing-behind-a-pillar-is-not-drawn-in-the-open-it-is
-  (doseq [projection camera/projections
+  (each [projection camera/projections
           fog? [false true]]
     (testing (str (name projection) " fog " fog?)
       (let [cam {:pos [2.5 2.5] :angle 0 :fov 66}
@@ -168,7 +169,7 @@
                   "#.p.b.l.t.p#\n"
                   "############\n")
         g (grid/parse text "t")]
-    (doseq [projection camera/projections]
+    (each [projection camera/projections]
       (let [sp (sprites/sprites)
             cam {:pos [5.5 4.5] :angle 270 :fov 150}
             n (sprites/prepare! sp g cam (:code (camera/projection projection)) 200 js/Infinity)
@@ -192,7 +193,7 @@
         near-text (str/replace text "#.@.b..p.#" "#.@.b....#")
         cam {:pos [2.5 2.5] :angle 0 :fov 66}
         w 120 h 80 x (quot w 2)]
-    (doseq [projection camera/projections]
+    (each [projection camera/projections]
       (testing (name projection)
         (let [both (:px (render (grid/parse text "t") cam projection w h))
               near-only (:px (render (grid/parse near-text "t") cam projection w h))
@@ -205,7 +206,7 @@
 
 (deftest scaled-by-distance-every-projection
   ;; the same lamp at twice the distance covers about half the rows
-  (doseq [projection camera/projections]
+  (each [projection camera/projections]
     (let [cam {:pos [1.5 2.5] :angle 0 :fov 66}
           w 160 h 120
           rows-at (fn [text]
@@ -230,7 +231,7 @@
         out (js/Uint32Array. (* w h))
         m (frame/ray-message rays (when-not (identical? rays cols) cols))
         sm (frame/style-message style)]
-    (doseq [[x0 sw] (frame/split w k)]
+    (each [[x0 sw] (frame/split w k)]
       (let [[r c] (frame/message-rays m)
             fb (pixels/strip w x0 sw h)
             px (.-pixels ^pixels/Framebuffer (frame/draw! fb r (frame/message-style sm (or c r)) {}))]
@@ -248,12 +249,12 @@
                   "#.p.b.l.t.p#\n"
                   "############\n")
         g (grid/parse text "t")]
-    (doseq [projection camera/projections
+    (each [projection camera/projections
             [w h rays] [[101 67 101] [101 67 37]]
             fog? [false true]]
       (let [r (render g {:pos [5.5 4.5] :angle 250 :fov 100} projection w h {:rays rays :settings {:fog? fog?}})]
         (is (pos? (.-n ^sprites/Sprites (:sprites (:bufs r)))) "things in view")
-        (doseq [k [2 3 4]]
+        (each [k [2 3 4]]
           (is (= (:px r) (assembled r w h k))
               (str (name projection) " " rays " rays, fog " fog? ", " k " strips")))))))
 

@@ -8,7 +8,7 @@
             [raycaster.render.palette :as palette]
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
-            [raycaster.test-util :as tu]
+            [raycaster.test-util :as tu :refer [each]]
             [raycaster.render.texture :as tex]))
 
 (def ^:private printable (range 33 127))
@@ -32,14 +32,14 @@
     (is (= (count printable) (count (set hashes)))
         "every printable wall character has a texture of its own")
     (testing "a texture is not one flat colour"
-      (doseq [code (map #(.charCodeAt % 0) ["#" "1" "2" "3" "4" "x"])]
+      (each [code (map #(.charCodeAt % 0) ["#" "1" "2" "3" "4" "x"])]
         (let [vals (set (for [u (range 0 64 3) v (range 0 64 3)] (tex/wall-texel ts code u v false)))]
           (is (< 40 (count vals)) (str (js/String.fromCharCode code) ": " (count vals) " colours")))))
     (testing "every texel is opaque"
       (is (.every atlas (fn [v] (== 255 (unsigned-bit-shift-right v 24))))))
     (testing "the y-side copy is darker, texel by texel"
       (let [code (.charCodeAt "1" 0)]
-        (doseq [u [0 17 40 63] v [0 9 33 63]]
+        (each [u [0 17 40 63] v [0 9 33 63]]
           (let [[r g b] (pixels/channels (tex/wall-texel ts code u v false))
                 [dr dg db] (pixels/channels (tex/wall-texel ts code u v true))]
             (is (and (<= dr r) (<= dg g) (<= db b) (< (+ dr dg db) (+ r g b 1))))))))
@@ -73,7 +73,7 @@
                        (aget (.-cell-x b) i) (aget (.-cell-y b) i))))))
 
 (deftest u-on-all-four-faces
-  (doseq [[face pos angle] [["west face, looking +x" [1.5 3.5] 0]
+  (each [[face pos angle] [["west face, looking +x" [1.5 3.5] 0]
                             ["east face, looking -x" [5.5 3.5] 180]
                             ["north face, looking +y" [3.5 1.5] 90]
                             ["south face, looking -y" [3.5 5.5] 270]]]

@@ -12,11 +12,11 @@
             [raycaster.render.pixels :as pixels]
             [raycaster.render.rows :as rr]
             [raycaster.render.view :as view]
-            [raycaster.test-util :as tu]
+            [raycaster.test-util :as tu :refer [each]]
             [raycaster.render.texture :as tex]))
 
 (deftest centre-column-wall-slice
-  (doseq [method [:dda :subcell :march]]
+  (each [method [:dda :subcell :march]]
     (testing (str method)
       (let [h 120, n 33, centre 16                 ; odd n: ray 16 looks straight ahead
             [fb ^cast/RayBuffer rays] (frame room {:pos [1.5 2.5] :angle 0 :fov 66} n n h {:method method})
@@ -71,7 +71,7 @@
   (let [h 64, w 40
         [fb ^cast/RayBuffer rays] (frame open-field {:pos [2.5 1.5] :angle 30 :fov 90} 40 w h)]
     (is (every? #(= -1 (aget (.-tile rays) %)) (range 40)) "every ray leaves the open map")
-    (doseq [x [0 13 20 39]]
+    (each [x [0 13 20 39]]
       (let [col (column fb x)]
         (is (every? ceiling? (subvec col 0 (/ h 2))) (str "column " x " ceiling"))
         (is (every? floor? (subvec col (/ h 2))) (str "column " x " floor"))))))
@@ -85,7 +85,7 @@
     (testing "neighbouring rays differ here, so the check above is not vacuous"
       (is (< 1 (count (distinct (map first groups))))))
     (testing "each group's wall height follows its own ray's distance"
-      (doseq [r (range n)]
+      (each [r (range n)]
         (let [d (aget (.-dist rays) r)
               x (* r (/ w n))
               walls (count (wall-rows fb x (wall-colour (aget (.-tile rays) r) (aget (.-side rays) r))))]
@@ -141,7 +141,7 @@
   ;; and at others, tall and short columns, odd and even heights
   (let [n 33, c 16, fog 6
         [frb fgg] (view/fog-parts (assoc view/default-style :fog [40 42 52]))]
-    (doseq [h [80 81 480 1080]
+    (each [h [80 81 480 1080]
             d [0.25 0.3 0.5 0.75 1 1.25 1.6 2 2.5 3.2]
             fogged? [false true]]
       ;; y = 2 + 10.5 / 64: the centre ray meets texel column 10, whose
@@ -165,12 +165,12 @@
 
 (deftest floor-distance-per-row
   (testing "row y of a view h tall sees the floor at h / (2y + 1 - h)"
-    (doseq [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
+    (each [[h y d] [[80 40 80] [80 79 (/ 80 79)] [80 60 (/ 80 41)] [81 40 js/Infinity] [81 41 (/ 81 2)]]]
       (is (= d (rr/row-distance h y)) (str "h " h " row " y))))
   (testing "the floor pixel at (x, y) is the floor texel under origin + D dir / corr"
     ;; (the plane's rows are stepped in fixed point, a few hundredths of a
     ;; texel off at most: near a texel's edge either neighbour may show)
-    (doseq [projection [:fan :plane :fisheye]
+    (each [projection [:fan :plane :fisheye]
             [w h] [[64 48] [301 97]]]
       (let [cam {:pos [2.25 1.75] :angle 40 :fov 70}
             [fb rays] (textured-frame room cam w w h projection)
@@ -181,7 +181,7 @@
                                              (> (- t f) 0.95) [f (inc f)]
                                              :else [f])))))
             checked (atom 0)]
-        (doseq [x (distinct [0 7 31 50 (dec w) (quot w 3)]) y (distinct [(dec h) (- h 4) (- h 8) (quot (* 2 h) 3)])
+        (each [x (distinct [0 7 31 50 (dec w) (quot w 3)]) y (distinct [(dec h) (- h 4) (- h 8) (quot (* 2 h) 3)])
                 :let [r x
                       dd (rr/row-distance h y)
                       k (/ dd (aget (.-corr rays) r))
@@ -198,7 +198,7 @@
               (str projection " ceiling mirrors it at row " (- h 1 y))))
         (is (< 8 @checked) (str projection ": " @checked " floor pixels checked")))))
   (testing "the plane's floor is stepped along a line; the fan's and fisheye's are not"
-    (doseq [[projection linear] [[:plane 1] [:fan 0] [:fisheye 0]]]
+    (each [[projection linear] [[:plane 1] [:fan 0] [:fisheye 0]]]
       (let [[fb] (textured-frame room {:pos [2.25 1.75] :angle 40 :fov 70} 64 64 48 projection)]
         (is (= linear (aget (.-line fb) 0)) (str projection))))))
 
@@ -215,7 +215,7 @@
                   {:depths (mapv #(+ (* (aget kx %) (js/Math.cos a)) (* (aget ky %) (js/Math.sin a))) (range w))
                    :steps (mapv #(js/Math.hypot (- (aget kx (inc %)) (aget kx %)) (- (aget ky (inc %)) (aget ky %)))
                                 (range (dec w)))}))]
-    (doseq [angle [0 33 90 211]]
+    (each [angle [0 33 90 211]]
       (let [{:keys [depths steps]} (depth :plane angle)]
         (is (every? #(tu/delta= 1 % 1e-12) depths) (str "plane at " angle "°: every column at depth 1"))
         (is (every? #(tu/delta= (first steps) % 1e-12) steps) "equally spaced along the row")))
@@ -225,7 +225,7 @@
           "but unequally spaced: equal angles, not equal steps (so the check above can fail)"))))
 
 (deftest every-pixel-is-painted
-  (doseq [style [no-fog {} textured (dissoc textured :fog-distance)
+  (each [style [no-fog {} textured (dissoc textured :fog-distance)
                  {:textured-walls? true :fog-distance nil} {:textured-floor? true :fog-distance nil}]
           projection [:fan :plane :fisheye]
           [w h] [[40 30] [41 31] [7 1]]]

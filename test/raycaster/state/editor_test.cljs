@@ -6,7 +6,7 @@
             [raycaster.player :as player]
             [raycaster.state :as state]
             [raycaster.state.editor :as editor]
-            [raycaster.test-util :as u :refer [delta=]]))
+            [raycaster.test-util :as u :refer [delta= each]]))
 
 (def s0 (state/initial-state))
 
@@ -40,7 +40,7 @@
   (testing "edge case: a footprint over a cell corner covers four cells"
     (let [s (in-room 2.1 1.9)]
       (is (= #{[1 1] [2 1] [1 2] [2 2]} (set (editor/player-cells s))))
-      (doseq [[x y] [[1 1] [2 1] [1 2] [2 2]]]
+      (each [[x y] [[1 1] [2 1] [1 2] [2 2]]]
         (is (= s (editor/toggle-cell s x y)) (str [x y])))
       (is (not= s (editor/toggle-cell s 3 1)))))
   (testing "a drag that starts elsewhere skips them"
@@ -131,5 +131,5 @@
       (is (= "| door, leaf north-south" (editor/tile-text "|")))
       (is (= "p pillar" (editor/tile-text "p")))
       (is (= "# wall" (editor/tile-text "#")))
-      (doseq [ch editor/palette]
+      (each [ch editor/palette]
         (is (= ch (:edit-tile (editor/set-edit-tile s0 ch))) ch)))))
