@@ -208,6 +208,17 @@ async function touchDrag(page, x, y, dx, dy, { steps = 8, holdMs = 0 } = {}) {
 
 /** The work counts of the page (debug_state's workCounts) of task kind `k`:
  *  {max, total, tasks}, zeros when no task of that kind ran. */
+/** The machine's busy CPU seconds so far (Linux /proc/stat; null elsewhere):
+ *  with E2E_CPU=1 each check's line says what it cost the whole machine
+ *  (browser processes included), printed, never asserted. */
+function busyCpu() {
+  try {
+    const [, ...f] = fs.readFileSync('/proc/stat', 'utf8').split('\n')[0].trim().split(/\s+/);
+    const [u, n, sy, , , irq, sirq, st] = f.map(Number);
+    return (u + n + sy + irq + sirq + st) / 100;
+  } catch { return null; }
+}
+
 const workOf = (s, k) => (s.workCounts && s.workCounts[k]) || { max: 0, total: 0, tasks: 0 };
 
 /** Every check in `engine`; `log` prints a line. Resolves to {failed, line}: the
@@ -231,16 +242,18 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
     // every shard walks the whole list and runs every `shards`-th check
     if (seen++ % shards !== shard) return;
     const t0 = Date.now();
+    const c0 = process.env.E2E_CPU ? busyCpu() : null;
+    const took = () => `${Date.now() - t0} ms${c0 === null ? '' : `, ${(busyCpu() - c0).toFixed(1)} CPU-s`}`;
     let timer;
     try {
       await Promise.race([fn(), new Promise((_, rej) => {
         timer = setTimeout(() => rej(new Error(`did not finish in ${timeoutMs} ms`)), timeoutMs);
       })]);
       results.push({ name, ok: true });
-      log(`  ok   ${name} (${Date.now() - t0} ms)`);
+      log(`  ok   ${name} (${took()})`);
     } catch (e) {
       results.push({ name, ok: false });
-      log(`  FAIL ${name} (${Date.now() - t0} ms)\n       ${String(e && e.message || e).replace(/\n/g, '\n       ')}`);
+      log(`  FAIL ${name} (${took()})\n       ${String(e && e.message || e).replace(/\n/g, '\n       ')}`);
     } finally { clearTimeout(timer); }
   };
   // what a check prints besides its verdict (figures, durations)
