@@ -56,21 +56,29 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
   const open = (viewport, fragment = '') => openTab(browser, url, viewport, fragment);
 
   // --- layout -----------------------------------------------------------------
+  // one tab a size: the normal view, then the explain mode (X), as a visitor
+  // turns it on
   for (const size of SIZES) {
-    for (const explain of [false, true]) {
-      await check(`layout at ${size.width}x${size.height} (${size.name}${explain ? ', explain mode' : ''}): ` +
-                  'no sideways scroll, the view fits the screen, the HUD inside it and off the minimap', async () => {
-        const page = await open(size, explain ? 'explain=1' : '');
-        try {
+    await check(`layout at ${size.width}x${size.height} (${size.name}), normal and explain mode: ` +
+                'no sideways scroll, the view fits the screen, the HUD inside it and off the minimap', async () => {
+      const page = await open(size, '');
+      try {
+        for (const explain of [false, true]) {
+          const mode = explain ? 'explain mode' : 'normal';
+          if (explain) {
+            await page.focus('#view');
+            await page.keyboard.press('KeyX');
+            await waitState(page, () => raycaster.main.debug_state().explain.on);
+          }
           await frames(page, 3);
           // the HUD's figures are first shown after 500 ms of frames
           await waitState(page, () => raycaster.main.debug_state().hudWindows > 0);
           const b = await boxes(page);
-          const where = JSON.stringify(Object.fromEntries(Object.entries(b).map(([k, v]) => [k, typeof v === 'object' ? fmt(v) : v])));
-          assert(b.scrollWidth <= b.innerWidth, `the page scrolls sideways: scrollWidth ${b.scrollWidth} > ${b.innerWidth}; ${where}`);
-          assert(b.view && b.view.h <= b.innerHeight, `the view is ${b.view && b.view.h} px tall in a ${b.innerHeight} px screen`);
+          const where = `${mode}: ` + JSON.stringify(Object.fromEntries(Object.entries(b).map(([k, v]) => [k, typeof v === 'object' ? fmt(v) : v])));
+          assert(b.scrollWidth <= b.innerWidth, `${mode}: the page scrolls sideways: scrollWidth ${b.scrollWidth} > ${b.innerWidth}; ${where}`);
+          assert(b.view && b.view.h <= b.innerHeight, `${mode}: the view is ${b.view && b.view.h} px tall in a ${b.innerHeight} px screen`);
           assert(b.view.x >= 0 && b.view.x + b.view.w <= b.innerWidth + 0.5, `the view is off the screen: ${where}`);
-          assert(inside(b.hud, b.view), `the HUD ${fmt(b.hud)} is not inside the view ${fmt(b.view)}`);
+          assert(inside(b.hud, b.view), `${mode}: the HUD ${fmt(b.hud)} is not inside the view ${fmt(b.view)}`);
           if (!explain) {
             assert(b.minimap && inside(b.minimap, b.view), `the minimap ${fmt(b.minimap)} is not inside the view`);
             assert(disjoint(b.hud, b.minimap), `the HUD ${fmt(b.hud)} covers the minimap ${fmt(b.minimap)}`);
@@ -89,9 +97,9 @@ async function productChecks({ browser, url, check, frames, state, sleep, assert
               assert(b.explainButton.y + b.explainButton.h <= 2 * b.innerHeight, `the Explain button is at y=${b.explainButton.y}`);
             }
           }
-        } finally { await page.close(); }
-      });
-    }
+        }
+      } finally { await page.close(); }
+    });
   }
 
   // --- touch ------------------------------------------------------------------
