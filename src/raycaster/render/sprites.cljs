@@ -290,15 +290,29 @@
                         arb (* a frb) ag (* a fgg)
                         y0 (js/Math.max 0 (js/Math.ceil (- yt 0.5)))
                         st (fixed-step vstep)
-                        end (+ (* y1 w) (- x x0))]
+                        xi (- x x0)]
                     ;; down the column, the texture row stepped in fixed
-                    ;; point (half the time of a floor per pixel)
-                    (loop [i (+ (* y0 w) (- x x0)) vf (fixed-v y0 yt vstep)]
-                      (when (< i end)
-                        (let [p (aget atlas (+ base (js/Math.min tex/mask (bit-shift-right vf 16))))]
+                    ;; point, a run of screen rows per texel row: one fetch,
+                    ;; one transparency test and one fog blend a run (a near
+                    ;; thing's texel covers many rows). A run lasts until the
+                    ;; stepping reaches the next texel row, k steps of st
+                    ;; (integers: k is exact); past the last row (clamped at
+                    ;; the texture's mask) it lasts to the column's end.
+                    (loop [y y0 vf (fixed-v y0 yt vstep)]
+                      (when (< y y1)
+                        (let [row (bit-shift-right vf 16)
+                              k (if (or (>= row tex/mask) (<= st 0))
+                                  (- y1 y)
+                                  (js/Math.min (- y1 y) (js/Math.ceil (/ (- (* (inc row) fixed-one) vf) st))))
+                              p (aget atlas (+ base (js/Math.min tex/mask row)))]
                           (when-not (== p 0)
-                            (aset all i (if (> a 0) (view/blend p a arb ag) p))))
-                        (recur (+ i w) (+ vf st)))))))
+                            (let [q (if (> a 0) (view/blend p a arb ag) p)
+                                  end (+ (* (+ y k) w) xi)]
+                              (loop [i (+ (* y w) xi)]
+                                (when (< i end)
+                                  (aset all i q)
+                                  (recur (+ i w))))))
+                          (recur (+ y k) (+ vf (* k st)))))))))
               (recur (inc x))))
           (recur (inc i)))))
     fb))
