@@ -113,6 +113,36 @@ function texelError(r) {
   };
 }
 
+/** faces beside dda: walks per frame and cast time per frame against the column
+ *  count, per map (bench/faces_compare.js's rows, or the Lab's for the current
+ *  map and pose: raycaster.lab.faces). */
+function faces(r) {
+  const rows = ((r.faces && r.faces.rows) || []).flatMap((x) => [
+    { map: x.map, columns: x.columns, method: 'faces', measure: 'rays walked per frame', value: x.walks },
+    { map: x.map, columns: x.columns, method: 'dda', measure: 'rays walked per frame', value: x.columns },
+    { map: x.map, columns: x.columns, method: 'faces', measure: 'cast time per frame, ms', value: x.faces_ms },
+    { map: x.map, columns: x.columns, method: 'dda', measure: 'cast time per frame, ms', value: x.dda_ms },
+  ]);
+  const f = r.faces || {};
+  return {
+    ...base,
+    title: { text: 'faces beside dda: what a picture costs against its column count',
+             subtitle: `medians over ${f.poses} pose${f.poses === 1 ? '' : 's'} a map, ${f.rounds} rounds of ${f.reps} frames, ` +
+                       `${f.clock} clock, ${f.projection} projection, FOV ${f.fov} (raycaster.lab.faces); dda walks every column` },
+    data: { values: rows },
+    facet: { column: { field: 'measure', type: 'nominal', title: null } },
+    spec: {
+      width: 200, height: 200,
+      mark: { type: 'line', point: true },
+      encoding: { x: { field: 'columns', type: 'quantitative', scale: { type: 'log' }, title: 'columns (log)' },
+                  y: { field: 'value', type: 'quantitative', scale: { type: 'log' }, title: null },
+                  color: { field: 'map', type: 'nominal', title: 'map' },
+                  strokeDash: { field: 'method', type: 'nominal', title: 'method' } },
+    },
+    resolve: { scale: { y: 'independent' } },
+  };
+}
+
 /** The SVG text of Vega-Lite `spec`, rendered by `vega` and `vegaLite` (the
  *  libraries' modules, Node's or the page's globals); resolves to a string. */
 async function toSVG(vega, vegaLite, spec) {
@@ -123,7 +153,7 @@ async function toSVG(vega, vegaLite, spec) {
   return out;
 }
 
-return { ERROR_FLOOR, TEXEL_FLOOR, WIDE_SPREAD, base, speedAccuracy, texelError, toSVG };
+return { ERROR_FLOOR, TEXEL_FLOOR, WIDE_SPREAD, base, speedAccuracy, texelError, faces, toSVG };
 }));
 
 // Started as a Web Worker (the Lab panel does, so that compiling and drawing

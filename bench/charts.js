@@ -147,35 +147,7 @@ function parallel(r) {
   };
 }
 
-/** faces beside dda: walks per frame and cast time per frame against the column count, per map. */
-function faces(r) {
-  const rows = ((r.faces && r.faces.rows) || []).flatMap((x) => [
-    { map: x.map, columns: x.columns, method: 'faces', measure: 'rays walked per frame', value: x.walks },
-    { map: x.map, columns: x.columns, method: 'dda', measure: 'rays walked per frame', value: x.columns },
-    { map: x.map, columns: x.columns, method: 'faces', measure: 'cast time per frame, ms', value: x.faces_ms },
-    { map: x.map, columns: x.columns, method: 'dda', measure: 'cast time per frame, ms', value: x.dda_ms },
-  ]);
-  const f = r.faces || {};
-  return {
-    ...base,
-    title: { text: 'faces beside dda: what a picture costs against its column count',
-             subtitle: `medians over ${f.poses} poses a map, ${f.rounds} rounds of ${f.reps} frames, ${f.clock} clock, ` +
-                       `${f.projection} projection, FOV ${f.fov} (bench/faces_compare.js); dda walks every column` },
-    data: { values: rows },
-    facet: { column: { field: 'measure', type: 'nominal', title: null } },
-    spec: {
-      width: 300, height: 240,
-      mark: { type: 'line', point: true },
-      encoding: { x: { field: 'columns', type: 'quantitative', scale: { type: 'log' }, title: 'columns (log)' },
-                  y: { field: 'value', type: 'quantitative', scale: { type: 'log' }, title: null },
-                  color: { field: 'map', type: 'nominal', title: 'map' },
-                  strokeDash: { field: 'method', type: 'nominal', title: 'method' } },
-    },
-    resolve: { scale: { y: 'independent' } },
-  };
-}
-
-const CHARTS = { 'faces.svg': faces, 'precision.svg': precision, 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
+const CHARTS = { 'faces.svg': specs.faces, 'precision.svg': precision, 'speed-accuracy.svg': speedAccuracy, 'error-vs-length.svg': errorVsLength,
                  'frame-stages.svg': frameStages, 'straightness.svg': straightness,
                  'texel-error.svg': texelError, 'parallel.svg': parallel };
 

@@ -151,10 +151,12 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       const lab = quick.lab;
       figures.slices = lab.slices;
       figures.max_overrun_rays = lab.max_overrun_rays;
-      const stages = 2 * 2 * labels.length;
+      // cost and accuracy of every variant on both scenes, then faces beside dda on the current view
+      const stages = 2 * 2 * labels.length + 1;
       assert(Number.isInteger(lab.slices) && lab.slices >= stages, `slices ${lab.slices} for ${stages} stages`);
       assert(lab.frames === lab.slices, `the Lab counted ${lab.frames} frames and ${lab.slices} slices: one slice a frame`);
-      const bound = Math.max(lab.chunk_rays, lab.ray_chunk, lab.exact_chunk);
+      // (a faces step is a frame a method at most: a frame cannot be cut)
+      const bound = Math.max(lab.chunk_rays, lab.ray_chunk, lab.exact_chunk, lab.faces_step_rays);
       assert(lab.chunk_rays > 0 && lab.max_overrun_rays > 0 && lab.max_overrun_rays <= bound,
              `a slice cast ${lab.max_overrun_rays} rays past its deadline (bound ${bound})`);
       assert(lab.max_slice_rays >= lab.max_overrun_rays && lab.rays >= lab.max_slice_rays,
@@ -207,6 +209,27 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       assert(quick && marks === quick.cost.length, `${marks} marks for ${quick && quick.cost.length} methods`);
       const rows = await page.$$eval('#lab-results-table tbody tr', (rs) => rs.map((r) => r.dataset.method));
       assert(JSON.stringify(rows) === JSON.stringify(quick.cost.map((c) => c.label)), `rows ${rows.join(', ')}`);
+    });
+
+    await check('faces beside dda on the current view: a row per column count, walks and cast time charted', async () => {
+      assert(quick, 'no quick run');
+      const f = quick.faces;
+      assert(f && f.poses === 1 && f.reps === quick.config.faces.reps && f.rounds === quick.config.faces.rounds,
+             `faces ${JSON.stringify(f && { poses: f.poses, reps: f.reps, rounds: f.rounds })}`);
+      assert(JSON.stringify(f.rows.map((r) => r.columns)) === JSON.stringify(f.columns) && f.columns.length >= 2,
+             `columns ${f.rows.map((r) => r.columns)} of ${f.columns}`);
+      for (const r of f.rows) {
+        assert(r.map === quick.current.map, `row of ${r.map}, the current map ${quick.current.map}`);
+        assert(r.differing_frames === 0, `${r.columns} columns: faces differs from dda in ${r.differing_frames} frames`);
+        assert(r.walks >= 1 && r.walks_max <= r.columns, `${r.columns} columns: ${r.walks} walks (most ${r.walks_max})`);
+        assert([r.dda_ms, r.faces_ms, r.ratio].every((x) => Number.isFinite(x) && x > 0), `${r.columns} columns: ${JSON.stringify(r)}`);
+      }
+      // the third chart of the run: two facets (walks, cast time), a line per method
+      const titles = await page.$$eval('#lab-chart-yours svg', (ss) => ss.map((s) => s.textContent));
+      assert(titles.length === 3 && /faces beside dda/.test(titles[2]) && /rays walked per frame/.test(titles[2]),
+             `${titles.length} charts; the last: ${(titles[2] || '').slice(0, 120)}`);
+      console.log(`     faces on ${quick.current.map}: ${f.rows.map((r) => `${r.columns} columns ${r.walks} walks, ` +
+                  `${r.faces_ms.toFixed(3)} ms against dda's ${r.dda_ms.toFixed(3)}`).join('; ')} (printed, not asserted)`);
     });
 
     let jsonFile = null;

@@ -2,7 +2,8 @@
 // the chart libraries' browser builds (node_modules/vega, vega-lite), the
 // bench's chart definitions (bench/chart-specs.js) and the reference run,
 // bench/results/latest.json reduced to what the panel shows (machine, date,
-// the plane projection's cost and accuracy). Run by script/build.js after
+// the plane projection's cost and accuracy, faces beside dda per map and
+// column count). Run by script/build.js after
 // the page's build.
 'use strict';
 const fs = require('fs');
@@ -18,7 +19,8 @@ function reduce(r) {
   return { machine: r.machine, date: r.date, git: r.git, config: r.config,
            page: r.page && { fov: r.page.fov, rays_per_view: r.page.rays_per_view,
                              poses_per_scene: r.page.poses_per_scene, user_agent: r.page.user_agent },
-           cost: plane(r.cost), accuracy: plane(r.accuracy) };
+           cost: plane(r.cost), accuracy: plane(r.accuracy),
+           ...(r.faces && r.faces.rows ? { faces: r.faces } : {}) };
 }
 
 /** Copies the files; returns their paths. */

@@ -74,8 +74,8 @@
         w)))
 
 (defn- chart-svg
-  "A promise of the SVG text of chart `kind` (\"speedAccuracy\" or
-  \"texelError\") of `results` (JS, the bench's schema), drawn by the
+  "A promise of the SVG text of chart `kind` (\"speedAccuracy\",
+  \"texelError\" or \"faces\") of `results` (JS, the bench's schema), drawn by the
   chart worker."
   [kind ^js results]
   (let [id (:next-id (swap! lab update :next-id (fnil inc 0)))]
@@ -214,14 +214,17 @@
 ;; --- showing results -----------------------------------------------------------
 
 (defn- draw-into!
-  "Draws both charts of `r` (JS results) into the element `id`; resolves
-  to the speed-against-accuracy SVG text."
+  "Draws the charts of `r` (JS results) into the element `id`: speed
+  against accuracy, the texel error and, when `r` has them, faces's walks
+  and cast time per frame beside dda's; resolves to the
+  speed-against-accuracy SVG text."
   [id ^js r]
   (let [^js box (by-id id)]
     (set! (.-textContent box) "Drawing the chart …")
-    (-> (js/Promise.all #js [(chart-svg "speedAccuracy" r) (chart-svg "texelError" r)])
+    (-> (js/Promise.all (cond-> #js [(chart-svg "speedAccuracy" r) (chart-svg "texelError" r)]
+                          (some-> (.-faces r) .-rows .-length pos?) (doto (.push (chart-svg "faces" r)))))
         (.then (fn [^js svgs]
-                 (set! (.-innerHTML box) (str (aget svgs 0) (aget svgs 1)))
+                 (set! (.-innerHTML box) (.join svgs ""))
                  (aget svgs 0)))
         (.catch (fn [e]
                   (set! (.-textContent box) "")
@@ -308,7 +311,9 @@
                     :slices (:slices run) :rays (:rays run)
                     :max-slice-rays (:max-slice-rays run) :max-overrun-rays (:max-overrun-rays run)
                     :chunk-rays measure/default-chunk-rays :ray-chunk (:ray-chunk config)
-                    :exact-chunk measure/exact-chunk}
+                    :exact-chunk measure/exact-chunk
+                    ;; the faces stage's step: a frame cannot be cut
+                    :faces-step-rays (plan/faces-step-rays 1)}
               :page {:fov measure/fov :rays-per-view (:rays config)
                      :poses-per-scene measure/poses-per-scene
                      :views (measure/view-summary @measure/views)
@@ -329,7 +334,7 @@
   "True when the stage `run` is at times a method (a cost stage): the page
   holds its drawing meanwhile (`holding`)."
   [run]
-  (and (not (run/finished? run)) (= :cost (:kind (nth (:stages run) (:i run))))))
+  (and (not (run/finished? run)) (#{:cost :faces} (:kind (nth (:stages run) (:i run))))))
 
 (defn- frame!
   "One animation frame of a run: notes the gap since the last, measures

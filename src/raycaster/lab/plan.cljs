@@ -6,6 +6,7 @@
   `label`) plus the current map and pose's figures under `current`."
   (:require [clojure.string :as str]
             [raycaster.cast.registry :as registry]
+            [raycaster.lab.faces :as faces]
             [raycaster.lab.measure :as measure]
             [raycaster.lab.warmup :as warmup]))
 
@@ -16,9 +17,23 @@
   and shorter samples, not by a shorter warm-up), and the rays a unit of
   work casts (a view is cast in parts of `:ray-chunk` rays, so that a fine
   march's long view does not hold a frame back)."
-  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64}
+  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64
+           :faces {:reps 3 :rounds 3}}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
-          :samples 9 :min-ms 20 :warm warmup/rule :ray-chunk 64}})
+          :samples 9 :min-ms 20 :warm warmup/rule :ray-chunk 64
+          ;; bench/faces_compare.js's figures
+          :faces {:reps 25 :rounds 9}}})
+
+(def faces-columns
+  "The column counts of the Lab's `faces` stage (raycaster.lab.faces)."
+  faces/columns)
+
+(defn faces-step-rays
+  "The most rays one step of the `faces` stage casts with `cams` poses: its
+  setup, dda's frame and faces's at the most columns (a timed step casts
+  one frame a pose at least: a frame cannot be cut)."
+  [cams]
+  (* 2 cams (apply max faces-columns)))
 
 (def projection
   "The projection of every Lab measurement (the chart's)."
@@ -41,23 +56,32 @@
 (defn stages
   "The stages of a run of config `c` over the bench's `bench-views` and the
   `current` scene (one view, or nil to leave it out), in order: per
-  scene, every variant's cost, then every variant's accuracy. Each is
-  `{:scene (:bench or :current) :kind (:cost or :accuracy) :label :name
-  :make}`; `:make` a thunk giving the task."
+  scene, every variant's cost, then every variant's accuracy; last, with
+  a current view, `faces` beside `dda` on it at each column count
+  (raycaster.lab.faces). Each is `{:scene (:bench or :current) :kind
+  (:cost, :accuracy or :faces) :label :name :make}`; `:make` a thunk
+  giving the task."
   [c bench-views current current-key]
   (let [vs (measure/variants (:steps c))
         opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm :ray-chunk])
                             :method (:method v) :step (or (:step v) 0) :projection projection))]
-    (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
-                                 current (conj [:current current current-key]))
-               kind [:cost :accuracy]
-               v vs]
-           {:scene scene :kind kind :label (:label v)
-            :name (str (if (= scene :bench) "bench scenes" "current view") ": "
-                       (name kind) " of " (:label v))
-            :make (if (= kind :cost)
-                    #(measure/cost-task views (opts v))
-                    #(measure/accuracy-task views k (opts v)))}))))
+    (into (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
+                                       current (conj [:current current current-key]))
+                     kind [:cost :accuracy]
+                     v vs]
+                 {:scene scene :kind kind :label (:label v)
+                  :name (str (if (= scene :bench) "bench scenes" "current view") ": "
+                             (name kind) " of " (:label v))
+                  :make (if (= kind :cost)
+                          #(measure/cost-task views (opts v))
+                          #(measure/accuracy-task views k (opts v)))}))
+          ;; the current view's picture from the fewest rays: faces beside dda
+          ;; at each column count (the bench's faces chart, for this map)
+          (when-let [{:keys [grid cam]} (first current)]
+            [{:scene :current :kind :faces :label "faces"
+              :name "current view: faces beside dda"
+              :make #(faces/task grid [cam] (assoc (:faces c) :now measure/now
+                                                   :chunk-rays measure/default-chunk-rays))}]))))
 
 (defn- with-label [stage result] (assoc result :label (:label stage)))
 
@@ -65,14 +89,17 @@
   "The results of a run: `done` the [stage figures] pairs in stage order,
   `c` its config, `info` a map merged in (machine, date, page, lab). The
   bench scenes' figures go to `:cost` and `:accuracy`, the current view's
-  to `:current` (with `current-info`)."
+  to `:current` (with `current-info`), its faces stage's to `:faces` (the
+  bench's schema: bench/faces_compare.js's rows, for one map and pose)."
   [c done info current-info]
   (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))]
                                      (with-label s r))))]
     (merge info
-           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm :ray-chunk])
+           {:config (select-keys c [:form :steps :rays :samples :min-ms :warm :ray-chunk :faces])
             :cost (pick :bench :cost)
             :accuracy (pick :bench :accuracy)}
+           (when-let [f (first (pick :current :faces))]
+             {:faces (assoc (dissoc f :label) :clock "wall")})
            (when current-info
              {:current (assoc current-info :cost (pick :current :cost)
                               :accuracy (pick :current :accuracy))}))))

@@ -51,7 +51,16 @@
       (is (pos? (:slices end)))
       (is (pos? (:rays end)))
       (is (<= (:max-overrun-rays end) (:max-slice-rays end) (:rays end)))
-      (is (<= (:max-overrun-rays end) measure/default-chunk-rays)))
+      (is (<= (:max-overrun-rays end) (max measure/default-chunk-rays (plan/faces-step-rays 1)))))
+    (testing "the current view's faces beside dda: a row per column count, faces's answer dda's"
+      (let [{:keys [rows reps rounds poses]} (:faces res)]
+        (is (= plan/faces-columns (mapv :columns rows)))
+        (is (= [3 3 1] [reps rounds poses]))
+        (is (= 1 (run/fraction end)) "a finished run is all done")
+        (each [{:keys [columns walks walks-max differing-frames dda-ms faces-ms ratio]} rows]
+          (is (= 0 differing-frames) (str columns " columns"))
+          (is (<= 1 walks walks-max columns) (str columns " columns: walks within the columns"))
+          (is (every? #(and (js/isFinite %) (pos? %)) [dda-ms faces-ms ratio]) (str columns " columns")))))
     (testing "every cost figure says how its warm-up went and how far its samples spread"
       (each [x (concat (:cost res) (get-in res [:current :cost]))]
         (is (<= 2 (get-in x [:warm-up :rounds]) 6) (:label x))
