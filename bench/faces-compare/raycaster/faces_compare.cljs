@@ -69,7 +69,7 @@
     :rows
     (vec (for [{:keys [kind grid cams]} (scenes)
                n lab-faces/columns]
-           (assoc (lab-faces/row grid cams n {:reps reps :rounds rounds :now now :chunk-rays js/Infinity})
+           (assoc (lab-faces/row grid cams n {:reps reps :rounds rounds :now now})
                   :kind kind)))}))
 
 (set! (.-exports js/module) #js {:run run})

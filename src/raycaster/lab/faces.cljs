@@ -66,8 +66,8 @@
   `cams` ({:pos :angle :fov}) at each of `cols` column counts (default
   `columns`): `reps` frames a batch, `rounds` timed batches a method, timed
   by `now` (a thunk, ms). A step is a setup or as many frames of a batch
-  as `chunk-rays` rays allow (one frame at least): a batch's time is the
-  sum of its steps'. `:result` gives `{:rows [...]}`, a row per column
+  as `chunk-rays` rays allow (one frame at least; the whole batch without
+  `chunk-rays`): a batch's time is the sum of its steps'. `:result` gives `{:rows [...]}`, a row per column
   count: `{:map :width :height :columns :dda-ms :faces-ms :ratio :walks
   :walks-max :scanned :dda-steps :differing-frames}`, ms per frame the
   median over the rounds, `:ratio` the median of the rounds' faces/dda."
@@ -78,7 +78,7 @@
         ;; stepped by one run at a time)
         ^js st #js {:c 0 :j 0 :frames 0 :ms 0 :rays 0 :last 0 :scene nil :times #js {}}
         rows (volatile! [])
-        frames-a-step (fn [n] (max 1 (js/Math.floor (/ (or chunk-rays 2048) (* n (count cams))))))
+        frames-a-step (fn [n] (max 1 (js/Math.floor (/ (or chunk-rays js/Infinity) (* n (count cams))))))
         finish-count! (fn [n]
                         (let [scene (.-scene st)
                               times (.-times st)
