@@ -127,7 +127,8 @@ function faces(r) {
   return {
     ...base,
     title: { text: 'faces beside dda: what a picture costs against its column count',
-             subtitle: `medians over ${f.poses} pose${f.poses === 1 ? '' : 's'} a map, ${f.rounds} rounds of ${f.reps} frames, ` +
+             subtitle: `medians over ${f.poses} pose${f.poses === 1 ? '' : 's'} a map, ${f.rounds} rounds of ` +
+                       `${f.min_ms ? `at least ${f.reps} frames and ${f.min_ms} ms` : `${f.reps} frames`}, ` +
                        `${f.clock} clock, ${f.projection} projection, FOV ${f.fov} (raycaster.lab.faces); dda walks every column` },
     data: { values: rows },
     facet: { column: { field: 'measure', type: 'nominal', title: null } },

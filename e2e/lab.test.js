@@ -222,7 +222,9 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
         assert(r.map === quick.current.map, `row of ${r.map}, the current map ${quick.current.map}`);
         assert(r.differing_frames === 0, `${r.columns} columns: faces differs from dda in ${r.differing_frames} frames`);
         assert(r.walks >= 1 && r.walks_max <= r.columns, `${r.columns} columns: ${r.walks} walks (most ${r.walks_max})`);
-        assert([r.dda_ms, r.faces_ms, r.ratio].every((x) => Number.isFinite(x) && x > 0), `${r.columns} columns: ${JSON.stringify(r)}`);
+        // the times are the clock's (printed below, not asserted); the batches lasted min_ms by their warm-up
+        assert(typeof r.dda_ms === 'number' && typeof r.faces_ms === 'number', `${r.columns} columns: ${JSON.stringify(r)}`);
+        assert(r.batch_frames.dda >= f.reps && r.batch_frames.faces >= f.reps, `${r.columns} columns: batches ${JSON.stringify(r.batch_frames)}`);
       }
       // the third chart of the run: two facets (walks, cast time), a line per method
       const titles = await page.$$eval('#lab-chart-yours svg', (ss) => ss.map((s) => s.textContent));

@@ -60,23 +60,40 @@
           (for [k (range rounds), m (if (even? k) [:dda :faces] [:faces :dda])]
             [:batch m k])))
 
+(def max-batch-growth
+  "The most a batch grows past `reps` frames to last `min-ms`: a bound on
+  the work when the clock is too coarse to see a frame."
+  1000)
+
+(defn batch-frames
+  "Frames a timed batch holds: `reps`, or more so that it lasts `min-ms`
+  (nil: `reps`) by the untimed warm-up batch of `reps` frames that took
+  `warm-ms` (a clock too coarse to see it counts it as 1 us a frame), at
+  most `max-batch-growth` times `reps`."
+  [reps min-ms warm-ms]
+  (if-not min-ms
+    reps
+    (let [per-frame (js/Math.max 0.001 (/ warm-ms reps))]
+      (js/Math.min (* reps max-batch-growth) (js/Math.max reps (js/Math.ceil (/ min-ms per-frame)))))))
+
 (defn task
   "A task (raycaster.lab.measure's kind: `:advance!` `(fn [deadline])`,
   true when done; `:fraction`; `:result`; `:work`) measuring `grid` from the poses
   `cams` ({:pos :angle :fov}) at each of `cols` column counts (default
-  `columns`): `reps` frames a batch, `rounds` timed batches a method, timed
-  by `now` (a thunk, ms). A step is a setup or as many frames of a batch
+  `columns`): `reps` frames a batch (more when `min-ms` is given: a timed
+  batch lasts that long, `batch-frames`, sized by each method's warm-up
+  batch), `rounds` timed batches a method, timed by `now` (a thunk, ms). A step is a setup or as many frames of a batch
   as `chunk-rays` rays allow (one frame at least; the whole batch without
   `chunk-rays`): a batch's time is the sum of its steps'. `:result` gives `{:rows [...]}`, a row per column
   count: `{:map :width :height :columns :dda-ms :faces-ms :ratio :walks
   :walks-max :scanned :dda-steps :differing-frames}`, ms per frame the
   median over the rounds, `:ratio` the median of the rounds' faces/dda."
-  [grid cams {:keys [reps rounds now chunk-rays cols]}]
+  [grid cams {:keys [reps rounds now chunk-rays cols min-ms]}]
   (let [cols (vec (or cols columns))
         todo-jobs (vec (jobs reps rounds))
         ;; deliberate mutation: the task's place and its sums (a task is
         ;; stepped by one run at a time)
-        ^js st #js {:c 0 :j 0 :frames 0 :ms 0 :rays 0 :last 0 :scene nil :times #js {}}
+        ^js st #js {:c 0 :j 0 :frames 0 :ms 0 :rays 0 :last 0 :scene nil :times #js {} :sizes #js {}}
         rows (volatile! [])
         frames-a-step (fn [n] (max 1 (js/Math.floor (/ (or chunk-rays js/Infinity) (* n (count cams))))))
         finish-count! (fn [n]
@@ -86,6 +103,7 @@
                                    {:dda (aget times (str "dda " k)) :faces (aget times (str "faces " k))})]
                           (vswap! rows conj
                                   (merge {:map (:name grid) :width (:width grid) :height (:height grid) :columns n
+                                          :batch-frames {:dda (aget (.-sizes st) "dda") :faces (aget (.-sizes st) "faces")}
                                           :dda-ms (median (map :dda rs)) :faces-ms (median (map :faces rs))
                                           :ratio (median (map #(/ (:faces %) (:dda %)) rs))}
                                          (dissoc scene :bufs)))))]
@@ -99,12 +117,15 @@
                            (finish-count! n)
                            (set! (.-c st) (inc (.-c st)))
                            (set! (.-j st) 0)
-                           (set! (.-times st) #js {})))]
+                           (set! (.-times st) #js {})
+                           (set! (.-sizes st) #js {})))]
          (if (= kind :setup)
            (do (set! (.-scene st) (setup grid cams n))
                (set! (.-last st) (* 2 n (count cams)))
                (next-job!))
-           (let [todo (min (frames-a-step n) (- reps (.-frames st)))
+           (let [;; a warm-up batch is reps frames; it sizes the method's timed ones
+                 batch (if k (aget (.-sizes st) (name m)) reps)
+                 todo (min (frames-a-step n) (- batch (.-frames st)))
                  bufs (:bufs (.-scene st))
                  t0 (now)]
              (dotimes [_ todo]
@@ -114,8 +135,10 @@
                (set! (.-ms st) (+ (.-ms st) dt))
                (set! (.-frames st) (+ (.-frames st) todo))
                (set! (.-last st) (* todo n (count cams))))
-             (when (>= (.-frames st) reps)
-               (when k (aset (.-times st) (str (name m) " " k) (/ (.-ms st) (* reps (count cams)))))
+             (when (>= (.-frames st) batch)
+               (if k
+                 (aset (.-times st) (str (name m) " " k) (/ (.-ms st) (* batch (count cams))))
+                 (aset (.-sizes st) (name m) (batch-frames reps min-ms (.-ms st))))
                (set! (.-ms st) 0)
                (set! (.-frames st) 0)
                (next-job!))))
@@ -123,7 +146,7 @@
          (>= (.-c st) (count cols))))
      ;; how far the task is, 0 to 1: column counts done and the current one's jobs
      :fraction (fn [] (min 1 (/ (+ (.-c st) (/ (.-j st) (count todo-jobs))) (count cols))))
-     :result (fn [] {:rows @rows :reps reps :rounds rounds :columns cols :poses (count cams)
+     :result (fn [] {:rows @rows :reps reps :min-ms min-ms :rounds rounds :columns cols :poses (count cams)
                      :projection "plane" :fov (:fov (first cams))})
      ;; rays cast so far, and by the last step
      :work (fn [] #js [(.-rays st) (.-last st)])}))

@@ -18,11 +18,12 @@
   work casts (a view is cast in parts of `:ray-chunk` rays, so that a fine
   march's long view does not hold a frame back)."
   {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64
-           :faces {:reps 3 :rounds 3}}
+           ;; faces beside dda: timed batches of reps frames or min-ms
+           :faces {:reps 3 :rounds 3 :min-ms 5}}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
           :samples 9 :min-ms 20 :warm warmup/rule :ray-chunk 64
-          ;; bench/faces_compare.js's figures
-          :faces {:reps 25 :rounds 9}}})
+          ;; bench/faces_compare.js's reps and rounds
+          :faces {:reps 25 :rounds 9 :min-ms 20}}})
 
 (def faces-columns
   "The column counts of the Lab's `faces` stage (raycaster.lab.faces)."

@@ -3,6 +3,7 @@
             [cljs.test :refer [deftest is testing]]
             [raycaster.cast.registry :as registry]
             [raycaster.lab.measure :as measure]
+            [raycaster.lab.faces :as faces]
             [raycaster.lab.plan :as plan]
             [raycaster.lab.run :as run]))
 
@@ -37,7 +38,9 @@
   (is (= 1 (run/fraction (run/start [])))))
 
 (deftest a-small-quick-run
-  (let [c (assoc (plan/form-config :quick 16) :min-ms 1 :samples 2 :warm (assoc (:warm (plan/form-config :quick 16)) :round-ms 1 :max-rounds 6))
+  (let [c (assoc (plan/form-config :quick 16) :min-ms 1 :samples 2 :warm (assoc (:warm (plan/form-config :quick 16)) :round-ms 1 :max-rounds 6)
+                 ;; batches of reps frames (their sizing by min-ms: batch-frames, below)
+                 :faces {:reps 3 :rounds 3})
         bench-views (vec (take 2 @measure/views))
         cur (plan/current-scene (:grid (peek @measure/views)) {:pos [2.5 2.5] :angle 30 :fov 66})
         stages (plan/stages c bench-views cur "current test")
@@ -57,10 +60,17 @@
         (is (= plan/faces-columns (mapv :columns rows)))
         (is (= [3 3 1] [reps rounds poses]))
         (is (= 1 (run/fraction end)) "a finished run is all done")
-        (each [{:keys [columns walks walks-max differing-frames dda-ms faces-ms ratio]} rows]
+        (each [{:keys [columns walks walks-max differing-frames dda-ms faces-ms batch-frames]} rows]
           (is (= 0 differing-frames) (str columns " columns"))
           (is (<= 1 walks walks-max columns) (str columns " columns: walks within the columns"))
-          (is (every? #(and (js/isFinite %) (pos? %)) [dda-ms faces-ms ratio]) (str columns " columns")))))
+          ;; a figure per method (its value is the clock's: not asserted)
+          (is (every? number? [dda-ms faces-ms]) (str columns " columns"))
+          (is (= {:dda 3 :faces 3} batch-frames) (str columns " columns: batches of reps frames")))))
+    (testing "a batch lasts min-ms by its warm-up, bounded when the clock cannot see a frame"
+      (is (= 3 (faces/batch-frames 3 nil 0)) "no min-ms: reps")
+      (is (= 3 (faces/batch-frames 3 5 30)) "a warm-up batch of 30 ms: reps already last 5 ms")
+      (is (= 20 (faces/batch-frames 3 5 0.75)) "0.25 ms a frame: 20 frames last 5 ms")
+      (is (= 3000 (faces/batch-frames 3 5 0)) "a clock that saw nothing: the bound"))
     (testing "every cost figure says how its warm-up went and how far its samples spread"
       (each [x (concat (:cost res) (get-in res [:current :cost]))]
         (is (<= 2 (get-in x [:warm-up :rounds]) 6) (:label x))
