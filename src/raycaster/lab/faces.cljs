@@ -10,7 +10,8 @@
   every built-in and generated map under Node (`row`)."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
-            [raycaster.cast.faces :as faces]))
+            [raycaster.cast.faces :as faces]
+            [raycaster.lab.measure :as measure]))
 
 (def columns "The column counts compared." [256 1024 1920 3840])
 
@@ -23,10 +24,6 @@
                        (== (aget (.-tile a) i) (aget (.-tile b) i)) (== (aget (.-side a) i) (aget (.-side b) i))
                        (== (aget (.-steps a) i) (aget (.-steps b) i))))
           (range (.-n a))))
-
-(defn- median [xs]
-  (let [s (vec (sort xs)) n (count s)]
-    (if (odd? n) (nth s (quot n 2)) (/ (+ (nth s (dec (quot n 2))) (nth s (quot n 2))) 2))))
 
 (defn- setup
   "The buffers and counts of `grid` seen from `cams` at `n` columns: a
@@ -104,8 +101,8 @@
                           (vswap! rows conj
                                   (merge {:map (:name grid) :width (:width grid) :height (:height grid) :columns n
                                           :batch-frames {:dda (aget (.-sizes st) "dda") :faces (aget (.-sizes st) "faces")}
-                                          :dda-ms (median (map :dda rs)) :faces-ms (median (map :faces rs))
-                                          :ratio (median (map #(/ (:faces %) (:dda %)) rs))}
+                                          :dda-ms (:median (measure/stats (map :dda rs))) :faces-ms (:median (measure/stats (map :faces rs)))
+                                          :ratio (:median (measure/stats (map #(/ (:faces %) (:dda %)) rs)))}
                                          (dissoc scene :bufs)))))]
     {:advance!
      (fn [_deadline]
