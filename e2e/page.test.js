@@ -185,11 +185,21 @@ async function frameRate(page, n) {
   await page.evaluate(() => raycaster.main.reset_work());
   const t0 = Date.now();
   const f0 = (await state(page)).frames;
+  const w0 = (await state(page)).hudWindows;
   await page.keyboard.down('KeyD');
-  try { await frames(page, n); } finally { await page.keyboard.up('KeyD'); }
-  const after = await state(page);
-  const ms = Date.now() - t0;
-  const hud = await page.$eval('#hud', (e) => e.textContent);
+  let after, ms, hud;
+  try {
+    await frames(page, n);
+    after = await state(page);
+    ms = Date.now() - t0;
+    // The HUD is read while the key is held: after its release the next
+    // frame is still and, once a window of still frames closes (500 ms of
+    // frame time: a single frame on a slow host), the HUD says so. Two
+    // renewals since the key went down: the first may close the still window
+    // before it, the second holds turning frames only.
+    await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: WAIT_MS }, w0);
+    hud = await page.$eval('#hud', (e) => e.textContent);
+  } finally { await page.keyboard.up('KeyD'); }
   return { after, frames: after.frames - f0, ms, fps: (1000 * (after.frames - f0)) / ms, hud };
 }
 
@@ -282,6 +292,12 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
       if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
       else if (process.env.E2E_VERBOSE) log(`  [browser ${m.type()}] ${m.text()}`);
     });
+    if (process.env.E2E_THROTTLE && engine === 'chromium') {
+      // E2E_THROTTLE=N: the shared tab's main thread N times slower (CDP's CPU
+      // throttling, Chromium only), to find checks that race the host's speed
+      const cdp = await page.target().createCDPSession();
+      await cdp.send('Emulation.setCPUThrottlingRate', { rate: Number(process.env.E2E_THROTTLE) });
+    }
     page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
     page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
     page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
