@@ -38,18 +38,43 @@ const root = path.join(__dirname, '..');
 // Firefox runs every check but these, the stated subset issue 19 allows
 // (the whole list twice would take npm test past its time budget): each
 // tests state logic that is the same code in both engines, and Chromium runs
-// it. Every check of the page's layout, keys, touch, links, big maps,
-// workers and frame rate runs in both.
+// it; what it drives through the engine (a key, a click, a reload, a file, a
+// worker, a select, a colour input) another check runs in Firefox too, named
+// beside it. Every check of the page's layout, keys, mouse, touch, links,
+// hostile links, big maps, workers, pictures and frame rate runs in both.
 const FIREFOX_SKIPS = [
+  // movement, meter, explain and editing logic (keys: "holding W walks")
   'walls block movement',
   'the accuracy meter:',
   '"show a failing ray" for subcell',
-  'a 2048x2048 map loads in slices',
   'next / previous (keys and buttons)',
+  'dragging on the minimap paints',
+  "the explain mode's frame:",
+  // slicing and link logic ("a 4096x4096 map", "the URL fragment follows the
+  // view, and a reload comes back to it", "a bad map file" for the upload)
+  'a 2048x2048 map loads in slices',
   'minimap: a 400x400 striped map',
   'a shared link opens its view',
-  'dragging on the minimap paints',
   'links: old links keep working',
+  "links: a failing ray's view survives a reload",
+  'links: an uploaded map, edited, survives a reload',
+  'links: a map too big for a link',
+  'init runs once',
+  // the same bomb one size smaller ("a mapz of 1 GB of rows")
+  'hostile link: a mapz of 200 MB',
+  // the world's logic (its input: "doors: Space opens the door faced, a tap";
+  // the editor's select: "selecting a map in #map"; workers' pixels:
+  // "workers: the picture equals the single-threaded one")
+  'doors: facing a door of halls, E opens it',
+  'editor: the tile select places a door and a thing',
+  'things: a thing behind a pillar',
+  "things: the drawing workers draw the halls' things",
+  // the settings' logic (the colour input: the fog check with threads=2;
+  // the backing store: "the canvas backing store follows devicePixelRatio")
+  'the fog colour (a setting of the schema): control, link and picture, threads=1',
+  'a bad fog colour in the link',
+  'workers: the HUD says the threads and the scale',
+  'the auto scale:',
 ];
 // E2E_ONLY=<regexp> runs only the checks whose names match (a quick local run)
 const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
