@@ -256,11 +256,17 @@
 
 ;; --- the step recorder ---------------------------------------------------------
 
+(def ^:private recorder
+  "The one step recorder of `traced`, reused from ray to ray as the page
+  reuses its own (a fresh 32768-step buffer per ray is megabytes of
+  allocation and collection per case)."
+  (delay (cast/step-buffer 32768)))
+
 (defn- traced
   "Casts one ray with `cast-traced!` and with `cast-into!`: [traced-result
   plain-result steps], the steps read from the recorder."
   [g [ox oy] [dx dy] method step]
-  (let [b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 32768)]
+  (let [b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec @recorder]
     (each [^js x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy))
     (cast/cast-traced! b 0 g ox oy method step js/Infinity rec)
     (cast/cast-into! b2 0 g ox oy method step js/Infinity)
@@ -310,23 +316,26 @@
   (each [method [:subcell :subcell-fixed]
           {:keys [grid origin dir]} trace-cases
           :let [[_ _ steps] (traced grid origin dir method 0.01)
-                [ux uy] (cast/unit dir)]
+                [ux uy] (cast/unit dir)
+                ray-name (str (name method) " " (pr-str origin) " " (pr-str dir))]
           {:keys [point sub side new-point ray-angle diagonal-angle cross] :as s} steps
           :let [[px py] point [sw sh] sub [nx ny] new-point]]
-    (testing (str (name method) " " (pr-str origin) " " (pr-str dir) " step " (:k s))
+    ;; the context names the ray and the step (a failure's report gives the
+    ;; values compared): no message printed per passing assertion
+    (testing (str ray-name " step " (:k s))
       (let [[cx cy] (:parent s)
             far-x (if (< ux 0) cx (inc cx))
             far-y (if (< uy 0) cy (inc cy))
             near? #(delta= %1 %2 1e-9)]
         (testing "the sub cell has the point as a vertex and reaches the parent's far sides"
-          (is (near? (+ px sw) far-x) (pr-str s))
-          (is (near? (+ py sh) far-y) (pr-str s)))
+          (is (near? (+ px sw) far-x))
+          (is (near? (+ py sh) far-y)))
         (testing "the new point lies on the side chosen (exactly, once repaired)"
           (let [on? (if (= method :subcell-fixed) = near?)]
             (case side
-              :x (is (on? far-x nx) (pr-str s))
-              :y (is (on? far-y ny) (pr-str s))
-              :corner (is (and (on? far-x nx) (on? far-y ny)) (pr-str s))
+              :x (is (on? far-x nx))
+              :y (is (on? far-y ny))
+              :corner (is (and (on? far-x nx) (on? far-y ny)))
               :unit-step (is (delta= 1 (:scale s) 1e-9) "the seed's fallback steps by 1")))))
       (testing "the side chosen is the one the test picks"
         (if (= method :subcell)

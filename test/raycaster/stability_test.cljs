@@ -31,10 +31,11 @@
           :let [exact? (= :exact (get-in (registry/method (:method opts)) [:expect :cells]))]
           {:keys [case exact got wrong? error]} outcomes]
     (testing (str method " " family)
-      (when exact? (is (not wrong?) (pr-str exact got)))
+      ;; each message is built only when its assertion fails (thousands pass)
+      (when exact? (is (not wrong?) (when wrong? (pr-str exact got))))
       (when (and error (not wrong?))
         (let [ok (st/length-within? opts case exact got)]
-          (is ok (pr-str (:origin case) (:dir case) (:length exact) (:length got))))))))
+          (is ok (when-not ok (pr-str (:origin case) (:dir case) (:length exact) (:length got)))))))))
 
 (deftest march-error-is-below-its-step-and-its-misses-are-predicted
   (each [{:keys [family method opts outcomes]} @results

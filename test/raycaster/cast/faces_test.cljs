@@ -231,9 +231,12 @@
           pos [[2.5 2.5] [2 2] [2 2.5] [2.5 2] [1.5 1.5] [1 1]]
           :when (not (grid/position-problem g (first pos) (second pos)))
           angle [0 45 90 135 180 225 270 315 30]
-          n [3 5 63 64 65 1024]
-          proj camera/projections]
-    (is (nil? (same-frame g {:pos pos :angle angle :fov 90} n proj)) (pr-str (:name g) pos angle n proj))))
+          ;; odd counts have a middle column; frames of 1024 columns: see
+          ;; faces-saves-walks-on-the-built-in-maps and the property above
+          n [3 5 63 64 65 257]
+          proj camera/projections
+          :let [problem (same-frame g {:pos pos :angle angle :fov 90} n proj)]]
+    (is (nil? problem) (when problem (pr-str (:name g) pos angle n proj)))))
 
 (deftest origins-on-edges-and-open-map-edges
   (let [open (u/grid "........" "...#...." "........" "......2." "........")]

@@ -31,9 +31,14 @@
 
 (def ^:private fams (delay (fam/families 40)))
 
-(defn- all-cases []
-  (concat (for [c edge-cases] [(:name c) c])
-          (for [{:keys [name cases]} @fams, [i c] (map-indexed vector cases)] [(str name " " i) c])))
+(defn- all-cases
+  "[name case] of every edge case and of the first `per-family` cases (all
+  when not given) of every stability family."
+  ([] (all-cases js/Infinity))
+  ([per-family]
+   (concat (for [c edge-cases] [(:name c) c])
+           (for [{:keys [name cases]} @fams, [i c] (map-indexed vector (take per-family cases))]
+             [(str name " " i) c]))))
 
 (deftest every-entry-has-what-the-program-reads
   (is (= registry/ids (distinct registry/ids)) "ids are unique")
@@ -68,12 +73,17 @@
         (let [ok (st/length-within? opts c exact got)]
           (is ok (str "length " (:length got) " vs exact " (:length exact))))))))
 
+(def ^:private recorder
+  "The one step recorder of `traced`, reused from ray to ray as the page
+  reuses its own."
+  (delay (cast/step-buffer 4096)))
+
 (defn- traced
   "Casts case `c` with `cast-traced!` and with `cast-all!` (one ray): [traced
   plain steps count]."
   [{:keys [grid origin dir]} method step]
   (let [[ox oy] origin [dx dy] dir
-        b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec (cast/step-buffer 4096)]
+        b (cast/ray-buffer 1) b2 (cast/ray-buffer 1) rec @recorder]
     (each [^cast/RayBuffer x [b b2]] (aset (.-dir-x x) 0 dx) (aset (.-dir-y x) 0 dy) (aset (.-corr x) 0 1))
     (cast/cast-traced! b 0 grid ox oy method step js/Infinity rec)
     (aset (.-dist b) 0 (aget (.-len b) 0))
@@ -83,9 +93,11 @@
      (cast/step-count rec)]))
 
 (deftest traced-steps-end-at-the-walks-result
+  ;; 12 rays a family: each step's record is read back into a map, and the
+  ;; results themselves are held against the reference on all 40 above
   (each [m registry/methods
           :let [step (if (contains? (:params m) :step) 0.2 0.01)]
-          [case-name c] (all-cases)
+          [case-name c] (all-cases 12)
           :when (not (and (:exact-fallback? m) (cast/exact-fallback? (:dir c))))
           :let [[r plain steps n] (traced c (:id m) step)
                 last-step (peek steps)]
