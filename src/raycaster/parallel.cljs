@@ -35,11 +35,15 @@
 (def timeout-ms "How long a frame's strips may take before the pool is given up, ms." 2000)
 
 (defn auto-threads
-  "The workers for `cores` (navigator.hardwareConcurrency, nil when
-  unknown): one per core, at least 2 where there are 2 cores, at most
-  `max-threads`; 1 (draw alone) on one core or when unknown."
+  "The drawing threads for `cores` (navigator.hardwareConcurrency, nil
+  when unknown): one worker per core but the one the main thread keeps
+  (it casts, blits and composites every frame), at most `max-threads`; 1
+  (the page draws alone) on one or two cores or when unknown."
   [cores]
-  (if (and (number? cores) (>= cores 2)) (min max-threads (js/Math.floor cores)) 1))
+  ;; on two cores, two workers and the main thread contend for them: a
+  ;; turning 1024x512 frame then took more time and about 1.6x the CPU of
+  ;; the page drawing alone, in Chromium and in Firefox alike
+  (if (and (number? cores) (>= cores 3)) (min max-threads (dec (js/Math.floor cores))) 1))
 
 (defn threads-for
   "The workers to draw with for setting `t` (`:auto` or a count) on

@@ -162,7 +162,7 @@
     :hud (fn [s {:keys [scale]}]
            (when scale (str "scale " (js/Math.round scale) "%" (when (= :auto (:scale s)) " auto"))))}
    {:key :threads :kind :auto-int :default :auto :limits threads-limits :picture? false
-    :doc "drawing threads: a count, or auto (one per core)"
+    :doc "drawing threads: a count, or auto (a worker per core but the main thread's; alone on two cores)"
     :url {:name "threads"}
     :control {:id "threads" :label "Threads" :kind :select
               :options (cons :auto (range (first threads-limits) (inc (second threads-limits))))}

@@ -3,9 +3,10 @@
             [raycaster.parallel :as parallel]))
 
 (deftest threads-follow-the-cores
-  (testing "auto: one worker a core, at least 2 on 2 cores, capped"
-    (is (= 2 (parallel/auto-threads 2)))
-    (is (= 4 (parallel/auto-threads 4)))
+  (testing "auto: a worker a core but the main thread's, alone on 2 cores or fewer, capped"
+    (is (= 1 (parallel/auto-threads 2)) "two cores: the main thread and one drawing thread contend for them")
+    (is (= 2 (parallel/auto-threads 3)) "one core for the main thread")
+    (is (= 3 (parallel/auto-threads 4)))
     (is (= parallel/max-threads (parallel/auto-threads 64)))
     (is (= 1 (parallel/auto-threads 1)) "one core: the page draws alone")
     (is (= 1 (parallel/auto-threads nil)) "unknown: alone")
@@ -15,4 +16,5 @@
     (is (= 3 (parallel/threads-for 3 2)) "more workers than cores when asked")
     (is (= 1 (parallel/threads-for 0 8)))
     (is (= parallel/max-threads (parallel/threads-for 100 8)))
-    (is (= 2 (parallel/threads-for :auto 2)))))
+    (is (= 1 (parallel/threads-for :auto 2)))
+    (is (= 3 (parallel/threads-for :auto 4)))))
