@@ -513,8 +513,10 @@ async function parallelFrames(browser) {
                latency_ms: summary(lat.slice(-n)), main_ms: summary(main.slice(-n)),
                hud: await page.$eval('#hud', (e) => e.textContent) };
     };
+    // alone beside a pool of two workers, by count: `auto` is the page
+    // alone on two cores (raycaster.parallel/auto-threads)
     out.page = [];
-    for (const threads of ['1', 'auto']) {
+    for (const threads of ['1', '2']) {
       const r = await pageRun(`threads=${threads}&scale=100`, 1);
       out.page.push(r);
       log(`  page 1024x512, threads=${threads} (${r.threads}): ${r.latency_ms.median.toFixed(2)} ms cast to put, ` +
@@ -522,14 +524,14 @@ async function parallelFrames(browser) {
     }
     out.dpr = [];
     for (const dpr of [1, 2, 3]) {
-      for (const threads of ['1', 'auto']) {
+      for (const threads of ['1', '2']) {
         const r = await pageRun(`threads=${threads}&scale=100`, dpr);
         out.dpr.push(r);
         log(`  page at ratio ${dpr} (${r.canvas.join('x')}), threads=${threads}: ${r.latency_ms.median.toFixed(2)} ms, ${r.fps.toFixed(1)} fps`);
       }
     }
     out.auto = [];
-    for (const threads of ['1', 'auto']) {
+    for (const threads of ['1', '2']) {
       const r = await pageRun(`threads=${threads}&scale=auto`, 3);
       out.auto.push(r);
       log(`  page at ratio 3, scale=auto, threads=${threads}: settled at ${r.scale} % (${r.canvas.join('x')}), ` +
