@@ -4,7 +4,7 @@
 
 (deftest threads-follow-the-cores
   (testing "auto: a worker a core but the main thread's, alone on 2 cores or fewer, capped"
-    (is (= 1 (parallel/auto-threads 2)) "two cores: the main thread and one drawing thread contend for them")
+    (is (= 1 (parallel/auto-threads 2)) "two cores: the page draws alone (two workers and the main thread would contend for them)")
     (is (= 2 (parallel/auto-threads 3)) "one core for the main thread")
     (is (= 3 (parallel/auto-threads 4)))
     (is (= parallel/max-threads (parallel/auto-threads 64)))
