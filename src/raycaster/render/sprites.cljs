@@ -40,7 +40,8 @@
             [raycaster.render.pixels :as pixels]
             [raycaster.render.view :as view]
             [raycaster.render.texture :as tex]
-            [raycaster.things :as things]))
+            [raycaster.things :as things])
+  (:require-macros [raycaster.render.view :refer [fill-column!]]))
 
 (def fields
   "Numbers per record: [nx ny L kind x-lo x-hi k spare], the unit direction
@@ -306,12 +307,8 @@
                                   (js/Math.min (- y1 y) (js/Math.ceil (/ (- (* (inc row) fixed-one) vf) st))))
                               p (aget atlas (+ base (js/Math.min tex/mask row)))]
                           (when-not (== p 0)
-                            (let [q (if (> a 0) (view/blend p a arb ag) p)
-                                  end (+ (* (+ y k) w) xi)]
-                              (loop [i (+ (* y w) xi)]
-                                (when (< i end)
-                                  (aset all i q)
-                                  (recur (+ i w))))))
+                            (fill-column! all (+ (* y w) xi) (+ (* (+ y k) w) xi) w
+                                          (if (> a 0) (view/blend p a arb ag) p)))
                           (recur (+ y k) (+ vf (* k st)))))))))
               (recur (inc x))))
           (recur (inc i)))))
