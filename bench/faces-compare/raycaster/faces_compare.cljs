@@ -4,8 +4,9 @@
   columns, the cast time of a frame (`raycaster.cast/cast-all!` on rays
   aimed once under the plane projection) by each method in alternating
   rounds, the walks per frame `:faces` needed, and whether every column of
-  its frames equals dda's (length, point, cell, tile, side, steps, to the
-  bit). Driven by bench/faces_compare.js."
+  its frames equals dda's (length, point, cell, tile, side, steps, a
+  leaf's u, to the bit: raycaster.lab.faces/first-difference). Driven by
+  bench/faces_compare.js."
   (:require [clojure.string :as str]
             [raycaster.families :as fam]
             [raycaster.lab.faces :as lab-faces]

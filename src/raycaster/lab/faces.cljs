@@ -4,10 +4,12 @@
   needed, each method's cast time per frame (`raycaster.cast/cast-all!` on
   rays aimed once under the plane projection) in rounds of alternating
   order, and whether every column of its frames equals dda's (length,
-  point, cell, tile, side, steps, to the bit). One measurement for both
-  users: the Lab times the current map and pose with it, sliced across
-  frames (a task of raycaster.lab.measure's kind), and bench/faces_compare.js
-  every built-in and generated map under Node (`row`)."
+  point, cell, tile, side, steps, a leaf's u, to the bit:
+  `first-difference`, the unit tests' comparison too). One measurement for
+  both users: the Lab times the current map and pose with it, sliced
+  across frames (a task of raycaster.lab.measure's kind), and
+  bench/faces_compare.js every built-in and generated map under Node
+  (`row`)."
   (:require [raycaster.camera :as camera]
             [raycaster.cast :as cast]
             [raycaster.cast.faces :as faces]
@@ -15,15 +17,21 @@
 
 (def columns "The column counts compared." [256 1024 1920 3840])
 
-(defn- same?
-  "True when RayBuffers `a` and `b` hold the same answer in every slot."
+(defn first-difference
+  "The first column where RayBuffers `a` (faces's) and `b` (dda's) differ
+  in any output slot, as `{:column :field :faces :dda}`; nil when every
+  slot is equal (the same doubles, NaN matching NaN, the same integers)."
   [^cast/RayBuffer a ^cast/RayBuffer b]
-  (every? (fn [i] (and (== (aget (.-len a) i) (aget (.-len b) i)) (== (aget (.-dist a) i) (aget (.-dist b) i))
-                       (== (aget (.-hit-x a) i) (aget (.-hit-x b) i)) (== (aget (.-hit-y a) i) (aget (.-hit-y b) i))
-                       (== (aget (.-cell-x a) i) (aget (.-cell-x b) i)) (== (aget (.-cell-y a) i) (aget (.-cell-y b) i))
-                       (== (aget (.-tile a) i) (aget (.-tile b) i)) (== (aget (.-side a) i) (aget (.-side b) i))
-                       (== (aget (.-steps a) i) (aget (.-steps b) i))))
-          (range (.-n a))))
+  (let [fields [["len" #(.-len ^cast/RayBuffer %)] ["dist" #(.-dist ^cast/RayBuffer %)]
+                ["hit-x" #(.-hit-x ^cast/RayBuffer %)] ["hit-y" #(.-hit-y ^cast/RayBuffer %)]
+                ["cell-x" #(.-cell-x ^cast/RayBuffer %)] ["cell-y" #(.-cell-y ^cast/RayBuffer %)]
+                ["tile" #(.-tile ^cast/RayBuffer %)] ["side" #(.-side ^cast/RayBuffer %)]
+                ["steps" #(.-steps ^cast/RayBuffer %)] ["door-u" #(.-door-u ^cast/RayBuffer %)]]]
+    (first (for [i (range (.-n a))
+                 [nm f] fields
+                 :let [x (aget (f a) i) y (aget (f b) i)]
+                 :when (not (or (== x y) (and (js/isNaN x) (js/isNaN y))))]
+             {:column i :field nm :faces x :dda y}))))
 
 (defn- setup
   "The buffers and counts of `grid` seen from `cams` at `n` columns: a
@@ -46,7 +54,7 @@
      :scanned (/ (reduce + (map :scanned walks)) (count walks))
      :dda-steps (/ (reduce + (for [^cast/RayBuffer rb refs] (areduce (.-steps rb) i acc 0 (+ acc (aget (.-steps rb) i)))))
                    (count refs))
-     :differing-frames (count (remove true? (map same? bufs refs)))}))
+     :differing-frames (count (keep (fn [[a b]] (first-difference a b)) (map vector bufs refs)))}))
 
 (defn- jobs
   "The jobs of one column count, in order: its setup, a batch of `reps`

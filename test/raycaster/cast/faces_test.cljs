@@ -20,6 +20,7 @@
             [raycaster.door :as door]
             [raycaster.families :as fam]
             [raycaster.grid :as grid]
+            [raycaster.lab.faces :as lab-faces]
             [raycaster.state :as state]
             [raycaster.test-util :as u :refer [each]]
             [raycaster.ui :as ui]))
@@ -30,20 +31,12 @@
 
 (defn- first-difference
   "The first column where RayBuffers `a` (faces) and `b` (dda) differ in
-  any output slot, as a map naming it; nil when every slot is equal (the
-  same doubles, the same integers)."
-  [^cast/RayBuffer a ^cast/RayBuffer b]
-  (let [fields [["len" #(.-len ^cast/RayBuffer %)] ["dist" #(.-dist ^cast/RayBuffer %)]
-                ["hit-x" #(.-hit-x ^cast/RayBuffer %)] ["hit-y" #(.-hit-y ^cast/RayBuffer %)]
-                ["cell-x" #(.-cell-x ^cast/RayBuffer %)] ["cell-y" #(.-cell-y ^cast/RayBuffer %)]
-                ["tile" #(.-tile ^cast/RayBuffer %)] ["side" #(.-side ^cast/RayBuffer %)]
-                ["steps" #(.-steps ^cast/RayBuffer %)] ["door-u" #(.-door-u ^cast/RayBuffer %)]]]
-    (first (for [i (range (.-n a))
-                 [nm f] fields
-                 :let [x (aget (f a) i) y (aget (f b) i)]
-                 :when (not (or (== x y) (and (js/isNaN x) (js/isNaN y))))]
-             {:column i :field nm :faces x :dda y
-              :walked? (== 1 (aget (faces/walked-columns) i))}))))
+  any output slot (raycaster.lab.faces/first-difference, the bench's and
+  the Lab's comparison), with whether faces walked it; nil when every
+  slot is equal."
+  [a b]
+  (when-let [d (lab-faces/first-difference a b)]
+    (assoc d :walked? (== 1 (aget (faces/walked-columns) (:column d))))))
 
 (defn- frames
   "Casts `n` columns of `camera` on `g` under `proj` with `max-dist` by
