@@ -201,6 +201,13 @@ const cellChar = (text, cx, cy) => text.split('\n')[cy][cx];
 
 const pressKey = async (page, code) => { await page.focus('#view'); await page.keyboard.press(code); await frames(page, 2); };
 
+/** Resolves once the HUD's figures have been renewed twice since it read
+ *  `w0` windows (raycaster.hud, every 500 ms of frame time): the first
+ *  renewal may close a window begun before whatever the caller changed, the
+ *  second holds only frames after it. */
+const hudRenewedTwice = (page, w0) =>
+  page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: WAIT_MS }, w0);
+
 /** Turns (D held: every frame differs) for `n` drawn frames, the page's
  *  work counted from the start (raycaster.main/reset_work): the state after
  *  (`after`, its workCounts), the frames drawn, how long they took (ms; for
@@ -219,10 +226,9 @@ async function frameRate(page, n) {
     ms = Date.now() - t0;
     // The HUD is read while the key is held: after its release the next
     // frame is still and, once a window of still frames closes (500 ms of
-    // frame time: a single frame on a slow host), the HUD says so. Two
-    // renewals since the key went down: the first may close the still window
-    // before it, the second holds turning frames only.
-    await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: WAIT_MS }, w0);
+    // frame time: a single frame on a slow host), the HUD says so; two
+    // renewals since the key went down hold turning frames only.
+    await hudRenewedTwice(page, w0);
     hud = await page.$eval('#hud', (e) => e.textContent);
   } finally { await page.keyboard.up('KeyD'); }
   return { after, frames: after.frames - f0, ms, fps: (1000 * (after.frames - f0)) / ms, hud };
@@ -528,11 +534,9 @@ async function runEngine(engine, log, { shard = 0, shards = 1 } = {}) {
     await check('the accuracy meter: DDA reads 0 px, a coarse march does not, the overlay tints its wrong columns', async () => {
       await reset();
       const hudError = async () => {
-        // the HUD's figures are renewed every 500 ms of frame time, each time
-        // with the last frame's error: two renewals after a change (a frame
-        // posted to the workers before it may close the first)
-        const w0 = (await state(page)).hudWindows;
-        await page.waitForFunction((w) => raycaster.main.debug_state().hudWindows >= w + 2, { timeout: WAIT_MS }, w0);
+        // each renewal of the HUD carries the last frame's error (a frame
+        // posted to the workers before the change may close the first)
+        await hudRenewedTwice(page, (await state(page)).hudWindows);
         const hud = await page.$eval('#hud', (e) => e.textContent);
         const m = /error vs dda ([\d.]+) px ([\d.]+) texels/.exec(hud);
         assert(m, `HUD ${JSON.stringify(hud)} has no error figures`);
