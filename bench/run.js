@@ -146,12 +146,11 @@ async function measure() {
         `${results.page.views.length} views x ${results.page.rays_per_view} rays`);
 
     log(`stage 2/${STAGES}: cost, ${variants().length} methods x ${PROJECTIONS.length} projections ...`);
-    results.cost = [];
+    // every method under every projection in one call: their samples in turn
+    const configs = variants().flatMap((v) => PROJECTIONS.map((p) => ({ label: v.label, method: v.method, step: v.step || 0, projection: p })));
+    const costs = await call('costs', configs, CFG.costMinMs, CFG.costSamples);
+    results.cost = configs.map((c, i) => ({ label: c.label, ...costs[i] }));
     for (const v of variants()) {
-      for (const p of PROJECTIONS) {
-        const r = await call('cost', v.method, v.step || 0, p, CFG.costMinMs, CFG.costSamples);
-        results.cost.push({ label: v.label, ...r });
-      }
       const plane = results.cost.find((c) => c.label === v.label && c.projection === 'plane');
       log(`  ${v.label}: ${plane.ns_per_ray.median.toFixed(1)} ns/ray (plane; samples ` +
           `${plane.ns_per_ray.min.toFixed(1)}-${plane.ns_per_ray.max.toFixed(1)}, warm-up ${plane.warm_up.rounds} rounds` +

@@ -151,8 +151,9 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       const lab = quick.lab;
       figures.slices = lab.slices;
       figures.max_overrun_rays = lab.max_overrun_rays;
-      // cost and accuracy of every variant on both scenes, then faces beside dda on the current view
-      const stages = 2 * 2 * labels.length + 1;
+      // on both scenes the cost of every variant (one stage, samples in turn) and the accuracy
+      // of each (a stage each), then faces beside dda on the current view
+      const stages = 2 * (1 + labels.length) + 1;
       assert(Number.isInteger(lab.slices) && lab.slices >= stages, `slices ${lab.slices} for ${stages} stages`);
       assert(lab.frames === lab.slices, `the Lab counted ${lab.frames} frames and ${lab.slices} slices: one slice a frame`);
       // (a faces step is a frame a method at most: a frame cannot be cut)

@@ -2,7 +2,7 @@
 // other in one page of the built app (resources/public; `node script/build.js
 // app` first), in each engine of TEST_BROWSERS (default both), while the game
 // runs: per method, both forms' ns/ray (median and min-max, warm-up rounds)
-// side by side and full / quick. Prints a table per engine and writes
+// side by side and full / quick, and the bench's full form beside them (below). Prints a table per engine and writes
 // bench/results/lab-forms.json. Figures are this machine's at the time.
 //
 //   node script/lab-forms.js [--fragment 'rays=16&scale=25&threads=1'] [--forms quick,full] [--out FILE]
@@ -10,12 +10,19 @@
 // --fragment sets the page's view (its URL fragment) while the Lab measures:
 // a small one makes the running game's own work small, to see how much the
 // game slows the Lab.
+//
+// After the Lab's forms, the same engine times `npm run bench`'s full cost
+// (every method, plane projection, samples in turn) in a page of the bench
+// (bench/page; `node script/build.js bench` first), and the table gains a
+// column for it and the Lab's full form over it: the Lab, run in the game's
+// page, against the bench on the same machine a minute later.
 'use strict';
 const fs = require('fs');
 const path = require('path');
 const os = require('os');
 const { serve } = require('./serve');
 const { launch, engines } = require('./browser');
+const { FULL } = require('../bench/run');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -32,6 +39,7 @@ const FORMS = opt('forms', 'quick,full').split(',');
 for (const f of FORMS) if (!['quick', 'full'].includes(f)) { console.error(`lab-forms: --forms: unknown form "${f}"`); process.exit(2); }
 const OUT = opt('out', path.join(root, 'bench', 'results', 'lab-forms.json'));
 const RUN_TIMEOUT_MS = 45 * 60 * 1000;
+let benchServer = null;
 
 /** One Lab run of `form` in `page`: its results and the page's frames drawn meanwhile. */
 async function labRun(page, form) {
@@ -71,8 +79,29 @@ async function engineRun(engine, server) {
       runs.push(r);
     }
     if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
-    return { engine, browser: await browser.version(), fragment: FRAGMENT, runs };
+    console.log(`lab-forms: ${engine}: the bench's full cost ...`);
+    const bench = await benchCost(browser, benchServer);
+    return { engine, browser: await browser.version(), fragment: FRAGMENT, runs, bench };
   } finally { await browser.close(); }
+}
+
+/** `npm run bench`'s full cost of every method (plane) in a new page of `browser` on the bench page: cost entries with labels. */
+async function benchCost(browser, benchServer) {
+  const page = await browser.newPage();
+  try {
+    page.setDefaultTimeout(RUN_TIMEOUT_MS);
+    await page.goto(`http://127.0.0.1:${benchServer.address().port}/`);
+    await page.waitForFunction(() => window.raycaster && window.raycaster.bench);
+    return await page.evaluate((cfg) => {
+      const b = window.raycaster.bench;
+      const info = b.info();
+      const vs = info.methods.flatMap((m) => (m.stepped
+        ? cfg.steps.map((st) => ({ method: m.id, step: st, label: `${m.label} ${st}` }))
+        : [{ method: m.id, step: 0, label: m.label }]));
+      const r = b.costs(vs.map((v) => ({ method: v.method, step: v.step, projection: 'plane' })), cfg.costMinMs, cfg.costSamples);
+      return vs.map((v, i) => ({ label: v.label, ns_per_ray: r[i]['ns-per-ray'], warm_up: { rounds: r[i]['warm-up'].rounds, settled: r[i]['warm-up'].settled } }));
+    }, FULL);
+  } finally { await page.close(); }
 }
 
 /** Per method (plane, bench scenes): each form's cost entry, and full / quick. */
@@ -81,15 +110,18 @@ function compare(er) {
   const labels = [...new Set(er.runs.flatMap((r) => r.results.cost.map((c) => c.label)))];
   const find = (form, l) => by[form] && by[form].cost.find((c) => c.label === l && c.projection === 'plane');
   return labels.map((l) => {
-    const q = find('quick', l), f = find('full', l);
+    const q = find('quick', l), f = find('full', l), b = (er.bench || []).find((c) => c.label === l);
     return { label: l, quick: q && { ns_per_ray: q.ns_per_ray, spread: q.spread, warm_up_rounds: q.warm_up.rounds, settled: q.warm_up.settled },
              full: f && { ns_per_ray: f.ns_per_ray, spread: f.spread, warm_up_rounds: f.warm_up.rounds, settled: f.warm_up.settled },
-             full_over_quick: q && f ? f.ns_per_ray.median / q.ns_per_ray.median : null };
+             bench: b && { ns_per_ray: b.ns_per_ray, warm_up_rounds: b.warm_up.rounds, settled: b.warm_up.settled },
+             full_over_quick: q && f ? f.ns_per_ray.median / q.ns_per_ray.median : null,
+             full_over_bench: f && b ? f.ns_per_ray.median / b.ns_per_ray.median : null };
   });
 }
 
 (async () => {
   const server = await serve(path.join(root, 'resources', 'public'));
+  benchServer = await serve(path.join(root, 'bench', 'page'));
   const out = { date: new Date().toISOString(), cores: os.cpus().length, load_average_at_start: os.loadavg(), engines: {} };
   try {
     for (const engine of engines()) {
@@ -98,22 +130,26 @@ function compare(er) {
       out.engines[engine] = { browser: er.browser, fragment: er.fragment,
                               runs: er.runs.map((r) => ({ form: r.form, seconds: r.seconds, page_frames: r.page_frames,
                                                           lab: r.results.lab, config: r.results.config })),
-                              methods: rows, results: Object.fromEntries(er.runs.map((r) => [r.form, r.results])) };
+                              methods: rows, bench: er.bench, results: Object.fromEntries(er.runs.map((r) => [r.form, r.results])) };
       console.log(`\n${engine} (${er.browser})${FRAGMENT ? `, page #${FRAGMENT}` : ''}: ns/ray, median (min–max) wN = warm-up rounds`);
-      console.log(`${'method'.padEnd(14)} ${'quick'.padEnd(30)} ${'full'.padEnd(30)} full/quick`);
+      console.log(`${'method'.padEnd(14)} ${'quick'.padEnd(30)} ${'full'.padEnd(30)} ${'bench (full)'.padEnd(30)} full/quick full/bench`);
+      const wu = (x) => x && { ns_per_ray: x.ns_per_ray, warm_up: { rounds: x.warm_up_rounds, settled: x.settled } };
       for (const r of rows) {
-        const q = r.quick && { ns_per_ray: r.quick.ns_per_ray, warm_up: { rounds: r.quick.warm_up_rounds, settled: r.quick.settled } };
-        const f = r.full && { ns_per_ray: r.full.ns_per_ray, warm_up: { rounds: r.full.warm_up_rounds, settled: r.full.settled } };
-        console.log(`${r.label.padEnd(14)} ${cell(q).padEnd(30)} ${cell(f).padEnd(30)} ${fmt(r.full_over_quick, 2)}`);
+        console.log(`${r.label.padEnd(14)} ${cell(wu(r.quick)).padEnd(30)} ${cell(wu(r.full)).padEnd(30)} ${cell(wu(r.bench)).padEnd(30)} ` +
+                    `${fmt(r.full_over_quick, 2).padEnd(10)} ${fmt(r.full_over_bench, 2)}`);
       }
-      const ratios = rows.map((r) => r.full_over_quick).filter(Number.isFinite);
-      if (ratios.length) {
-        const worst = Math.max(...ratios.map((x) => Math.max(x, 1 / x)));
-        out.engines[engine].worst_factor = worst;
-        console.log(`worst quick/full disagreement: x${worst.toFixed(2)} (${worst <= 1.5 ? 'within' : 'OUTSIDE'} 1.5x)`);
+      const worstOf = (k) => {
+        const xs = rows.map((r) => r[k]).filter(Number.isFinite);
+        return xs.length ? Math.max(...xs.map((x) => Math.max(x, 1 / x))) : null;
+      };
+      for (const [k, what, key] of [['full_over_quick', 'quick/full', 'worst_factor'], ['full_over_bench', 'Lab full/bench', 'worst_bench_factor']]) {
+        const worst = worstOf(k);
+        if (worst === null) continue;
+        out.engines[engine][key] = worst;
+        console.log(`worst ${what} disagreement: x${worst.toFixed(2)} (${worst <= 1.5 ? 'within' : 'OUTSIDE'} 1.5x)`);
       }
     }
-  } finally { server.close(); }
+  } finally { server.close(); benchServer.close(); }
   out.load_average_at_end = os.loadavg();
   fs.mkdirSync(path.dirname(OUT), { recursive: true });
   fs.writeFileSync(OUT, JSON.stringify(out, null, 1) + '\n');

@@ -45,17 +45,23 @@
 
 ;; --- cost ----------------------------------------------------------------------
 
-(defn ^:export cost
-  "Times `cast-view!` of every fixed view with `method` (a registry name;
-  `step` for march) under `projection` (`raycaster.lab.measure/cost-task`
-  run to the end, the Lab's measurement). Each sample casts all the views
-  `reps` times and lasts at least `min-ms`, after the warm-up of
-  `raycaster.lab.warmup/rule` (the result's `:warm-up` says how many rounds)."
-  [method step projection min-ms samples]
-  (clj->js (measure/run-to-end! (measure/cost-task @views {:method method :step step
-                                                    :projection (keyword projection)
-                                                    :rays rays-per-view :min-ms min-ms
-                                                    :samples samples}))))
+(defn ^:export costs
+  "Times `cast-view!` of every fixed view with each configuration of
+  `configs` (a JS array of `{method, step, projection}`: a registry name,
+  the march's step, a projection name), their samples interleaved
+  (`raycaster.lab.measure/costs-task` run to the end, the Lab's
+  measurement): each configuration warmed up first under
+  `raycaster.lab.warmup/rule` (its result's `:warm-up` says how many
+  rounds), then `samples` rounds of one sample of each, a sample casting
+  all the views `reps` times for at least `min-ms`. Returns a JS array of
+  results in `configs`' order."
+  [configs min-ms samples]
+  (clj->js (measure/run-to-end!
+            (measure/costs-task @views (vec (for [^js c configs]
+                                              {:method (.-method c) :step (or (.-step c) 0)
+                                               :projection (keyword (.-projection c))
+                                               :rays rays-per-view :min-ms min-ms
+                                               :samples samples}))))))
 
 ;; --- accuracy ------------------------------------------------------------------
 

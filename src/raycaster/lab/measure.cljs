@@ -225,8 +225,13 @@
   :ms-per-pass :ns-per-ray :ns-per-step :rays-per-s :spread :warm-up}`, ms
   and ns, the `ns-` figures `stats` of the samples, `:spread` the
   ns-per-ray's `relative-spread`, `:warm-up` `raycaster.lab.warmup/summary` (its
-  per-unit figures ms per pass) with each round's `:ns-per-ray`."
-  [vs {:keys [method step projection rays min-ms samples ray-chunk warm chunk-rays]}]
+  per-unit figures ms per pass) with each round's `:ns-per-ray`.
+
+  With `:turns` true, `:advance!` also returns at the end of a turn (the
+  warm-up, or one sample, just ended), and `:turned?` `(fn [])` says
+  whether the last call did: `costs-task` interleaves tasks by their
+  turns."
+  [vs {:keys [method step projection rays min-ms samples ray-chunk warm chunk-rays turns]}]
   (let [nv (count vs)
         rule (or warm warmup/rule)
         opts (method-opts method step)
@@ -241,7 +246,7 @@
         ;; the scratch, mutated as the task goes (see the ns doc)
         ;; (keys as the fields `.-round-ms` etc. are munged: round_ms)
         ^js st #js {:phase 0 :k 0 :steps 0 :round_ms 0 :round_k 0 :reps 0
-                :sample_k 0 :sample_ms 0 :done false :rays 0 :last_rays 0}
+                :sample_k 0 :sample_ms 0 :done false :rays 0 :last_rays 0 :turn false}
         warm-up (volatile! (warmup/start))
         ms-per-pass #js []
         ;; each view's time, ms, as last seen: views differ by orders of
@@ -299,7 +304,7 @@
                         (set! (.-round-ms st) 0) (set! (.-round-k st) 0)
                         (when (warmup/done? @warm-up rule)
                           (set! (.-reps st) (reps-for (peek (:per-unit @warm-up)) min-ms))
-                          (set! (.-k st) 0) (set! (.-phase st) 2))))
+                          (set! (.-k st) 0) (set! (.-phase st) 2) (set! (.-turn st) true))))
                   ;; 2: samples of reps passes each
                   2 (let [len (* (.-reps st) nu)
                           left (- len (.-sample-k st))
@@ -309,16 +314,20 @@
                       (set! (.-sample-k st) (+ (.-sample-k st) n))
                       (when (== (.-sample-k st) len)
                         (.push ms-per-pass (/ (.-sample-ms st) (.-reps st)))
-                        (set! (.-sample-k st) 0) (set! (.-sample-ms st) 0)
+                        (set! (.-sample-k st) 0) (set! (.-sample-ms st) 0) (set! (.-turn st) true)
                         (when (>= (.-length ms-per-pass) samples)
                           (set! (.-done st) true))))))]
     {:advance! (fn [deadline]
-                 ;; at least one step a call, however late: every slice progresses
+                 ;; at least one step a call, however late: every slice
+                 ;; progresses; a call ends at its deadline or a turn's end
+                 (set! (.-turn st) false)
                  (loop []
                    (when-not (.-done st)
                      (step! deadline)
-                     (when (< (now) deadline) (recur))))
+                     (when (and (not (and turns (.-turn st))) (< (now) deadline)) (recur))))
                  (.-done st))
+     :turned? (fn [] (.-turn st))
+     :done? (fn [] (.-done st))
      :work (fn [] #js [(.-rays st) (.-last-rays st)])
      :fraction (fn []
                  (if (.-done st)
@@ -341,6 +350,50 @@
                   :spread (relative-spread ns-ray)
                   :warm-up (assoc (warmup/summary @warm-up)
                                   :ns-per-ray (mapv #(/ (* % 1e6) total-rays) (:per-unit @warm-up)))}))}))
+
+(defn costs-task
+  "A task timing every configuration of `opts-list` (each the options of
+  `cost-task`) over the views `vs`, their samples interleaved: each
+  configuration's count pass and warm-up first, one after the other (so
+  that no sample is timed before every configuration has run warm), then
+  rounds of one sample of each in turn until each has its `:samples`. A
+  host whose speed drifts for a second or two (a busy neighbour, a
+  browser still starting) then slows a sample of each configuration, not
+  every sample of one. Result: a vector, a `cost-task` result per entry of
+  `opts-list` in its order. `:turns` `(fn [])` is the index of the
+  configuration of each turn so far (a warm-up or a sample), in order."
+  [vs opts-list]
+  (let [tasks (mapv #(cost-task vs (assoc % :turns true)) opts-list)
+        n (count tasks)
+        ;; the scratch, mutated as the task goes (see the ns doc)
+        ^js st #js {:j 0 :left n :rays 0 :last_rays 0}
+        turns #js []
+        ;; the next configuration after j not yet done (j itself when it is the last)
+        next-j (fn [j]
+                 (loop [k 1]
+                   (let [i (mod (+ j k) n)]
+                     (if (or (not ((:done? (nth tasks i)))) (>= k n)) i (recur (inc k))))))
+        done? (fn [] (zero? (.-left st)))]
+    {:advance! (fn [deadline]
+                 (loop [first? true]
+                   (when (and (not (done?)) (or first? (< (now) deadline)))
+                     (let [j (.-j st)
+                           t (nth tasks j)
+                           ^js w0 ((:work t))
+                           finished ((:advance! t) deadline)
+                           ^js w1 ((:work t))]
+                       (set! (.-rays st) (+ (.-rays st) (- (aget w1 0) (aget w0 0))))
+                       (set! (.-last-rays st) (aget w1 1))
+                       (when ((:turned? t)) (.push turns j))
+                       (when finished (set! (.-left st) (dec (.-left st))))
+                       (when (or finished ((:turned? t)))
+                         (set! (.-j st) (next-j j)))
+                       (recur false))))
+                 (done?))
+     :turns (fn [] (vec turns))
+     :work (fn [] #js [(.-rays st) (.-last-rays st)])
+     :fraction (fn [] (if (zero? n) 1 (/ (reduce + (map #((:fraction %)) tasks)) n)))
+     :result (fn [] (mapv #((:result %)) tasks))}))
 
 ;; --- the exact reference ---------------------------------------------------------
 

@@ -57,25 +57,28 @@
 (defn stages
   "The stages of a run of config `c` over the bench's `bench-views` and the
   `current` scene (one view, or nil to leave it out), in order: per
-  scene, every variant's cost, then every variant's accuracy; last, with
-  a current view, `faces` beside `dda` on it at each column count
-  (raycaster.lab.faces). Each is `{:scene (:bench or :current) :kind
-  (:cost, :accuracy or :faces) :label :name :make}`; `:make` a thunk
-  giving the task."
+  scene, the cost of every variant (one stage: their samples interleaved,
+  `raycaster.lab.measure/costs-task`), then every variant's accuracy (a
+  stage each); last, with a current view, `faces` beside `dda` on it at
+  each column count (raycaster.lab.faces). Each is `{:scene (:bench or
+  :current) :kind (:cost, :accuracy or :faces) :label :name :make}`, a
+  cost stage's `:labels` its variants' (its figures in that order);
+  `:make` a thunk giving the task."
   [c bench-views current current-key]
   (let [vs (measure/variants (:steps c))
         opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm :ray-chunk])
                             :method (:method v) :step (or (:step v) 0) :projection projection))]
     (into (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
                                        current (conj [:current current current-key]))
-                     kind [:cost :accuracy]
-                     v vs]
-                 {:scene scene :kind kind :label (:label v)
-                  :name (str (if (= scene :bench) "bench scenes" "current view") ": "
-                             (name kind) " of " (:label v))
-                  :make (if (= kind :cost)
-                          #(measure/cost-task views (opts v))
-                          #(measure/accuracy-task views k (opts v)))}))
+                     :let [where (if (= scene :bench) "bench scenes" "current view")]
+                     stage (cons {:scene scene :kind :cost :labels (mapv :label vs)
+                                  :name (str where ": cost of every method, samples in turn")
+                                  :make #(measure/costs-task views (mapv opts vs))}
+                                 (for [v vs]
+                                   {:scene scene :kind :accuracy :label (:label v)
+                                    :name (str where ": accuracy of " (:label v))
+                                    :make #(measure/accuracy-task views k (opts v))}))]
+                 stage))
           ;; the current view's picture from the fewest rays: faces beside dda
           ;; at each column count (the bench's faces chart, for this map)
           (when-let [{:keys [grid cam]} (first current)]
@@ -84,7 +87,13 @@
               :make #(faces/task grid [cam] (assoc (:faces c) :now measure/now
                                                    :chunk-rays measure/default-chunk-rays))}]))))
 
-(defn- with-label [stage result] (assoc result :label (:label stage)))
+(defn- labelled
+  "A stage's figures as entries with their `:label`: a cost stage's one
+  each of its `:labels`, another stage's one."
+  [stage result]
+  (if-let [ls (:labels stage)]
+    (mapv #(assoc %1 :label %2) result ls)
+    [(assoc result :label (:label stage))]))
 
 (defn result
   "The results of a run: `done` the [stage figures] pairs in stage order,
@@ -93,8 +102,9 @@
   to `:current` (with `current-info`), its faces stage's to `:faces` (the
   bench's schema: bench/faces_compare.js's rows, for one map and pose)."
   [c done info current-info]
-  (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))]
-                                     (with-label s r))))]
+  (let [pick (fn [scene kind] (vec (for [[s r] done :when (and (= scene (:scene s)) (= kind (:kind s)))
+                                         x (labelled s r)]
+                                     x)))]
     (merge info
            {:config (select-keys c [:form :steps :rays :samples :min-ms :warm :ray-chunk :faces])
             :cost (pick :bench :cost)

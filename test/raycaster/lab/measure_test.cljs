@@ -80,6 +80,32 @@
       (is (= 0 (mod (aget w 0) 8)) "whole parts")
       (is (>= (aget w 0) (* 128 (+ 1 (:rounds (:warm-up r)) (* 3 (:reps r))))) "the count pass, warm-up rounds and samples"))))
 
+(deftest costs-interleave-their-samples
+  (let [opts [cost-opts (assoc cost-opts :method "march" :step 0.25) (assoc cost-opts :method "subcell")]
+        t (m/costs-task @few-views opts)
+        r (m/run-to-end! t)
+        alone (mapv #(m/run-to-end! (m/cost-task @few-views %)) opts)]
+    (testing "a result per configuration, in their order, each a whole cost-task result"
+      (is (= ["dda" "march" "subcell"] (mapv :method r)))
+      (is (= 0.25 (:step (second r))))
+      (is (every? #(= 3 (count (:ms-per-pass %))) r) "each its own samples")
+      (is (= (mapv :steps alone) (mapv :steps r)) "the same work as each task alone")
+      (is (every? #(<= 2 (get-in % [:warm-up :rounds]) 6) r) "each its own warm-up"))
+    (testing "every warm-up before any sample, then a sample of each in turn"
+      (is (= [0 1 2, 0 1 2, 0 1 2, 0 1 2] ((:turns t)))))
+    (testing "sliced with deadlines already past: the same turns, every call progresses"
+      (let [t2 (m/costs-task @few-views opts)
+            [r2 calls fs] (sliced t2)]
+        (is (> calls 12))
+        (is (= fs (sort fs)) "fraction monotone")
+        (is (= 1 (peek fs)))
+        (is (= (mapv :steps r) (mapv :steps r2)))
+        (is (= [0 1 2, 0 1 2, 0 1 2, 0 1 2] ((:turns t2))))
+        (is (>= (aget ((:work t2)) 0) (reduce + (map #(* (:rays %) (+ 1 (* 3 (:reps %)))) r2)))
+            "the rays of every task counted: a count pass and three samples of each at least"))))
+  (testing "nothing to time: done at once, no figures"
+    (is (= [] (m/run-to-end! (m/costs-task @few-views []))))))
+
 (deftest march-step-is-kept
   (let [r (m/run-to-end! (m/cost-task @few-views (assoc cost-opts :method "march" :step 0.25 :samples 1)))]
     (is (= 0.25 (:step r)))))

@@ -38,7 +38,9 @@
   same lengths (to 1e-12) and cells, then times, interleaved: cljs cast loop
   (`raycaster.cast/cast-all!`, `cast-view!` without aiming), plain JS,
   and cljs `cast-view!` (aim included), each warmed up first
-  (`raycaster.lab.measure/calibrate`: `:warm-up` per timed function)."
+  (`raycaster.lab.measure/calibrate`: `:warm-up` per timed function).
+  The ratios are cljs's speed over plain JS's (JS's time over cljs's),
+  each the median of the samples' own (paired) ratios."
   [min-ms samples]
   (let [avs (aimed-views)
         out-len (js/Float64Array. rays-per-view)
@@ -73,14 +75,19 @@
         c-view (calibrate f-view min-ms)
         ts (vec (for [_ (range samples)]
                   [(sample f-cljs (:reps c-cljs)) (sample f-js (:reps c-js)) (sample f-view (:reps c-view))]))
-        nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))]
+        nsr (fn [k] (stats (mapv #(/ (* (nth % k) 1e6) rays) ts)))
+        ;; each ratio is the median of the samples' own ratios: the two
+        ;; sides of a sample run back to back, so a host slower for a
+        ;; second (or a collector's pause in one side) moves one ratio, not
+        ;; the median of one side against the other's
+        paired (fn [k] (mapv #(/ (nth % 1) (nth % k)) ts))]
     (clj->js {:rays rays :check check
               :cljs-cast-ns-per-ray (nsr 0) :js-ns-per-ray (nsr 1) :cljs-view-ns-per-ray (nsr 2)
-              :ratio-cast (/ (:median (nsr 1)) (:median (nsr 0)))
-              :ratio-view (/ (:median (nsr 1)) (:median (nsr 2)))
+              :ratio-cast (:median (stats (paired 0)))
+              :ratio-view (:median (stats (paired 2)))
               :warm-up {:cljs-cast (:warm-up c-cljs) :js (:warm-up c-js) :cljs-view (:warm-up c-view)}
               ;; per-sample ratios, for their spread
-              :ratio-cast-samples (mapv #(/ (nth % 1) (nth % 0)) ts)})))
+              :ratio-cast-samples (paired 0)})))
 
 ;; --- plain JavaScript variants: where the cljs/JS gap goes ----------------------------
 
