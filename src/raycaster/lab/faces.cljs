@@ -87,9 +87,11 @@
   `cams` ({:pos :angle :fov}) at each of `cols` column counts (default
   `columns`): `reps` frames a batch (more when `min-ms` is given: a timed
   batch lasts that long, `batch-frames`, sized by each method's warm-up
-  batch), `rounds` timed batches a method, timed by `now` (a thunk, ms). A step is a setup or as many frames of a batch
-  as `chunk-rays` rays allow (one frame at least; the whole batch without
-  `chunk-rays`): a batch's time is the sum of its steps'. `:result` gives `{:rows [...]}`, a row per column
+  batch), `rounds` timed batches a method, timed by `now` (a thunk, ms).
+  A step is a setup or as many frames of a batch as `chunk-rays` rays
+  allow (one frame at least; the whole batch without `chunk-rays`): a
+  batch's time is the sum of its steps'; `:advance!` takes steps until its
+  deadline (by `now`), one at least. `:result` gives `{:rows [...]}`, a row per column
   count: `{:map :width :height :columns :dda-ms :faces-ms :ratio :walks
   :walks-max :scanned :dda-steps :differing-frames}`, ms per frame the
   median over the rounds, `:ratio` the median of the rounds' faces/dda."
@@ -113,7 +115,9 @@
                                           :ratio (:median (measure/stats (map #(/ (:faces %) (:dda %)) rs)))}
                                          (dissoc scene :bufs)))))]
     {:advance!
-     (fn [_deadline]
+     (fn [deadline]
+      ;; steps until the deadline (`now`'s time, ms), one at least: every slice progresses
+      (loop []
        (let [n (nth cols (.-c st))
              [kind m k] (nth todo-jobs (.-j st))
              next-job! (fn []
@@ -148,7 +152,8 @@
                (set! (.-frames st) 0)
                (next-job!))))
          (set! (.-rays st) (+ (.-rays st) (.-last st)))
-         (>= (.-c st) (count cols))))
+         (let [done? (>= (.-c st) (count cols))]
+           (if (or done? (>= (now) deadline)) done? (recur))))))
      ;; how far the task is, 0 to 1: column counts done and the current one's jobs
      :fraction (fn [] (min 1 (/ (+ (.-c st) (/ (.-j st) (count todo-jobs))) (count cols))))
      :result (fn [] {:rows @rows :reps reps :min-ms min-ms :rounds rounds :columns cols :poses (count cams)

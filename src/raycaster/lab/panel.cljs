@@ -267,9 +267,14 @@
 
 ;; --- running -------------------------------------------------------------------
 
-(defn- set-progress! [fraction text]
+(defn- set-progress!
+  "Shows a run's progress: the bar at `fraction` (0 to 1) and the stage
+  line `text`. The bar moves in steps of half a percent (and to 0 and 1):
+  a repaint every frame would give the browser work beside the timing."
+  [fraction text]
   (let [^js p (by-id "lab-progress")]
-    (set! (.-value p) fraction)
+    (when (or (zero? fraction) (== 1 fraction) (>= (js/Math.abs (- fraction (.-value p))) 0.005))
+      (set! (.-value p) fraction))
     (let [^js s (by-id "lab-stage")]
       (when (not= text (.-textContent s)) (set! (.-textContent s) text)))))
 

@@ -15,8 +15,9 @@
   form is `npm run bench`'s configuration), the warm-up rule (the same in
   both: `raycaster.lab.warmup/rule`; the quick form is quick by its fewer
   and shorter samples, not by a shorter warm-up), and the rays a unit of
-  work casts (a view is cast in parts of `:ray-chunk` rays, so that a fine
-  march's long view does not hold a frame back)."
+  work of a stepped method casts (its view is cast in parts of `:ray-chunk`
+  rays, so that a fine march's long view does not hold a frame back; the
+  other methods' views are cast whole)."
   {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64
            ;; faces beside dda: timed batches of reps frames or min-ms
            :faces {:reps 3 :rounds 3 :min-ms 5}}
@@ -66,7 +67,10 @@
   `:make` a thunk giving the task."
   [c bench-views current current-key]
   (let [vs (measure/variants (:steps c))
-        opts (fn [v] (assoc (select-keys c [:rays :samples :min-ms :warm :ray-chunk])
+        ;; only a stepped method's view is cast in parts: the others' whole
+        ;; views are short, and cast whole as the bench casts them (a part
+        ;; changes what `faces` walks: it walks each part's edges)
+        opts (fn [v] (assoc (select-keys c (if (:step v) [:rays :samples :min-ms :warm :ray-chunk] [:rays :samples :min-ms :warm]))
                             :method (:method v) :step (or (:step v) 0) :projection projection))]
     (into (vec (for [[scene views k] (cond-> [[:bench bench-views :bench]]
                                        current (conj [:current current current-key]))
