@@ -292,6 +292,46 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       assert(await page.$eval('#lab', (e) => e.hidden), 'still open');
     });
 
+    await check('a run asked for while the charts are drawn waits for them, then measures', async () => {
+      // a page of its own whose chart worker's script is held back until the test lets it load
+      const p2 = await browser.newPage();
+      const errors2 = [];
+      p2.on('pageerror', (e) => errors2.push(e.message));
+      let held = null;
+      let released = false;
+      const release = async () => { if (held && !released) { released = true; await held.continue(); } };
+      await p2.setRequestInterception(true);
+      p2.on('request', (r) => {
+        if (new URL(r.url()).pathname === '/js/lab/chart-specs.js' && !held) held = r;
+        else r.continue();
+      });
+      try {
+        await p2.setViewport(VIEWPORT);
+        await p2.goto(url);
+        await p2.waitForFunction(() => window.raycaster && raycaster.main && raycaster.main.debug_state().frames > 3);
+        await p2.focus('#view');
+        await p2.keyboard.press('KeyB');
+        await p2.waitForFunction(() => window.raycaster.lab && document.getElementById('lab-quick'));
+        await p2.waitForFunction(() => document.getElementById('lab-chart-ref').textContent.startsWith('Drawing'), { polling: 50 });
+        assert(held, 'the chart worker was not requested');
+        await p2.click('#lab-quick');
+        await p2.waitForFunction(() => /^Waiting for the charts/.test(raycaster.lab.panel.status().stage), { polling: 50 });
+        // the game goes on meanwhile (awaited frames), and the run has not sliced
+        const f0 = (await p2.evaluate(() => raycaster.main.debug_state())).frames;
+        await p2.waitForFunction((f) => raycaster.main.debug_state().frames > f + 5, { timeout: WAIT_MS, polling: 50 }, f0);
+        const s = await p2.evaluate(() => raycaster.lab.panel.status());
+        assert(s.running && s.fraction === 0 && /^Waiting for the charts/.test(s.stage), `status ${JSON.stringify(s)}`);
+        await release();
+        await p2.waitForFunction(() => document.querySelector('#lab-chart-ref svg'));
+        await p2.waitForFunction(() => /^Measuring /.test(raycaster.lab.panel.status().stage), { polling: 50 });
+        await p2.click('#lab-cancel');
+        assert(errors2.length === 0, errors2.join('; '));
+      } finally {
+        await release();
+        await p2.close();
+      }
+    });
+
     await check('no page errors', async () => { assert(errors.length === 0, errors.join('; ')); });
   } catch (e) {
     results.push({ name: 'setup', ok: false });

@@ -343,9 +343,15 @@
 
 (defn- frame!
   "One animation frame of a run: notes the gap since the last, measures
-  for `slice-ms`, shows the progress; asks for the next frame."
+  for `slice-ms`, shows the progress; asks for the next frame. While the
+  chart worker draws (the reference run's charts, just after the Lab
+  opens), the run waits: the worker's work would share the processor with
+  the timing."
   [ts]
   (when-let [{:keys [run last-ts]} (:run @lab)]
+    (if (and (zero? (:slices run)) (seq (:pending @lab)))
+      (do (set-progress! 0 "Waiting for the charts to be drawn before timing …")
+          (js/requestAnimationFrame frame!))
     (let [gap (if last-ts (- ts last-ts) 0)
           stage (run/stage-name run)
           t0 (measure/now)
@@ -362,7 +368,7 @@
         (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
                                                  (inc (:i r)) " of " (count (:stages r)) ")"
                                                  (when (timing? r) "; the view holds still while a method is timed")))
-            (js/requestAnimationFrame frame!))))))
+            (js/requestAnimationFrame frame!)))))))
 
 (defn- start!
   "Starts a run of form `form` (:quick or :full)."
