@@ -5,7 +5,11 @@
 // side by side and full / quick, and the bench's full form beside them (below). Prints a table per engine and writes
 // bench/results/lab-forms.json. Figures are this machine's at the time.
 //
-//   node script/lab-forms.js [--fragment 'rays=16&scale=25&threads=1'] [--forms quick,full] [--out FILE]
+//   node script/lab-forms.js [--fragment 'rays=16&scale=25&threads=1'] [--forms quick,full] [--rays N] [--out FILE]
+//
+// --rays sets the Lab's "Rays a view" for both forms (default: each form's
+// own, 640 both): a method whose cost per ray depends on the rays a view
+// (faces walks a view's edges whatever their count) compares like with like.
 //
 // --fragment sets the page's view (its URL fragment) while the Lab measures:
 // a small one makes the running game's own work small, to see how much the
@@ -27,7 +31,7 @@ const { FULL } = require('../bench/run');
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
 const opt = (name, dflt) => { const i = args.indexOf(`--${name}`); return i >= 0 ? args[i + 1] : dflt; };
-const known = new Set(['--fragment', '--forms', '--out']);
+const known = new Set(['--fragment', '--forms', '--out', '--rays']);
 for (let i = 0; i < args.length; i += 2) {
   if (!known.has(args[i]) || args[i + 1] === undefined) {
     console.error(`lab-forms: unknown option or missing value: ${args[i]} (known: ${[...known].join(', ')})`);
@@ -37,6 +41,11 @@ for (let i = 0; i < args.length; i += 2) {
 const FRAGMENT = opt('fragment', '');
 const FORMS = opt('forms', 'quick,full').split(',');
 for (const f of FORMS) if (!['quick', 'full'].includes(f)) { console.error(`lab-forms: --forms: unknown form "${f}"`); process.exit(2); }
+const RAYS = opt('rays', '');
+if (RAYS && !(Number.isInteger(Number(RAYS)) && Number(RAYS) >= 16 && Number(RAYS) <= 4096)) {
+  console.error(`lab-forms: --rays must be an integer from 16 to 4096, got ${RAYS}`);
+  process.exit(2);
+}
 const OUT = opt('out', path.join(root, 'bench', 'results', 'lab-forms.json'));
 const RUN_TIMEOUT_MS = 45 * 60 * 1000;
 let benchServer = null;
@@ -44,6 +53,8 @@ let benchServer = null;
 /** One Lab run of `form` in `page`: its results and the page's frames drawn meanwhile. */
 async function labRun(page, form) {
   const before = await page.evaluate(() => [raycaster.main.debug_state().frames, raycaster.main.lab_results()]);
+  // the Lab's "Rays a view": the form's own count when empty
+  await page.$eval('#lab-rays', (e, n) => { e.value = n; }, RAYS);
   const t0 = Date.now();
   await page.click(form === 'quick' ? '#lab-quick' : '#lab-full');
   // a new result object: its date differs from the last one's

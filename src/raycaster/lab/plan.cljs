@@ -12,13 +12,15 @@
 
 (def forms
   "The Lab's forms: march steps, rays a view, samples, ms a sample (the full
-  form is `npm run bench`'s configuration), the warm-up rule (the same in
+  form is `npm run bench`'s configuration; both cast the bench's rays a
+  view, since a method's cost per ray may depend on them: `faces` walks a
+  view's edges whatever their count), the warm-up rule (the same in
   both: `raycaster.lab.warmup/rule`; the quick form is quick by its fewer
   and shorter samples, not by a shorter warm-up), and the rays a unit of
   work of a stepped method casts (its view is cast in parts of `:ray-chunk`
   rays, so that a fine march's long view does not hold a frame back; the
   other methods' views are cast whole)."
-  {:quick {:steps [1 0.1 0.01] :rays 160 :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64
+  {:quick {:steps [1 0.1 0.01] :rays measure/rays-per-view :samples 5 :min-ms 5 :warm warmup/rule :ray-chunk 64
            ;; faces beside dda: timed batches of reps frames or min-ms
            :faces {:reps 3 :rounds 3 :min-ms 5}}
    :full {:steps [1 0.5 0.25 0.1 0.05 0.01 0.001] :rays measure/rays-per-view
