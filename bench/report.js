@@ -521,7 +521,7 @@ function markdown(r) {
       ['cljs, cast loop (`raycaster.cast/cast-all!`: the registry entry\'s loop over the rays, the walk inlined; `cast-view!` without aiming)', spread(pj.cljs_cast_ns_per_ray, (x) => num(x, 1)), warmUpRounds(pj.warm_up && pj.warm_up.cljs_cast), num(pj.ratio_cast)],
       ['cljs, `cast-view!` (aiming included)', spread(pj.cljs_view_ns_per_ray, (x) => num(x, 1)), warmUpRounds(pj.warm_up && pj.warm_up.cljs_view), num(pj.ratio_view)],
     ]),
-    `Ratio cljs ÷ JS speed (cast loop): ${num(pj.ratio_cast)} (per-sample ${num(pj.ratio_cast_spread.min)}–` +
+    `Ratio cljs ÷ JS speed (cast loop): ${num(pj.ratio_cast)}, the median of the samples' own ratios (a sample times both loops back to back; per-sample ${num(pj.ratio_cast_spread.min)}–` +
     `${num(pj.ratio_cast_spread.max)}); target ${JS_RATIO_TARGET}: ${target(pj.ratio_cast, JS_RATIO_TARGET, 'higher')}.`);
 
   // the step recorder
