@@ -16,7 +16,11 @@
                       ;; fogged texels of the textured passes: 64 per column
                       ;; (a wall's texel column), a floor and a ceiling texture
                       ;; (4096 each)
-                      wall-fog floor-fog ceiling-fog])
+                      wall-fog floor-fog ceiling-fog
+                      ;; the textured floor's skip links over the columns a
+                      ;; wall covers (raycaster.render.view/next-floor-column):
+                      ;; one per column and one past the last
+                      floor-skip])
 
 (defn- image-arrays
   "[pixels bytes all] over `n` pixels and `spare` more of `buf` from byte `offset`."
@@ -53,7 +57,8 @@
                    (js/Float64Array. frame-width) (js/Float64Array. frame-width) (js/Float64Array. 5)
                    (js/Int32Array. (inc height)) (js/Int32Array. width)
                    (js/Int32Array. height) row-dist
-                   (js/Int32Array. (* 64 width)) (js/Int32Array. 4096) (js/Int32Array. 4096)))))
+                   (js/Int32Array. (* 64 width)) (js/Int32Array. 4096) (js/Int32Array. 4096)
+                   (js/Int32Array. (inc width))))))
 
 (defn with-buffer
   "Framebuffer `fb` drawing its image into `buf` from byte `offset` instead
@@ -65,7 +70,7 @@
     (Framebuffer. w h px bytes all (.-x0 fb) (.-frame-width fb)
                   (.-top fb) (.-v0 fb) (.-vstep fb) (.-texel fb) (.-alpha fb) (.-colour fb)
                   (.-kx fb) (.-ky fb) (.-line fb) (.-head fb) (.-next fb) (.-row-bg fb) (.-row-dist fb)
-                  (.-wall-fog fb) (.-floor-fog fb) (.-ceiling-fog fb))))
+                  (.-wall-fog fb) (.-floor-fog fb) (.-ceiling-fog fb) (.-floor-skip fb))))
 
 (defn strip-bytes
   "The bytes of the buffer behind a `strip` `width` x `height` pixels

@@ -334,6 +334,22 @@
   pixel (two per column per row)."
   8192)
 
+(defn- ^number next-floor-column
+  "The first column at or after `x` that the floor row being drawn still
+  shows, by the skip links `skip` (a column a wall covers links to the
+  next; `w`, one past the last, links to itself): a disjoint-set find,
+  halving the path as it goes (Tarjan 1975), so that a row's loop jumps
+  over the walls' columns instead of testing each."
+  [^js skip x]
+  ;; deliberate mutation: the links shortened as they are followed
+  (loop [x x]
+    (let [p (aget skip x)]
+      (if (== p x)
+        x
+        (let [g (aget skip p)]
+          (aset skip x g)
+          (recur g))))))
+
 (defn- draw-textured-floor!
   "The floor and ceiling textures on every pixel no wall covers: row pair
   (y, h - 1 - y) at floor distance D (`raycaster.render.rows/row-distance`) shows, in column x,
@@ -344,11 +360,14 @@
   plane projection, `prepare-floor-line!`), the point stepped along the row
   in 16.16 fixed point, wrapping modulo 2^32 like the texture (at most
   0.03 texel off at 3840 columns); otherwise the point computed per pixel.
-  (The loops stay in this one function: split into a function per row
+  Each loop visits only the columns the row shows: it jumps over a wall's
+  columns by the skip links (`next-floor-column`), which drop a column at
+  the row its wall starts. (The loops stay in this one function: split into a function per row
   they ran up to 10 % slower, bench/frame_compare.js.)"
   [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) x0 (.-x0 fb)
         top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
+        head (.-head fb) nxt (.-next fb) skip (.-floor-skip fb)
         row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
         floor-fog (.-floor-fog fb) ceil-fog (.-ceiling-fog fb)
@@ -362,11 +381,15 @@
         ;; origin in texels, offset so truncation floors
         tox (+ texel-offset (* ox tex/size)) toy (+ texel-offset (* oy tex/size))]
     (when (odd? h) (draw-centre-row! fb))
-    ;; deliberate mutation: the framebuffer, and the fogged textures
-    ;; floor-fog ceil-fog, which hold the textures fogged by weight `ta`
-    ;; (-1: none yet)
+    ;; deliberate mutation: the framebuffer, the fogged textures floor-fog
+    ;; ceil-fog, which hold the textures fogged by weight `ta` (-1: none
+    ;; yet), and the skip links: every column shown, until the row where
+    ;; its wall starts (prepare-wall-columns! lists the columns by that row
+    ;; in head and next) links it to the next
+    (loop [x 0] (when (<= x w) (aset skip x x) (recur (inc x))))
     (loop [y 0, ta -1]
       (when (< y half)
+        (loop [c (aget head y)] (when (>= c 0) (aset skip c (inc c)) (recur (aget nxt c))))
         (let [yd (- h 1 y)
               d (aget row-dist yd)
               a0 (if (> fog-k 0) (fog-alpha d fog-k) 0)
@@ -391,12 +414,15 @@
                 scale (* d tex/size)
                 arb (* a frb) ag (* a fgg)]
             (cond
+              ;; each loop goes along a run of shown columns, and from a
+              ;; wall's column to the next shown one (next-floor-column)
               (>= a 256)
-              (loop [x 0]
+              (loop [x (next-floor-column skip 0)]
                 (when (< x w)
-                  (when (> (aget top x) y)
-                    (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0))
-                  (recur (inc x))))
+                  (if (> (aget top x) y)
+                    (do (put-pair! all (+ od x) (+ ou x) fog-c fog-c 0 0 0)
+                        (recur (inc x)))
+                    (recur (next-floor-column skip x)))))
 
               linear
               (let [sx (bit-or (js/Math.round (* scale dkx fixed-one)) 0)
@@ -412,21 +438,26 @@
                     fy1 (if (zero? x0) fy0 (bit-or (+ fy0 (* x0 sy)) 0))]
                 (loop [x 0 fx fx1 fy fy1]
                   (when (< x w)
-                    (when (> (aget top x) y)
+                    (if (> (aget top x) y)
                       (let [i (texel-index (bit-shift-right fx 16) (bit-shift-right fy 16))
                             pf (aget ft i) pc (aget ct i)]
-                        (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                    (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))))
+                        (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)
+                        (recur (inc x) (bit-or (+ fx sx) 0) (bit-or (+ fy sy) 0)))
+                      ;; past a wall: the point where the steps would have
+                      ;; taken it (|x sx| < 2^44: exact before the wrap)
+                      (let [xn (next-floor-column skip x)]
+                        (recur xn (bit-or (+ fx1 (* xn sx)) 0) (bit-or (+ fy1 (* xn sy)) 0)))))))
 
               :else
-              (loop [x 0]
+              (loop [x (next-floor-column skip 0)]
                 (when (< x w)
-                  (when (> (aget top x) y)
+                  (if (> (aget top x) y)
                     (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
                                          (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
                           pf (aget ft i) pc (aget ct i)]
-                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)))
-                  (recur (inc x))))))
+                      (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)
+                      (recur (inc x)))
+                    (recur (next-floor-column skip x)))))))
           (recur (inc y) (if tabled a0 ta)))))
     fb))
 
