@@ -660,6 +660,24 @@ function durationsSection(r, p) {
       '(a 64×64 texture, 16.16 stepping along rows, plain JS in the same page and run: `bench/page/plain-floor.js`), ' +
       'and that loop\'s `putImageData`; medians, ms; the ratio is the frame over loop plus put.', '',
       table(['frame', 'plainest loop', 'its put', 'the frame', 'ratio'], rows));
+    // pass by pass: each pixel pass against the plainest loop over the pixels it writes
+    const f1920 = r.floor_loop.find((f) => f.width === 1920 && f.height === 1080);
+    const tex = (r.frames || []).find((x) => x.mode === 'textured' && x.width === 1920);
+    if (f1920 && tex && tex.pixels) {
+      const all = tex.width * tex.height;
+      const perPx = f1920.loop.median / all;
+      const pass = (name, stage, px) => [name, px === null ? '–' : `${num(px / 1e6, 2)} M (${num(100 * px / all, 0)} %)`,
+                                         ms(tex.stages[stage].median), px === null ? '–' : ms(perPx * px),
+                                         px === null ? '–' : num(tex.stages[stage].median / (perPx * px), 2)];
+      p('The same 1920×1080 textured frame pass by pass: each pixel pass against the plainest loop over the pixels it ' +
+        'writes (the loop\'s time per pixel times the pass\'s pixels, counted by `raycaster.bench/frame-stages`); the ' +
+        'per-column work (cast, columns) and the put have no pixel loop of their own.', '',
+        table(['pass', 'pixels', 'the pass, ms', 'plainest loop over them, ms', 'ratio'], [
+          pass('floor and ceiling', 'floor', tex.pixels.floor),
+          pass('walls', 'walls', tex.pixels.walls),
+          pass('cast', 'cast', null), pass('columns', 'columns', null), pass('put', 'blit', null),
+        ]));
+    }
   }
 }
 

@@ -299,7 +299,10 @@ async function frameStages(call) {
       const stages = {};
       for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
       out.push({ width: w, height: r.height, rays: r.rays, mode,
-                 frames_per_sample: r.samples.map((s) => s.frames), stages, warm_up: r.warm_up });
+                 frames_per_sample: r.samples.map((s) => s.frames), stages, warm_up: r.warm_up,
+                 // the pixels a frame's floor and ceiling pass and its walls pass write
+                 pixels: { floor: summary(r.samples.map((s) => s.floor_px)).median,
+                           walls: summary(r.samples.map((s) => s.wall_px)).median } });
       log(`  ${mode} ${w}: ${stages.total.median.toFixed(2)} ms/frame`);
     }
   }

@@ -230,7 +230,9 @@
   rounds of whole passes over the fixed views, until a pass's time settles;
   then each sample draws every fixed view once (or more frames, to last
   `min-ms`). Returns per sample {frames, cast, columns, floor, walls,
-  minimap, blit, total} in ms per frame, and the warm-up (`:warm-up`,
+  minimap, blit, total} in ms per frame, the pixels a frame's floor and
+  ceiling pass writes (`floor-px`: rows no wall covers) and its walls
+  pass (`wall-px`: the rest), averaged over the sample's frames, and the warm-up (`:warm-up`,
   `raycaster.lab.warmup/summary`, ms per pass)."
   [w mode samples min-ms]
   (let [{:keys [fb rays ^js ctx image] :as s} (frame-setup w)
@@ -240,6 +242,10 @@
         ;; the styles are built outside the timing (one per view: the origin)
         styles (mapv #(view/full-style (assoc base-style :origin (:pos (:cam %)) :columns rays)) vs)
         acc (js/Float64Array. 7)
+        ;; the pixels the floor and ceiling pass and the walls pass write, per
+        ;; frame, summed over a sample (counted after the timing)
+        px (js/Float64Array. 2)
+        half (js/Math.floor (/ frame-height 2))
         one! (fn [k]
                (let [v (nth vs k) style (nth styles k)
                      t0 (now)
@@ -262,17 +268,24 @@
                  (aset acc 3 (+ (aget acc 3) (- t4 t3)))
                  (aset acc 4 (+ (aget acc 4) (- t5 t4)))
                  (aset acc 5 (+ (aget acc 5) (- t6 t5)))
-                 (aset acc 6 (+ (aget acc 6) (- t6 t0)))))]
+                 (aset acc 6 (+ (aget acc 6) (- t6 t0)))
+                 ;; row pair (y, h - 1 - y) of column x is floor and ceiling while y < top
+                 (let [top (.-top ^pixels/Framebuffer fb)
+                       bg (loop [x 0 acc 0] (if (< x w) (recur (inc x) (+ acc (* 2 (js/Math.min half (aget top x))))) acc))]
+                   (aset px 0 (+ (aget px 0) bg))
+                   (aset px 1 (+ (aget px 1) (- (* w frame-height) bg))))))]
     (let [wu (warmup/warm-up! #(dotimes [k nv] (one! k)) now)
           res (vec (for [_ (range samples)]
                      (do (.fill acc 0)
+                         (.fill px 0)
                          (let [t0 (now)
                                frames (loop [k 0]
                                         (one! (mod k nv))
                                         (if (or (< (inc k) nv) (< (- (now) t0) min-ms))
                                           (recur (inc k))
                                           (inc k)))]
-                           (into {:frames frames}
+                           (into {:frames frames
+                                  :floor-px (/ (aget px 0) frames) :wall-px (/ (aget px 1) frames)}
                                  (map (fn [key i] [key (/ (aget acc i) frames)])
                                       frame-stage-keys (range 7)))))))]
       (frame-teardown s)
