@@ -660,6 +660,21 @@ function durationsSection(r, p) {
       '(a 64×64 texture, 16.16 stepping along rows, plain JS in the same page and run: `bench/page/plain-floor.js`), ' +
       'and that loop\'s `putImageData`; medians, ms; the ratio is the frame over loop plus put.', '',
       table(['frame', 'plainest loop', 'its put', 'the frame', 'ratio'], rows));
+    // the same ratios from alternating rounds: each round's frame and loop side by side
+    const fr = r.floor_rounds;
+    const pr = ((r.page_frames || []).find((x) => x.textured) || {}).floor_rounds;
+    if (fr || pr) {
+      const spread = (s) => `${num(s.median, 2)} (${num(s.min, 2)}–${num(s.max, 2)})`;
+      p('The same ratios from alternating rounds, each round a sample of the frame then one of the loop beside it, ' +
+        'so that a spell of the host\'s speed (`node bench/host_noise.js`) moves both sides of a round: the median of ' +
+        'the rounds\' own ratios (min–max). The passes are each against the loop over the pixels the pass writes.', '',
+        table(['what', 'rounds', 'ratio'], [
+          ...(fr ? [['1920×1080, the bench\'s textured frame (cast to put) against loop plus put', fr.rounds.length, spread(fr.frame_ratio)],
+                    ['… its floor and ceiling pass', fr.rounds.length, spread(fr.floor_ratio)],
+                    ['… its walls pass', fr.rounds.length, spread(fr.walls_ratio)]] : []),
+          ...(pr ? [['1024×512, the page\'s default view (whole frame callback) against loop plus put', pr.rounds.length, spread(pr.ratio)]] : []),
+        ]));
+    }
     // pass by pass: each pixel pass against the plainest loop over the pixels it writes
     const f1920 = r.floor_loop.find((f) => f.width === 1920 && f.height === 1080);
     const tex = (r.frames || []).find((x) => x.mode === 'textured' && x.width === 1920);

@@ -47,7 +47,7 @@ const FULL = {
   precisionSizes: [16, 64, 256, 1024, 4096, 16384, 65536], precisionMinMs: 20, precisionSamples: 5,
   parallelSizes: [[640, 320], [1280, 640], [1920, 1080], [2560, 1440], [3840, 2160]],
   parallelThreads: [1, 2, 4], parallelFrames: 40, parallelWarm: 40,
-  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 16, durationFrames: 120,
+  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 16, floorRounds: 9, durationFrames: 120,
   thingsSamples: 31, thingsMinMs: 250,
 };
 const QUICKCFG = {
@@ -62,7 +62,7 @@ const QUICKCFG = {
   precisionSizes: [16, 4096, 65536], precisionMinMs: 8, precisionSamples: 2,
   parallelSizes: [[640, 320], [1920, 1080]],
   parallelThreads: [1, 2], parallelFrames: 10, parallelWarm: 3,
-  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 8, durationFrames: 30,
+  floorSizes: [[1920, 1080], [1024, 512]], floorWarm: 8, floorRounds: 3, durationFrames: 30,
   thingsSamples: 5, thingsMinMs: 40,
 };
 const CFG = QUICK ? QUICKCFG : FULL;
@@ -193,6 +193,7 @@ async function measure() {
       results.floor_loop.push({ width: w, height: h, loop: summary(r.loop_ms), blit: summary(r.blit_ms) });
       log(`  ${w}x${h}: loop ${summary(r.loop_ms).median.toFixed(2)} ms, putImageData ${summary(r.blit_ms).median.toFixed(2)} ms`);
     }
+    results.floor_rounds = await floorRounds(page, call);
 
     results.things = await thingsStage(call);
 
@@ -288,6 +289,30 @@ async function onBenchPage(f) {
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench);
     return await f((fn, ...a) => page.evaluate((g, xs) => window.raycaster.bench[g](...xs), fn, a).then(snake));
   } finally { await browser.close(); server.close(); }
+}
+
+/** Stage 6 (b): the 1920x1080 textured frame and the plainest loop over
+ *  its pixels in alternating rounds on the bench page, so that both sides of
+ *  a ratio see the same spell of the host's speed: per round the frame's
+ *  stages and pixels (one sample of `frame_stages`) and one sample of the
+ *  loop and its put; the ratios are the medians of the rounds' own. */
+async function floorRounds(page, call) {
+  const rounds = [];
+  for (let k = 0; k < CFG.floorRounds; k++) {
+    const f = await call('frame_stages', 1920, 'textured', 1, CFG.frameMinMs);
+    const l = await page.evaluate((n, ms, w) => plainFloorBench(1920, 1080, n, ms, w), 1, CFG.frameMinMs, CFG.floorWarm);
+    const s = f.samples[0];
+    const loop = l.loop_ms[0], put = l.blit_ms[0], perPx = loop / (1920 * 1080);
+    rounds.push({ frame: s.total, floor: s.floor, walls: s.walls, floor_px: s.floor_px, wall_px: s.wall_px, loop, put,
+                  frame_ratio: s.total / (loop + put), floor_ratio: s.floor / (perPx * s.floor_px),
+                  walls_ratio: s.walls / (perPx * s.wall_px) });
+  }
+  const med = (k) => summary(rounds.map((r) => r[k]));
+  const out = { width: 1920, height: 1080, mode: 'textured', rounds,
+                frame_ratio: med('frame_ratio'), floor_ratio: med('floor_ratio'), walls_ratio: med('walls_ratio') };
+  log(`  1920x1080 textured, ${rounds.length} alternating rounds: frame / (loop + put) ${out.frame_ratio.median.toFixed(2)}, ` +
+      `floor pass ${out.floor_ratio.median.toFixed(2)}, walls pass ${out.walls_ratio.median.toFixed(2)} of the loop over their pixels`);
+  return out;
 }
 
 /** Stage 6's frame stages on the bench page (`call` runs a raycaster.bench fn there). */
@@ -417,6 +442,26 @@ async function pageFrames(browser) {
                  fps: (after - before) / (elapsed / 1000),
                  ms: summary(recent), hud: await page.$eval('#hud', (e) => e.textContent) });
     }
+    // the default view against the plainest loop over its pixels, in alternating rounds in this
+    // tab (bench/page/plain-floor.js added to it): a spell of turning frames, then one loop sample
+    await page.addScriptTag({ path: path.join(root, 'bench', 'page', 'plain-floor.js') });
+    const rounds = [];
+    for (let k = 0; k < CFG.floorRounds; k++) {
+      await page.focus('#view');
+      await page.keyboard.down('KeyD');
+      await new Promise((r) => setTimeout(r, 300));
+      const before = await page.evaluate(() => raycaster.main.frames_drawn());
+      await new Promise((r) => setTimeout(r, 700));
+      const [after, times] = await page.evaluate(() => [raycaster.main.frames_drawn(), Array.from(raycaster.main.frame_times())]);
+      await page.keyboard.up('KeyD');
+      const frame = summary(times.slice(-Math.max(1, Math.min(times.length, after - before)))).median;
+      const l = await page.evaluate((ms, w) => plainFloorBench(1024, 512, 1, ms, w), CFG.frameMinMs, CFG.floorWarm);
+      rounds.push({ frame, frames: after - before, loop: l.loop_ms[0], put: l.blit_ms[0], ratio: frame / (l.loop_ms[0] + l.blit_ms[0]) });
+    }
+    const tex = out.find((m) => m.textured);
+    tex.floor_rounds = { rounds, ratio: summary(rounds.map((r) => r.ratio)) };
+    log(`  the default view against the plainest loop over its 1024x512 pixels, ${rounds.length} alternating rounds: ` +
+        `${tex.floor_rounds.ratio.median.toFixed(2)}`);
     await page.close();
   } finally { server.close(); }
   return out;
