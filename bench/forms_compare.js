@@ -14,7 +14,7 @@ const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const { snake } = require('./compare');
-const { FULL, QUICKCFG } = require('./run');
+const { FULL, QUICKCFG, variantsOf } = require('./run');
 
 const root = path.join(__dirname, '..');
 const FORMS = { quick: QUICKCFG, full: FULL };
@@ -56,9 +56,7 @@ async function compareIn(engine, server, order) {
     const info = await call('info');
     for (const form of order) {
       const cfg = FORMS[form];
-      const variants = info.methods.flatMap((m) => (m.stepped
-        ? cfg.steps.map((s) => ({ method: m.id, step: s, label: `${m.label} ${s}` }))
-        : [{ method: m.id, step: null, label: m.label }]));
+      const variants = variantsOf(info.methods, cfg.steps);
       const costs = await call('costs', variants.map((v) => ({ method: v.method, step: v.step || 0, projection: 'plane' })),
                                cfg.costMinMs, cfg.costSamples);
       const cost = variants.map((v, i) => ({ label: v.label, ...costs[i] }));

@@ -86,11 +86,17 @@ const GRAZING = {
   file: (label) => require('./report').grazingFile(label),
 };
 
-/** The method variants, in registry order: each method once, a stepped one (the march) at each step. */
-function variants() {
-  return METHODS.flatMap((m) => (m.stepped
-    ? CFG.steps.map((s) => ({ method: m.id, step: s, label: `${m.label} ${s}` }))
+/** The variants of `methods` (the bench page's `info().methods`), in registry
+ *  order: each method once, a stepped one (the march) at each of `steps`. */
+function variantsOf(methods, steps) {
+  return methods.flatMap((m) => (m.stepped
+    ? steps.map((s) => ({ method: m.id, step: s, label: `${m.label} ${s}` }))
     : [{ method: m.id, step: null, label: m.label }]));
+}
+
+/** The method variants of this run's configuration. */
+function variants() {
+  return variantsOf(METHODS, CFG.steps);
 }
 
 function median(xs) {
@@ -424,39 +430,38 @@ async function pageFrames(browser) {
       await page.$eval('#textures', (e, on) => { if (e.checked !== on) e.click(); }, on);
       await page.select('#floor', on ? 'textured' : 'flat');
     };
-    for (const mode of [{ label: 'flat (the seed demo)', textured: false }, { label: 'textured (the default)', textured: true }]) {
-      await setTextured(mode.textured);
+    // the page turning (so that every frame differs) for `ms` after `settleMs`:
+    // its frames drawn, the time they took, and the median frame's summary
+    const turning = async (settleMs, ms) => {
       await page.focus('#view');
-      await page.keyboard.down('KeyD'); // keep turning so every frame differs
-      await new Promise((r) => setTimeout(r, 500));
+      await page.keyboard.down('KeyD');
+      await new Promise((r) => setTimeout(r, settleMs));
       const before = await page.evaluate(() => raycaster.main.frames_drawn());
       const t0 = Date.now();
-      await new Promise((r) => setTimeout(r, CFG.pageMs));
+      await new Promise((r) => setTimeout(r, ms));
       const [after, times] = await page.evaluate(() => [raycaster.main.frames_drawn(), Array.from(raycaster.main.frame_times())]);
       const elapsed = Date.now() - t0;
       await page.keyboard.up('KeyD');
+      return { frames: after - before, elapsed, ms: summary(times.slice(-Math.max(1, Math.min(times.length, after - before)))) };
+    };
+    for (const mode of [{ label: 'flat (the seed demo)', textured: false }, { label: 'textured (the default)', textured: true }]) {
+      await setTextured(mode.textured);
+      const t = await turning(500, CFG.pageMs);
       const state = await page.evaluate(() => raycaster.main.debug_state());
-      const recent = times.slice(-Math.max(1, Math.min(times.length, after - before)));
       out.push({ label: mode.label, textured: mode.textured, width: 1024, height: 512, rays: state.rays,
-                 method: state.method, projection: state.projection, fog: true, frames: after - before,
-                 fps: (after - before) / (elapsed / 1000),
-                 ms: summary(recent), hud: await page.$eval('#hud', (e) => e.textContent) });
+                 method: state.method, projection: state.projection, fog: true, frames: t.frames,
+                 fps: t.frames / (t.elapsed / 1000),
+                 ms: t.ms, hud: await page.$eval('#hud', (e) => e.textContent) });
     }
     // the default view against the plainest loop over its pixels, in alternating rounds in this
     // tab (bench/page/plain-floor.js added to it): a spell of turning frames, then one loop sample
     await page.addScriptTag({ path: path.join(root, 'bench', 'page', 'plain-floor.js') });
     const rounds = [];
     for (let k = 0; k < CFG.floorRounds; k++) {
-      await page.focus('#view');
-      await page.keyboard.down('KeyD');
-      await new Promise((r) => setTimeout(r, 300));
-      const before = await page.evaluate(() => raycaster.main.frames_drawn());
-      await new Promise((r) => setTimeout(r, 700));
-      const [after, times] = await page.evaluate(() => [raycaster.main.frames_drawn(), Array.from(raycaster.main.frame_times())]);
-      await page.keyboard.up('KeyD');
-      const frame = summary(times.slice(-Math.max(1, Math.min(times.length, after - before)))).median;
+      const t = await turning(300, 700);
+      const frame = t.ms.median;
       const l = await page.evaluate((ms, w) => plainFloorBench(1024, 512, 1, ms, w), CFG.frameMinMs, CFG.floorWarm);
-      rounds.push({ frame, frames: after - before, loop: l.loop_ms[0], put: l.blit_ms[0], ratio: frame / (l.loop_ms[0] + l.blit_ms[0]) });
+      rounds.push({ frame, frames: t.frames, loop: l.loop_ms[0], put: l.blit_ms[0], ratio: frame / (l.loop_ms[0] + l.blit_ms[0]) });
     }
     const tex = out.find((m) => m.textured);
     tex.floor_rounds = { rounds, ratio: summary(rounds.map((r) => r.ratio)) };
@@ -715,5 +720,5 @@ async function main() {
 }
 
 // the forms' configurations, for bench/forms_compare.js; run as a script, the bench
-module.exports = { FULL, QUICKCFG };
+module.exports = { FULL, QUICKCFG, variantsOf };
 if (require.main === module) main().catch((e) => { console.error(`bench: ${e.stack || e.message}`); process.exit(1); });

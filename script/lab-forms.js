@@ -26,7 +26,8 @@ const path = require('path');
 const os = require('os');
 const { serve } = require('./serve');
 const { launch, engines } = require('./browser');
-const { FULL } = require('../bench/run');
+const { FULL, variantsOf } = require('../bench/run');
+const { snake } = require('../bench/compare');
 
 const root = path.join(__dirname, '..');
 const args = process.argv.slice(2);
@@ -103,15 +104,12 @@ async function benchCost(browser, benchServer) {
     page.setDefaultTimeout(RUN_TIMEOUT_MS);
     await page.goto(`http://127.0.0.1:${benchServer.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench);
-    return await page.evaluate((cfg) => {
-      const b = window.raycaster.bench;
-      const info = b.info();
-      const vs = info.methods.flatMap((m) => (m.stepped
-        ? cfg.steps.map((st) => ({ method: m.id, step: st, label: `${m.label} ${st}` }))
-        : [{ method: m.id, step: 0, label: m.label }]));
-      const r = b.costs(vs.map((v) => ({ method: v.method, step: v.step, projection: 'plane' })), cfg.costMinMs, cfg.costSamples);
-      return vs.map((v, i) => ({ label: v.label, ns_per_ray: r[i]['ns-per-ray'], warm_up: { rounds: r[i]['warm-up'].rounds, settled: r[i]['warm-up'].settled } }));
-    }, FULL);
+    const info = snake(await page.evaluate(() => window.raycaster.bench.info()));
+    const vs = variantsOf(info.methods, FULL.steps);
+    const r = snake(await page.evaluate((configs, ms, n) => window.raycaster.bench.costs(configs, ms, n),
+                                        vs.map((v) => ({ method: v.method, step: v.step || 0, projection: 'plane' })),
+                                        FULL.costMinMs, FULL.costSamples));
+    return vs.map((v, i) => ({ label: v.label, ns_per_ray: r[i].ns_per_ray, warm_up: { rounds: r[i].warm_up.rounds, settled: r[i].warm_up.settled } }));
   } finally { await page.close(); }
 }
 

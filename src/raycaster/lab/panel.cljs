@@ -352,23 +352,23 @@
     (if (and (zero? (:slices run)) (seq (:pending @lab)))
       (do (set-progress! 0 "Waiting for the charts to be drawn before timing …")
           (js/requestAnimationFrame frame!))
-    (let [gap (if last-ts (- ts last-ts) 0)
-          stage (run/stage-name run)
-          t0 (measure/now)
-          r (run/slice run (+ t0 slice-ms))
-          took (- (measure/now) t0)]
-      ;; a run's runs are values whose tasks carry scratch: keep only the new one
-      (swap! lab update :run
-             #(cond-> (-> % (assoc :run r :last-ts ts :sliced-at (measure/now)) (update :frames inc)
-                          (update :held-frames + (if (timing? r) 1 0)))
-                (> gap (:gap %)) (assoc :gap gap :gap-stage stage)
-                (> took (:slice %)) (assoc :slice took :slice-stage stage)))
-      (if (run/finished? r)
-        (finish!)
-        (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
-                                                 (inc (:i r)) " of " (count (:stages r)) ")"
-                                                 (when (timing? r) "; the view holds still while a method is timed")))
-            (js/requestAnimationFrame frame!)))))))
+      (let [gap (if last-ts (- ts last-ts) 0)
+            stage (run/stage-name run)
+            t0 (measure/now)
+            r (run/slice run (+ t0 slice-ms))
+            took (- (measure/now) t0)]
+        ;; a run's runs are values whose tasks carry scratch: keep only the new one
+        (swap! lab update :run
+               #(cond-> (-> % (assoc :run r :last-ts ts :sliced-at (measure/now)) (update :frames inc)
+                            (update :held-frames + (if (timing? r) 1 0)))
+                  (> gap (:gap %)) (assoc :gap gap :gap-stage stage)
+                  (> took (:slice %)) (assoc :slice took :slice-stage stage)))
+        (if (run/finished? r)
+          (finish!)
+          (do (set-progress! (run/fraction r) (str "Measuring " (run/stage-name r) " ("
+                                                   (inc (:i r)) " of " (count (:stages r)) ")"
+                                                   (when (timing? r) "; the view holds still while a method is timed")))
+              (js/requestAnimationFrame frame!)))))))
 
 (defn- start!
   "Starts a run of form `form` (:quick or :full)."
