@@ -300,9 +300,13 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
       let held = null;
       let released = false;
       const release = async () => { if (held && !released) { released = true; await held.continue(); } };
+      // the request reaches this process some time after the page asked for
+      // it (after its "Drawing" line, on a busy machine): awaited, bounded
+      let onHeld;
+      const heldSeen = new Promise((r) => { onHeld = r; });
       await p2.setRequestInterception(true);
       p2.on('request', (r) => {
-        if (new URL(r.url()).pathname === '/js/lab/chart-specs.js' && !held) held = r;
+        if (new URL(r.url()).pathname === '/js/lab/chart-specs.js' && !held) { held = r; onHeld(); }
         else r.continue();
       });
       try {
@@ -313,7 +317,8 @@ const status = (page) => page.evaluate(() => raycaster.lab.panel.status());
         await p2.keyboard.press('KeyB');
         await p2.waitForFunction(() => window.raycaster.lab && document.getElementById('lab-quick'));
         await p2.waitForFunction(() => document.getElementById('lab-chart-ref').textContent.startsWith('Drawing'), { polling: 50 });
-        assert(held, 'the chart worker was not requested');
+        await Promise.race([heldSeen, sleep(WAIT_MS)]);
+        assert(held, `the chart worker was not requested in ${WAIT_MS} ms`);
         await p2.click('#lab-quick');
         await p2.waitForFunction(() => /^Waiting for the charts/.test(raycaster.lab.panel.status().stage), { polling: 50 });
         // the game goes on meanwhile (awaited frames), and the run has not sliced

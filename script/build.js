@@ -33,25 +33,20 @@ function build(names) {
   if (names.includes('lab')) require('./lab-assets').copyLabAssets();
 }
 
-/** Compiles the named builds in one JVM without blocking: resolves to
- *  {status, warningsOnly, error} when it ends. `onLine(line)` gets each line
- *  of the compiler's output (SLF4J's noise left out); `onDone(name, secs)`
- *  is called as each build is written (`app` once its worker is written
- *  too; `lab` once the Lab's files are copied beside it), so a caller can
- *  start what needs one build while the JVM compiles the next. `record`:
- *  the file of its inference-warning record (script/build.clj's --record). */
-function buildAsync(names, { onLine = () => {}, onDone = () => {}, record = null } = {}) {
-  // as `expand`, but the Lab keeps its place when it is named (last when not)
-  const all = [...new Set(names.flatMap((n) => (n === 'app' ? ['app', 'worker'] : [n]))
-    .concat(names.includes('app') ? ['lab'] : []))];
+/** Compiles exactly the named builds (no expansion: the caller names
+ *  `worker` and `lab` where it wants them), in one JVM, in that order,
+ *  without blocking: resolves to {status, warningsOnly, error} when it
+ *  ends. `onLine(line)` gets each line of the compiler's output (SLF4J's
+ *  noise left out); `onDone(name, secs)` is called as each build is written
+ *  (`lab` once the Lab's files are copied beside it), so a caller can start
+ *  what needs one build while the JVM compiles the next. `record`: the file
+ *  of its inference-warning record (script/build.clj's --record). */
+function buildAsync(all, { onLine = () => {}, onDone = () => {}, record = null } = {}) {
   return new Promise((resolve) => {
     const child = spawn(path.join(root, 'bin', 'clj'),
                         [...JVM, `-M${ALIASES}`, 'script/build.clj', ...(record ? ['--record', record] : []), ...all],
                         { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
     let warned = false;
-    // the page is written once the page and its worker are
-    const page = new Set(['app', 'worker'].filter((b) => all.includes(b)));
-    let appSecs = 0;
     const take = (chunk) => {
       for (const line of String(chunk).split('\n')) {
         if (!line || /^SLF4J:/.test(line)) continue;
@@ -59,15 +54,8 @@ function buildAsync(names, { onLine = () => {}, onDone = () => {}, record = null
         if (/^WARNING:/.test(line)) warned = true;
         const m = /^build (\S+): done in ([\d.]+) s/.exec(line);
         if (!m) continue;
-        const [b, secs] = [m[1], Number(m[2])];
-        if (page.has(b)) {
-          page.delete(b);
-          appSecs += secs;
-          if (page.size === 0) onDone('app', appSecs.toFixed(1));
-        } else {
-          if (b === 'lab') require('./lab-assets').copyLabAssets();
-          onDone(b, secs.toFixed(1));
-        }
+        if (m[1] === 'lab') require('./lab-assets').copyLabAssets();
+        onDone(m[1], Number(m[2]).toFixed(1));
       }
     };
     // whole lines of each stream (a line cut between two chunks is kept until its end)

@@ -3,10 +3,11 @@
 // ends), started as soon as what it needs is there:
 //
 //   1 suite   test/raycaster/test_suite.cljs lists every *-test namespace (no command)
-//   3 build   two JVMs side by side: one compiles the page and its worker
-//             (app), then the Lab (lab); the other the unit-test bundle
-//             (test), then the command line (cli); each stage below starts
-//             when the build it needs is written
+//   3 build   two JVMs side by side: one compiles the page (app), then the
+//             Lab (lab); the other the page's drawing worker, the unit-test
+//             bundle (test), then the command line (cli); each stage below
+//             starts when the build it needs is written (the page: app and
+//             its worker)
 //   6 e2e     the page checks in Chromium and Firefox side by side (needs
 //             app); the Lab's checks beside them (needs lab)
 //   4 node    the unit tests under Node (needs test)
@@ -200,11 +201,16 @@ const built = {};
 const buildTimes = [];
 let buildDone = Promise.resolve({ ok: true, recorded: false });
 // Two JVMs side by side, each with its own record of inference warnings
-// (script/build.clj --record): the page's builds (app with its worker, the
-// Lab) and the others (the unit tests, the command line). One JVM compiles
-// one file at a time, so until the page is written the second core has
-// nothing else to do.
-const jvms = [['app', 'lab'], ['test', 'cli']].map((g) => g.filter((b) => buildNames.includes(b))).filter((g) => g.length);
+// (script/build.clj --record). The page is its two builds, app and its
+// drawing worker, one in each JVM, so that the e2e stage (the longest)
+// starts when the slower of the two is written: the page then the Lab in
+// one JVM; the worker, the unit-test bundle and the command line in the
+// other. One JVM compiles one file at a time, so the two keep both cores
+// busy from the start.
+// (the Lab's checks open it in the page: its build is the page's and its own)
+const units = { app: ['app', 'worker'], test: ['test'], lab: ['app', 'worker', 'lab'], cli: ['cli'] };
+const jvms = [['app', 'lab'], ['worker', 'test', 'cli']]
+  .map((g) => g.filter((u) => buildNames.some((b) => units[b].includes(u)))).filter((g) => g.length);
 const records = jvms.map((g, k) => `out/infer-warnings-${k + 1}.edn`);
 // The JVMs' classpath (deps.edn with the aliases every JVM here uses),
 // resolved once before they start: on a clean clone each would resolve it
@@ -223,13 +229,25 @@ if (buildNames.length) {
   const buildStage = {
     name: 'build', n: 3, label: `build ${jvms.map((g) => g.join(', ')).join(' | ')} (${jvms.length} JVMs side by side)`,
     run: async () => {
+      // a build (of buildNames) is written once every unit it is made of is
+      const pending = Object.fromEntries(buildNames.map((b) => [b, new Set(units[b])]));
+      const start = Date.now();
+      const written = (u) => {
+        for (const b of buildNames) {
+          if (!pending[b].delete(u) || pending[b].size) continue;
+          buildTimes.push(`${b} at ${secs(Date.now() - start)}`);
+          resolvers[b](true);
+        }
+      };
       const rs = await Promise.all(jvms.map(async (g, k) => {
         const r = await buildAsync(g, {
           record: records[k],
           onLine: (l) => { log += l + '\n'; },
-          onDone: (b, s) => { buildTimes.push(`${b} ${s} s`); if (resolvers[b]) resolvers[b](true); },
+          onDone: written,
         });
-        for (const b of g) resolvers[b](r.status === 0 || r.warningsOnly);
+        // what this JVM ended without writing: a build of it failed
+        // (warnings alone write it)
+        for (const b of buildNames) if ([...pending[b]].some((u) => g.includes(u))) resolvers[b](false);
         return r;
       }));
       const status = rs.some((r) => r.status !== 0) ? 1 : 0;

@@ -22,7 +22,9 @@
    "textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
    "textured-fog" {:fog-distance 12 :textured-walls? true :textured-floor? true}
    "fan-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
-   "fisheye-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}})
+   "fisheye-textured" {:fog-distance nil :textured-walls? true :textured-floor? true}
+   ;; the page's default view's style: fan, textured, the default fog
+   "fan-fog" {:fog-distance (:fog-distance view/default-style) :textured-walls? true :textured-floor? true}})
 
 (def stage-keys [:columns :floor :walls :minimap :total])
 
@@ -117,7 +119,7 @@
       :modes
       (into {}
             (for [[mode base] modes
-                  :let [projection (case mode "fan-textured" :fan "fisheye-textured" :fisheye :plane)
+                  :let [projection (case mode ("fan-textured" "fan-fog") :fan "fisheye-textured" :fisheye :plane)
                         _ (doseq [[v b] (map vector vs bufs)]
                             (camera/cast-view! b (:grid v) (:cam v) projection opts))
                         fbs {:old ((:framebuffer (:old rs)) w h) :new ((:framebuffer (:new rs)) w h)}
