@@ -461,23 +461,35 @@
           (recur (inc y) (if tabled a0 ta)))))
     fb))
 
-(def ^:private band
-  "Rows per band of the textured walls pass (see `draw-textured-walls!`)."
-  32)
+(defn- ^number band-rows
+  "Rows per band of the textured walls pass (see `draw-textured-walls!`)
+  for a frame `w` pixels wide: 32, fewer when the rows' stride would put
+  more than 8 of a band's rows in one set of a 64-set L1 cache (the usual
+  x86 32 or 48 KB data cache, 8 or 12 ways). Rows w x 4 bytes apart fall
+  in one set every 4096 / gcd(4096, 4 w) rows: every row at w = 1024 (a
+  band then thrashes one set: the pass took twice as long there as at
+  1920, bench/frame_compare.js), every other row at 512; at 1920 every
+  eighth."
+  [w]
+  (let [stride (* 4 w)
+        g (loop [a 4096 b stride] (if (zero? b) a (recur b (js/Math.floor (mod a b)))))
+        period (/ 4096 g)]
+    (js/Math.min 32 (* 8 period))))
 
 (defn- draw-textured-walls!
   "The wall textures on every pixel a wall covers: row y of column x shows
   texture row `raycaster.render.rows/wall-v` of the column's texel column, fogged by the
   column's fog weight. Column by column, as Lode Vandevenne's tutorial
   draws them (the atlas stores each texture's columns contiguously), but a
-  band of `band` rows at a time: a whole column of a wide frame touches
-  over a thousand cache lines, a band's columns share a few, so the cost
-  per pixel does not grow with the width."
+  band of `band-rows` rows at a time: a whole column of a wide frame
+  touches over a thousand cache lines, a band's columns share a few, so
+  the cost per pixel does not grow with the width."
   [^pixels/Framebuffer fb ^tex/TextureSet ts style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) atlas (.-signed-atlas ts)
         top (.-top fb) v0 (.-v0 fb) vstep (.-vstep fb) texel (.-texel fb)
         alpha (.-alpha fb) wall-fog (.-wall-fog fb)
         [frb fgg] (fog-parts style)
+        band (band-rows w)
         first-row (loop [x 0, m h] (if (< x w) (recur (inc x) (js/Math.min m (aget top x))) m))]
     ;; deliberate mutation: the scratch fogged texel columns, then the framebuffer
     (loop [x 0]

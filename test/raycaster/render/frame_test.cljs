@@ -80,6 +80,21 @@
                    " fog " fog? ", " k " strips: first different pixel "
                    (pr-str (first-difference ref got w)))))))))
 
+(deftest strips-equal-the-whole-frame-at-power-of-two-widths
+  ;; the textured walls pass draws bands of fewer rows when the rows' stride
+  ;; is a multiple of 2048 bytes (raycaster.render.view/band-rows: 8 rows at
+  ;; 1024 columns, 16 at 512); the strips, of other widths, draw bands of 32:
+  ;; the band is a matter of speed, never of the picture
+  (each [[w h] [[1024 40] [512 37]]
+         projection [:plane :fan]]
+    (let [s (-> (state/initial-state) (assoc :fog? true :textures? true :floor :textured))
+          [rays cols] (cast-frame w w projection)
+          style (assoc (state/view-style s [1.5 2.5]) :columns cols)
+          ref (whole w h rays style {})
+          got (assembled w h 3 rays cols style {})]
+      (is (nil? (first-difference ref got w))
+          (str w "x" h " " (name projection) ": first different pixel " (pr-str (first-difference ref got w)))))))
+
 (deftest strips-equal-the-whole-frame-with-overlays
   (let [w 101 h 41 n 37
         [rays cols] (cast-frame n w :plane)
