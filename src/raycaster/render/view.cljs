@@ -467,9 +467,9 @@
   more than 8 of a band's rows in one set of a 64-set L1 cache (the usual
   x86 32 or 48 KB data cache, 8 or 12 ways). Rows w x 4 bytes apart fall
   in one set every 4096 / gcd(4096, 4 w) rows: every row at w = 1024 (a
-  band then thrashes one set: the pass took twice as long there as at
-  1920, bench/frame_compare.js), every other row at 512; at 1920 every
-  eighth."
+  band then thrashes one set: a 1024x512 frame's walls took as long as a
+  1920x1080 frame's, four times the pixels, bench/frame_compare.js),
+  every other row at 512; at 1920 every eighth."
   [w]
   (let [stride (* 4 w)
         g (loop [a 4096 b stride] (if (zero? b) a (recur b (js/Math.floor (mod a b)))))
