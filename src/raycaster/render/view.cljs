@@ -472,7 +472,7 @@
   every other row at 512; at 1920 every eighth."
   [w]
   (let [stride (* 4 w)
-        g (loop [a 4096 b stride] (if (zero? b) a (recur b (js/Math.floor (mod a b)))))
+        g (loop [a 4096 b stride] (if (zero? b) a (recur b (mod a b))))
         period (/ 4096 g)]
     (js/Math.min 32 (* 8 period))))
 

@@ -26,11 +26,12 @@
 
 (defn frame
   "Casts `n` rays from `camera` on `g` and draws them into a `w` x `h`
-  framebuffer; returns [framebuffer rays]."
+  framebuffer (`:fb`, one drawn before, or a fresh one); returns
+  [framebuffer rays]."
   ([g camera n w h] (frame g camera n w h {}))
-  ([g camera n w h {:keys [method projection style] :or {method :dda projection :fan style no-fog}}]
+  ([g camera n w h {:keys [method projection style fb] :or {method :dda projection :fan style no-fog}}]
    (let [rays (cast/ray-buffer n)
-         fb (pixels/framebuffer w h)]
+         fb (or fb (pixels/framebuffer w h))]
      (camera/cast-view! rays g camera projection (cast/check-options {:method method}))
      (view/draw-view! fb rays style)
      [fb rays])))

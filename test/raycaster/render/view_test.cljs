@@ -202,14 +202,6 @@
       (let [[fb] (textured-frame room {:pos [2.25 1.75] :angle 40 :fov 70} 64 64 48 projection)]
         (is (= linear (aget (.-line fb) 0)) (str projection))))))
 
-(defn- draw-into!
-  "Casts `cam` on `g` with `projection` and draws it into the framebuffer
-  `fb` (w rays, its width) in `style`; returns `fb`."
-  [^pixels/Framebuffer fb g cam projection style]
-  (let [rays (cast/ray-buffer (.-width fb))]
-    (camera/cast-view! rays g cam projection (cast/check-options {:method :dda}))
-    (view/draw-view! fb rays style)))
-
 (deftest fogged-floor-rows-are-their-texels-blended-by-the-rows-weight
   ;; whether the floor pass blends a row pixel by pixel or reads textures
   ;; fogged once for a run of rows, a pixel is the unfogged one blended by
@@ -222,13 +214,15 @@
                                   (.-signed-atlas ts) (.-signed-ceiling ts) (.-signed-floor ts))
         style (fn [colour textures]
                 (assoc textured :origin (:pos cam) :fog colour :fog-distance fog :textures textures))
-        fresh (fn [projection st] (.slice (.-pixels ^js (draw-into! (pixels/framebuffer w h) room cam projection st))))]
+        ;; the pixels (a copy) of the view drawn in `st` into `fb` (nil: a fresh framebuffer)
+        drawn (fn [projection st fb]
+                (vec (.-pixels ^js (first (frame room cam w w h {:projection projection :style st :fb fb})))))]
     (each [projection [:fan :plane :fisheye]]
-      (let [plain-fb (draw-into! (pixels/framebuffer w h) room cam projection (assoc textured :origin (:pos cam)))
+      (let [plain-fb (first (frame room cam w w h {:projection projection :style (assoc textured :origin (:pos cam))}))
             plain (.-pixels plain-fb)
             fb (pixels/framebuffer w h)
             a-colour [40 42 52] b-colour [200 30 90]
-            first-frame (.slice (.-pixels ^js (draw-into! fb room cam projection (style a-colour ts))))
+            first-frame (drawn projection (style a-colour ts) fb)
             [frb fgg] (view/fog-parts {:fog a-colour})
             checked (atom 0)]
         (testing (str projection ": a floor or ceiling pixel is its unfogged texel blended by its row's weight")
@@ -238,17 +232,15 @@
                  :when (< 0 a 256)
                  i [(+ (* y w) x) (+ (* (- h 1 y) w) x)]]
             (swap! checked inc)
-            (is (= (bit-or (view/blend (aget plain i) a (* a frb) (* a fgg)) 0) (bit-or (aget first-frame i) 0))
+            (is (= (bit-or (view/blend (aget plain i) a (* a frb) (* a fgg)) 0) (bit-or (nth first-frame i) 0))
                 (str projection " pixel " i)))
           (is (< 500 @checked) (str @checked " pixels checked")))
         (testing (str projection ": the same view again is the same picture")
-          (is (= (vec first-frame) (vec (.-pixels ^js (draw-into! fb room cam projection (style a-colour ts)))))))
+          (is (= first-frame (drawn projection (style a-colour ts) fb))))
         (testing (str projection ": another fog colour or other textures, in the same framebuffer")
-          (is (= (vec (fresh projection (style b-colour ts)))
-                 (vec (.-pixels ^js (draw-into! fb room cam projection (style b-colour ts))))))
-          (is (= (vec (fresh projection (style b-colour swapped)))
-                 (vec (.-pixels ^js (draw-into! fb room cam projection (style b-colour swapped))))))
-          (is (not= (vec first-frame) (vec (fresh projection (style b-colour ts))))
+          (is (= (drawn projection (style b-colour ts) nil) (drawn projection (style b-colour ts) fb)))
+          (is (= (drawn projection (style b-colour swapped) nil) (drawn projection (style b-colour swapped) fb)))
+          (is (not= first-frame (drawn projection (style b-colour ts) nil))
               "the colours do change the picture"))))))
 
 (deftest plane-floor-rows-are-straight
