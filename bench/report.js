@@ -7,6 +7,7 @@ const FULL_HD_TARGET_MS = 1.5;        // flat walls, floor and ceiling (today's 
 const TEXTURED_TARGET_MS = 4;         // textured walls, floor and ceiling
 const PAGE_TARGET_MS = 1.0;           // the page's whole frame, 1024x512, 512 rays, flat
 const JS_RATIO_TARGET = 0.85;        // issue 8: cljs DDA at least 0.85 x the plain JS DDA
+const FLOOR_RATIO_TARGET = 1.2;      // each textured pass and frame over the plainest loop over its pixels
 const FRAME_STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit'];
 const STAGE_NAMES = { cast: 'cast', columns: 'columns', floor: 'floor+ceiling', walls: 'walls',
                       minimap: 'minimap', blit: 'blit' };
@@ -48,6 +49,13 @@ function fullHd(r, mode = 'flat') {
 
 function pageFlat(r) {
   return (r.page_frames || []).find((f) => !f.textured);
+}
+
+/** The pass-by-pass cases of the frame against the plainest loop (bench/run.js
+ *  floorRounds), each with its worst median ratio of frame, floor and walls. */
+function passCases(r) {
+  const cases = (r.floor_rounds && r.floor_rounds.cases) || [];
+  return cases.map((c) => ({ ...c, worst: Math.max(c.frame_ratio.median, c.floor_ratio.median, c.walls_ratio.median) }));
 }
 
 function headline(r) {
@@ -342,6 +350,15 @@ function markdown(r) {
                   target(tex.stages.total.median, TEXTURED_TARGET_MS, 'lower')]] : []),
       ...(pf ? [[`the page, 1024×512, 512 rays, minimap, flat, ≤ ${PAGE_TARGET_MS} ms a frame (whole callback)`,
                  `${ms(pf.ms.median)} ms`, target(pf.ms.median, PAGE_TARGET_MS, 'lower')]] : []),
+      ...(passCases(r).length ? [(() => {
+        const cs = passCases(r);
+        const met = cs.filter((c) => c.worst <= FLOOR_RATIO_TARGET);
+        const worst = cs.reduce((a, c) => (c.worst > a.worst ? c : a));
+        return [`the textured frame and each of its pixel passes ≤ ${FLOOR_RATIO_TARGET} × the plainest loop over the same pixels ` +
+                `(${cs.length} styles and sizes, *The frame at one core's floor*)`,
+                `met in ${met.length} of ${cs.length}; worst ${num(worst.worst, 2)} (${worst.width}×${worst.height} ${worst.mode})`,
+                met.length === cs.length ? 'met' : 'missed'];
+      })()] : []),
       [`cljs dda ≥ ${JS_RATIO_TARGET} × plain JS speed`, num(r.plain_js.ratio_cast),
        target(r.plain_js.ratio_cast, JS_RATIO_TARGET, 'higher')],
       ['no allocation per ray (cast and draw loops)', `${num(r.allocation.stages.frame.bytes_per_ray, 1)} B/ray`,
@@ -675,6 +692,20 @@ function durationsSection(r, p) {
           ...(pr ? [['1024×512, the page\'s default view (whole frame callback) against loop plus put', pr.rounds.length, spread(pr.ratio)]] : []),
         ]));
     }
+    const cs = passCases(r);
+    if (cs.length) {
+      const spread = (s) => `${num(s.median, 2)} (${num(s.min, 2)}–${num(s.max, 2)})`;
+      p('### The frame at one core\'s floor, style by style', '',
+        'Each textured style at each size against the plainest loop over the same pixels, in alternating rounds ' +
+        '(per round and size one sample of the loop and its put, then one of each style: `raycaster.bench/frame-stages`, ' +
+        'one ray per column, DDA, the styles of `raycaster.bench/frame-modes` through `raycaster.render.plan/style`): ' +
+        'the frame (cast to put) against loop plus put, each pixel pass against the loop\'s time per pixel times the ' +
+        `pixels it writes; the median of the rounds' own ratios (min–max). Target: each at most ${FLOOR_RATIO_TARGET}.`, '',
+        table(['size', 'style', 'projection, fog', 'rounds', 'frame', 'floor and ceiling', 'walls', `all ≤ ${FLOOR_RATIO_TARGET}`],
+              cs.map((c) => [`${c.width}×${c.height}`, c.mode, `${c.projection}, ${c.fog ? 'fog' : 'no fog'}`,
+                             c.rounds.length, spread(c.frame_ratio), spread(c.floor_ratio), spread(c.walls_ratio),
+                             c.worst <= FLOOR_RATIO_TARGET ? 'met' : 'missed'])));
+    }
     // pass by pass: each pixel pass against the plainest loop over the pixels it writes
     const f1920 = r.floor_loop.find((f) => f.width === 1920 && f.height === 1080);
     const tex = (r.frames || []).find((x) => x.mode === 'textured' && x.width === 1920);
@@ -696,5 +727,5 @@ function durationsSection(r, p) {
   }
 }
 
-module.exports = { headline, headlineText, markdown, readmeBlock, FULL_HD_TARGET_MS, TEXTURED_TARGET_MS,
+module.exports = { headline, headlineText, markdown, readmeBlock, FULL_HD_TARGET_MS, TEXTURED_TARGET_MS, FLOOR_RATIO_TARGET,
                    PAGE_TARGET_MS, JS_RATIO_TARGET, GRAZING_LABELS, grazingFile };

@@ -15,6 +15,10 @@
 //   npm run bench -- --things-only  only the things-and-doors stage (builds the bench
 //                                   page): bench/results/things.json (the full run keeps
 //                                   it in latest.json and docs/bench.md)
+//   npm run bench -- --floor-only   only the textured frame against the plainest loop,
+//                                   style by style (builds the bench page):
+//                                   bench/results/floor.json (the full run keeps it in
+//                                   latest.json and docs/bench.md)
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -30,6 +34,7 @@ const NO_BUILD = args.includes('--no-build');
 const REPORT_ONLY = args.includes('--report-only');
 const PARALLEL_ONLY = args.includes('--parallel-only');
 const THINGS_ONLY = args.includes('--things-only');
+const FLOOR_ONLY = args.includes('--floor-only');
 
 const T0 = Date.now();
 const elapsed = () => `${((Date.now() - T0) / 1000).toFixed(1)} s`;
@@ -71,6 +76,10 @@ const CFG = QUICK ? QUICKCFG : FULL;
 let METHODS = null;
 let PROJECTIONS = null;
 const FRAME_MODES = ['flat', 'textured'];
+// the textured frame's styles timed pass by pass against the plainest loop
+// (raycaster.bench/frame-modes): plane without and with fog, the other
+// projections, and the page's default settings
+const PASS_MODES = ['textured', 'textured-fog', 'fan-textured', 'fisheye-textured', 'page'];
 const FRAME_STAGES = ['cast', 'columns', 'floor', 'walls', 'minimap', 'blit', 'total'];
 const STAGES = 12;
 
@@ -282,7 +291,7 @@ async function thingsStage(call) {
   return r;
 }
 
-/** The bench page in headless Chromium for one stage: runs `f(call)`, closes. */
+/** The bench page in headless Chromium for one stage: runs `f(call, page)`, closes. */
 async function onBenchPage(f) {
   const { serve } = require('../script/serve');
   const { launch } = require('../script/browser');
@@ -293,32 +302,43 @@ async function onBenchPage(f) {
     page.setDefaultTimeout(600000);
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.raycaster && window.raycaster.bench);
-    return await f((fn, ...a) => page.evaluate((g, xs) => window.raycaster.bench[g](...xs), fn, a).then(snake));
+    return await f((fn, ...a) => page.evaluate((g, xs) => window.raycaster.bench[g](...xs), fn, a).then(snake), page);
   } finally { await browser.close(); server.close(); }
 }
 
-/** Stage 6 (b): the 1920x1080 textured frame and the plainest loop over
- *  its pixels in alternating rounds on the bench page, so that both sides of
- *  a ratio see the same spell of the host's speed: per round the frame's
- *  stages and pixels (one sample of `frame_stages`) and one sample of the
- *  loop and its put; the ratios are the medians of the rounds' own. */
+/** Stage 6 (b): the textured frame in each of PASS_MODES at each of
+ *  CFG.floorSizes against the plainest loop over its pixels, in alternating
+ *  rounds on the bench page, so that both sides of a ratio see the same
+ *  spell of the host's speed: per round and size one sample of the loop and
+ *  its put, then per mode the frame's stages and pixels (one sample of
+ *  `frame_stages`); the ratios are the medians of the rounds' own. Returns
+ *  the cases, each {width, height, mode, projection, fog, rounds,
+ *  frame_ratio, floor_ratio, walls_ratio}, and the 1920x1080 `textured`
+ *  case's figures at the top level. */
 async function floorRounds(page, call) {
-  const rounds = [];
+  const cases = [];
+  for (const [w, h] of CFG.floorSizes) for (const mode of PASS_MODES) cases.push({ width: w, height: h, mode, rounds: [] });
   for (let k = 0; k < CFG.floorRounds; k++) {
-    const f = await call('frame_stages', 1920, 'textured', 1, CFG.frameMinMs);
-    const l = await page.evaluate((n, ms, w) => plainFloorBench(1920, 1080, n, ms, w), 1, CFG.frameMinMs, CFG.floorWarm);
-    const s = f.samples[0];
-    const loop = l.loop_ms[0], put = l.blit_ms[0], perPx = loop / (1920 * 1080);
-    rounds.push({ frame: s.total, floor: s.floor, walls: s.walls, floor_px: s.floor_px, wall_px: s.wall_px, loop, put,
-                  frame_ratio: s.total / (loop + put), floor_ratio: s.floor / (perPx * s.floor_px),
-                  walls_ratio: s.walls / (perPx * s.wall_px) });
+    for (const [w, h] of CFG.floorSizes) {
+      const l = await page.evaluate((w, h, ms, warm) => plainFloorBench(w, h, 1, ms, warm), w, h, CFG.frameMinMs, CFG.floorWarm);
+      const loop = l.loop_ms[0], put = l.blit_ms[0], perPx = loop / (w * h);
+      for (const c of cases.filter((c) => c.width === w && c.height === h)) {
+        const f = await call('frame_stages', w, h, c.mode, 1, CFG.frameMinMs);
+        const s = f.samples[0];
+        c.projection = f.projection; c.fog = f.fog;
+        c.rounds.push({ frame: s.total, floor: s.floor, walls: s.walls, floor_px: s.floor_px, wall_px: s.wall_px, loop, put,
+                        frame_ratio: s.total / (loop + put), floor_ratio: s.floor / (perPx * s.floor_px),
+                        walls_ratio: s.walls / (perPx * s.wall_px) });
+      }
+    }
   }
-  const med = (k) => summary(rounds.map((r) => r[k]));
-  const out = { width: 1920, height: 1080, mode: 'textured', rounds,
-                frame_ratio: med('frame_ratio'), floor_ratio: med('floor_ratio'), walls_ratio: med('walls_ratio') };
-  log(`  1920x1080 textured, ${rounds.length} alternating rounds: frame / (loop + put) ${out.frame_ratio.median.toFixed(2)}, ` +
-      `floor pass ${out.floor_ratio.median.toFixed(2)}, walls pass ${out.walls_ratio.median.toFixed(2)} of the loop over their pixels`);
-  return out;
+  for (const c of cases) {
+    for (const key of ['frame_ratio', 'floor_ratio', 'walls_ratio']) c[key] = summary(c.rounds.map((r) => r[key]));
+    log(`  ${c.width}x${c.height} ${c.mode}, ${c.rounds.length} alternating rounds: frame / (loop + put) ${c.frame_ratio.median.toFixed(2)}, ` +
+        `floor pass ${c.floor_ratio.median.toFixed(2)}, walls pass ${c.walls_ratio.median.toFixed(2)} of the loop over their pixels`);
+  }
+  const main = cases.find((c) => c.width === 1920 && c.height === 1080 && c.mode === 'textured');
+  return { ...(main || {}), cases };
 }
 
 /** Stage 6's frame stages on the bench page (`call` runs a raycaster.bench fn there). */
@@ -326,7 +346,7 @@ async function frameStages(call) {
   const out = [];
   for (const mode of FRAME_MODES) {
     for (const w of CFG.widths) {
-      const r = await call('frame_stages', w, mode, CFG.frameSamples, CFG.frameMinMs);
+      const r = await call('frame_stages', w, 1080, mode, CFG.frameSamples, CFG.frameMinMs);
       const stages = {};
       for (const k of FRAME_STAGES) stages[k] = summary(r.samples.map((s) => s[k]));
       out.push({ width: w, height: r.height, rays: r.rays, mode,
@@ -655,11 +675,11 @@ async function main() {
   let results;
   if (REPORT_ONLY) {
     results = JSON.parse(fs.readFileSync(latest, 'utf8'));
-  } else if (THINGS_ONLY) {
+  } else if (THINGS_ONLY || FLOOR_ONLY) {
     if (!NO_BUILD) { log('compiling the bench page (build/bench.edn) ...'); require('../script/build').build(['bench']); }
-    const things = await onBenchPage(thingsStage);
-    const out = path.join(resultsDir, 'things.json');
-    fs.writeFileSync(out, JSON.stringify({ ...things, quick: QUICK, date: new Date().toISOString(),
+    const r = await onBenchPage(THINGS_ONLY ? thingsStage : (call, page) => floorRounds(page, call));
+    const out = path.join(resultsDir, THINGS_ONLY ? 'things.json' : 'floor.json');
+    fs.writeFileSync(out, JSON.stringify({ ...r, quick: QUICK, date: new Date().toISOString(),
                                            load_average: os.loadavg().map((x) => +x.toFixed(2)),
                                            git: { commit: git('rev-parse HEAD'), dirty: !!git('status --porcelain -- src') } }, null, 1) + '\n');
     log(`wrote ${path.relative(root, out)}`);

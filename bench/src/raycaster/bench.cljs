@@ -191,36 +191,57 @@
 
 ;; --- frame time --------------------------------------------------------------------
 
-(def frame-height 1080)
+(def frame-height
+  "The bench frames' default height, pixels."
+  1080)
 (def ^:private flat {:fog-distance nil})
 (def ^:private frame-opts (method-opts "dda" 0))
 
-(defn- frame-setup [w]
-  (let [fb (pixels/framebuffer w frame-height)
+(defn- frame-setup [w h]
+  (let [fb (pixels/framebuffer w h)
         ^js canvas (.createElement js/document "canvas")]
     (set! (.-width canvas) w)
-    (set! (.-height canvas) frame-height)
+    (set! (.-height canvas) h)
     (.appendChild (.-body js/document) canvas)
     {:fb fb :rays (cast/ray-buffer w) :canvas canvas
      :ctx (.getContext canvas "2d")
-     :image (js/ImageData. (.-bytes ^pixels/Framebuffer fb) w frame-height)}))
+     :image (js/ImageData. (.-bytes ^pixels/Framebuffer fb) w h)}))
 
 (defn- frame-teardown [{:keys [^js canvas]}]
   (.remove canvas))
 
-(def ^:private frame-styles
-  "The frames' render styles: `flat` today's picture (flat walls, flat
-  floor and ceiling), `textured` walls, floor and ceiling textured. No fog."
-  {"flat" {:fog-distance nil}
-   "textured" {:fog-distance nil :textured-walls? true :textured-floor? true}})
+(def ^:private frame-modes
+  "The frames' settings (raycaster.settings keys over its defaults; the
+  view style is raycaster.render.plan/style's of them, the projection
+  theirs): `flat` the seed's picture (flat walls, flat floor and ceiling,
+  no fog), `textured` walls, floor and ceiling textured, plane projection,
+  no fog, `textured-fog` the same fogged, `fan-textured` and
+  `fisheye-textured` the other projections without fog, `page` the page's
+  default settings as they are (today: fan, textured, fogged)."
+  {"flat" {:projection :plane :fog? false :textures? false :floor :flat}
+   "textured" {:projection :plane :fog? false}
+   "textured-fog" {:projection :plane :fog? true}
+   "fan-textured" {:projection :fan :fog? false}
+   "fisheye-textured" {:projection :fisheye :fog? false}
+   "page" {}})
+
+(defn- frame-mode
+  "The settings of frame mode `mode` (a key of `frame-modes`) over the
+  page's defaults; throws naming the mode when there is none."
+  [mode]
+  (merge settings/defaults
+         (or (frame-modes mode)
+             (throw (ex-info (str "unknown frame mode " (pr-str mode) " (known: "
+                                  (str/join ", " (keys frame-modes)) ")") {:mode mode})))))
 
 (def frame-stage-keys
   "The stages `frame-stages` times, in order."
   [:cast :columns :floor :walls :minimap :blit :total])
 
 (defn ^:export frame-stages
-  "Whole frames at `w` x 1080, one ray per column, DDA, plane projection, no
-  fog, in `mode` (a key of `frame-styles`), each stage timed: cast
+  "Whole frames at `w` x `h` (1080 when nil), one ray per column, DDA, in
+  `mode` (a key of `frame-modes`: its projection and view style), each
+  stage timed: cast
   (`cast-view!`), columns (`prepare-columns!`: per column the wall's rows,
   texture column and fog, per row the flat background), floor and ceiling
   (`draw-floor!`; empty for flat walls over a flat floor, whose walls pass
@@ -234,22 +255,24 @@
   ceiling pass writes (`floor-px`: rows no wall covers) and its walls
   pass (`wall-px`: the rest), averaged over the sample's frames, and the warm-up (`:warm-up`,
   `raycaster.lab.warmup/summary`, ms per pass)."
-  [w mode samples min-ms]
-  (let [{:keys [fb rays ^js ctx image] :as s} (frame-setup w)
+  [w h mode samples min-ms]
+  (let [h (or h frame-height)
+        {:keys [fb rays ^js ctx image] :as s} (frame-setup w h)
         vs @views
         nv (count vs)
-        base-style (or (frame-styles mode) (throw (ex-info (str "unknown frame mode " mode) {})))
+        settings (frame-mode mode)
+        projection (:projection settings)
         ;; the styles are built outside the timing (one per view: the origin)
-        styles (mapv #(view/full-style (assoc base-style :origin (:pos (:cam %)) :columns rays)) vs)
+        styles (mapv #(view/full-style (assoc (plan/style settings (:pos (:cam %))) :columns rays)) vs)
         acc (js/Float64Array. 7)
         ;; the pixels the floor and ceiling pass and the walls pass write, per
         ;; frame, summed over a sample (counted after the timing)
         px (js/Float64Array. 2)
-        half (js/Math.floor (/ frame-height 2))
+        half (js/Math.floor (/ h 2))
         one! (fn [k]
                (let [v (nth vs k) style (nth styles k)
                      t0 (now)
-                     _ (camera/cast-view! rays (:grid v) (:cam v) :plane frame-opts)
+                     _ (camera/cast-view! rays (:grid v) (:cam v) projection frame-opts)
                      t1 (now)
                      _ (view/prepare-columns! fb rays style)
                      t2 (now)
@@ -273,7 +296,7 @@
                  (let [top (.-top ^pixels/Framebuffer fb)
                        bg (loop [x 0 acc 0] (if (< x w) (recur (inc x) (+ acc (* 2 (js/Math.min half (aget top x))))) acc))]
                    (aset px 0 (+ (aget px 0) bg))
-                   (aset px 1 (+ (aget px 1) (- (* w frame-height) bg))))))]
+                   (aset px 1 (+ (aget px 1) (- (* w h) bg))))))]
     (let [wu (warmup/warm-up! #(dotimes [k nv] (one! k)) now)
           res (vec (for [_ (range samples)]
                      (do (.fill acc 0)
@@ -289,7 +312,8 @@
                                  (map (fn [key i] [key (/ (aget acc i) frames)])
                                       frame-stage-keys (range 7)))))))]
       (frame-teardown s)
-      (clj->js {:width w :height frame-height :rays w :mode mode :samples res
+      (clj->js {:width w :height h :rays w :mode mode :projection (name projection)
+                :fog (boolean (:fog? settings)) :samples res
                 :warm-up (warmup/summary wu)}))))
 
 ;; --- things and doors ----------------------------------------------------------------
@@ -460,7 +484,7 @@
 
 (def ^:private alloc-state (atom nil))
 
-(def ^:private tex-style (frame-styles "textured"))
+(def ^:private tex-style (plan/style (frame-mode "textured") nil))
 
 (defn ^:export alloc-run
   "Runs `frames` frames of one stage (\"none\" for the empty harness, \"cast\",
@@ -497,7 +521,7 @@
   "Allocates the buffers of a 1920 x 1080 frame and warms every stage up, so
   that `alloc-run` allocates only what the stages themselves allocate."
   [w]
-  (let [s (frame-setup w)
+  (let [s (frame-setup w frame-height)
         avs (plain/aimed-views)]
     (reset! alloc-state (assoc s :w w :avs avs))
     (dotimes [_ 3] (doseq [k ["none" "cast" "background" "walls" "textured" "minimap" "frame" "js"]]
