@@ -9,8 +9,9 @@
 // copy of a built page: cljs.main's app build and shadow-cljs's :app build
 // both write resources/public/js/main.js), drives the page, prints one line per
 // check and a machine-readable last line:
-//   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> fps=<f> explain_fps=<f>
-// a line per engine (its shards added up).
+//   E2E engine=<chromium|firefox> ran=<n> passed=<n> failed=<n> [fps=<f>] [explain_fps=<f>]
+// a line per engine (its shards added up); fps and explain_fps, printed, never
+// asserted, only when that engine ran the check that counts them.
 // Exits non-zero when a check fails. E2E_VERBOSE=1 prints browser console output;
 // E2E_ONLY=<regexp> runs only the checks whose names match.
 //
@@ -1392,8 +1393,9 @@ async function main() {
     const failed = mine.reduce((a, r) => a + r.failed, 0);
     const m = Object.assign({}, ...mine.map((r) => r.metrics));
     failedAll += failed;
+    const printed = (key, v) => (typeof v === 'number' && Number.isFinite(v) ? ` ${key}=${v.toFixed(1)}` : '');
     console.log(`E2E engine=${engine} ran=${ran} passed=${ran - failed} failed=${failed}` +
-                ` fps=${(m.fps ?? NaN).toFixed(1)} explain_fps=${(m.explainFps ?? NaN).toFixed(1)}`);
+                printed('fps', m.fps) + printed('explain_fps', m.explainFps));
   }
   return failedAll === 0 ? 0 : 1;
 }

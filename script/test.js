@@ -317,7 +317,7 @@ const pageStage = {
     const rows = perEngine(out, 'E2E');
     const ok = status === 0 && rows.every(({ kv }) => okOf(kv));
     const parts = rows.map(({ engine, kv }) => `${engine} ${kv ? `${kv.passed}/${kv.ran} checks` : 'no E2E line'}` +
-      (kv ? ` (512 rays at 1024x512: ${kv.fps} fps, printed)` : ''));
+      (kv && kv.fps !== undefined ? ` (512 rays at 1024x512: ${kv.fps} fps, printed)` : ''));
     const summary = rows.map(({ engine, kv }) => `${engine} ${kv ? kv.passed : 0}${okOf(kv) ? '' : `/${kv ? kv.ran : '?'}`}`).join(', ');
     return { ok, detail: parts.join('; '), summary: `e2e ${summary}${ok ? ' ok' : ' FAILED'}` };
   },

@@ -11,7 +11,7 @@
                       x0 frame-width
                       ;; per-frame scratch of the 3D view, written by
                       ;; raycaster.render.view/prepare-columns! (one slot per screen column or row): deliberate mutation, reused every frame
-                      top v0 vstep texel alpha colour kx ky line
+                      top v0 vstep texel alpha colour kxy line
                       head next row-bg row-dist
                       ;; fogged texels of the textured passes: 64 per column
                       ;; (a wall's texel column), a floor and a ceiling texture
@@ -36,7 +36,7 @@
   Uint32Array, `bytes` a Uint8ClampedArray over the same memory (RGBA
   order, as `ImageData` wants); the rest is scratch the passes reuse (two
   spare rows after the image, per-column and per-row arrays; the floor
-  directions `kx` `ky` span the whole frame). The passes write pixels
+  directions `kxy` span the whole frame). The passes write pixels
   through `all`, an Int32Array over the image and the spare rows: an
   opaque pixel read as a signed 32-bit integer is a small negative number,
   which V8 keeps unboxed (a Uint32 above 2^31 is a double). `buf`, when
@@ -54,7 +54,7 @@
                    x0 frame-width
                    (js/Int32Array. width) (js/Float64Array. width) (js/Float64Array. width)
                    (js/Int32Array. width) (js/Int32Array. width) (js/Int32Array. width)
-                   (js/Float64Array. frame-width) (js/Float64Array. frame-width) (js/Float64Array. 5)
+                   (js/Float64Array. (* 2 frame-width)) (js/Float64Array. 5)
                    (js/Int32Array. (inc height)) (js/Int32Array. width)
                    (js/Int32Array. height) row-dist
                    (js/Int32Array. (* 64 width)) (js/Int32Array. 4096) (js/Int32Array. 4096)
@@ -69,7 +69,7 @@
         [px bytes all] (image-arrays buf offset (* w h) (* 2 w))]
     (Framebuffer. w h px bytes all (.-x0 fb) (.-frame-width fb)
                   (.-top fb) (.-v0 fb) (.-vstep fb) (.-texel fb) (.-alpha fb) (.-colour fb)
-                  (.-kx fb) (.-ky fb) (.-line fb) (.-head fb) (.-next fb) (.-row-bg fb) (.-row-dist fb)
+                  (.-kxy fb) (.-line fb) (.-head fb) (.-next fb) (.-row-bg fb) (.-row-dist fb)
                   (.-wall-fog fb) (.-floor-fog fb) (.-ceiling-fog fb) (.-floor-skip fb))))
 
 (defn strip-bytes

@@ -172,11 +172,15 @@
   directions span the frame, so that each strip decides the plane's
   stepping as the whole frame does), the floor direction (kx, ky) of
   column ray floor(x * n / w) of RayBuffer `cb`: a floor point at drawn
-  distance D lies at origin + D (kx, ky)."
+  distance D lies at origin + D (kx, ky). They go into `kxy` interleaved,
+  kx at 2x and ky at 2x + 1: the floor pass reads both per pixel, from one
+  array (from two, the fan and fisheye floor passes took about 7 % longer:
+  new/old 0.84-1.19, median 0.93, over six bench/frame_compare.js runs at
+  1024x512 and 1920x1080)."
   [^pixels/Framebuffer fb ^cast/RayBuffer cb]
   (let [w (.-frame-width fb)
         cn (.-n cb) cdx (.-dir-x cb) cdy (.-dir-y cb) corr (.-corr cb)
-        kx (.-kx fb) ky (.-ky fb)]
+        kxy (.-kxy fb)]
     ;; a floor point at drawn distance D along column x's ray lies at
     ;; length D / corr: the same correction that turned its wall's length
     ;; into the distance its height is drawn from
@@ -186,9 +190,9 @@
               dx (aget cdx r) dy (aget cdy r)
               ;; the direction may have any length: per unit of length
               c (* (aget corr r) (js/Math.hypot dx dy))]
-          ;; deliberate mutation: the scratch column arrays
-          (aset kx x (/ dx c))
-          (aset ky x (/ dy c))
+          ;; deliberate mutation: the scratch column directions
+          (aset kxy (* 2 x) (/ dx c))
+          (aset kxy (inc (* 2 x)) (/ dy c))
           (recur (inc x)))))))
 
 (defn- prepare-floor-line!
@@ -197,14 +201,14 @@
   multiplying per pixel: `line` = [1 or 0, kx0, dkx, ky0, dky], the
   direction of column x being (kx0 + x dkx, ky0 + x dky) within 1e-9."
   [^pixels/Framebuffer fb]
-  (let [w (.-frame-width fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
-        kx0 (aget kx 0) ky0 (aget ky 0)
-        dkx (if (> w 1) (/ (- (aget kx (dec w)) kx0) (dec w)) 0)
-        dky (if (> w 1) (/ (- (aget ky (dec w)) ky0) (dec w)) 0)
+  (let [w (.-frame-width fb) kxy (.-kxy fb) line (.-line fb)
+        kx0 (aget kxy 0) ky0 (aget kxy 1)
+        dkx (if (> w 1) (/ (- (aget kxy (* 2 (dec w))) kx0) (dec w)) 0)
+        dky (if (> w 1) (/ (- (aget kxy (inc (* 2 (dec w)))) ky0) (dec w)) 0)
         linear (loop [x 0]
                  (cond (>= x w) true
-                       (or (> (js/Math.abs (- (aget kx x) (+ kx0 (* x dkx)))) 1e-9)
-                           (> (js/Math.abs (- (aget ky x) (+ ky0 (* x dky)))) 1e-9)) false
+                       (or (> (js/Math.abs (- (aget kxy (* 2 x)) (+ kx0 (* x dkx)))) 1e-9)
+                           (> (js/Math.abs (- (aget kxy (inc (* 2 x))) (+ ky0 (* x dky)))) 1e-9)) false
                        :else (recur (inc x))))]
     ;; deliberate mutation: the scratch line
     (aset line 0 (if linear 1 0))
@@ -366,7 +370,7 @@
   they ran up to 10 % slower, bench/frame_compare.js.)"
   [^pixels/Framebuffer fb ^tex/TextureSet ts [ox oy] style]
   (let [w (.-width fb) h (.-height fb) all (.-all fb) x0 (.-x0 fb)
-        top (.-top fb) kx (.-kx fb) ky (.-ky fb) line (.-line fb)
+        top (.-top fb) kxy (.-kxy fb) line (.-line fb)
         head (.-head fb) nxt (.-next fb) skip (.-floor-skip fb)
         row-dist (.-row-dist fb)
         floor-t (.-signed-floor ts) ceil-t (.-signed-ceiling ts)
@@ -452,8 +456,9 @@
               (loop [x (next-floor-column skip 0)]
                 (when (< x w)
                   (if (> (aget top x) y)
-                    (let [i (texel-index (bit-or (+ tox (* scale (aget kx (+ x0 x)))) 0)
-                                         (bit-or (+ toy (* scale (aget ky (+ x0 x)))) 0))
+                    (let [j (* 2 (+ x0 x))
+                          i (texel-index (bit-or (+ tox (* scale (aget kxy j))) 0)
+                                         (bit-or (+ toy (* scale (aget kxy (inc j)))) 0))
                           pf (aget ft i) pc (aget ct i)]
                       (put-pair! all (+ od x) (+ ou x) pf pc a arb ag)
                       (recur (inc x)))

@@ -58,7 +58,7 @@
   (let [^pixels/Framebuffer s (pixels/strip 100 40 17 9)]
     (is (= [17 9 40 100] [(.-width s) (.-height s) (.-x0 s) (.-frame-width s)]))
     (is (= (* 17 9) (.-length (.-pixels s))))
-    (is (= 100 (.-length (.-kx s))) "the floor directions span the frame")
+    (is (= 200 (.-length (.-kxy s))) "the floor directions (kx, ky per column) span the frame")
     (testing "a strip over a given buffer at an offset, and rewrapped"
       (let [buf (js/ArrayBuffer. (+ 64 (pixels/strip-bytes 17 9)))
             ^pixels/Framebuffer t (pixels/strip 100 40 17 9 buf 64)

@@ -252,9 +252,10 @@
         depth (fn [projection angle]
                 (let [[fb] (textured-frame room {:pos [2.5 2.5] :angle angle :fov 80} w w h projection)
                       a (camera/deg->rad angle)
-                      kx (.-kx fb) ky (.-ky fb)]
-                  {:depths (mapv #(+ (* (aget kx %) (js/Math.cos a)) (* (aget ky %) (js/Math.sin a))) (range w))
-                   :steps (mapv #(js/Math.hypot (- (aget kx (inc %)) (aget kx %)) (- (aget ky (inc %)) (aget ky %)))
+                      kxy (.-kxy fb)
+                      kx #(aget kxy (* 2 %)) ky #(aget kxy (inc (* 2 %)))]
+                  {:depths (mapv #(+ (* (kx %) (js/Math.cos a)) (* (ky %) (js/Math.sin a))) (range w))
+                   :steps (mapv #(js/Math.hypot (- (kx (inc %)) (kx %)) (- (ky (inc %)) (ky %)))
                                 (range (dec w)))}))]
     (each [angle [0 33 90 211]]
       (let [{:keys [depths steps]} (depth :plane angle)]
