@@ -677,24 +677,20 @@ function durationsSection(r, p) {
       '(a 64×64 texture, 16.16 stepping along rows, plain JS in the same page and run: `bench/page/plain-floor.js`), ' +
       'and that loop\'s `putImageData`; medians, ms; the ratio is the frame over loop plus put.', '',
       table(['frame', 'plainest loop', 'its put', 'the frame', 'ratio'], rows));
-    // the same ratios from alternating rounds: each round's frame and loop side by side
-    const fr = r.floor_rounds;
+    // the page's ratio from alternating rounds: each round's frame and loop side by side
+    // (the bench's own frames: the style-by-style table below)
+    const spread = (s) => `${num(s.median, 2)} (${num(s.min, 2)}–${num(s.max, 2)})`;
     const pr = ((r.page_frames || []).find((x) => x.textured) || {}).floor_rounds;
-    if (fr || pr) {
-      const spread = (s) => `${num(s.median, 2)} (${num(s.min, 2)}–${num(s.max, 2)})`;
-      p('The same ratios from alternating rounds, each round a sample of the frame then one of the loop beside it, ' +
-        'so that a spell of the host\'s speed (`node bench/host_noise.js`) moves both sides of a round: the median of ' +
-        'the rounds\' own ratios (min–max). The passes are each against the loop over the pixels the pass writes.', '',
+    if (pr) {
+      p('The same ratio from alternating rounds, each round a spell of the page\'s frames then one sample of the loop ' +
+        'beside it, so that a spell of the host\'s speed (`node bench/host_noise.js`) moves both sides of a round: the ' +
+        'median of the rounds\' own ratios (min–max).', '',
         table(['what', 'rounds', 'ratio'], [
-          ...(fr ? [['1920×1080, the bench\'s textured frame (cast to put) against loop plus put', fr.rounds.length, spread(fr.frame_ratio)],
-                    ['… its floor and ceiling pass', fr.rounds.length, spread(fr.floor_ratio)],
-                    ['… its walls pass', fr.rounds.length, spread(fr.walls_ratio)]] : []),
-          ...(pr ? [['1024×512, the page\'s default view (whole frame callback) against loop plus put', pr.rounds.length, spread(pr.ratio)]] : []),
+          ['1024×512, the page\'s default view (whole frame callback) against loop plus put', pr.rounds.length, spread(pr.ratio)],
         ]));
     }
     const cs = passCases(r);
     if (cs.length) {
-      const spread = (s) => `${num(s.median, 2)} (${num(s.min, 2)}–${num(s.max, 2)})`;
       p('### The frame at one core\'s floor, style by style', '',
         'Each textured style at each size against the plainest loop over the same pixels, in alternating rounds ' +
         '(per round and size one sample of the loop and its put, then one of each style: `raycaster.bench/frame-stages`, ' +

@@ -312,9 +312,8 @@ async function onBenchPage(f) {
  *  spell of the host's speed: per round and size one sample of the loop and
  *  its put, then per mode the frame's stages and pixels (one sample of
  *  `frame_stages`); the ratios are the medians of the rounds' own. Returns
- *  the cases, each {width, height, mode, projection, fog, rounds,
- *  frame_ratio, floor_ratio, walls_ratio}, and the 1920x1080 `textured`
- *  case's figures at the top level. */
+ *  {cases}, each {width, height, mode, projection, fog, rounds,
+ *  frame_ratio, floor_ratio, walls_ratio}. */
 async function floorRounds(page, call) {
   const cases = [];
   for (const [w, h] of CFG.floorSizes) for (const mode of PASS_MODES) cases.push({ width: w, height: h, mode, rounds: [] });
@@ -337,8 +336,7 @@ async function floorRounds(page, call) {
     log(`  ${c.width}x${c.height} ${c.mode}, ${c.rounds.length} alternating rounds: frame / (loop + put) ${c.frame_ratio.median.toFixed(2)}, ` +
         `floor pass ${c.floor_ratio.median.toFixed(2)}, walls pass ${c.walls_ratio.median.toFixed(2)} of the loop over their pixels`);
   }
-  const main = cases.find((c) => c.width === 1920 && c.height === 1080 && c.mode === 'textured');
-  return { ...(main || {}), cases };
+  return { cases };
 }
 
 /** Stage 6's frame stages on the bench page (`call` runs a raycaster.bench fn there). */
